@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.16)
+project(mhf VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(MHF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MHF_BUILD_TESTS "Build the tests" ON)
+option(MHF_WITH_PLOTS "Build the PLplot pictures" ON)
+
+include(GNUInstallDirs)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+pkg_check_modules(LAPACK REQUIRED IMPORTED_TARGET lapack)
+pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
+if(MHF_WITH_PLOTS)
+  pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
+endif()
+
+set(MHF_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(MHF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# _POSIX_C_SOURCE for uselocale/newlocale, realpath, rename, sigaction
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+
+file(GLOB MHF_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
+list(FILTER MHF_LIB_SOURCES EXCLUDE REGEX ".*/src/cli_.*\\.c$")
+list(FILTER MHF_LIB_SOURCES EXCLUDE REGEX ".*/src/plot.*\\.c$")
+
+add_library(mhf ${MHF_LIB_SOURCES})
+add_library(mhf::mhf ALIAS mhf)
+target_include_directories(mhf PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(mhf PRIVATE ${MHF_WARNINGS})
+target_link_libraries(mhf PRIVATE PkgConfig::FFTW3 PkgConfig::LAPACKE PkgConfig::LAPACK
+  PkgConfig::FYAML m)
+set_target_properties(mhf PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
+  POSITION_INDEPENDENT_CODE ON)
+target_compile_definitions(mhf PRIVATE MHF_VERSION="${PROJECT_VERSION}")
+
+file(GLOB MHF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli_*.c)
+if(PLPLOT_FOUND)
+  file(GLOB MHF_PLOT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/plot*.c)
+endif()
+add_executable(mhf_cli ${MHF_CLI_SOURCES} ${MHF_PLOT_SOURCES})
+set_target_properties(mhf_cli PROPERTIES OUTPUT_NAME mhf)
+target_include_directories(mhf_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(mhf_cli PRIVATE ${MHF_WARNINGS})
+target_compile_definitions(mhf_cli PRIVATE MHF_VERSION="${PROJECT_VERSION}")
+target_link_libraries(mhf_cli PRIVATE mhf m)
+if(PLPLOT_FOUND)
+  target_link_libraries(mhf_cli PRIVATE PkgConfig::PLPLOT)
+  target_compile_definitions(mhf_cli PRIVATE MHF_HAVE_PLPLOT=1)
+endif()
+
+# ---- install: library, headers, binary, pkg-config, CMake package ----
+install(TARGETS mhf EXPORT mhfTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS mhf_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/mhf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT mhfTargets NAMESPACE mhf:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mhf)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/mhfConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/mhfConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mhf)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mhfConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mhfConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/mhfConfigVersion.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mhf)
+configure_file(cmake/mhf.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mhf.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mhf.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+if(MHF_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

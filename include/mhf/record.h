@@ -1,0 +1,107 @@
+/* mhf/record.h - ground-motion records: readers and synthetic motions.
+ *
+ * A record is a uniformly sampled ground acceleration a_g(t_k), t_k = k dt,
+ * k = 0 .. npts-1, in case units (file values times `scale`). Between
+ * samples it is taken as piecewise linear, and zero after the last sample.
+ *
+ * Readers: PEER AT2 (the three header styles seen in the wild), one value
+ * per line (dt given), two-column time/value (uniform spacing checked), CSV.
+ * CRLF or LF; numbers parsed in the C locale whatever the process locale.
+ * Errors name the file, line and column.
+ */
+#ifndef MHF_RECORD_H
+#define MHF_RECORD_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "mhf/error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum mhf_record_format {
+  MHF_RECORD_AUTO = 0,
+  MHF_RECORD_AT2,
+  MHF_RECORD_SINGLE,
+  MHF_RECORD_TWO_COLUMN,
+  MHF_RECORD_CSV
+} mhf_record_format;
+
+/* Parse "auto", "at2", "single", "two-column", "csv"; -1 if unknown. */
+int mhf_record_format_parse(const char *s);
+
+#define MHF_RECORD_PATH_MAX 4096
+
+typedef struct mhf_record {
+  size_t npts;
+  double dt;
+  double *a;                       /* npts samples, case units */
+  char path[MHF_RECORD_PATH_MAX];  /* file it came from, "" if synthetic */
+  mhf_record_format format;        /* format actually read */
+} mhf_record;
+
+typedef struct mhf_record_options {
+  mhf_record_format format; /* MHF_RECORD_AUTO to detect                   */
+  double dt;                /* > 0: the sample step (required when the file does not state it;
+                               when the file states one too they must agree) ; 0: from file */
+  double scale;             /* file units -> case units; 0 means 1          */
+  int column;               /* 1-based value column for multi-column files; 0 = default */
+} mhf_record_options;
+
+/* Read a record file. On success *out owns a new record (destroy it).
+ * Errors: MHF_EIO (cannot open), MHF_EINPUT (malformed, with line/col). */
+int mhf_record_read(const char *path, const mhf_record_options *opt, mhf_record **out,
+                    mhf_error *err);
+
+/* Parse a record held in memory (same rules; `name` is used in messages). */
+int mhf_record_parse(const char *name, const char *text, size_t len, const mhf_record_options *opt,
+                     mhf_record **out, mhf_error *err);
+
+/* Resolve a record path: tried as given when absolute, else relative to
+ * base_dir (the case folder; NULL = current folder), then in each of
+ * dirs[0..ndirs-1]. On success the path is written to resolved (size len).
+ * On failure MHF_EIO with a message listing every place that was tried. */
+int mhf_record_resolve(const char *name, const char *base_dir, const char *const *dirs,
+                       size_t ndirs, char *resolved, size_t len, mhf_error *err);
+
+typedef enum mhf_synthetic_model {
+  MHF_SYNTH_KANAI_TAJIMI = 0,
+  MHF_SYNTH_CLOUGH_PENZIEN
+} mhf_synthetic_model;
+
+/* Stationary filtered white noise under a deterministic envelope, scaled so
+ * that max |a_g| equals pga exactly. */
+typedef struct mhf_synthetic {
+  mhf_synthetic_model model;
+  double pga;       /* target peak ground acceleration, case units      */
+  double duration;  /* seconds                                          */
+  double dt;        /* sample step                                      */
+  uint64_t seed;
+  double omega_g, zeta_g; /* ground filter (Kanai-Tajimi), rad/s and ratio */
+  double omega_f, zeta_f; /* Clough-Penzien high-pass filter              */
+  double t_rise;    /* envelope: quadratic rise to 1 over [0, t_rise]   */
+  double t_strong;  /* end of the strong phase                          */
+  double decay;     /* exponential decay rate after t_strong, 1/s       */
+} mhf_synthetic;
+
+/* Fill p with the documented defaults (Kanai-Tajimi, omega_g = 15.6 rad/s,
+ * zeta_g = 0.6, omega_f = 1.5 rad/s, zeta_f = 0.6, pga 350, duration 30 s,
+ * dt 0.01 s, seed 1, envelope t_rise 2 s, t_strong 12 s, decay 0.25 /s). */
+void mhf_synthetic_defaults(mhf_synthetic *p);
+
+/* Generate a synthetic record. Bit-for-bit reproducible for a given p on
+ * any IEEE-754 machine (own PRNG, no libm randomness). */
+int mhf_record_synthetic(const mhf_synthetic *p, mhf_record **out, mhf_error *err);
+
+/* Allocate an empty record of npts samples (zeroed). */
+mhf_record *mhf_record_create(size_t npts, double dt, mhf_error *err);
+
+/* NULL is harmless. */
+void mhf_record_destroy(mhf_record *r);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,25 @@
+# Unit tests: every tests/unit/test_*.c is one executable and one ctest.
+# CLI tests: every tests/cli/*.sh runs with MHF (the binary), SRC (source
+# tree), RECORDS (../shared/data/records, possibly absent) and a scratch dir.
+set(MHF_RECORDS_DIR ${CMAKE_SOURCE_DIR}/../shared/data/records)
+get_filename_component(MHF_RECORDS_DIR ${MHF_RECORDS_DIR} ABSOLUTE)
+
+file(GLOB MHF_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
+foreach(src ${MHF_UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE mhf m)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
+  target_compile_definitions(${name} PRIVATE MHF_TEST_RECORDS_DIR="${MHF_RECORDS_DIR}"
+    MHF_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_test(NAME unit.${name} COMMAND ${name})
+  set_tests_properties(unit.${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endforeach()
+
+file(GLOB MHF_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${MHF_CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script})
+  set_tests_properties(cli.${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+    ENVIRONMENT "MHF=$<TARGET_FILE:mhf_cli>;SRC=${CMAKE_SOURCE_DIR};RECORDS=${MHF_RECORDS_DIR};SCRATCH=${CMAKE_CURRENT_BINARY_DIR}/scratch/${name}")
+endforeach()
