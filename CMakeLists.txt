@@ -28,8 +28,8 @@ if(MHF_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# _POSIX_C_SOURCE for uselocale/newlocale, realpath, rename, sigaction
-add_compile_definitions(_POSIX_C_SOURCE=200809L)
+# X/Open 7: POSIX 2008 (realpath, sigaction, newlocale) and M_PI
+add_compile_definitions(_XOPEN_SOURCE=700)
 
 file(GLOB MHF_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
 list(FILTER MHF_LIB_SOURCES EXCLUDE REGEX ".*/src/cli_.*\\.c$")

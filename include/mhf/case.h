@@ -1,0 +1,82 @@
+/* mhf/case.h - YAML case files (libfyaml) -> a model, an excitation and
+ * the analysis settings. Every key is documented in docs/case-format.md.
+ *
+ * Unknown keys are errors (with a "did you mean" when one is close), and
+ * every error names the file, line and column. Relative paths (records)
+ * start at the case file's folder.
+ */
+#ifndef MHF_CASE_H
+#define MHF_CASE_H
+
+#include <stddef.h>
+
+#include "mhf/error.h"
+#include "mhf/model.h"
+#include "mhf/record.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum mhf_excitation_kind {
+  MHF_EXCITATION_NONE = 0, /* free vibration from `initial`   */
+  MHF_EXCITATION_GROUND,   /* a record file                   */
+  MHF_EXCITATION_SYNTHETIC /* generated (mhf_record_synthetic) */
+} mhf_excitation_kind;
+
+typedef enum mhf_linearization {
+  MHF_LINEARIZATION_HYSTERETIC = 0, /* E10                              */
+  MHF_LINEARIZATION_VISCOUS         /* modal strain energy, MODEL.md 3 */
+} mhf_linearization;
+
+typedef enum mhf_solver { MHF_SOLVER_AUTO = 0, MHF_SOLVER_DIRECT, MHF_SOLVER_MODAL } mhf_solver;
+
+#define MHF_UNIT_MAX 32
+
+typedef struct mhf_case {
+  char name[256];
+  char path[MHF_RECORD_PATH_MAX]; /* the case file as given          */
+  char dir[MHF_RECORD_PATH_MAX];  /* its folder                       */
+  char unit_force[MHF_UNIT_MAX], unit_length[MHF_UNIT_MAX], unit_time[MHF_UNIT_MAX];
+  mhf_model *model; /* owned */
+
+  mhf_excitation_kind excitation;
+  mhf_record *record;   /* ground acceleration in case units (owned); NULL for free vibration */
+  mhf_synthetic synthetic; /* the parameters, when excitation is synthetic */
+
+  int has_initial;
+  double *y0, *v0; /* n each, zero when absent (owned) */
+
+  double duration;  /* analysis.duration; 0 = default (mhf_case_default_duration) */
+  mhf_linearization linearization;
+  double pad;       /* seconds of zero padding; < 0 = auto */
+  double dt;        /* analysis.dt (stepper step); 0 = auto */
+  double output_dt; /* analysis.output_dt; 0 = default */
+  mhf_solver solver;
+
+  /* where things were written, for errors found after parsing */
+  long line_mass, line_stiffness, line_damping, line_excitation, line_analysis;
+} mhf_case;
+
+typedef struct mhf_case_options {
+  const char *const *record_dirs; /* extra record folders, searched in order after the case folder */
+  size_t nrecord_dirs;
+} mhf_case_options;
+
+/* Read and validate a case file. On success *out owns a new case.
+ * Errors: MHF_EIO (cannot open the case or a record), MHF_EINPUT (with
+ * file:line:col), MHF_ENOMEM. */
+int mhf_case_read(const char *path, const mhf_case_options *opt, mhf_case **out, mhf_error *err);
+
+/* The same from text in memory; `name` stands for the file in messages and
+ * `dir` is where relative record paths start (NULL = current folder). */
+int mhf_case_parse(const char *name, const char *dir, const char *text, size_t len,
+                   const mhf_case_options *opt, mhf_case **out, mhf_error *err);
+
+/* NULL is harmless. */
+void mhf_case_destroy(mhf_case *c);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

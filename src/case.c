@@ -1,0 +1,1003 @@
+/* case.c - YAML case files -> mhf_case (see mhf/case.h, docs/case-format.md).
+ *
+ * The only file that includes libfyaml.h. Every scalar is read from its
+ * token so errors carry the line and column; collections are located by the
+ * key that introduced them. Numbers are parsed in the C locale.
+ */
+#include "mhf/case.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <libfyaml.h>
+#include <math.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "la.h"
+#include "mhf/modal.h"
+#include "util.h"
+
+/* ---------------------------------------------------------------------- */
+/* parse context and locations                                             */
+
+typedef struct loc {
+  long line, col;
+} loc;
+
+typedef struct ctx {
+  const char *file;
+  mhf_error *err;
+  const mhf_case_options *opt;
+} ctx;
+
+static loc node_loc(struct fy_node *n, loc fallback) {
+  if (!n)
+    return fallback;
+  if (fy_node_get_type(n) == FYNT_SCALAR) {
+    struct fy_token *t = fy_node_get_scalar_token(n);
+    const struct fy_mark *mk = t ? fy_token_start_mark(t) : NULL;
+    if (mk)
+      return (loc){mk->line + 1, mk->column + 1};
+    return fallback;
+  }
+  /* a collection: the first scalar inside it */
+  if (fy_node_get_type(n) == FYNT_SEQUENCE) {
+    void *it = NULL;
+    struct fy_node *c = fy_node_sequence_iterate(n, &it);
+    return c ? node_loc(c, fallback) : fallback;
+  }
+  void *it = NULL;
+  struct fy_node_pair *p = fy_node_mapping_iterate(n, &it);
+  return p ? node_loc(fy_node_pair_key(p), fallback) : fallback;
+}
+
+#define FAIL(c, l, ...) mhf_error_set((c)->err, MHF_EINPUT, (c)->file, (l).line, (l).col, __VA_ARGS__)
+
+/* ---------------------------------------------------------------------- */
+/* scalars                                                                 */
+
+static int scalar_text(ctx *c, struct fy_node *n, loc at, const char *what, char *buf,
+                       size_t len) {
+  if (!n || fy_node_get_type(n) != FYNT_SCALAR)
+    return FAIL(c, node_loc(n, at), "%s must be a single value, not a %s", what,
+                n && fy_node_get_type(n) == FYNT_SEQUENCE ? "list" : "mapping");
+  size_t l = 0;
+  const char *s = fy_node_get_scalar(n, &l);
+  if (!s)
+    s = "";
+  if (l >= len)
+    return FAIL(c, node_loc(n, at), "%s is too long (%zu characters, at most %zu)", what, l,
+                len - 1);
+  memcpy(buf, s, l);
+  buf[l] = '\0';
+  return MHF_OK;
+}
+
+static int get_number(ctx *c, struct fy_node *n, loc at, const char *what, double *out) {
+  char buf[128];
+  int rc = scalar_text(c, n, at, what, buf, sizeof buf);
+  if (rc)
+    return rc;
+  loc l = node_loc(n, at);
+  const char *s = buf;
+  while (isspace((unsigned char)*s))
+    s++;
+  const char *lower_inf[] = {".inf", "+.inf", "-.inf", ".Inf", "+.Inf", "-.Inf", ".INF",
+                             "+.INF", "-.INF", ".nan", ".NaN", ".NAN", "inf",  "-inf",
+                             "+inf",  "nan",   "NaN",  "Inf",  "-Inf", "+Inf", "infinity"};
+  for (size_t k = 0; k < sizeof lower_inf / sizeof *lower_inf; k++)
+    if (strcmp(s, lower_inf[k]) == 0)
+      return FAIL(c, l, "%s must be a finite number, not '%s'", what, s);
+  if (*s == '\0')
+    return FAIL(c, l, "%s must be a number, but it is empty", what);
+  double v;
+  size_t used = 0;
+  if (mhf__parse_double(s, &v, &used) != 0)
+    return FAIL(c, l, "%s must be a number, not '%s'", what, buf);
+  const char *e = s + used;
+  while (isspace((unsigned char)*e))
+    e++;
+  if (*e != '\0')
+    return FAIL(c, l, "%s must be a number, not '%s'", what, buf);
+  if (!isfinite(v))
+    return FAIL(c, l, "%s must be a finite number, not '%s' (out of range)", what, buf);
+  *out = v;
+  return MHF_OK;
+}
+
+static int get_nonneg(ctx *c, struct fy_node *n, loc at, const char *what, double *out) {
+  int rc = get_number(c, n, at, what, out);
+  if (rc)
+    return rc;
+  if (*out < 0)
+    return FAIL(c, node_loc(n, at), "%s must be >= 0, not %.17g", what, *out);
+  return MHF_OK;
+}
+
+static int get_positive(ctx *c, struct fy_node *n, loc at, const char *what, double *out) {
+  int rc = get_number(c, n, at, what, out);
+  if (rc)
+    return rc;
+  if (!(*out > 0))
+    return FAIL(c, node_loc(n, at), "%s must be > 0, not %.17g", what, *out);
+  return MHF_OK;
+}
+
+/* a whole number in [lo, hi] */
+static int get_integer(ctx *c, struct fy_node *n, loc at, const char *what, double lo, double hi,
+                       double *out) {
+  int rc = get_number(c, n, at, what, out);
+  if (rc)
+    return rc;
+  if (*out != floor(*out) || *out < lo || *out > hi)
+    return FAIL(c, node_loc(n, at), "%s must be a whole number from %.0f to %.0f, not %.17g",
+                what, lo, hi, *out);
+  return MHF_OK;
+}
+
+/* ---------------------------------------------------------------------- */
+/* mappings with known keys                                                */
+
+typedef struct keyval {
+  const char *key;
+  struct fy_node *val;
+  loc at; /* where the key is */
+} keyval;
+
+/* Collect the pairs of mapping n whose keys are in `keys` (NULL-terminated)
+ * into out[] (same order as keys; val NULL when absent). Unknown keys are an
+ * error with a "did you mean". */
+static int mapping(ctx *c, struct fy_node *n, loc at, const char *what, const char *const *keys,
+                   keyval *out) {
+  size_t nk = 0;
+  while (keys[nk]) {
+    out[nk].key = keys[nk];
+    out[nk].val = NULL;
+    out[nk].at = at;
+    nk++;
+  }
+  if (!n || fy_node_get_type(n) != FYNT_MAPPING) {
+    const char *got = !n ? "nothing" : fy_node_get_type(n) == FYNT_SEQUENCE ? "a list" : "a value";
+    return FAIL(c, node_loc(n, at), "%s must be a mapping of keys, not %s", what, got);
+  }
+  void *it = NULL;
+  struct fy_node_pair *p;
+  while ((p = fy_node_mapping_iterate(n, &it))) {
+    struct fy_node *k = fy_node_pair_key(p);
+    loc kl = node_loc(k, at);
+    if (!k || fy_node_get_type(k) != FYNT_SCALAR)
+      return FAIL(c, kl, "%s: keys must be plain names", what);
+    size_t kl_len = 0;
+    const char *ks = fy_node_get_scalar(k, &kl_len);
+    char key[128];
+    if (kl_len >= sizeof key)
+      kl_len = sizeof key - 1;
+    memcpy(key, ks ? ks : "", kl_len);
+    key[kl_len] = '\0';
+    size_t j = 0;
+    for (; j < nk; j++)
+      if (strcmp(key, keys[j]) == 0)
+        break;
+    if (j == nk) {
+      const char *best = mhf__closest(key, keys, nk);
+      if (best)
+        return FAIL(c, kl, "unknown key '%s' in %s (did you mean '%s'?)", key, what, best);
+      char list[512] = "";
+      for (size_t q = 0; q < nk; q++) {
+        strncat(list, keys[q], sizeof list - strlen(list) - 1);
+        if (q + 1 < nk)
+          strncat(list, ", ", sizeof list - strlen(list) - 1);
+      }
+      return FAIL(c, kl, "unknown key '%s' in %s (known keys: %s)", key, what, list);
+    }
+    out[j].val = fy_node_pair_value(p);
+    out[j].at = kl;
+    if (!out[j].val)
+      return FAIL(c, kl, "%s: key '%s' has no value", what, key);
+    if (fy_node_get_type(out[j].val) == FYNT_SCALAR) {
+      size_t l = 0;
+      const char *s = fy_node_get_scalar(out[j].val, &l);
+      if ((!s || l == 0) && fy_node_get_style(out[j].val) == FYNS_PLAIN)
+        return FAIL(c, kl, "%s: key '%s' has no value", what, key);
+    }
+  }
+  return MHF_OK;
+}
+
+static int require(ctx *c, const keyval *kv, loc at, const char *what) {
+  if (!kv->val)
+    return FAIL(c, at, "%s: missing required key '%s'", what, kv->key);
+  return MHF_OK;
+}
+
+/* ---------------------------------------------------------------------- */
+/* vectors and matrices                                                    */
+
+static int seq_count(struct fy_node *n) {
+  return n && fy_node_get_type(n) == FYNT_SEQUENCE ? fy_node_sequence_item_count(n) : -1;
+}
+
+/* A list of exactly `len` numbers (or a single number when len == 1). */
+static int get_vector(ctx *c, struct fy_node *n, loc at, const char *what, size_t len,
+                      double *out) {
+  if (n && fy_node_get_type(n) == FYNT_SCALAR && len == 1)
+    return get_number(c, n, at, what, out);
+  int cnt = seq_count(n);
+  if (cnt < 0)
+    return FAIL(c, node_loc(n, at), "%s must be a list of %zu numbers", what, len);
+  if ((size_t)cnt != len)
+    return FAIL(c, node_loc(n, at), "%s has %d entries but the structure has %zu degrees of freedom",
+                what, cnt, len);
+  void *it = NULL;
+  struct fy_node *item;
+  size_t k = 0;
+  char w[160];
+  while ((item = fy_node_sequence_iterate(n, &it))) {
+    snprintf(w, sizeof w, "%s entry %zu", what, k + 1);
+    int rc = get_number(c, item, at, w, &out[k]);
+    if (rc)
+      return rc;
+    k++;
+  }
+  return MHF_OK;
+}
+
+/* Square symmetric matrix from a list of rows (n x n) into A (column-major). */
+static int get_matrix(ctx *c, struct fy_node *n, loc at, const char *what, size_t dim, double *A) {
+  if (dim == 1 && n && fy_node_get_type(n) == FYNT_SCALAR)
+    return get_number(c, n, at, what, A);
+  int rows = seq_count(n);
+  if (rows < 0)
+    return FAIL(c, node_loc(n, at), "%s must be a list of rows", what);
+  if ((size_t)rows != dim)
+    return FAIL(c, node_loc(n, at), "%s has %d rows but the structure has %zu degrees of freedom",
+                what, rows, dim);
+  void *it = NULL;
+  struct fy_node *row;
+  size_t i = 0;
+  char w[160];
+  while ((row = fy_node_sequence_iterate(n, &it))) {
+    loc rl = node_loc(row, at);
+    if (dim == 1 && fy_node_get_type(row) == FYNT_SCALAR) {
+      int rc = get_number(c, row, at, what, A);
+      if (rc)
+        return rc;
+      i++;
+      continue;
+    }
+    int cols = seq_count(row);
+    if (cols < 0)
+      return FAIL(c, rl, "%s row %zu must be a list of numbers (the matrix is a list of rows)",
+                  what, i + 1);
+    if ((size_t)cols != dim)
+      return FAIL(c, rl, "%s is not square: row %zu has %d entries, expected %zu", what, i + 1,
+                  cols, dim);
+    void *jt = NULL;
+    struct fy_node *e;
+    size_t j = 0;
+    while ((e = fy_node_sequence_iterate(row, &jt))) {
+      snprintf(w, sizeof w, "%s entry (%zu, %zu)", what, i + 1, j + 1);
+      int rc = get_number(c, e, rl, w, &A[i + j * dim]);
+      if (rc)
+        return rc;
+      j++;
+    }
+    i++;
+  }
+  /* symmetry, to the rounding of printed numbers */
+  double amax = 0;
+  for (size_t k = 0; k < dim * dim; k++)
+    amax = fmax(amax, fabs(A[k]));
+  it = NULL;
+  i = 0;
+  while ((row = fy_node_sequence_iterate(n, &it))) {
+    for (size_t j = 0; j < i; j++) {
+      double a = A[i + j * dim], b = A[j + i * dim];
+      if (fabs(a - b) > 1e-9 * amax)
+        return FAIL(c, node_loc(row, at),
+                    "%s is not symmetric: entry (%zu, %zu) = %.17g but (%zu, %zu) = %.17g", what,
+                    i + 1, j + 1, a, j + 1, i + 1, b);
+    }
+    i++;
+  }
+  for (size_t j = 0; j < dim; j++)
+    for (size_t r = j + 1; r < dim; r++) {
+      double s = 0.5 * (A[r + j * dim] + A[j + r * dim]);
+      A[r + j * dim] = A[j + r * dim] = s;
+    }
+  return MHF_OK;
+}
+
+/* ---------------------------------------------------------------------- */
+/* sections                                                                */
+
+static int parse_units(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
+  static const char *const keys[] = {"force", "length", "time", NULL};
+  keyval kv[3];
+  int rc = mapping(c, n, at, "units", keys, kv);
+  if (rc)
+    return rc;
+  char *dst[3] = {cs->unit_force, cs->unit_length, cs->unit_time};
+  for (int k = 0; k < 3; k++)
+    if (kv[k].val && (rc = scalar_text(c, kv[k].val, kv[k].at, kv[k].key, dst[k], MHF_UNIT_MAX)))
+      return rc;
+  return MHF_OK;
+}
+
+static int parse_mass(ctx *c, struct fy_node *n, loc at, mhf_case *cs, size_t *dim_out) {
+  /* decide n: a number (1 DOF), a flat list (diagonal), or a list of rows */
+  size_t dim;
+  int diag;
+  if (n && fy_node_get_type(n) == FYNT_SCALAR) {
+    dim = 1;
+    diag = 1;
+  } else {
+    int cnt = seq_count(n);
+    if (cnt <= 0)
+      return FAIL(c, node_loc(n, at), "structure.mass must be a list of floor masses or a list of rows%s",
+                  cnt == 0 ? " (it is empty)" : "");
+    void *it = NULL;
+    struct fy_node *first = fy_node_sequence_iterate(n, &it);
+    diag = fy_node_get_type(first) == FYNT_SCALAR;
+    dim = (size_t)cnt;
+  }
+  if (dim > MHF__MAX_DOF)
+    return FAIL(c, node_loc(n, at), "structure.mass has %zu degrees of freedom; at most %d are supported",
+                dim, MHF__MAX_DOF);
+  *dim_out = dim;
+  return diag ? 1 : 0;
+  (void)cs;
+}
+
+static int parse_damping(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
+  static const char *const keys[] = {"modal", "rayleigh", "matrix", NULL};
+  keyval kv[3];
+  int rc = mapping(c, n, at, "structure.damping", keys, kv);
+  if (rc)
+    return rc;
+  int given = (kv[0].val != NULL) + (kv[1].val != NULL) + (kv[2].val != NULL);
+  if (given != 1)
+    return FAIL(c, at, "structure.damping must have exactly one of 'modal', 'rayleigh' or 'matrix' (%d given)",
+                given);
+  mhf_model *m = cs->model;
+  size_t dim = m->n;
+  if (kv[0].val) {
+    double *zeta = malloc(dim * sizeof(double));
+    if (!zeta)
+      return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
+    if (fy_node_get_type(kv[0].val) == FYNT_SCALAR) {
+      double z;
+      rc = get_nonneg(c, kv[0].val, kv[0].at, "structure.damping.modal", &z);
+      for (size_t r = 0; r < dim; r++)
+        zeta[r] = z;
+    } else {
+      rc = get_vector(c, kv[0].val, kv[0].at, "structure.damping.modal", dim, zeta);
+      for (size_t r = 0; !rc && r < dim; r++)
+        if (zeta[r] < 0)
+          rc = FAIL(c, node_loc(kv[0].val, kv[0].at), "structure.damping.modal ratio %zu is negative",
+                    r + 1);
+    }
+    if (!rc) {
+      mhf_error e2;
+      mhf_modes *modes = mhf_modes_create(m->K, m->M, dim, &e2);
+      if (!modes)
+        rc = mhf_error_set(c->err, e2.code, c->file, kv[0].at.line, kv[0].at.col, "%s",
+                           e2.message);
+      else {
+        for (size_t r = 0; !rc && r < dim; r++)
+          if (zeta[r] > 0 && !(modes->omega2[r] > 0))
+            rc = FAIL(c, kv[0].at,
+                      "modal damping needs a positive natural frequency, but mode %zu has omega^2 = %.3g",
+                      r + 1, modes->omega2[r]);
+        if (!rc && (rc = mhf_modes_damping(modes, m->M, zeta, m->C, &e2)))
+          rc = mhf_error_set(c->err, e2.code, c->file, kv[0].at.line, kv[0].at.col, "%s",
+                             e2.message);
+        mhf_modes_destroy(modes);
+      }
+    }
+    free(zeta);
+    return rc;
+  }
+  if (kv[1].val) {
+    static const char *const rk[] = {"mass", "stiffness", NULL};
+    keyval r[2];
+    double a0 = 0, a1 = 0;
+    if ((rc = mapping(c, kv[1].val, kv[1].at, "structure.damping.rayleigh", rk, r)))
+      return rc;
+    if (!r[0].val && !r[1].val)
+      return FAIL(c, kv[1].at, "structure.damping.rayleigh needs 'mass' and/or 'stiffness'");
+    if (r[0].val && (rc = get_nonneg(c, r[0].val, r[0].at, "rayleigh.mass (a0)", &a0)))
+      return rc;
+    if (r[1].val && (rc = get_nonneg(c, r[1].val, r[1].at, "rayleigh.stiffness (a1)", &a1)))
+      return rc;
+    for (size_t k = 0; k < dim * dim; k++)
+      m->C[k] = a0 * m->M[k] + a1 * m->K[k];
+    return MHF_OK;
+  }
+  if ((rc = get_matrix(c, kv[2].val, kv[2].at, "structure.damping.matrix", dim, m->C)))
+    return rc;
+  /* positive semidefinite: C + eps I positive definite */
+  double tr = 0;
+  for (size_t i = 0; i < dim; i++)
+    tr += fabs(m->C[i + i * dim]);
+  double *T = malloc(dim * dim * sizeof(double));
+  if (!T)
+    return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
+  memcpy(T, m->C, dim * dim * sizeof(double));
+  for (size_t i = 0; i < dim; i++)
+    T[i + i * dim] += 1e-9 * (tr > 0 ? tr : 1.0);
+  int pd = mhf__is_positive_definite(T, dim);
+  free(T);
+  if (pd == 0)
+    return FAIL(c, kv[2].at, "structure.damping.matrix is not positive semidefinite");
+  return MHF_OK;
+}
+
+static int parse_structure(ctx *c, struct fy_node *n, loc at, mhf_case *cs, size_t nd,
+                           struct fy_node **damping, loc *damping_at) {
+  static const char *const keys[] = {"mass", "stiffness", "damping", NULL};
+  keyval kv[3];
+  int rc = mapping(c, n, at, "structure", keys, kv);
+  if (rc)
+    return rc;
+  if ((rc = require(c, &kv[0], at, "structure")) || (rc = require(c, &kv[1], at, "structure")))
+    return rc;
+  size_t dim = 0;
+  int diag = parse_mass(c, kv[0].val, kv[0].at, cs, &dim);
+  if (diag < 0)
+    return diag;
+  cs->model = mhf_model_create(dim, nd, c->err);
+  if (!cs->model)
+    return c->err ? c->err->code : MHF_ENOMEM;
+  mhf_model *m = cs->model;
+  cs->line_mass = kv[0].at.line;
+  cs->line_stiffness = kv[1].at.line;
+  if (diag) {
+    double *v = malloc(dim * sizeof(double));
+    if (!v)
+      return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
+    rc = get_vector(c, kv[0].val, kv[0].at, "structure.mass", dim, v);
+    for (size_t i = 0; !rc && i < dim; i++) {
+      if (!(v[i] > 0))
+        rc = FAIL(c, node_loc(kv[0].val, kv[0].at),
+                  "the mass matrix is not positive definite: mass %zu is %.17g", i + 1, v[i]);
+      m->M[i + i * dim] = v[i];
+    }
+    free(v);
+    if (rc)
+      return rc;
+  } else {
+    if ((rc = get_matrix(c, kv[0].val, kv[0].at, "structure.mass", dim, m->M)))
+      return rc;
+    int pd = mhf__is_positive_definite(m->M, dim);
+    if (pd < 0)
+      return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
+    if (!pd)
+      return FAIL(c, kv[0].at, "the mass matrix is not positive definite");
+  }
+  if ((rc = get_matrix(c, kv[1].val, kv[1].at, "structure.stiffness", dim, m->K)))
+    return rc;
+  /* K positive semidefinite (a fixed structure has it definite; a free one
+   * may not, and a ground-excited analysis then fails at W = 0 with its own
+   * message) */
+  {
+    double tr = 0;
+    for (size_t i = 0; i < dim; i++)
+      tr += fabs(m->K[i + i * dim]);
+    double *T = malloc(dim * dim * sizeof(double));
+    if (!T)
+      return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
+    memcpy(T, m->K, dim * dim * sizeof(double));
+    for (size_t i = 0; i < dim; i++)
+      T[i + i * dim] += 1e-10 * (tr > 0 ? tr : 1.0);
+    int pd = mhf__is_positive_definite(T, dim);
+    free(T);
+    if (pd == 0)
+      return FAIL(c, kv[1].at, "the stiffness matrix is not positive semidefinite (it has a negative eigenvalue)");
+  }
+  *damping = kv[2].val;
+  *damping_at = kv[2].at;
+  return MHF_OK;
+}
+
+static int valid_name(const char *s) {
+  if (!*s)
+    return 0;
+  for (; *s; s++)
+    if (!(isalnum((unsigned char)*s) || *s == '_' || *s == '-' || *s == '.'))
+      return 0;
+  return 1;
+}
+
+static int parse_damper(ctx *c, struct fy_node *n, loc at, mhf_case *cs, size_t idx) {
+  static const char *const keys[] = {"name", "law",  "mu",  "gain", "L", "count",
+                                     "tau",  "brace_stiffness", "n_min", NULL};
+  enum { K_NAME, K_LAW, K_MU, K_GAIN, K_L, K_COUNT, K_TAU, K_BRACE, K_NMIN };
+  keyval kv[9];
+  char what[96];
+  snprintf(what, sizeof what, "dampers entry %zu", idx + 1);
+  int rc = mapping(c, n, at, what, keys, kv);
+  if (rc)
+    return rc;
+  mhf_model *m = cs->model;
+  mhf_damper *d = &m->dampers[idx];
+  if (kv[K_NAME].val) {
+    if ((rc = scalar_text(c, kv[K_NAME].val, kv[K_NAME].at, "damper name", d->name, MHF_NAME_MAX)))
+      return rc;
+    if (!valid_name(d->name))
+      return FAIL(c, node_loc(kv[K_NAME].val, kv[K_NAME].at),
+                  "damper name '%s' may use only letters, digits, '_', '-' and '.'", d->name);
+  } else
+    snprintf(d->name, sizeof d->name, "d%zu", idx + 1);
+  snprintf(what, sizeof what, "damper %s", d->name);
+  for (size_t j = 0; j < idx; j++)
+    if (strcmp(m->dampers[j].name, d->name) == 0)
+      return FAIL(c, node_loc(kv[K_NAME].val, at), "damper name '%s' is used twice", d->name);
+  d->law = MHF_LAW_MHF;
+  if (kv[K_LAW].val) {
+    char law[32];
+    if ((rc = scalar_text(c, kv[K_LAW].val, kv[K_LAW].at, "damper law", law, sizeof law)))
+      return rc;
+    static const char *const laws[] = {"mhf", "reid", "coulomb", "viscous", "off"};
+    size_t k = 0;
+    for (; k < 5; k++)
+      if (strcmp(law, laws[k]) == 0)
+        break;
+    if (k == 5) {
+      const char *best = mhf__closest(law, laws, 5);
+      return FAIL(c, node_loc(kv[K_LAW].val, at), "%s: unknown law '%s'%s%s%s (one of mhf, reid, coulomb, viscous, off)",
+                  what, law, best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
+    }
+    d->law = (mhf_law)k;
+  }
+  char w2[160];
+  int needs_mu = d->law == MHF_LAW_MHF || d->law == MHF_LAW_REID || d->law == MHF_LAW_COULOMB;
+  if (needs_mu && !kv[K_MU].val)
+    return FAIL(c, at, "%s: missing required key 'mu'", what);
+  if (kv[K_MU].val) {
+    snprintf(w2, sizeof w2, "%s: mu", what);
+    if ((rc = get_nonneg(c, kv[K_MU].val, kv[K_MU].at, w2, &d->mu)))
+      return rc;
+  }
+  if (d->law != MHF_LAW_OFF && !kv[K_GAIN].val)
+    return FAIL(c, at, "%s: missing required key 'gain'", what);
+  if (kv[K_GAIN].val) {
+    snprintf(w2, sizeof w2, "%s: gain", what);
+    if ((rc = get_nonneg(c, kv[K_GAIN].val, kv[K_GAIN].at, w2, &d->gain)))
+      return rc;
+  }
+  if (!kv[K_L].val)
+    return FAIL(c, at, "%s: missing required key 'L'", what);
+  struct fy_node *L = kv[K_L].val;
+  snprintf(w2, sizeof w2, "%s: L", what);
+  if (fy_node_get_type(L) == FYNT_MAPPING) {
+    void *it = NULL;
+    struct fy_node_pair *p;
+    while ((p = fy_node_mapping_iterate(L, &it))) {
+      double dof, v;
+      char w3[200];
+      snprintf(w3, sizeof w3, "%s: dof number", what);
+      if ((rc = get_integer(c, fy_node_pair_key(p), kv[K_L].at, w3, 1, (double)m->n, &dof))) {
+        if (c->err)
+          snprintf(c->err->message + strlen(c->err->message),
+                   sizeof c->err->message - strlen(c->err->message),
+                   " (the structure has %zu degrees of freedom)", m->n);
+        return rc;
+      }
+      snprintf(w3, sizeof w3, "%s: L coefficient of dof %.0f", what, dof);
+      if ((rc = get_number(c, fy_node_pair_value(p), kv[K_L].at, w3, &v)))
+        return rc;
+      d->L[(size_t)dof - 1] = v;
+    }
+  } else if ((rc = get_vector(c, L, kv[K_L].at, w2, m->n, d->L)))
+    return rc;
+  double l2 = 0;
+  for (size_t i = 0; i < m->n; i++)
+    l2 += d->L[i] * d->L[i];
+  if (l2 == 0)
+    return FAIL(c, kv[K_L].at, "%s: L is all zero", what);
+  if (kv[K_COUNT].val) {
+    snprintf(w2, sizeof w2, "%s: count", what);
+    if ((rc = get_integer(c, kv[K_COUNT].val, kv[K_COUNT].at, w2, 1, 1e9, &d->count)))
+      return rc;
+  }
+  if (kv[K_TAU].val) {
+    snprintf(w2, sizeof w2, "%s: tau", what);
+    if ((rc = get_nonneg(c, kv[K_TAU].val, kv[K_TAU].at, w2, &d->tau)))
+      return rc;
+  }
+  if (kv[K_BRACE].val) {
+    snprintf(w2, sizeof w2, "%s: brace_stiffness", what);
+    if ((rc = get_positive(c, kv[K_BRACE].val, kv[K_BRACE].at, w2, &d->brace_stiffness)))
+      return rc;
+  }
+  if (kv[K_NMIN].val) {
+    snprintf(w2, sizeof w2, "%s: n_min", what);
+    if ((rc = get_nonneg(c, kv[K_NMIN].val, kv[K_NMIN].at, w2, &d->n_min)))
+      return rc;
+  }
+  return MHF_OK;
+}
+
+static int parse_direction(ctx *c, keyval *kv, mhf_case *cs) {
+  if (!kv->val)
+    return MHF_OK;
+  return get_vector(c, kv->val, kv->at, "direction (influence vector r)", cs->model->n,
+                    cs->model->r);
+}
+
+static int copy_record_error(ctx *c, const mhf_error *e2, loc at) {
+  /* a record's own file:line is the more useful location when it has one */
+  if (e2->file[0])
+    return mhf_error_set(c->err, e2->code, e2->file, e2->line, e2->col, "%s", e2->message);
+  return mhf_error_set(c->err, e2->code, c->file, at.line, at.col, "%s", e2->message);
+}
+
+static int parse_ground(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const char *case_dir) {
+  static const char *const keys[] = {"record", "format", "dt", "scale", "direction", "column", NULL};
+  keyval kv[6];
+  int rc = mapping(c, n, at, "excitation.ground", keys, kv);
+  if (rc)
+    return rc;
+  if ((rc = require(c, &kv[0], at, "excitation.ground")))
+    return rc;
+  char name[MHF_RECORD_PATH_MAX];
+  if ((rc = scalar_text(c, kv[0].val, kv[0].at, "excitation.ground.record", name, sizeof name)))
+    return rc;
+  mhf_record_options ro = {MHF_RECORD_AUTO, 0.0, 1.0, 0};
+  if (kv[1].val) {
+    char f[32];
+    if ((rc = scalar_text(c, kv[1].val, kv[1].at, "excitation.ground.format", f, sizeof f)))
+      return rc;
+    int fmt = mhf_record_format_parse(f);
+    if (fmt < 0) {
+      static const char *const fmts[] = {"auto", "at2", "single", "two-column", "csv"};
+      const char *best = mhf__closest(f, fmts, 5);
+      return FAIL(c, node_loc(kv[1].val, at), "unknown record format '%s'%s%s%s (one of auto, at2, single, two-column, csv)",
+                  f, best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
+    }
+    ro.format = (mhf_record_format)fmt;
+  }
+  if (kv[2].val && (rc = get_positive(c, kv[2].val, kv[2].at, "excitation.ground.dt", &ro.dt)))
+    return rc;
+  if (kv[3].val) {
+    if ((rc = get_number(c, kv[3].val, kv[3].at, "excitation.ground.scale", &ro.scale)))
+      return rc;
+    if (ro.scale == 0)
+      return FAIL(c, node_loc(kv[3].val, at), "excitation.ground.scale must not be zero");
+  }
+  if (kv[5].val) {
+    double col;
+    if ((rc = get_integer(c, kv[5].val, kv[5].at, "excitation.ground.column", 1, 1000, &col)))
+      return rc;
+    ro.column = (int)col;
+  }
+  if ((rc = parse_direction(c, &kv[4], cs)))
+    return rc;
+  char resolved[MHF_RECORD_PATH_MAX];
+  const mhf_case_options *o = c->opt;
+  mhf_error e2;
+  mhf_error_clear(&e2);
+  loc rl = node_loc(kv[0].val, kv[0].at);
+  rc = mhf_record_resolve(name, case_dir, o ? o->record_dirs : NULL, o ? o->nrecord_dirs : 0,
+                          resolved, sizeof resolved, &e2);
+  if (rc)
+    return mhf_error_set(c->err, rc, c->file, rl.line, rl.col, "%s", e2.message);
+  rc = mhf_record_read(resolved, &ro, &cs->record, &e2);
+  if (rc)
+    return copy_record_error(c, &e2, rl);
+  cs->excitation = MHF_EXCITATION_GROUND;
+  return MHF_OK;
+}
+
+static int parse_synthetic(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
+  static const char *const keys[] = {"model",   "pga",    "duration", "dt",      "seed",
+                                     "omega_g", "zeta_g", "omega_f",  "zeta_f",  "t_rise",
+                                     "t_strong", "decay", "direction", NULL};
+  keyval kv[13];
+  int rc = mapping(c, n, at, "excitation.synthetic", keys, kv);
+  if (rc)
+    return rc;
+  mhf_synthetic *p = &cs->synthetic;
+  mhf_synthetic_defaults(p);
+  if (kv[0].val) {
+    char mname[32];
+    if ((rc = scalar_text(c, kv[0].val, kv[0].at, "excitation.synthetic.model", mname, sizeof mname)))
+      return rc;
+    if (strcmp(mname, "kanai-tajimi") == 0)
+      p->model = MHF_SYNTH_KANAI_TAJIMI;
+    else if (strcmp(mname, "clough-penzien") == 0)
+      p->model = MHF_SYNTH_CLOUGH_PENZIEN;
+    else {
+      static const char *const ms[] = {"kanai-tajimi", "clough-penzien"};
+      const char *best = mhf__closest(mname, ms, 2);
+      return FAIL(c, node_loc(kv[0].val, at), "unknown synthetic model '%s'%s%s%s (kanai-tajimi or clough-penzien)",
+                  mname, best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
+    }
+  }
+  double *pos[] = {&p->pga, &p->duration, &p->dt, NULL, &p->omega_g, &p->zeta_g,
+                   &p->omega_f, &p->zeta_f, &p->t_rise, &p->t_strong, &p->decay};
+  for (int k = 1; k <= 11; k++) {
+    if (!kv[k].val || k == 4)
+      continue;
+    char w[96];
+    snprintf(w, sizeof w, "excitation.synthetic.%s", kv[k].key);
+    int positive = k == 1 || k == 2 || k == 3 || k == 5 || k == 6 || k == 7 || k == 8;
+    rc = positive ? get_positive(c, kv[k].val, kv[k].at, w, pos[k - 1])
+                  : get_nonneg(c, kv[k].val, kv[k].at, w, pos[k - 1]);
+    if (rc)
+      return rc;
+  }
+  if (kv[4].val) {
+    double s;
+    if ((rc = get_integer(c, kv[4].val, kv[4].at, "excitation.synthetic.seed", 0, 9007199254740991.0, &s)))
+      return rc;
+    p->seed = (uint64_t)s;
+  }
+  if (p->duration / p->dt > 1e8)
+    return FAIL(c, at, "excitation.synthetic: duration / dt = %.3g samples is too many (at most 1e8)",
+                p->duration / p->dt);
+  if ((rc = parse_direction(c, &kv[12], cs)))
+    return rc;
+  mhf_error e2;
+  mhf_error_clear(&e2);
+  rc = mhf_record_synthetic(p, &cs->record, &e2);
+  if (rc)
+    return mhf_error_set(c->err, rc, c->file, at.line, at.col, "%s", e2.message);
+  cs->excitation = MHF_EXCITATION_SYNTHETIC;
+  return MHF_OK;
+}
+
+static int parse_excitation(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const char *dir) {
+  static const char *const keys[] = {"ground", "synthetic", NULL};
+  keyval kv[2];
+  int rc = mapping(c, n, at, "excitation", keys, kv);
+  if (rc)
+    return rc;
+  if ((kv[0].val != NULL) + (kv[1].val != NULL) != 1)
+    return FAIL(c, at, "excitation must have exactly one of 'ground' or 'synthetic'");
+  cs->line_excitation = at.line;
+  if (kv[0].val)
+    return parse_ground(c, kv[0].val, kv[0].at, cs, dir);
+  return parse_synthetic(c, kv[1].val, kv[1].at, cs);
+}
+
+static int parse_initial(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
+  static const char *const keys[] = {"displacement", "velocity", NULL};
+  keyval kv[2];
+  int rc = mapping(c, n, at, "initial", keys, kv);
+  if (rc)
+    return rc;
+  size_t dim = cs->model->n;
+  if (kv[0].val && (rc = get_vector(c, kv[0].val, kv[0].at, "initial.displacement", dim, cs->y0)))
+    return rc;
+  if (kv[1].val && (rc = get_vector(c, kv[1].val, kv[1].at, "initial.velocity", dim, cs->v0)))
+    return rc;
+  cs->has_initial = kv[0].val || kv[1].val;
+  return MHF_OK;
+}
+
+static int parse_analysis(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
+  static const char *const keys[] = {"duration", "linearization", "pad", "dt", "output_dt",
+                                     "solver", NULL};
+  keyval kv[6];
+  int rc = mapping(c, n, at, "analysis", keys, kv);
+  if (rc)
+    return rc;
+  cs->line_analysis = at.line;
+  if (kv[0].val && (rc = get_positive(c, kv[0].val, kv[0].at, "analysis.duration", &cs->duration)))
+    return rc;
+  if (kv[1].val) {
+    char s[32];
+    if ((rc = scalar_text(c, kv[1].val, kv[1].at, "analysis.linearization", s, sizeof s)))
+      return rc;
+    if (strcmp(s, "hysteretic") == 0)
+      cs->linearization = MHF_LINEARIZATION_HYSTERETIC;
+    else if (strcmp(s, "viscous") == 0)
+      cs->linearization = MHF_LINEARIZATION_VISCOUS;
+    else {
+      static const char *const ls[] = {"hysteretic", "viscous"};
+      const char *best = mhf__closest(s, ls, 2);
+      return FAIL(c, node_loc(kv[1].val, at), "unknown linearization '%s'%s%s%s (hysteretic or viscous)", s,
+                  best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
+    }
+  }
+  if (kv[2].val) {
+    char s[32];
+    if ((rc = scalar_text(c, kv[2].val, kv[2].at, "analysis.pad", s, sizeof s)))
+      return rc;
+    if (strcmp(s, "auto") == 0)
+      cs->pad = -1;
+    else if ((rc = get_nonneg(c, kv[2].val, kv[2].at, "analysis.pad (seconds or auto)", &cs->pad)))
+      return rc;
+  }
+  if (kv[3].val && (rc = get_positive(c, kv[3].val, kv[3].at, "analysis.dt", &cs->dt)))
+    return rc;
+  if (kv[4].val && (rc = get_positive(c, kv[4].val, kv[4].at, "analysis.output_dt", &cs->output_dt)))
+    return rc;
+  if (kv[5].val) {
+    char s[32];
+    if ((rc = scalar_text(c, kv[5].val, kv[5].at, "analysis.solver", s, sizeof s)))
+      return rc;
+    static const char *const ss[] = {"auto", "direct", "modal"};
+    size_t k = 0;
+    for (; k < 3; k++)
+      if (strcmp(s, ss[k]) == 0)
+        break;
+    if (k == 3) {
+      const char *best = mhf__closest(s, ss, 3);
+      return FAIL(c, node_loc(kv[5].val, at), "unknown solver '%s'%s%s%s (auto, direct or modal)", s,
+                  best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
+    }
+    cs->solver = (mhf_solver)k;
+  }
+  return MHF_OK;
+}
+
+/* ---------------------------------------------------------------------- */
+
+static int build(ctx *c, struct fy_document *doc, const char *dir, mhf_case *cs) {
+  struct fy_node *root = fy_document_root(doc);
+  loc top = {1, 1};
+  if (!root)
+    return FAIL(c, top, "the case file is empty");
+  static const char *const keys[] = {"name",    "units",   "structure", "dampers",
+                                     "excitation", "initial", "analysis",  NULL};
+  enum { K_NAME, K_UNITS, K_STRUCT, K_DAMPERS, K_EXC, K_INIT, K_AN };
+  keyval kv[7];
+  int rc = mapping(c, root, top, "the case file", keys, kv);
+  if (rc)
+    return rc;
+  if ((rc = require(c, &kv[K_STRUCT], top, "the case file")))
+    return rc;
+  if (kv[K_NAME].val &&
+      (rc = scalar_text(c, kv[K_NAME].val, kv[K_NAME].at, "name", cs->name, sizeof cs->name)))
+    return rc;
+  if (kv[K_UNITS].val && (rc = parse_units(c, kv[K_UNITS].val, kv[K_UNITS].at, cs)))
+    return rc;
+  size_t nd = 0;
+  struct fy_node *dl = kv[K_DAMPERS].val;
+  if (dl) {
+    int cnt = seq_count(dl);
+    if (cnt < 0)
+      return FAIL(c, node_loc(dl, kv[K_DAMPERS].at), "dampers must be a list of dampers");
+    if (cnt > 100000)
+      return FAIL(c, kv[K_DAMPERS].at, "%d dampers is more than the 100000 supported", cnt);
+    nd = (size_t)cnt;
+  }
+  struct fy_node *damping = NULL;
+  loc damping_at = top;
+  if ((rc = parse_structure(c, kv[K_STRUCT].val, kv[K_STRUCT].at, cs, nd, &damping, &damping_at)))
+    return rc;
+  size_t n = cs->model->n;
+  cs->y0 = calloc(n, sizeof(double));
+  cs->v0 = calloc(n, sizeof(double));
+  if (!cs->y0 || !cs->v0)
+    return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
+  if (damping) {
+    cs->line_damping = damping_at.line;
+    if ((rc = parse_damping(c, damping, damping_at, cs)))
+      return rc;
+  }
+  if (dl) {
+    void *it = NULL;
+    struct fy_node *item;
+    size_t k = 0;
+    while ((item = fy_node_sequence_iterate(dl, &it))) {
+      if ((rc = parse_damper(c, item, node_loc(item, kv[K_DAMPERS].at), cs, k)))
+        return rc;
+      k++;
+    }
+  }
+  if (kv[K_INIT].val && (rc = parse_initial(c, kv[K_INIT].val, kv[K_INIT].at, cs)))
+    return rc;
+  if (kv[K_AN].val && (rc = parse_analysis(c, kv[K_AN].val, kv[K_AN].at, cs)))
+    return rc;
+  if (kv[K_EXC].val && (rc = parse_excitation(c, kv[K_EXC].val, kv[K_EXC].at, cs, dir)))
+    return rc;
+  if (cs->excitation == MHF_EXCITATION_NONE && !cs->has_initial)
+    return FAIL(c, top, "the case has neither an 'excitation' nor an 'initial' state: nothing would move");
+  if (!cs->name[0]) {
+    /* the file stem */
+    const char *b = strrchr(c->file, '/');
+    b = b ? b + 1 : c->file;
+    snprintf(cs->name, sizeof cs->name, "%s", b);
+    char *dot = strrchr(cs->name, '.');
+    if (dot && dot != cs->name)
+      *dot = '\0';
+  }
+  mhf_error e2;
+  if ((rc = mhf_model_validate(cs->model, &e2)))
+    return mhf_error_set(c->err, rc, c->file, top.line, top.col, "%s", e2.message);
+  return MHF_OK;
+}
+
+static int from_document(const char *name, const char *dir, struct fy_document *doc,
+                         struct fy_diag *diag, const mhf_case_options *opt, mhf_case **out,
+                         mhf_error *err) {
+  ctx c = {name, err, opt};
+  if (!doc) {
+    void *it = NULL;
+    struct fy_diag_error *de = fy_diag_errors_iterate(diag, &it);
+    if (de)
+      return mhf_error_set(err, MHF_EINPUT, name, de->line > 0 ? de->line : 1,
+                           de->column > 0 ? de->column : 1, "YAML syntax error: %s",
+                           de->msg ? de->msg : "malformed YAML");
+    return mhf_error_set(err, MHF_EINPUT, name, 1, 1, "the case file is empty or not YAML");
+  }
+  mhf_case *cs = calloc(1, sizeof *cs);
+  if (!cs)
+    return mhf_error_set(err, MHF_ENOMEM, name, 0, 0, "out of memory");
+  cs->pad = -1;
+  snprintf(cs->path, sizeof cs->path, "%s", name);
+  snprintf(cs->dir, sizeof cs->dir, "%s", dir ? dir : ".");
+  snprintf(cs->unit_force, MHF_UNIT_MAX, "force");
+  snprintf(cs->unit_length, MHF_UNIT_MAX, "length");
+  snprintf(cs->unit_time, MHF_UNIT_MAX, "s");
+  int rc = build(&c, doc, dir, cs);
+  if (rc) {
+    mhf_case_destroy(cs);
+    return rc;
+  }
+  *out = cs;
+  return MHF_OK;
+}
+
+static struct fy_diag *quiet_diag(void) {
+  struct fy_diag_cfg dc;
+  fy_diag_cfg_default(&dc);
+  dc.fp = NULL;
+  dc.colorize = false;
+  struct fy_diag *d = fy_diag_create(&dc);
+  if (d)
+    fy_diag_set_collect_errors(d, true);
+  return d;
+}
+
+int mhf_case_parse(const char *name, const char *dir, const char *text, size_t len,
+                   const mhf_case_options *opt, mhf_case **out, mhf_error *err) {
+  *out = NULL;
+  mhf_error_clear(err);
+  for (size_t i = 0; i < len; i++)
+    if (text[i] == '\0')
+      return mhf_error_set(err, MHF_EINPUT, name, 1, 1, "the case file contains a NUL byte: not a text file");
+  struct fy_diag *diag = quiet_diag();
+  if (!diag)
+    return mhf_error_set(err, MHF_ENOMEM, name, 0, 0, "out of memory");
+  struct fy_parse_cfg cfg = {.search_path = NULL,
+                             .flags = FYPCF_QUIET | FYPCF_DEFAULT_VERSION_1_2,
+                             .userdata = NULL,
+                             .diag = diag};
+  struct fy_document *doc = fy_document_build_from_string(&cfg, text, len);
+  int rc = from_document(name, dir, doc, diag, opt, out, err);
+  fy_document_destroy(doc);
+  fy_diag_destroy(diag);
+  return rc;
+}
+
+int mhf_case_read(const char *path, const mhf_case_options *opt, mhf_case **out, mhf_error *err) {
+  *out = NULL;
+  mhf_error_clear(err);
+  char *text = NULL;
+  size_t len = 0;
+  int rc = mhf__read_file(path, 64u << 20, &text, &len, err);
+  if (rc)
+    return rc;
+  char dir[MHF_RECORD_PATH_MAX];
+  mhf__dirname(path, dir, sizeof dir);
+  rc = mhf_case_parse(path, dir, text, len, opt, out, err);
+  free(text);
+  return rc;
+}
+
+void mhf_case_destroy(mhf_case *c) {
+  if (!c)
+    return;
+  mhf_model_destroy(c->model);
+  mhf_record_destroy(c->record);
+  free(c->y0);
+  free(c->v0);
+  free(c);
+}

@@ -1,0 +1,199 @@
+/* util.c - internal helpers (see util.h). */
+#include "util.h"
+
+#include <errno.h>
+#include <locale.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+int mhf__parse_double(const char *s, double *out, size_t *used) {
+  /* scan the C-locale syntax ourselves, then let strtod convert with the
+   * decimal point the current locale expects (the cJSON approach): correct
+   * rounding from the C library, no dependence on the user's locale */
+  size_t i = 0, digits = 0;
+  if (s[i] == '+' || s[i] == '-')
+    i++;
+  while (s[i] >= '0' && s[i] <= '9')
+    i++, digits++;
+  size_t dot = (size_t)-1;
+  if (s[i] == '.') {
+    dot = i;
+    i++;
+    while (s[i] >= '0' && s[i] <= '9')
+      i++, digits++;
+  }
+  if (digits == 0)
+    return -1;
+  if (s[i] == 'e' || s[i] == 'E') {
+    size_t j = i + 1;
+    if (s[j] == '+' || s[j] == '-')
+      j++;
+    if (s[j] >= '0' && s[j] <= '9') {
+      while (s[j] >= '0' && s[j] <= '9')
+        j++;
+      i = j;
+    }
+  }
+  char buf[128];
+  char *heap = NULL, *b = buf;
+  if (i + 1 > sizeof buf) {
+    heap = malloc(i + 1);
+    if (!heap)
+      return -1;
+    b = heap;
+  }
+  memcpy(b, s, i);
+  b[i] = '\0';
+  if (dot != (size_t)-1) {
+    const struct lconv *lc = localeconv();
+    char dp = lc && lc->decimal_point && lc->decimal_point[0] ? lc->decimal_point[0] : '.';
+    b[dot] = dp;
+  }
+  char *end = NULL;
+  errno = 0;
+  double v = strtod(b, &end);
+  int ok = end == b + i;
+  free(heap);
+  if (!ok)
+    return -1;
+  *out = v;
+  *used = i;
+  return 0;
+}
+
+static size_t edit_distance(const char *a, const char *b) {
+  size_t la = strlen(a), lb = strlen(b);
+  if (la > 64 || lb > 64)
+    return (size_t)-1;
+  size_t prev[65], cur[65];
+  for (size_t j = 0; j <= lb; j++)
+    prev[j] = j;
+  for (size_t i = 1; i <= la; i++) {
+    cur[0] = i;
+    for (size_t j = 1; j <= lb; j++) {
+      size_t sub = prev[j - 1] + (a[i - 1] != b[j - 1]);
+      size_t del = prev[j] + 1, ins = cur[j - 1] + 1;
+      cur[j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+    }
+    memcpy(prev, cur, (lb + 1) * sizeof(size_t));
+  }
+  return prev[lb];
+}
+
+const char *mhf__closest(const char *word, const char *const *cands, size_t n) {
+  size_t best = (size_t)-1;
+  const char *bw = NULL;
+  for (size_t k = 0; k < n; k++) {
+    size_t d = edit_distance(word, cands[k]);
+    if (d < best) {
+      best = d;
+      bw = cands[k];
+    }
+  }
+  size_t len = strlen(word);
+  size_t lim = len / 3 > 1 ? len / 3 : 1;
+  if (len >= 4 && lim < 2)
+    lim = 2;
+  return best <= lim ? bw : NULL;
+}
+
+int mhf__read_file(const char *path, size_t max_bytes, char **text, size_t *len, mhf_error *err) {
+  FILE *fp = fopen(path, "rb");
+  if (!fp)
+    return mhf_error_set(err, MHF_EIO, path, 0, 0, "cannot open: %s", strerror(errno));
+  size_t cap = 1 << 16, n = 0;
+  char *buf = malloc(cap + 1);
+  if (!buf) {
+    fclose(fp);
+    return mhf_error_set(err, MHF_ENOMEM, path, 0, 0, "out of memory reading the file");
+  }
+  for (;;) {
+    if (n == cap) {
+      if (cap >= max_bytes) {
+        free(buf);
+        fclose(fp);
+        return mhf_error_set(err, MHF_EINPUT, path, 0, 0, "the file is larger than %zu bytes",
+                             max_bytes);
+      }
+      size_t nc = cap * 2 > max_bytes ? max_bytes : cap * 2;
+      char *nb = realloc(buf, nc + 1);
+      if (!nb) {
+        free(buf);
+        fclose(fp);
+        return mhf_error_set(err, MHF_ENOMEM, path, 0, 0, "out of memory reading the file");
+      }
+      buf = nb;
+      cap = nc;
+    }
+    size_t got = fread(buf + n, 1, cap - n, fp);
+    n += got;
+    if (got == 0) {
+      if (ferror(fp)) {
+        int e = errno;
+        free(buf);
+        fclose(fp);
+        return mhf_error_set(err, MHF_EIO, path, 0, 0, "read error: %s", strerror(e));
+      }
+      break;
+    }
+  }
+  fclose(fp);
+  buf[n] = '\0';
+  *text = buf;
+  *len = n;
+  return MHF_OK;
+}
+
+void mhf__dirname(const char *path, char *out, size_t len) {
+  const char *slash = strrchr(path, '/');
+  if (!slash) {
+    snprintf(out, len, ".");
+    return;
+  }
+  size_t l = (size_t)(slash - path);
+  if (l == 0)
+    l = 1; /* "/file" -> "/" */
+  if (l >= len)
+    l = len - 1;
+  memcpy(out, path, l);
+  out[l] = '\0';
+}
+
+int mhf__atomic_open(mhf__afile *f, const char *path, mhf_error *err) {
+  f->fp = NULL;
+  snprintf(f->path, sizeof f->path, "%s", path);
+  snprintf(f->tmp, sizeof f->tmp, "%s.tmp.%ld", path, (long)getpid());
+  f->fp = fopen(f->tmp, "w");
+  if (!f->fp)
+    return mhf_error_set(err, MHF_EIO, path, 0, 0, "cannot write: %s", strerror(errno));
+  return MHF_OK;
+}
+
+int mhf__atomic_commit(mhf__afile *f, mhf_error *err) {
+  if (!f->fp)
+    return mhf_error_set(err, MHF_EIO, f->path, 0, 0, "not open");
+  int bad = ferror(f->fp);
+  if (fclose(f->fp) != 0)
+    bad = 1;
+  f->fp = NULL;
+  if (bad) {
+    remove(f->tmp);
+    return mhf_error_set(err, MHF_EIO, f->path, 0, 0, "write failed (disk full?)");
+  }
+  if (rename(f->tmp, f->path) != 0) {
+    int e = errno;
+    remove(f->tmp);
+    return mhf_error_set(err, MHF_EIO, f->path, 0, 0, "cannot rename into place: %s",
+                         strerror(e));
+  }
+  return MHF_OK;
+}
+
+void mhf__atomic_abort(mhf__afile *f) {
+  if (f->fp) {
+    fclose(f->fp);
+    f->fp = NULL;
+    remove(f->tmp);
+  }
+}

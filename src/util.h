@@ -1,0 +1,39 @@
+/* util.h - small internal helpers shared by the modules: locale-independent
+ * number parsing, "did you mean", whole-file reads, paths, atomic writes.
+ * Internal: not part of the public API. */
+#ifndef MHF_UTIL_H
+#define MHF_UTIL_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "mhf/error.h"
+
+/* Parse a decimal floating-point number at s in the C locale whatever the
+ * process locale (digits, sign, '.', exponent; no hex, inf or nan).
+ * *used receives the characters consumed. 0 on success, -1 if no number. */
+int mhf__parse_double(const char *s, double *out, size_t *used);
+
+/* The candidate closest to `word` by edit distance when close enough to be
+ * a likely typo (distance <= max(1, len/3)), else NULL. */
+const char *mhf__closest(const char *word, const char *const *cands, size_t n);
+
+/* Read a whole file (at most max_bytes) into a NUL-terminated buffer. */
+int mhf__read_file(const char *path, size_t max_bytes, char **text, size_t *len, mhf_error *err);
+
+/* Folder part of a path ("." when it has none). */
+void mhf__dirname(const char *path, char *out, size_t len);
+
+/* Write-to-temporary, rename-on-close files: mhf__atomic_open opens
+ * "<path>.tmp.<pid>", mhf__atomic_commit flushes, closes and renames it to
+ * path, mhf__atomic_abort closes and removes it. */
+typedef struct mhf__afile {
+  FILE *fp;
+  char path[4096];
+  char tmp[4200];
+} mhf__afile;
+int mhf__atomic_open(mhf__afile *f, const char *path, mhf_error *err);
+int mhf__atomic_commit(mhf__afile *f, mhf_error *err);
+void mhf__atomic_abort(mhf__afile *f);
+
+#endif
