@@ -1,3 +1,219 @@
-/* placeholder replaced by the CLI */
+/* cli_main.c - the mhf command: dispatch, errors, shared output helpers. */
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
-int main(void) { return 0; }
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli.h"
+
+#ifndef MHF_VERSION
+#define MHF_VERSION "unknown"
+#endif
+
+static const char *usage_text =
+    "usage: mhf COMMAND [options]\n"
+    "\n"
+    "Structures with modulated-homogeneous-friction (MHF) dampers: the\n"
+    "equivalent linear estimate and the nonlinear time-stepper.\n"
+    "\n"
+    "commands:\n"
+    "  run CASE    time responses (linear, nonlinear or both): summary.json, linear.csv,\n"
+    "              nonlinear.csv and a peak table\n"
+    "  show CASE   the model: natural periods, damping ratios, S, equivalent ratios, alpha\n"
+    "  frf CASE    frequency-response curves of the equivalent linear system: frf.csv\n"
+    "\n"
+    "options:\n"
+    "  --help      this text (mhf COMMAND --help for a command's options)\n"
+    "  --version   the version\n"
+    "\n"
+    "Exit status: 0 success, 2 bad input or usage, 1 a failure while computing.\n";
+
+int cli_fail(const mhf_error *err) {
+  char buf[MHF_ERROR_FILE_MAX + MHF_ERROR_MESSAGE_MAX + 64];
+  mhf_error_format(err, buf, sizeof buf);
+  fprintf(stderr, "mhf: %s\n", buf);
+  switch (err->code) {
+  case MHF_EINPUT:
+  case MHF_EUSAGE:
+  case MHF_EIO:
+  case MHF_EUNSUPPORTED:
+    return 2;
+  default:
+    return 1;
+  }
+}
+
+int cli_usage_error(const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  fprintf(stderr, "mhf: ");
+  vfprintf(stderr, fmt, ap);
+  fprintf(stderr, "\n");
+  va_end(ap);
+  return 2;
+}
+
+void cli_add_env_dirs(cli_common *c) {
+  const char *env = getenv("MHF_RECORDS");
+  if (!env || !*env)
+    return;
+  c->env_dirs = strdup(env);
+  if (!c->env_dirs)
+    return;
+  char *save = NULL;
+  for (char *tok = strtok_r(c->env_dirs, ":", &save); tok; tok = strtok_r(NULL, ":", &save))
+    if (*tok && c->nrecord_dirs < CLI_MAX_DIRS)
+      c->record_dirs[c->nrecord_dirs++] = tok;
+}
+
+int cli_read_case(cli_common *c, mhf_case **cs) {
+  cli_add_env_dirs(c);
+  mhf_case_options opt = {c->record_dirs, c->nrecord_dirs};
+  mhf_error err;
+  mhf_error_clear(&err);
+  int rc = mhf_case_read(c->case_path, &opt, cs, &err);
+  if (rc)
+    return cli_fail(&err);
+  return 0;
+}
+
+int cli_make_dir(const char *dir) {
+  char tmp[PATH_MAX];
+  if (snprintf(tmp, sizeof tmp, "%s", dir) >= (int)sizeof tmp)
+    return cli_usage_error("%s: output folder name too long", dir);
+  for (char *p = tmp + 1; *p; p++) {
+    if (*p != '/')
+      continue;
+    *p = '\0';
+    if (mkdir(tmp, 0777) != 0 && errno != EEXIST)
+      return cli_usage_error("%s: cannot create folder: %s", tmp, strerror(errno));
+    *p = '/';
+  }
+  if (mkdir(tmp, 0777) != 0 && errno != EEXIST)
+    return cli_usage_error("%s: cannot create folder: %s", tmp, strerror(errno));
+  struct stat st;
+  if (stat(tmp, &st) != 0 || !S_ISDIR(st.st_mode))
+    return cli_usage_error("%s: not a folder", tmp);
+  return 0;
+}
+
+void cli_default_out(const char *case_path, char *buf, size_t len) {
+  const char *b = strrchr(case_path, '/');
+  b = b ? b + 1 : case_path;
+  char stem[256];
+  snprintf(stem, sizeof stem, "%s", b);
+  char *dot = strrchr(stem, '.');
+  if (dot && dot != stem)
+    *dot = '\0';
+  snprintf(buf, len, "out/%s", stem);
+}
+
+static int same_file(const char *a, const char *b) {
+  char ra[PATH_MAX], rb[PATH_MAX];
+  if (!a || !*a || !b || !*b)
+    return 0;
+  if (!realpath(a, ra) || !realpath(b, rb))
+    return 0;
+  return strcmp(ra, rb) == 0;
+}
+
+int cli_is_input(const mhf_case *cs, const char *path) {
+  return same_file(cs->path, path) || (cs->record && same_file(cs->record->path, path));
+}
+
+void cli_json_num(FILE *fp, double v) {
+  if (!isfinite(v))
+    fputs("null", fp);
+  else
+    fprintf(fp, "%.17g", v);
+}
+
+void cli_json_str(FILE *fp, const char *s) {
+  fputc('"', fp);
+  for (; *s; s++) {
+    unsigned char ch = (unsigned char)*s;
+    if (ch == '"' || ch == '\\')
+      fprintf(fp, "\\%c", ch);
+    else if (ch < 0x20)
+      fprintf(fp, "\\u%04x", ch);
+    else
+      fputc(ch, fp);
+  }
+  fputc('"', fp);
+}
+
+void cli_json_vec(FILE *fp, const double *v, size_t n) {
+  fputc('[', fp);
+  for (size_t i = 0; i < n; i++) {
+    if (i)
+      fputs(", ", fp);
+    cli_json_num(fp, v[i]);
+  }
+  fputc(']', fp);
+}
+
+void cli_json_mat(FILE *fp, const double *A, size_t n) {
+  fputc('[', fp);
+  for (size_t i = 0; i < n; i++) {
+    if (i)
+      fputs(", ", fp);
+    fputc('[', fp);
+    for (size_t j = 0; j < n; j++) {
+      if (j)
+        fputs(", ", fp);
+      cli_json_num(fp, A[i + j * n]);
+    }
+    fputc(']', fp);
+  }
+  fputc(']', fp);
+}
+
+int cli_write_history_csv(FILE *fp, const mhf_history *h, const mhf_case *cs) {
+  size_t n = h->n, nd = h->nd;
+  fputs("t", fp);
+  for (size_t i = 0; i < n; i++)
+    fprintf(fp, ",y%zu", i + 1);
+  for (size_t i = 0; i < n; i++)
+    fprintf(fp, ",a%zu", i + 1);
+  for (size_t j = 0; j < nd; j++)
+    fprintf(fp, ",d_%s,f_%s", cs->model->dampers[j].name, cs->model->dampers[j].name);
+  fputc('\n', fp);
+  for (size_t k = 0; k < h->nt; k++) {
+    fprintf(fp, "%.17g", (double)k * h->dt);
+    for (size_t i = 0; i < n; i++)
+      fprintf(fp, ",%.17g", h->y[k * n + i]);
+    for (size_t i = 0; i < n; i++)
+      fprintf(fp, ",%.17g", h->a[k * n + i]);
+    for (size_t j = 0; j < nd; j++)
+      fprintf(fp, ",%.17g,%.17g", h->d[k * nd + j], h->f[k * nd + j]);
+    fputc('\n', fp);
+  }
+  return ferror(fp) ? -1 : 0;
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    fputs(usage_text, stderr);
+    return 2;
+  }
+  const char *cmd = argv[1];
+  if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
+    fputs(usage_text, stdout);
+    return 0;
+  }
+  if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0) {
+    printf("mhf %s\n", MHF_VERSION);
+    return 0;
+  }
+  if (strcmp(cmd, "run") == 0)
+    return cmd_run(argc - 1, argv + 1);
+  if (strcmp(cmd, "show") == 0)
+    return cmd_show(argc - 1, argv + 1);
+  if (strcmp(cmd, "frf") == 0)
+    return cmd_frf(argc - 1, argv + 1);
+  return cli_usage_error("unknown command '%s' (run, show, frf; mhf --help)", cmd);
+}

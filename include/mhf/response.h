@@ -1,0 +1,67 @@
+/* mhf/response.h - time responses of the equivalent linear system through
+ * the FFT (MODEL.md 3).
+ *
+ * Ground excitation: the record is taken as piecewise linear between its
+ * samples (as the nonlinear stepper takes it), so the response at the
+ * sample instants is computed exactly for that excitation: each bin's
+ * transfer is sum_m H(W + m Ws) sinc^2((W + m Ws) dt / 2) over the aliases
+ * m (the principal term solved exactly with E10, the aliases by their
+ * high-frequency expansion, or solved too when the highest mode is not
+ * well below the sampling frequency). Free vibration from an initial state
+ * uses the impulsive load M v0 + C y0 + jW M y0 and removes the jumps at
+ * t = 0 analytically before the FFT.
+ *
+ * Zero padding: chosen from the decay of the slowest mode (inherent plus
+ * equivalent damping) and the non-causal precursor of the hysteretic model;
+ * the fraction of response energy that lands in the padding is reported as
+ * the wrap/precursor error estimate.
+ */
+#ifndef MHF_RESPONSE_H
+#define MHF_RESPONSE_H
+
+#include <stddef.h>
+
+#include "mhf/error.h"
+#include "mhf/history.h"
+#include "mhf/linear.h"
+#include "mhf/record.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct mhf_response_options {
+  double duration; /* seconds of response on output; 0 = default (mhf_default_duration) */
+  double pad;      /* seconds of zero padding; < 0 = automatic */
+  double dt;       /* output step for free vibration (no record); 0 = automatic */
+} mhf_response_options;
+
+typedef struct mhf_response_info {
+  double duration;                /* response duration on output */
+  double pad_s;                   /* zero padding used, seconds */
+  double padding_energy_fraction; /* share of the displacement energy in the padding */
+  size_t nfft;                    /* FFT length */
+  double dt;                      /* sample step */
+} mhf_response_info;
+
+/* Default response duration: the record (if any) plus the time the slowest
+ * mode takes to decay to 1 % (inherent plus equivalent damping), at least
+ * 5 and at most 200 fundamental periods. */
+double mhf_default_duration(const mhf_linear *L, const mhf_record *rec);
+
+/* Automatic step for free vibration: the highest natural period / 40. */
+double mhf_default_free_dt(const mhf_linear *L);
+
+/* Response of the equivalent linear system to the ground record rec (NULL
+ * for free vibration from y0, v0; either may be NULL = zero). On success
+ * *out is a new history (destroy it): y, a (absolute), d, f (equivalent
+ * linear damper forces). Warnings (padding capped, ...) are appended to
+ * L->warnings. */
+int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, const double *v0,
+                        const mhf_response_options *opt, mhf_history **out,
+                        mhf_response_info *info, mhf_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,58 @@
+/* cli.h - the mhf command-line tool: shared pieces of the subcommands.
+ * Only the CLI prints or exits; the library reports through mhf_error. */
+#ifndef MHF_CLI_H
+#define MHF_CLI_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "mhf/case.h"
+#include "mhf/error.h"
+#include "mhf/history.h"
+
+#define CLI_MAX_DIRS 64
+
+typedef struct cli_common {
+  const char *case_path;
+  const char *out_dir;
+  const char *record_dirs[CLI_MAX_DIRS];
+  size_t nrecord_dirs;
+  char *env_dirs; /* owned copy of MHF_RECORDS, split in place */
+} cli_common;
+
+/* Print "mhf: FILE:LINE:COL: message" and return the exit code for err:
+ * 2 for bad input or usage, 1 for a failure while computing. */
+int cli_fail(const mhf_error *err);
+/* Print "mhf: message" (usage problems) and return 2. */
+int cli_usage_error(const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+
+/* Add the MHF_RECORDS folders after the --records ones. */
+void cli_add_env_dirs(cli_common *c);
+/* Read the case with the record search path; on failure prints and returns the exit code. */
+int cli_read_case(cli_common *c, mhf_case **cs);
+/* mkdir -p; 0 on success, else prints and returns 2. */
+int cli_make_dir(const char *dir);
+/* Default output folder out/<case file stem>. */
+void cli_default_out(const char *case_path, char *buf, size_t len);
+/* 1 if writing to `path` would overwrite one of the inputs of the case. */
+int cli_is_input(const mhf_case *cs, const char *path);
+
+/* History CSV: t, y1..yn, a1..an, then d_<name>, f_<name> per damper. */
+int cli_write_history_csv(FILE *fp, const mhf_history *h, const mhf_case *cs);
+
+/* numbers that round-trip, JSON-safe (NaN/Inf -> null) */
+void cli_json_num(FILE *fp, double v);
+void cli_json_str(FILE *fp, const char *s);
+void cli_json_vec(FILE *fp, const double *v, size_t n);
+/* column-major n x n as a list of rows */
+void cli_json_mat(FILE *fp, const double *A, size_t n);
+
+int cmd_run(int argc, char **argv);
+int cmd_show(int argc, char **argv);
+int cmd_frf(int argc, char **argv);
+
+#endif

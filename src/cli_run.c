@@ -1,0 +1,468 @@
+/* cli_run.c - `mhf run`: linear (FFT, E10) and nonlinear (stepper) time
+ * responses, their comparison, summary.json, linear.csv, nonlinear.csv. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "mhf/linear.h"
+#include "mhf/response.h"
+#include "mhf/stepper.h"
+#include "util.h"
+
+static const char *run_help =
+    "usage: mhf run CASE [-o DIR] [--records DIR]... [--method linear|nonlinear|both]\n"
+    "\n"
+    "Time responses of the case: the equivalent linear system through the FFT\n"
+    "(linear.csv) and the nonlinear time-stepper (nonlinear.csv), with a summary\n"
+    "(summary.json) and a peak table on stdout.\n"
+    "\n"
+    "  -o, --output DIR   output folder (default out/<case file stem>)\n"
+    "  --records DIR      a folder to look for records in (repeatable; then MHF_RECORDS,\n"
+    "                     colon-separated)\n"
+    "  --method M         linear, nonlinear or both (default both)\n";
+
+enum { M_LINEAR = 1, M_NONLINEAR = 2, M_BOTH = 3 };
+
+typedef struct peaks {
+  double *disp, *acc, *def, *force; /* n, n, nd, nd */
+} peaks;
+
+static int peaks_alloc(peaks *p, size_t n, size_t nd) {
+  p->disp = calloc(2 * n + 2 * nd + 2, sizeof(double));
+  if (!p->disp)
+    return -1;
+  p->acc = p->disp + n;
+  p->def = p->acc + n;
+  p->force = p->def + nd;
+  return 0;
+}
+
+static void json_peaks(FILE *fp, const peaks *p, size_t n, size_t nd) {
+  fputs("{\"displacement\": ", fp);
+  cli_json_vec(fp, p->disp, n);
+  fputs(", \"absolute_acceleration\": ", fp);
+  cli_json_vec(fp, p->acc, n);
+  fputs(", \"damper_deformation\": ", fp);
+  cli_json_vec(fp, p->def, nd);
+  fputs(", \"damper_force\": ", fp);
+  cli_json_vec(fp, p->force, nd);
+  fputs("}", fp);
+}
+
+/* normalised RMS difference and correlation of two series with stride */
+static void compare(const double *a, const double *b, size_t nt, size_t stride, size_t off,
+                    double *nrms, double *corr) {
+  double sab = 0, saa = 0, sbb = 0, sd = 0, ma = 0, mb = 0;
+  for (size_t k = 0; k < nt; k++) {
+    ma += a[k * stride + off];
+    mb += b[k * stride + off];
+  }
+  ma /= (double)nt;
+  mb /= (double)nt;
+  double sb2 = 0;
+  for (size_t k = 0; k < nt; k++) {
+    double x = a[k * stride + off], y = b[k * stride + off];
+    sd += (x - y) * (x - y);
+    sb2 += y * y;
+    sab += (x - ma) * (y - mb);
+    saa += (x - ma) * (x - ma);
+    sbb += (y - mb) * (y - mb);
+  }
+  *nrms = sb2 > 0 ? sqrt(sd / sb2) : (sd > 0 ? INFINITY : 0.0);
+  *corr = saa > 0 && sbb > 0 ? sab / sqrt(saa * sbb) : NAN;
+}
+
+static void json_cmp_list(FILE *fp, const double *lin, const double *nl, size_t m) {
+  fputc('[', fp);
+  for (size_t i = 0; i < m; i++) {
+    if (i)
+      fputs(", ", fp);
+    fputs("{\"linear\": ", fp);
+    cli_json_num(fp, lin[i]);
+    fputs(", \"nonlinear\": ", fp);
+    cli_json_num(fp, nl[i]);
+    fputs(", \"ratio\": ", fp);
+    cli_json_num(fp, nl[i] != 0 ? lin[i] / nl[i] : NAN);
+    fputc('}', fp);
+  }
+  fputc(']', fp);
+}
+
+static void json_history_cmp(FILE *fp, const mhf_history *a, const mhf_history *b,
+                             const mhf_case *cs) {
+  size_t nt = a->nt < b->nt ? a->nt : b->nt;
+  size_t n = a->n, nd = a->nd;
+  int first = 1;
+  fputc('{', fp);
+  for (int kind = 0; kind < 4; kind++) {
+    size_t m = kind < 2 ? n : nd;
+    const double *x = kind == 0 ? a->y : kind == 1 ? a->a : kind == 2 ? a->d : a->f;
+    const double *y = kind == 0 ? b->y : kind == 1 ? b->a : kind == 2 ? b->d : b->f;
+    for (size_t i = 0; i < m; i++) {
+      double nr, co;
+      compare(x, y, nt, m, i, &nr, &co);
+      char name[MHF_NAME_MAX + 8];
+      if (kind == 0)
+        snprintf(name, sizeof name, "y%zu", i + 1);
+      else if (kind == 1)
+        snprintf(name, sizeof name, "a%zu", i + 1);
+      else
+        snprintf(name, sizeof name, "%c_%s", kind == 2 ? 'd' : 'f', cs->model->dampers[i].name);
+      fputs(first ? "" : ", ", fp);
+      first = 0;
+      cli_json_str(fp, name);
+      fputs(": {\"nrms\": ", fp);
+      cli_json_num(fp, nr);
+      fputs(", \"correlation\": ", fp);
+      cli_json_num(fp, co);
+      fputc('}', fp);
+    }
+  }
+  fputc('}', fp);
+}
+
+static void print_row(const char *label, const char *unit, double lin, double nl, int have_lin,
+                      int have_nl) {
+  printf("  %-28s %-10s", label, unit);
+  if (have_lin)
+    printf(" %14.6g", lin);
+  else
+    printf(" %14s", "-");
+  if (have_nl)
+    printf(" %14.6g", nl);
+  else
+    printf(" %14s", "-");
+  if (have_lin && have_nl && nl != 0)
+    printf(" %+11.2f%%", 100.0 * (lin - nl) / nl);
+  printf("\n");
+}
+
+int cmd_run(int argc, char **argv) {
+  cli_common c;
+  memset(&c, 0, sizeof c);
+  int method = M_BOTH;
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+      fputs(run_help, stdout);
+      return 0;
+    } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
+      if (++i >= argc)
+        return cli_usage_error("run: %s needs a folder", a);
+      c.out_dir = argv[i];
+    } else if (strcmp(a, "--records") == 0) {
+      if (++i >= argc)
+        return cli_usage_error("run: --records needs a folder");
+      if (c.nrecord_dirs < CLI_MAX_DIRS)
+        c.record_dirs[c.nrecord_dirs++] = argv[i];
+    } else if (strncmp(a, "--records=", 10) == 0) {
+      if (c.nrecord_dirs < CLI_MAX_DIRS)
+        c.record_dirs[c.nrecord_dirs++] = a + 10;
+    } else if (strcmp(a, "--method") == 0 || strncmp(a, "--method=", 9) == 0) {
+      const char *v = a[8] == '=' ? a + 9 : (++i < argc ? argv[i] : NULL);
+      if (!v)
+        return cli_usage_error("run: --method needs linear, nonlinear or both");
+      if (strcmp(v, "linear") == 0)
+        method = M_LINEAR;
+      else if (strcmp(v, "nonlinear") == 0)
+        method = M_NONLINEAR;
+      else if (strcmp(v, "both") == 0)
+        method = M_BOTH;
+      else
+        return cli_usage_error("run: unknown method '%s' (linear, nonlinear or both)", v);
+    } else if (a[0] == '-' && a[1] != '\0')
+      return cli_usage_error("run: unknown option '%s' (mhf run --help)", a);
+    else if (!c.case_path)
+      c.case_path = a;
+    else
+      return cli_usage_error("run: one case file at a time ('%s' is extra)", a);
+  }
+  if (!c.case_path)
+    return cli_usage_error("run: which case? (mhf run CASE; mhf run --help)");
+
+  mhf_case *cs = NULL;
+  int code = cli_read_case(&c, &cs);
+  if (code) {
+    free(c.env_dirs);
+    return code;
+  }
+  char outbuf[4096];
+  if (!c.out_dir) {
+    cli_default_out(c.case_path, outbuf, sizeof outbuf);
+    c.out_dir = outbuf;
+  }
+  const mhf_model *m = cs->model;
+  size_t n = m->n, nd = m->nd;
+  mhf_error err;
+  mhf_error_clear(&err);
+  mhf_warnings warn = {0};
+  mhf_linear *lin = NULL, *lin_dur = NULL;
+  mhf_model *m_nocoul = NULL;
+  mhf_history *hl = NULL, *hn = NULL;
+  mhf_stepper *st = NULL;
+  mhf_response_info rinfo = {0};
+  mhf_stepper_stats stats;
+  memset(&stats, 0, sizeof stats);
+  peaks pl = {0}, pn = {0};
+  char lin_missing[MHF_ERROR_MESSAGE_MAX] = "";
+  double *nl_stats = NULL;
+  mhf__afile files[3];
+  memset(files, 0, sizeof files);
+  code = 0;
+
+  if (peaks_alloc(&pl, n, nd) || peaks_alloc(&pn, n, nd) ||
+      !(nl_stats = calloc(2 * nd + 1, sizeof(double)))) {
+    mhf_error_set(&err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
+    code = cli_fail(&err);
+    goto done;
+  }
+  stats.energy_dissipated = nl_stats;
+  stats.stick_fraction = nl_stats + nd;
+
+  /* the plan used for the default duration: coulomb dampers do not count */
+  m_nocoul = mhf_model_copy(m, &err);
+  if (!m_nocoul) {
+    code = cli_fail(&err);
+    goto done;
+  }
+  for (size_t j = 0; j < nd; j++)
+    if (m_nocoul->dampers[j].law == MHF_LAW_COULOMB)
+      m_nocoul->dampers[j].law = MHF_LAW_OFF;
+  lin_dur = mhf_linear_create(m_nocoul, cs->linearization, &err);
+  if (!lin_dur) {
+    code = cli_fail(&err);
+    goto done;
+  }
+  double duration = cs->duration > 0 ? cs->duration : mhf_default_duration(lin_dur, cs->record);
+
+  mhf_excitation ex = {cs->record ? cs->record->a : NULL, cs->record ? cs->record->npts : 0,
+                       cs->record ? cs->record->dt : 0.0};
+  double dt_out = cs->record ? cs->record->dt : 0.0;
+  if (method & M_NONLINEAR || !cs->record) {
+    mhf_stepper_options so = {cs->dt, cs->output_dt};
+    st = mhf_stepper_create(m, &so, &err);
+    if (!st) {
+      code = cli_fail(&err);
+      goto done;
+    }
+    if (!cs->record)
+      dt_out = cs->output_dt > 0 ? cs->output_dt : mhf_stepper_step(st, &ex);
+  }
+
+  if (method & M_LINEAR) {
+    lin = mhf_linear_create(m, cs->linearization, &err);
+    if (!lin) {
+      if (err.code == MHF_EUNSUPPORTED && method == M_BOTH) {
+        snprintf(lin_missing, sizeof lin_missing, "%s", err.message);
+        mhf_error_clear(&err);
+      } else {
+        code = cli_fail(&err);
+        goto done;
+      }
+    } else {
+      mhf_response_options ro = {duration, cs->pad, dt_out};
+      int rc = mhf_linear_response(lin, cs->record, cs->has_initial ? cs->y0 : NULL,
+                                   cs->has_initial ? cs->v0 : NULL, &ro, &hl, &rinfo, &err);
+      if (rc) {
+        if (rc == MHF_ESINGULAR && strstr(err.message, "W = 0")) {
+          /* a structure that is not fixed: the case is at fault */
+          mhf_error_set(&err, MHF_EINPUT, cs->path, cs->line_stiffness, 1, "%.900s",
+                        err.message);
+        }
+        code = cli_fail(&err);
+        goto done;
+      }
+      for (size_t k = 0; k < lin->warnings.n; k++)
+        mhf_warnings_add(&warn, "%s", lin->warnings.text[k]);
+      mhf_history_peaks(hl, pl.disp, pl.acc, pl.def, pl.force);
+    }
+  }
+  if (method & M_NONLINEAR) {
+    int rc = mhf_stepper_run(st, &ex, cs->has_initial ? cs->y0 : NULL,
+                             cs->has_initial ? cs->v0 : NULL, duration, &hn, &stats, &err);
+    if (rc) {
+      code = cli_fail(&err);
+      goto done;
+    }
+    mhf_history_peaks(hn, pn.disp, pn.acc, pn.def, pn.force);
+    if (stats.energy_balance_error > 1e-3)
+      mhf_warnings_add(&warn,
+                       "the nonlinear energy balance error is %.3g (above 1e-3): try a smaller "
+                       "analysis.dt",
+                       stats.energy_balance_error);
+  }
+
+  /* ---- outputs: temporary files first, renamed when all are complete ---- */
+  if ((code = cli_make_dir(c.out_dir)))
+    goto done;
+  char path[3][4200];
+  snprintf(path[0], sizeof path[0], "%s/summary.json", c.out_dir);
+  snprintf(path[1], sizeof path[1], "%s/linear.csv", c.out_dir);
+  snprintf(path[2], sizeof path[2], "%s/nonlinear.csv", c.out_dir);
+  for (int k = 0; k < 3; k++)
+    if (cli_is_input(cs, path[k])) {
+      code = cli_usage_error("%s: refusing to overwrite an input file", path[k]);
+      goto done;
+    }
+  for (int k = 0; k < 3; k++) {
+    if ((k == 1 && !hl) || (k == 2 && !hn))
+      continue;
+    if (mhf__atomic_open(&files[k], path[k], &err)) {
+      code = cli_fail(&err);
+      goto done;
+    }
+  }
+  if (hl)
+    cli_write_history_csv(files[1].fp, hl, cs);
+  if (hn)
+    cli_write_history_csv(files[2].fp, hn, cs);
+  FILE *js = files[0].fp;
+  fputs("{\n  \"case\": ", js);
+  cli_json_str(js, cs->name);
+  fprintf(js, ",\n  \"n\": %zu,\n  \"dampers\": [", n);
+  for (size_t j = 0; j < nd; j++) {
+    if (j)
+      fputs(", ", js);
+    cli_json_str(js, m->dampers[j].name);
+  }
+  fputs("],\n  \"dt\": ", js);
+  cli_json_num(js, hl ? hl->dt : hn ? hn->dt : dt_out);
+  fputs(",\n  \"duration\": ", js);
+  cli_json_num(js, duration);
+  fputs(",\n  \"units\": {\"force\": ", js);
+  cli_json_str(js, cs->unit_force);
+  fputs(", \"length\": ", js);
+  cli_json_str(js, cs->unit_length);
+  fputs(", \"time\": ", js);
+  cli_json_str(js, cs->unit_time);
+  fputs("}", js);
+  if (method & M_LINEAR) {
+    fputs(",\n  \"linear\": ", js);
+    if (hl) {
+      fputs("{\"linearization\": ", js);
+      cli_json_str(js, cs->linearization == MHF_LINEARIZATION_VISCOUS ? "viscous" : "hysteretic");
+      fputs(", \"pad_s\": ", js);
+      cli_json_num(js, rinfo.pad_s);
+      fputs(", \"padding_energy_fraction\": ", js);
+      cli_json_num(js, rinfo.padding_energy_fraction);
+      fprintf(js, ", \"nfft\": %zu", rinfo.nfft);
+      fputs(",\n    \"peaks\": ", js);
+      json_peaks(js, &pl, n, nd);
+      fputs("}", js);
+    } else {
+      fputs("{\"available\": false, \"reason\": ", js);
+      cli_json_str(js, lin_missing);
+      fputs("}", js);
+    }
+  }
+  if (hn) {
+    fputs(",\n  \"nonlinear\": {\"dt_step\": ", js);
+    cli_json_num(js, stats.dt_step);
+    fprintf(js, ", \"steps\": %zu", stats.steps);
+    fputs(",\n    \"peaks\": ", js);
+    json_peaks(js, &pn, n, nd);
+    fputs(",\n    \"energy_dissipated\": ", js);
+    cli_json_vec(js, stats.energy_dissipated, nd);
+    fputs(",\n    \"stick_fraction\": ", js);
+    cli_json_vec(js, stats.stick_fraction, nd);
+    fputs(",\n    \"energy_balance_error\": ", js);
+    cli_json_num(js, stats.energy_balance_error);
+    fputs(",\n    \"energy\": {\"input\": ", js);
+    cli_json_num(js, stats.energy_input);
+    fputs(", \"kinetic\": ", js);
+    cli_json_num(js, stats.energy_kinetic);
+    fputs(", \"strain\": ", js);
+    cli_json_num(js, stats.energy_strain);
+    fputs(", \"inherent_damping\": ", js);
+    cli_json_num(js, stats.energy_inherent);
+    fputs(", \"dampers\": ", js);
+    cli_json_num(js, stats.energy_dampers);
+    fputs("}}", js);
+  }
+  if (method == M_BOTH) {
+    fputs(",\n  \"comparison\": ", js);
+    if (hl && hn) {
+      fputs("{\"peaks\": {\"displacement\": ", js);
+      json_cmp_list(js, pl.disp, pn.disp, n);
+      fputs(", \"absolute_acceleration\": ", js);
+      json_cmp_list(js, pl.acc, pn.acc, n);
+      fputs(", \"damper_deformation\": ", js);
+      json_cmp_list(js, pl.def, pn.def, nd);
+      fputs(", \"damper_force\": ", js);
+      json_cmp_list(js, pl.force, pn.force, nd);
+      fputs("},\n    \"histories\": ", js);
+      json_history_cmp(js, hl, hn, cs);
+      fputs("}", js);
+    } else {
+      fputs("{\"available\": false, \"reason\": ", js);
+      cli_json_str(js, lin_missing[0] ? lin_missing : "the linear part is missing");
+      fputs("}", js);
+    }
+  }
+  fputs(",\n  \"warnings\": [", js);
+  for (size_t k = 0; k < warn.n; k++) {
+    if (k)
+      fputs(", ", js);
+    cli_json_str(js, warn.text[k]);
+  }
+  fputs("]\n}\n", js);
+  for (int k = 0; k < 3; k++)
+    if (files[k].fp && mhf__atomic_commit(&files[k], &err)) {
+      code = cli_fail(&err);
+      goto done;
+    }
+
+  /* ---- the table ---- */
+  for (size_t k = 0; k < warn.n; k++)
+    fprintf(stderr, "mhf: warning: %s\n", warn.text[k]);
+  printf("%s: n = %zu, %zu dampers, duration %.6g %s, dt %.6g %s\n", cs->name, n, nd, duration,
+         cs->unit_time, hl ? hl->dt : hn ? hn->dt : dt_out, cs->unit_time);
+  if (hl)
+    printf("linear (%s): zero padding %.6g s, energy in the padding %.3g\n",
+           cs->linearization == MHF_LINEARIZATION_VISCOUS ? "viscous" : "hysteretic",
+           rinfo.pad_s, rinfo.padding_energy_fraction);
+  if ((method & M_LINEAR) && !hl)
+    printf("linear: not computed: %s\n", lin_missing);
+  if (hn)
+    printf("nonlinear: step %.6g s, energy balance error %.3g\n", stats.dt_step,
+           stats.energy_balance_error);
+  printf("\n  %-28s %-10s %14s %14s %12s\n", "peak", "unit", "linear", "nonlinear", "difference");
+  char ua[2 * MHF_UNIT_MAX + 8], label[96];
+  snprintf(ua, sizeof ua, "%s/%s^2", cs->unit_length, cs->unit_time);
+  int hvl = hl != NULL, hvn = hn != NULL;
+  for (size_t i = 0; i < n; i++) {
+    snprintf(label, sizeof label, "displacement y%zu", i + 1);
+    print_row(label, cs->unit_length, pl.disp[i], pn.disp[i], hvl, hvn);
+  }
+  for (size_t i = 0; i < n; i++) {
+    snprintf(label, sizeof label, "abs. acceleration a%zu", i + 1);
+    print_row(label, ua, pl.acc[i], pn.acc[i], hvl, hvn);
+  }
+  for (size_t j = 0; j < nd; j++) {
+    snprintf(label, sizeof label, "deformation %s", m->dampers[j].name);
+    print_row(label, cs->unit_length, pl.def[j], pn.def[j], hvl, hvn);
+  }
+  for (size_t j = 0; j < nd; j++) {
+    snprintf(label, sizeof label, "force %s", m->dampers[j].name);
+    print_row(label, cs->unit_force, pl.force[j], pn.force[j], hvl, hvn);
+  }
+  printf("\nwrote %s\n", c.out_dir);
+
+done:
+  for (int k = 0; k < 3; k++)
+    mhf__atomic_abort(&files[k]);
+  free(pl.disp);
+  free(pn.disp);
+  free(nl_stats);
+  mhf_history_destroy(hl);
+  mhf_history_destroy(hn);
+  mhf_stepper_destroy(st);
+  mhf_linear_destroy(lin);
+  mhf_linear_destroy(lin_dur);
+  mhf_model_destroy(m_nocoul);
+  mhf_case_destroy(cs);
+  free(c.env_dirs);
+  return code;
+}
