@@ -176,7 +176,7 @@ int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, 
     /* the high-frequency expansion of the aliases needs them well above
      * every mode; otherwise solve the nearest ones exactly */
     double wmax = omega_max(L);
-    int mex = wmax < ws / 8 ? 0 : (int)ceil(4 * wmax / ws);
+    int mex = wmax < ws / 20 ? 0 : (int)ceil(4 * wmax / ws);
     if (mex > 8)
       mex = 8;
     memset(fft.x, 0, N * sizeof(double));
