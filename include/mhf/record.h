@@ -29,17 +29,41 @@ typedef enum mhf_record_format {
   MHF_RECORD_CSV
 } mhf_record_format;
 
-/* Parse "auto", "at2", "single", "two-column", "csv"; -1 if unknown. */
+/* Parse "auto", "at2", "single", "two-column", "csv" (any case; "two_column"
+ * too); -1 if unknown or NULL. */
 int mhf_record_format_parse(const char *s);
 
+/* The name mhf_record_format_parse accepts for f ("unknown" if none). */
+const char *mhf_record_format_name(mhf_record_format f);
+
 #define MHF_RECORD_PATH_MAX 4096
+
+/* Refused before anything is allocated: an NPTS or a sample count above this. */
+#define MHF_RECORD_NPTS_MAX 100000000
+
+/* Relative tolerance for two statements of dt to agree (header, time column,
+ * options, comments) and for the steps of a time column to be uniform. */
+#define MHF_RECORD_DT_RTOL 1e-6
+
+/* Where a record's dt came from. */
+typedef enum mhf_record_dt_source {
+  MHF_RECORD_DT_OPTION = 0,  /* mhf_record_options.dt (or mhf_record_create)   */
+  MHF_RECORD_DT_HEADER,      /* the AT2 NPTS/DT header line                    */
+  MHF_RECORD_DT_TIME_COLUMN, /* the time column of a two-column or CSV file    */
+  MHF_RECORD_DT_COMMENT,     /* a `#`/`%` comment such as "dt=0.005 sec"       */
+  MHF_RECORD_DT_SYNTHETIC    /* mhf_synthetic.dt                               */
+} mhf_record_dt_source;
 
 typedef struct mhf_record {
   size_t npts;
   double dt;
   double *a;                       /* npts samples, case units */
   char path[MHF_RECORD_PATH_MAX];  /* file it came from, "" if synthetic */
-  mhf_record_format format;        /* format actually read */
+  mhf_record_format format;        /* format actually read; MHF_RECORD_AUTO when not
+                                      read from a file (created, synthetic) */
+  mhf_record_dt_source dt_source;  /* where dt came from */
+  double t0;                       /* time of the first sample in the file's time column
+                                      (0 without one); a[0] is still taken at t = 0 */
 } mhf_record;
 
 typedef struct mhf_record_options {
@@ -50,8 +74,14 @@ typedef struct mhf_record_options {
   int column;               /* 1-based value column for multi-column files; 0 = default */
 } mhf_record_options;
 
-/* Read a record file. On success *out owns a new record (destroy it).
- * Errors: MHF_EIO (cannot open), MHF_EINPUT (malformed, with line/col). */
+/* Read a record file. On success *out owns a new record (destroy it); on
+ * failure *out is NULL. opt NULL means all defaults (auto, dt from the file,
+ * scale 1, default column). The rules (format detection, where dt comes
+ * from, what is an error) are in docs/records.md. Reads the whole file into
+ * memory; cost O(file size).
+ * Errors: MHF_EIO (cannot open or read), MHF_EINPUT (malformed: err->file,
+ * line and col point at the offending token or line), MHF_EUSAGE (bad
+ * options), MHF_ENOMEM. */
 int mhf_record_read(const char *path, const mhf_record_options *opt, mhf_record **out,
                     mhf_error *err);
 
@@ -61,8 +91,11 @@ int mhf_record_parse(const char *name, const char *text, size_t len, const mhf_r
 
 /* Resolve a record path: tried as given when absolute, else relative to
  * base_dir (the case folder; NULL = current folder), then in each of
- * dirs[0..ndirs-1]. On success the path is written to resolved (size len).
- * On failure MHF_EIO with a message listing every place that was tried. */
+ * dirs[0..ndirs-1] (NULL or "" entries are skipped). A candidate is accepted
+ * when it exists and is not a folder. On success the path is written to
+ * resolved (size len). On failure MHF_EIO with a one-line message listing
+ * every place that was tried; MHF_EUSAGE for an empty name or when the
+ * resolved path does not fit in len. */
 int mhf_record_resolve(const char *name, const char *base_dir, const char *const *dirs,
                        size_t ndirs, char *resolved, size_t len, mhf_error *err);
 
@@ -91,11 +124,21 @@ typedef struct mhf_synthetic {
  * dt 0.01 s, seed 1, envelope t_rise 2 s, t_strong 12 s, decay 0.25 /s). */
 void mhf_synthetic_defaults(mhf_synthetic *p);
 
-/* Generate a synthetic record. Bit-for-bit reproducible for a given p on
- * any IEEE-754 machine (own PRNG, no libm randomness). */
+/* Generate a synthetic record of npts = round(duration / dt) samples,
+ * a_k = e(t_k) s(t_k), t_k = k dt, where s is the stationary filtered noise
+ * (started in its stationary state) and e the envelope above, scaled so that
+ * max_k |a_k| == pga exactly. Bit-for-bit reproducible for a given p on any
+ * IEEE-754 machine that evaluates double expressions in double
+ * (FLT_EVAL_METHOD 0, no FMA contraction): own PRNG (xoshiro256** seeded by
+ * splitmix64), a ziggurat for the Gaussians and own exp/log, so no libm
+ * function whose last bit varies is used. Method in docs/records.md.
+ * Errors: MHF_EINPUT for a parameter out of range (message names it),
+ * MHF_ENOMEM. Cost O(npts). */
 int mhf_record_synthetic(const mhf_synthetic *p, mhf_record **out, mhf_error *err);
 
-/* Allocate an empty record of npts samples (zeroed). */
+/* Allocate an empty record of npts samples (zeroed; npts may be 0, then
+ * a is NULL), dt > 0. NULL on failure (MHF_EUSAGE for a bad dt or npts >
+ * MHF_RECORD_NPTS_MAX, MHF_ENOMEM). */
 mhf_record *mhf_record_create(size_t npts, double dt, mhf_error *err);
 
 /* NULL is harmless. */
