@@ -866,6 +866,7 @@ static int build(ctx *c, struct fy_document *doc, const char *dir, mhf_case *cs)
     if (cnt > 100000)
       return FAIL(c, kv[K_DAMPERS].at, "%d dampers is more than the 100000 supported", cnt);
     nd = (size_t)cnt;
+    cs->line_dampers = kv[K_DAMPERS].at.line;
   }
   struct fy_node *damping = NULL;
   loc damping_at = top;

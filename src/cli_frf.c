@@ -93,6 +93,11 @@ int cmd_frf(int argc, char **argv) {
   mhf__afile f;
   memset(&f, 0, sizeof f);
   if (!L) {
+    if (err.code == MHF_EUNSUPPORTED) {
+      char msg[MHF_ERROR_MESSAGE_MAX];
+      snprintf(msg, sizeof msg, "%s", err.message);
+      mhf_error_set(&err, MHF_EUNSUPPORTED, cs->path, cs->line_dampers, 1, "%s", msg);
+    }
     code = cli_fail(&err);
     goto done;
   }
@@ -143,8 +148,11 @@ int cmd_frf(int argc, char **argv) {
     double t = np > 1 ? (double)k / (double)(np - 1) : 0.0;
     double fr = logsp ? flo * pow(fhi / flo, t) : flo + (fhi - flo) * t;
     if (mhf_linear_ground(L, 2 * M_PI * fr, Y, &err)) {
-      if (fr == 0)
-        mhf_error_set(&err, MHF_EINPUT, cs->path, cs->line_stiffness, 1, "%.900s", err.message);
+      if (fr == 0) {
+        char msg[MHF_ERROR_MESSAGE_MAX];
+        snprintf(msg, sizeof msg, "%s", err.message);
+        mhf_error_set(&err, MHF_EINPUT, cs->path, cs->line_stiffness, 1, "%s", msg);
+      }
       code = cli_fail(&err);
       goto done;
     }

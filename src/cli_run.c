@@ -258,6 +258,11 @@ int cmd_run(int argc, char **argv) {
         snprintf(lin_missing, sizeof lin_missing, "%s", err.message);
         mhf_error_clear(&err);
       } else {
+        if (err.code == MHF_EUNSUPPORTED) {
+          char msg[MHF_ERROR_MESSAGE_MAX];
+          snprintf(msg, sizeof msg, "%s", err.message);
+          mhf_error_set(&err, MHF_EUNSUPPORTED, cs->path, cs->line_dampers, 1, "%s", msg);
+        }
         code = cli_fail(&err);
         goto done;
       }
@@ -268,8 +273,9 @@ int cmd_run(int argc, char **argv) {
       if (rc) {
         if (rc == MHF_ESINGULAR && strstr(err.message, "W = 0")) {
           /* a structure that is not fixed: the case is at fault */
-          mhf_error_set(&err, MHF_EINPUT, cs->path, cs->line_stiffness, 1, "%.900s",
-                        err.message);
+          char msg[MHF_ERROR_MESSAGE_MAX];
+          snprintf(msg, sizeof msg, "%s", err.message);
+          mhf_error_set(&err, MHF_EINPUT, cs->path, cs->line_stiffness, 1, "%s", msg);
         }
         code = cli_fail(&err);
         goto done;

@@ -66,16 +66,22 @@ static size_t edit_distance(const char *a, const char *b) {
   size_t la = strlen(a), lb = strlen(b);
   if (la > 64 || lb > 64)
     return (size_t)-1;
-  size_t prev[65], cur[65];
+  /* optimal string alignment distance: a swap of neighbours counts as one
+   * edit, the commonest typo ("mfh" for "mhf") */
+  size_t pp[65], prev[65], cur[65];
   for (size_t j = 0; j <= lb; j++)
-    prev[j] = j;
+    prev[j] = pp[j] = j;
   for (size_t i = 1; i <= la; i++) {
     cur[0] = i;
     for (size_t j = 1; j <= lb; j++) {
       size_t sub = prev[j - 1] + (a[i - 1] != b[j - 1]);
       size_t del = prev[j] + 1, ins = cur[j - 1] + 1;
-      cur[j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+      size_t d = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] && pp[j - 2] + 1 < d)
+        d = pp[j - 2] + 1;
+      cur[j] = d;
     }
+    memcpy(pp, prev, (lb + 1) * sizeof(size_t));
     memcpy(prev, cur, (lb + 1) * sizeof(size_t));
   }
   return prev[lb];

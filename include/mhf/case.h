@@ -55,7 +55,7 @@ typedef struct mhf_case {
   mhf_solver solver;
 
   /* where things were written, for errors found after parsing */
-  long line_mass, line_stiffness, line_damping, line_excitation, line_analysis;
+  long line_mass, line_stiffness, line_damping, line_dampers, line_excitation, line_analysis;
 } mhf_case;
 
 typedef struct mhf_case_options {
