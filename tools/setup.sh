@@ -6,7 +6,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 
 pkgs=(build-essential cmake pkg-config libfftw3-dev liblapacke-dev libopenblas-dev
-      libfyaml-dev libplplot-dev plplot-driver-cairo)
+      libfyaml-dev libplplot-dev plplot-driver-cairo python3)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
