@@ -23,3 +23,14 @@ foreach(script ${MHF_CLI_TESTS})
   set_tests_properties(cli.${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
     ENVIRONMENT "MHF=$<TARGET_FILE:mhf_cli>;SRC=${CMAKE_SOURCE_DIR};RECORDS=${MHF_RECORDS_DIR};SCRATCH=${CMAKE_CURRENT_BINARY_DIR}/scratch/${name}")
 endforeach()
+
+# The library example of docs (examples/linear_peaks.c) builds and runs on the demo case.
+add_executable(example_linear_peaks ${CMAKE_SOURCE_DIR}/examples/linear_peaks.c)
+target_link_libraries(example_linear_peaks PRIVATE mhf m)
+add_test(NAME example.linear_peaks COMMAND example_linear_peaks ${CMAKE_SOURCE_DIR}/cases/frame6/demo.yaml)
+set_tests_properties(example.linear_peaks PROPERTIES PASS_REGULAR_EXPRESSION "y6 peak")
+
+# Installing gives a working package: find_package(mhf) and pkg-config.
+add_test(NAME install.package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_package.sh
+  ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scratch/install)
+set_tests_properties(install.package PROPERTIES TIMEOUT 300)
