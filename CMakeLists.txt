@@ -78,6 +78,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mhfConfigVersion.cm
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mhfConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/mhfConfigVersion.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mhf)
+# relocatable: the prefix is found from the .pc file's own folder
+file(RELATIVE_PATH MHF_PC_UP "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
 configure_file(cmake/mhf.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mhf.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mhf.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
