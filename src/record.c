@@ -628,7 +628,9 @@ static int rd_dt_plain(rd_ctx *c, const rd_hint *h, const char *what, double *dt
     return MHF_OK;
   }
   return rd_fail(c, MHF_EINPUT, 0, 0,
-                 "%s does not state the sample step: give dt (the dt option or --dt)", what);
+                 "%s does not state the sample step: give dt (the dt option; in a case, "
+                 "excitation.ground.dt)",
+                 what);
 }
 
 /* Is column tc (0-based) of the table strictly increasing? Returns 1, or 0
@@ -691,7 +693,10 @@ static int rd_read_at2(rd_ctx *c, const char *text, size_t len, const rd_line *h
   if (c->opt->column > 1)
     return rd_fail(c, MHF_EUSAGE, 0, 0, "column %d: an AT2 file has a single series",
                    c->opt->column);
-  int rc = rd_reserve_values(c, npts);
+  /* reserve for NPTS values, but never more than the text can hold (a
+   * number and a separator take two bytes at least): a wrong NPTS in a small
+   * file must not allocate much */
+  int rc = rd_reserve_values(c, npts < len / 2 + 1 ? npts : len / 2 + 1);
   if (rc)
     return rc;
   rd_cursor cur;
