@@ -136,3 +136,12 @@ void mhf__dgemv(size_t m, size_t n, const double *A, const double *x, double *y)
       y[i] += col[i] * xj;
   }
 }
+
+/* ---- added for the time-stepper (src/stepper.c): no-allocation variant ---- */
+
+int mhf__solve_spd_work(const double *A, size_t n, double *B, size_t nrhs, double *work) {
+  memcpy(work, A, n * n * sizeof(double));
+  lapack_int info = LAPACKE_dposv(LAPACK_COL_MAJOR, 'U', (lapack_int)n, (lapack_int)nrhs, work,
+                                  (lapack_int)n, B, (lapack_int)n);
+  return (int)info;
+}

@@ -47,4 +47,10 @@ int mhf__zsym_solve(mhf__zsym *w, double complex *B, size_t nrhs);
 /* y = A x for real column-major A (m x n). */
 void mhf__dgemv(size_t m, size_t n, const double *A, const double *x, double *y);
 
+/* ---- added for the time-stepper (src/stepper.c): no-allocation variant ---- */
+
+/* As mhf__solve_spd, but the factor is formed in caller workspace `work`
+ * (n * n doubles) so nothing is allocated. A is not modified. */
+int mhf__solve_spd_work(const double *A, size_t n, double *B, size_t nrhs, double *work);
+
 #endif

@@ -1,0 +1,1201 @@
+/* stepper.c - the nonlinear time-stepper (MODEL.md sections 1-2, E1-E7).
+ *
+ * Method (docs/stepper.md has the derivation):
+ *  - The linear part of E1 (M, C + viscous dampers, K, ground load) is
+ *    integrated by the trapezoidal rule (Newmark average acceleration)
+ *    written for the velocity at the end of the step:
+ *        A v1 = (M - h/2 Ce - h^2/4 K) v0 - h K y0 + h p_avg - h Lu^T F,
+ *        y1 = y0 + h/2 (v0 + v1),        A = M + h/2 Ce + h^2/4 K,
+ *    where F is the average damper force over the step (impulse / h).
+ *    Everything that depends only on h (A^{-1} times the right-hand
+ *    matrices, G = h A^{-1} Lu^T, the Delassus matrix W = Lu G) is
+ *    computed once per step size, so a step costs O(n^2 + n nu + nu^2).
+ *  - Rigid friction dampers (E2) are set-valued. Dampers whose rows L are
+ *    parallel act as one relay ("group": their stuck reactions are not
+ *    unique individually, only the total is, so they are merged; members
+ *    share the total in proportion to their capacities). Per step the
+ *    average group forces solve the relay problem
+ *        delta'_1 = u - W F,  |F| <= c,  F in c Sgn(delta'_1)
+ *    (a box-constrained convex QP): closed form for one unknown, an
+ *    active-set method with a Cholesky solve for several, projected
+ *    Gauss-Seidel as the fallback when the active-set matrix is singular.
+ *  - Connectors (E7): the end-of-step force solves the return map
+ *    implicitly inside the same relay problem (the brace adds 4/(h k_b) to
+ *    the diagonal), so stiff braces tend to the rigid damper.
+ *  - Events: a sliding group is first advanced with its sliding force; if
+ *    its rate changes sign the peak is located by cubic Hermite
+ *    interpolation (E4), P takes the located value, the impulse is split
+ *    at the peak (old force before it, the relay with the new capacity
+ *    after it) and the step is solved again.
+ *  - Actuator lag (E6) exactly between peaks (stepper_law.c).
+ */
+#include "mhf/stepper.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "la.h"
+#include "stepper_impl.h"
+#include "stepper_law.h"
+
+/* Automatic step: at least this many steps per period of the highest mode
+ * (trapezoidal period error (2 pi / 20)^2 / 12 = 0.8 % there, far less in
+ * the modes that carry the response). */
+#define MHF__STEPS_PER_PERIOD 20.0
+
+#define MHF__PI 3.14159265358979323846
+
+enum { MODE_FIXED = 0, MODE_VAR = 1, MODE_SPLIT = 2 };
+
+struct mhf_stepper {
+  const mhf_model *m;
+  mhf_stepper_options opt;
+  size_t n, nd, ng, nb, nu, nvis;
+  double omega_max, hmax;
+
+  /* units: groups of rigid friction dampers (0 .. ng-1), then braces */
+  double *Lu;     /* nu x n, row j contiguous */
+  double *kbt;    /* nu: total brace stiffness count * k_b (0 for groups) */
+  size_t *ubr;    /* nu: damper index of a brace unit */
+  long *unit_of;  /* nd: unit of a damper, -1 for viscous / off */
+  double *beta;   /* nd: delta_k = beta_k * delta_unit */
+  size_t *gstart; /* ng + 1: members of group j are gmem[gstart[j] .. gstart[j+1]) */
+  size_t *gmem;
+  size_t *vis; /* viscous damper indices */
+
+  /* independent of h */
+  double *Ce;     /* C + viscous dampers */
+  double *MinvCe, *MinvK, *MinvLu, *W0, *Mr;
+
+  /* depends on h */
+  double h;
+  double *B1, *B2, *q, *G, *W;
+  double *A, *RHS, *lawork;
+
+  /* run state */
+  double *y, *v, *y1, *v1, *vf, *vb, *acc;
+  double *dl, *dr, *dl1, *F0, *bnd, *x, *uu, *Dg, *ext, *th, *pk, *dtr, *Fin, *epre, *zt;
+  signed char *mode, *dir, *st, *ev;
+  double *P, *N, *Nn, *z, *f, *cw, *edis, *vr;
+  size_t *stk;
+
+  /* relay workspace */
+  size_t *vidx, *qiw;
+  double *Hq, *uq, *bq, *xq, *rq, *qwork;
+  signed char *sq;
+
+  double *cin; /* nu: instantaneous capacity of a group (outputs) */
+
+  mhf__stepper_observer obs; /* test hook (stepper_impl.h) */
+  void *obs_ctx;
+  double *o_rate, *o_favg, *o_cap;
+  signed char *o_stuck;
+
+  void *allocs[96]; /* every array above; freed by destroy */
+  size_t nalloc;
+};
+
+/* ------------------------------------------------------------------ */
+/* small dense helpers                                                 */
+
+static void gemv_acc(size_t n, const double *A, const double *x, double alpha, double *y) {
+  /* y += alpha A x, A n x n column-major */
+  for (size_t j = 0; j < n; j++) {
+    double xj = alpha * x[j];
+    if (xj == 0.0)
+      continue;
+    const double *c = A + j * n;
+    for (size_t i = 0; i < n; i++)
+      y[i] += c[i] * xj;
+  }
+}
+
+static double dot(size_t n, const double *a, const double *b) {
+  double s = 0.0;
+  for (size_t i = 0; i < n; i++)
+    s += a[i] * b[i];
+  return s;
+}
+
+static double quad(size_t n, const double *A, const double *x) {
+  double s = 0.0;
+  for (size_t j = 0; j < n; j++) {
+    const double *c = A + j * n;
+    double t = 0.0;
+    for (size_t i = 0; i < n; i++)
+      t += c[i] * x[i];
+    s += t * x[j];
+  }
+  return s;
+}
+
+static double sgn(double x) {
+  return x > 0 ? 1.0 : x < 0 ? -1.0 : 0.0;
+}
+
+/* In-place Cholesky of an m x m column-major SPD matrix (lower factor).
+ * Returns 0, or 1 if a pivot is not safely positive (singular block). */
+static int chol(size_t m, double *H) {
+  double dmax = 0.0;
+  for (size_t i = 0; i < m; i++)
+    if (H[i + i * m] > dmax)
+      dmax = H[i + i * m];
+  for (size_t j = 0; j < m; j++) {
+    double d = H[j + j * m];
+    for (size_t k = 0; k < j; k++)
+      d -= H[j + k * m] * H[j + k * m];
+    if (!(d > 1e-11 * dmax))
+      return 1;
+    d = sqrt(d);
+    H[j + j * m] = d;
+    for (size_t i = j + 1; i < m; i++) {
+      double s = H[i + j * m];
+      for (size_t k = 0; k < j; k++)
+        s -= H[i + k * m] * H[j + k * m];
+      H[i + j * m] = s / d;
+    }
+  }
+  return 0;
+}
+
+static void chol_solve(size_t m, const double *L, double *b) {
+  for (size_t i = 0; i < m; i++) {
+    double s = b[i];
+    for (size_t k = 0; k < i; k++)
+      s -= L[i + k * m] * b[k];
+    b[i] = s / L[i + i * m];
+  }
+  for (size_t i = m; i-- > 0;) {
+    double s = b[i];
+    for (size_t k = i + 1; k < m; k++)
+      s -= L[k + i * m] * b[k];
+    b[i] = s / L[i + i * m];
+  }
+}
+
+/* ------------------------------------------------------------------ */
+/* the relay (box-constrained QP)                                      */
+
+/* Solve, for m unknowns with H (m x m, column-major, symmetric positive
+ * semidefinite, positive diagonal) and bounds b > 0:
+ *     r = u - H x,   |x_i| <= b_i,   r_i >= 0 if x_i = b_i,  r_i <= 0 if
+ *     x_i = -b_i,  r_i = 0 if |x_i| < b_i.
+ * st[i] in {-1, 0, +1} is the guess on entry (at -b, free, at +b) and the
+ * solution's classification on exit. Active set with Cholesky solves; when
+ * the free block is singular (dependent damper rows) projected
+ * Gauss-Seidel, which still converges in H x (the total forces).
+ * Returns 0, or 1 if not converged (*worst = the unknown with the largest
+ * residual). work: m*m + m doubles, iw: m. */
+static int relay_solve(size_t m, const double *H, const double *u, const double *b, double *x,
+                       double *r, signed char *st, double *work, size_t *iw, size_t *worst) {
+  double *L = work, *rf = work + m * m;
+  size_t maxit = 4 * m + 10;
+  *worst = 0;
+  if (m == 1) { /* closed form */
+    /* same rounding allowance as the active-set test below: a demand equal
+     * to the capacity (to rounding) stays stuck */
+    double xx = u[0] / H[0];
+    if (xx > b[0] * (1 + 1e-12)) {
+      x[0] = b[0];
+      st[0] = 1;
+    } else if (xx < -b[0] * (1 + 1e-12)) {
+      x[0] = -b[0];
+      st[0] = -1;
+    } else {
+      x[0] = xx > b[0] ? b[0] : xx < -b[0] ? -b[0] : xx;
+      st[0] = 0;
+    }
+    r[0] = st[0] == 0 ? 0.0 : u[0] - H[0] * x[0];
+    return 0;
+  }
+  for (size_t it = 0; it < maxit; it++) {
+    size_t nf = 0;
+    for (size_t i = 0; i < m; i++) {
+      if (st[i] == 0)
+        iw[nf++] = i;
+      else
+        x[i] = st[i] * b[i];
+    }
+    for (size_t a = 0; a < nf; a++) {
+      size_t i = iw[a];
+      double s = u[i];
+      for (size_t j = 0; j < m; j++)
+        if (st[j] != 0)
+          s -= H[i + j * m] * x[j];
+      rf[a] = s;
+      for (size_t c = 0; c < nf; c++)
+        L[a + c * nf] = H[i + iw[c] * m];
+    }
+    if (nf > 0) {
+      if (chol(nf, L))
+        goto pgs;
+      chol_solve(nf, L, rf);
+      for (size_t a = 0; a < nf; a++)
+        x[iw[a]] = rf[a];
+    }
+    /* primal feasibility: clamp the most violating free unknown */
+    size_t wi = m;
+    double wv = 1.0 + 1e-12;
+    for (size_t a = 0; a < nf; a++) {
+      size_t i = iw[a];
+      double ratio = fabs(x[i]) / b[i];
+      if (ratio > wv) {
+        wv = ratio;
+        wi = i;
+      }
+    }
+    if (wi < m) {
+      st[wi] = x[wi] > 0 ? 1 : -1;
+      continue;
+    }
+    /* dual feasibility: release the most violating bound unknown */
+    for (size_t i = 0; i < m; i++) {
+      double s = u[i];
+      for (size_t j = 0; j < m; j++)
+        s -= H[i + j * m] * x[j];
+      r[i] = s;
+    }
+    wv = 0.0;
+    for (size_t i = 0; i < m; i++) {
+      if (st[i] == 0)
+        continue;
+      double viol = -st[i] * r[i];
+      double tol = 1e-13 * (fabs(u[i]) + H[i + i * m] * b[i]);
+      if (viol > tol && viol / H[i + i * m] > wv) {
+        wv = viol / H[i + i * m];
+        wi = i;
+      }
+    }
+    if (wi < m) {
+      st[wi] = 0;
+      continue;
+    }
+    for (size_t i = 0; i < m; i++) {
+      if (st[i] == 0) {
+        r[i] = 0.0;
+        if (x[i] > b[i])
+          x[i] = b[i];
+        if (x[i] < -b[i])
+          x[i] = -b[i];
+      }
+    }
+    return 0;
+  }
+pgs:
+  /* Projected Gauss-Seidel = coordinate descent on the convex QP. */
+  {
+    double scale = 0.0;
+    for (size_t i = 0; i < m; i++) {
+      if (x[i] > b[i])
+        x[i] = b[i];
+      if (x[i] < -b[i])
+        x[i] = -b[i];
+      if (!isfinite(x[i]))
+        x[i] = 0.0;
+      scale += fabs(u[i]) + H[i + i * m] * b[i];
+    }
+    const size_t maxsweep = 200000;
+    double maxd = 0.0;
+    for (size_t sw = 0; sw < maxsweep; sw++) {
+      maxd = 0.0;
+      for (size_t i = 0; i < m; i++) {
+        double s = u[i];
+        for (size_t j = 0; j < m; j++)
+          s -= H[i + j * m] * x[j];
+        double xn = x[i] + s / H[i + i * m];
+        if (xn > b[i])
+          xn = b[i];
+        if (xn < -b[i])
+          xn = -b[i];
+        double d = fabs(xn - x[i]) * H[i + i * m];
+        if (d > maxd) {
+          maxd = d;
+          *worst = i;
+        }
+        x[i] = xn;
+      }
+      if (maxd <= 1e-15 * scale)
+        break;
+    }
+    if (!(maxd <= 1e-15 * scale))
+      return 1;
+    for (size_t i = 0; i < m; i++) {
+      double s = u[i];
+      for (size_t j = 0; j < m; j++)
+        s -= H[i + j * m] * x[j];
+      r[i] = s;
+      st[i] = fabs(x[i]) < b[i] * (1 - 1e-12) ? 0 : (x[i] > 0 ? 1 : -1);
+      if (st[i] == 0)
+        r[i] = 0.0;
+    }
+    return 0;
+  }
+}
+
+/* ------------------------------------------------------------------ */
+/* ground acceleration: piecewise linear, zero after the last sample     */
+
+static double ag_at(const mhf_excitation *ex, double t) {
+  if (!ex || !ex->ag || ex->npts == 0 || t < 0)
+    return 0.0;
+  double s = t / ex->dt;
+  double last = (double)(ex->npts - 1);
+  if (s > last + 1e-9)
+    return 0.0;
+  if (s >= last)
+    return ex->ag[ex->npts - 1];
+  double kf = floor(s + 1e-9);
+  size_t k = (size_t)kf;
+  if (k >= ex->npts - 1)
+    return ex->ag[ex->npts - 1];
+  double fr = s - kf;
+  if (fr < 0)
+    fr = 0;
+  return ex->ag[k] + (ex->ag[k + 1] - ex->ag[k]) * fr;
+}
+
+/* value of the piece of interval i at time t (i dt <= t <= (i+1) dt) */
+static double ag_piece(const mhf_excitation *ex, size_t i, double t) {
+  if (i + 1 >= ex->npts)
+    return 0.0;
+  double fr = t / ex->dt - (double)i;
+  return ex->ag[i] + (ex->ag[i + 1] - ex->ag[i]) * fr;
+}
+
+/* exact average of the piecewise-linear a_g over [t0, t1] */
+static double ag_avg(const mhf_excitation *ex, double t0, double t1) {
+  if (!ex || !ex->ag || ex->npts == 0)
+    return 0.0;
+  double dt = ex->dt;
+  double s0 = t0 / dt, s1 = t1 / dt;
+  double last = (double)(ex->npts - 1);
+  if (s0 >= last - 1e-9)
+    return 0.0;
+  double i0f = floor(s0 + 1e-9), i1f = ceil(s1 - 1e-9) - 1;
+  if (i1f <= i0f) /* one piece: trapezoid is exact */
+    return 0.5 * (ag_at(ex, t0) + ag_at(ex, t1));
+  double sum = 0.0;
+  for (double i = i0f; i <= i1f; i += 1.0) {
+    double a = fmax(t0, i * dt), b = fmin(t1, (i + 1) * dt);
+    if (b <= a)
+      continue;
+    size_t ii = (size_t)i;
+    sum += 0.5 * (b - a) * (ag_piece(ex, ii, a) + ag_piece(ex, ii, b));
+  }
+  return sum / (t1 - t0);
+}
+
+/* ------------------------------------------------------------------ */
+/* create / destroy                                                     */
+
+void mhf_stepper_destroy(mhf_stepper *s) {
+  if (!s)
+    return;
+  for (size_t i = 0; i < s->nalloc; i++)
+    free(s->allocs[i]);
+  free(s);
+}
+
+/* calloc recorded for destroy; NULL on failure (or when the table is full) */
+static void *sal(mhf_stepper *s, size_t cnt, size_t size) {
+  if (s->nalloc >= sizeof s->allocs / sizeof s->allocs[0])
+    return NULL;
+  void *p = calloc(cnt ? cnt : 1, size);
+  if (p)
+    s->allocs[s->nalloc++] = p;
+  return p;
+}
+
+static int parallel_rows(const double *a, const double *b, size_t n, double *beta) {
+  double ab = dot(n, a, b), aa = dot(n, a, a), bb = dot(n, b, b);
+  if (aa == 0 || bb == 0)
+    return 0;
+  double bt = ab / bb;
+  for (size_t i = 0; i < n; i++)
+    if (fabs(a[i] - bt * b[i]) > 1e-12 * sqrt(aa))
+      return 0;
+  *beta = bt;
+  return 1;
+}
+
+mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *opt,
+                                mhf_error *err) {
+  if (!m) {
+    mhf_error_set(err, MHF_EUSAGE, NULL, 0, 0, "mhf_stepper_create: no model");
+    return NULL;
+  }
+  if (mhf_model_validate(m, err))
+    return NULL;
+  if (opt && (!(opt->dt >= 0) || !(opt->output_dt >= 0) || !isfinite(opt->dt) ||
+              !isfinite(opt->output_dt))) {
+    mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                  "stepper options: dt and output_dt must be finite and >= 0");
+    return NULL;
+  }
+  size_t n = m->n, nd = m->nd, nn = n * n;
+  for (size_t k = 0; k < nd; k++) {
+    const mhf_damper *d = &m->dampers[k];
+    if (d->law == MHF_LAW_VISCOUS && d->brace_stiffness > 0) {
+      mhf_error_set(err, MHF_EUNSUPPORTED, NULL, 0, 0,
+                    "damper %s: a viscous damper with a flexible connector (a Maxwell element) "
+                    "is not supported by the stepper",
+                    d->name);
+      return NULL;
+    }
+  }
+  mhf_stepper *s = calloc(1, sizeof *s);
+  if (!s)
+    goto nomem;
+  s->m = m;
+  if (opt)
+    s->opt = *opt;
+  s->n = n;
+  s->nd = nd;
+  size_t U = nd ? nd : 1; /* at most one unit per damper */
+#define AL(ptr, cnt, type)                                                                         \
+  do {                                                                                             \
+    if (!((ptr) = (type *)sal(s, (cnt), sizeof(type))))                                            \
+      goto nomem;                                                                                  \
+  } while (0)
+  AL(s->Lu, U * n, double);
+  AL(s->kbt, U, double);
+  AL(s->ubr, U, size_t);
+  AL(s->unit_of, U, long);
+  AL(s->beta, U, double);
+  AL(s->gstart, U + 1, size_t);
+  AL(s->gmem, U, size_t);
+  AL(s->vis, U, size_t);
+  AL(s->Ce, nn, double);
+  AL(s->MinvCe, nn, double);
+  AL(s->MinvK, nn, double);
+  AL(s->MinvLu, n * U, double);
+  AL(s->W0, U * U, double);
+  AL(s->Mr, n, double);
+  AL(s->B1, nn, double);
+  AL(s->B2, nn, double);
+  AL(s->q, n, double);
+  AL(s->G, n * U, double);
+  AL(s->W, U * U, double);
+  AL(s->A, nn, double);
+  AL(s->RHS, n * (2 * n + 1 + U), double);
+  AL(s->lawork, nn, double);
+  double **nvec[] = {&s->y, &s->v, &s->y1, &s->v1, &s->vf, &s->vb, &s->acc};
+  for (size_t i = 0; i < sizeof nvec / sizeof nvec[0]; i++)
+    AL(*nvec[i], n, double);
+  double **uvec[] = {&s->dl, &s->dr,  &s->dl1, &s->F0,  &s->bnd, &s->x,    &s->uu, &s->Dg,
+                     &s->ext, &s->th, &s->pk,  &s->dtr, &s->Fin, &s->epre, &s->zt, &s->cin,
+                     &s->uq, &s->bq,  &s->xq,  &s->rq};
+  for (size_t i = 0; i < sizeof uvec / sizeof uvec[0]; i++)
+    AL(*uvec[i], U, double);
+  signed char **cvec[] = {&s->mode, &s->dir, &s->st, &s->ev, &s->sq};
+  for (size_t i = 0; i < sizeof cvec / sizeof cvec[0]; i++)
+    AL(*cvec[i], U, signed char);
+  double **dvec[] = {&s->P, &s->N, &s->Nn, &s->z, &s->f, &s->cw, &s->edis, &s->vr};
+  for (size_t i = 0; i < sizeof dvec / sizeof dvec[0]; i++)
+    AL(*dvec[i], U, double);
+  AL(s->stk, U, size_t);
+  AL(s->o_rate, U, double);
+  AL(s->o_favg, U, double);
+  AL(s->o_cap, U, double);
+  AL(s->o_stuck, U, signed char);
+  AL(s->vidx, U, size_t);
+  AL(s->qiw, U, size_t);
+  AL(s->Hq, U * U, double);
+  AL(s->qwork, U * U + U, double);
+#undef AL
+
+  /* ---- units: groups of rigid friction dampers with parallel rows ---- */
+  for (size_t k = 0; k < nd; k++)
+    s->unit_of[k] = -1;
+  size_t ng = 0, nmem = 0;
+  for (size_t k = 0; k < nd; k++) {
+    const mhf_damper *d = &m->dampers[k];
+    if (!mhf__law_is_friction(d->law) || d->brace_stiffness > 0 || s->unit_of[k] >= 0)
+      continue;
+    size_t j = ng++;
+    memcpy(s->Lu + j * n, d->L, n * sizeof(double));
+    s->gstart[j] = nmem;
+    s->gmem[nmem++] = k;
+    s->unit_of[k] = (long)j;
+    s->beta[k] = 1.0;
+    for (size_t k2 = k + 1; k2 < nd; k2++) {
+      const mhf_damper *d2 = &m->dampers[k2];
+      double bt;
+      if (!mhf__law_is_friction(d2->law) || d2->brace_stiffness > 0 || s->unit_of[k2] >= 0)
+        continue;
+      if (!parallel_rows(d2->L, d->L, n, &bt))
+        continue;
+      s->gmem[nmem++] = k2;
+      s->unit_of[k2] = (long)j;
+      s->beta[k2] = bt;
+    }
+  }
+  s->gstart[ng] = nmem;
+  s->ng = ng;
+  for (size_t k = 0; k < nd; k++) {
+    const mhf_damper *d = &m->dampers[k];
+    if (mhf__law_is_friction(d->law) && d->brace_stiffness > 0) {
+      size_t j = ng + s->nb++;
+      memcpy(s->Lu + j * n, d->L, n * sizeof(double));
+      s->ubr[j] = k;
+      s->unit_of[k] = (long)j;
+      s->beta[k] = 1.0;
+      s->kbt[j] = d->count * d->brace_stiffness;
+    } else if (d->law == MHF_LAW_VISCOUS) {
+      s->vis[s->nvis++] = k;
+    }
+  }
+  s->nu = ng + s->nb;
+  size_t nu = s->nu;
+
+  /* ---- h-independent matrices ---- */
+  mhf_model_damping_total(m, s->Ce);
+  for (size_t i = 0; i < n; i++) {
+    double t = 0;
+    for (size_t j = 0; j < n; j++)
+      t += m->M[i + j * n] * m->r[j];
+    s->Mr[i] = t;
+  }
+  { /* M^{-1} [Ce  K  Lu^T] in one solve */
+    double *R = s->RHS;
+    memcpy(R, s->Ce, nn * sizeof(double));
+    memcpy(R + nn, m->K, nn * sizeof(double));
+    for (size_t j = 0; j < nu; j++)
+      memcpy(R + 2 * nn + j * n, s->Lu + j * n, n * sizeof(double));
+    int info = mhf__solve_spd_work(m->M, n, R, 2 * n + nu, s->lawork);
+    if (info) {
+      mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ESINGULAR, NULL, 0, 0,
+                    "the mass matrix could not be factored (LAPACK info %d)", info);
+      goto fail;
+    }
+    memcpy(s->MinvCe, R, nn * sizeof(double));
+    memcpy(s->MinvK, R + nn, nn * sizeof(double));
+    memcpy(s->MinvLu, R + 2 * nn, n * nu * sizeof(double));
+    for (size_t a = 0; a < nu; a++)
+      for (size_t b = 0; b < nu; b++)
+        s->W0[a + b * nu] = 0.5 * (dot(n, s->Lu + a * n, s->MinvLu + b * n) +
+                                   dot(n, s->Lu + b * n, s->MinvLu + a * n));
+  }
+  { /* highest natural frequency of K + sum k_b L^T L (the braces) */
+    double *Kb = s->A, *Phi = s->lawork, *w2 = s->RHS;
+    memcpy(Kb, m->K, nn * sizeof(double));
+    for (size_t j = ng; j < nu; j++)
+      for (size_t c = 0; c < n; c++)
+        for (size_t r = 0; r < n; r++)
+          Kb[r + c * n] += s->kbt[j] * s->Lu[j * n + r] * s->Lu[j * n + c];
+    int info = mhf__eig_sym(Kb, m->M, n, w2, Phi);
+    if (info) {
+      mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ENUMERIC, NULL, 0, 0,
+                    "the eigenvalue problem (K + braces) phi = w^2 M phi failed (LAPACK info %d)",
+                    info);
+      goto fail;
+    }
+    double w2max = w2[n - 1] > 0 ? w2[n - 1] : 0.0;
+    s->omega_max = sqrt(w2max);
+    s->hmax =
+        s->omega_max > 0 ? 2 * MHF__PI / s->omega_max / MHF__STEPS_PER_PERIOD : (double)INFINITY;
+  }
+  s->h = 0.0;
+  return s;
+nomem:
+  mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory creating a stepper for %zu DOFs", n);
+fail:
+  mhf_stepper_destroy(s);
+  return NULL;
+}
+
+/* ------------------------------------------------------------------ */
+/* step size and output grid                                            */
+
+static int have_record(const mhf_excitation *ex) {
+  return ex && ex->ag && ex->npts > 0;
+}
+
+/* Integration step h, output spacing and steps per output; 0 h if none can
+ * be chosen (no stiffness, no record, no dt). */
+static double choose_step(const mhf_stepper *s, const mhf_excitation *ex, double *outdt,
+                          size_t *msub) {
+  int rec = have_record(ex) && ex->dt > 0;
+  double target = s->opt.dt > 0 ? s->opt.dt : s->hmax;
+  double out = s->opt.output_dt > 0 ? s->opt.output_dt : (rec ? ex->dt : 0.0);
+  double h;
+  if (out <= 0) {
+    if (!isfinite(target))
+      return *outdt = 0, *msub = 0, 0.0;
+    h = target;
+    out = h;
+  } else {
+    /* Prefer steps that divide the record step too, so that the
+     * breakpoints of a_g fall on step boundaries. */
+    double base = out;
+    if (rec && (s->opt.dt <= 0 || s->opt.dt <= ex->dt * (1 + 1e-9))) {
+      double ratio = out / ex->dt, rr = floor(ratio + 0.5);
+      if (rr >= 1 && fabs(ratio - rr) < 1e-9 * rr)
+        base = ex->dt;
+    }
+    double k = isfinite(target) ? ceil(base / target - 1e-9) : 1.0;
+    if (k < 1)
+      k = 1;
+    h = base / k;
+  }
+  *outdt = out;
+  double ms = floor(out / h + 0.5);
+  *msub = ms < 1 ? 1 : (size_t)ms;
+  return h;
+}
+
+double mhf_stepper_step(const mhf_stepper *s, const mhf_excitation *ex) {
+  double outdt;
+  size_t msub;
+  return choose_step(s, ex, &outdt, &msub);
+}
+
+/* A = M + h/2 Ce + h^2/4 K;  B1 = A^{-1}(M - h/2 Ce - h^2/4 K), B2 = h A^{-1} K,
+ * q = -h A^{-1} M r, G = h A^{-1} Lu^T, W = Lu G. */
+static int setup_h(mhf_stepper *s, double h, mhf_error *err) {
+  if (s->h == h)
+    return MHF_OK;
+  const mhf_model *m = s->m;
+  size_t n = s->n, nn = n * n, nu = s->nu;
+  double *R = s->RHS;
+  for (size_t k = 0; k < nn; k++) {
+    double mc = m->M[k], cc = 0.5 * h * s->Ce[k], kk = 0.25 * h * h * m->K[k];
+    s->A[k] = mc + cc + kk;
+    R[k] = mc - cc - kk;
+    R[nn + k] = h * m->K[k];
+  }
+  for (size_t i = 0; i < n; i++)
+    R[2 * nn + i] = -h * s->Mr[i];
+  for (size_t j = 0; j < nu; j++)
+    for (size_t i = 0; i < n; i++)
+      R[2 * nn + n + j * n + i] = h * s->Lu[j * n + i];
+  int info = mhf__solve_spd_work(s->A, n, R, 2 * n + 1 + nu, s->lawork);
+  if (info)
+    return mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ESINGULAR, NULL, 0, 0,
+                         "the step matrix M + h/2 C + h^2/4 K (h = %g) could not be factored "
+                         "(LAPACK info %d)",
+                         h, info);
+  memcpy(s->B1, R, nn * sizeof(double));
+  memcpy(s->B2, R + nn, nn * sizeof(double));
+  memcpy(s->q, R + 2 * nn, n * sizeof(double));
+  memcpy(s->G, R + 2 * nn + n, n * nu * sizeof(double));
+  for (size_t a = 0; a < nu; a++)
+    for (size_t b = 0; b < nu; b++)
+      s->W[a + b * nu] =
+          0.5 * (dot(n, s->Lu + a * n, s->G + b * n) + dot(n, s->Lu + b * n, s->G + a * n));
+  s->h = h;
+  return MHF_OK;
+}
+
+/* ------------------------------------------------------------------ */
+/* one step                                                             */
+
+/* Capacity (bound on the average force) of group j over the step and the
+ * members' end contact forces Nn. Without a split: the whole step at the
+ * current P. With a split at theta (peak value pkv of the unit): *c1 gets
+ * the capacity before the peak, the return value the one after it. dend is
+ * the expected end deformation of the unit (for the Reid law). */
+static double group_bounds(mhf_stepper *s, size_t j, int split, double theta, double pkv,
+                           double dend, double *c1) {
+  const mhf_model *m = s->m;
+  double h = s->h, C = 0.0, C1 = 0.0;
+  for (size_t a = s->gstart[j]; a < s->gstart[j + 1]; a++) {
+    size_t k = s->gmem[a];
+    const mhf_damper *d = &m->dampers[k];
+    double bt = s->beta[k], ab = fabs(bt), cm = d->count * d->mu;
+    double d0 = bt * s->dl[j], d1 = bt * dend;
+    if (!split) {
+      double na;
+      s->Nn[k] = mhf__law_interval(d, s->P[k], s->N[k], d0, d1, h, &na);
+      s->cw[k] = ab * cm * na;
+      C += s->cw[k];
+    } else {
+      double na1, na2, dp = bt * pkv;
+      double Nt = mhf__law_interval(d, s->P[k], s->N[k], d0, dp, theta * h, &na1);
+      s->Nn[k] = mhf__law_interval(d, dp, Nt, dp, d1, (1 - theta) * h, &na2);
+      C1 += ab * cm * na1;
+      C += ab * cm * na2;
+      s->cw[k] = ab * cm * (theta * na1 + (1 - theta) * na2);
+    }
+  }
+  *c1 = C1;
+  return C;
+}
+
+typedef struct energy_acc {
+  double in, inherent, vcv_prev, ag_prev;
+} energy_acc;
+
+static int step_once(mhf_stepper *s, const mhf_excitation *ex, size_t istep, energy_acc *en,
+                     mhf_error *err) {
+  const mhf_model *m = s->m;
+  size_t n = s->n, nu = s->nu, ng = s->ng;
+  double h = s->h, t0 = (double)istep * h, t1 = (double)(istep + 1) * h;
+  double aavg = ag_avg(ex, t0, t1);
+
+  for (size_t i = 0; i < n; i++)
+    s->vf[i] = s->q[i] * aavg;
+  gemv_acc(n, s->B1, s->v, 1.0, s->vf);
+  gemv_acc(n, s->B2, s->y, -1.0, s->vf);
+
+  for (size_t j = 0; j < ng; j++) {
+    double c1, C = group_bounds(s, j, 0, 0.0, 0.0, s->dl[j] + h * s->dr[j], &c1);
+    s->ev[j] = 0;
+    s->x[j] = 0.0;
+    s->Dg[j] = 0.0;
+    s->ext[j] = 0.0;
+    if (s->dir[j]) {
+      s->mode[j] = MODE_FIXED;
+      s->F0[j] = s->dir[j] * C;
+      s->bnd[j] = 0.0;
+    } else {
+      s->mode[j] = MODE_VAR;
+      s->F0[j] = 0.0;
+      s->bnd[j] = C;
+      s->st[j] = 0;
+    }
+  }
+  for (size_t j = ng; j < nu; j++) {
+    size_t k = s->ubr[j];
+    const mhf_damper *d = &m->dampers[k];
+    double na;
+    s->Nn[k] = mhf__law_interval(d, s->P[k], s->N[k], s->dl[j], s->dl[j] + h * s->dr[j], h, &na);
+    s->ev[j] = 0;
+    s->mode[j] = MODE_VAR;
+    s->zt[j] = s->z[k];
+    s->epre[j] = 0.0;
+    s->F0[j] = 0.5 * s->f[k];
+    s->bnd[j] = 0.5 * d->count * d->mu * s->Nn[k];
+    s->Dg[j] = 4.0 / (h * s->kbt[j]);
+    s->ext[j] = 2.0 / h * (s->dl[j] - s->zt[j]) + s->dr[j];
+    s->x[j] = 0.0;
+  }
+
+  size_t nv = 0;
+  for (size_t pass = 0; pass <= nu + 1; pass++) {
+    memcpy(s->vb, s->vf, n * sizeof(double));
+    for (size_t j = 0; j < nu; j++)
+      if (s->F0[j] != 0.0) {
+        const double *g = s->G + j * n;
+        double F = s->F0[j];
+        for (size_t i = 0; i < n; i++)
+          s->vb[i] -= g[i] * F;
+      }
+    for (size_t j = 0; j < nu; j++)
+      s->uu[j] = dot(n, s->Lu + j * n, s->vb);
+    nv = 0;
+    for (size_t j = 0; j < nu; j++) {
+      if (s->mode[j] == MODE_FIXED)
+        continue;
+      if (s->bnd[j] > 0.0)
+        s->vidx[nv++] = j;
+      else {
+        s->x[j] = 0.0;
+        s->st[j] = 0;
+      }
+    }
+    if (nv) {
+      for (size_t a = 0; a < nv; a++) {
+        size_t ja = s->vidx[a];
+        for (size_t b = 0; b < nv; b++)
+          s->Hq[a + b * nv] = s->W[ja + s->vidx[b] * nu];
+        s->Hq[a + a * nv] += s->Dg[ja];
+        s->uq[a] = s->uu[ja] + s->ext[ja];
+        s->bq[a] = s->bnd[ja];
+        s->xq[a] = s->x[ja];
+        s->sq[a] = s->st[ja];
+      }
+      size_t worst;
+      if (relay_solve(nv, s->Hq, s->uq, s->bq, s->xq, s->rq, s->sq, s->qwork, s->qiw, &worst)) {
+        size_t ju = s->vidx[worst];
+        size_t kd = ju < ng ? s->gmem[s->gstart[ju]] : s->ubr[ju];
+        return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                             "friction solve did not converge at t = %.9g s (damper %s, %zu "
+                             "dampers in the relay problem)",
+                             t1, m->dampers[kd].name, nv);
+      }
+      for (size_t a = 0; a < nv; a++) {
+        s->x[s->vidx[a]] = s->xq[a];
+        s->st[s->vidx[a]] = s->sq[a];
+      }
+    }
+    for (size_t j = 0; j < nu; j++) {
+      double r = s->uu[j];
+      for (size_t a = 0; a < nv; a++)
+        r -= s->W[j + s->vidx[a] * nu] * s->x[s->vidx[a]];
+      s->dl1[j] = r;
+    }
+    /* events: a sliding group whose rate changed sign inside the step */
+    size_t newev = 0;
+    for (size_t j = 0; j < ng; j++) {
+      if (s->mode[j] != MODE_FIXED || s->dir[j] * s->dl1[j] > 0.0)
+        continue;
+      double p1 = s->dl[j] + 0.5 * h * (s->dr[j] + s->dl1[j]), th, pv;
+      if (!mhf__hermite_peak(s->dl[j], h * s->dr[j], p1, h * s->dl1[j], s->dir[j], &th, &pv)) {
+        th = 1.0;
+        pv = p1;
+      }
+      s->th[j] = th;
+      s->pk[j] = pv;
+      double c1, C = group_bounds(s, j, 1, th, pv, p1, &c1);
+      s->F0[j] = th * c1 * s->dir[j];
+      s->bnd[j] = (1 - th) * C;
+      s->mode[j] = MODE_SPLIT;
+      s->st[j] = 0;
+      s->x[j] = 0.0;
+      newev++;
+    }
+    for (size_t j = ng; j < nu; j++) {
+      if (s->ev[j] || s->dir[j] == 0 || s->dir[j] * s->dl1[j] > 0.0)
+        continue;
+      size_t k = s->ubr[j];
+      const mhf_damper *d = &m->dampers[k];
+      double p1 = s->dl[j] + 0.5 * h * (s->dr[j] + s->dl1[j]), th, pv, na, e1, e2;
+      if (!mhf__hermite_peak(s->dl[j], h * s->dr[j], p1, h * s->dl1[j], s->dir[j], &th, &pv)) {
+        th = 1.0;
+        pv = p1;
+      }
+      double cm = d->count * d->mu;
+      double Nt = mhf__law_interval(d, s->P[k], s->N[k], s->dl[j], pv, th * h, &na);
+      double zz = s->z[k];
+      mhf__brace_return(s->kbt[j], cm * Nt, pv, &zz, &e1);
+      double Nplus = d->tau > 0 ? Nt : mhf__law_command(d, pv, pv);
+      mhf__brace_clip(s->kbt[j], cm * Nplus, pv, &zz, &e2);
+      s->Nn[k] = mhf__law_interval(d, pv, Nplus, pv, p1, (1 - th) * h, &na);
+      s->zt[j] = zz;
+      s->epre[j] = e1 + e2;
+      s->ext[j] = 2.0 / h * (s->dl[j] - zz) + s->dr[j];
+      s->bnd[j] = 0.5 * cm * s->Nn[k];
+      s->th[j] = th;
+      s->pk[j] = pv;
+      s->ev[j] = 1;
+      newev++;
+    }
+    if (!newev)
+      break;
+  }
+
+  /* commit the step */
+  memcpy(s->v1, s->vb, n * sizeof(double));
+  for (size_t a = 0; a < nv; a++) {
+    size_t j = s->vidx[a];
+    const double *g = s->G + j * n;
+    double xx = s->x[j];
+    for (size_t i = 0; i < n; i++)
+      s->v1[i] -= g[i] * xx;
+  }
+  for (size_t i = 0; i < n; i++)
+    s->y1[i] = s->y[i] + 0.5 * h * (s->v[i] + s->v1[i]);
+
+  /* energy: trapezoidal quadrature of the instantaneous powers */
+  double ag1 = ag_at(ex, t1);
+  en->in -= 0.5 * h * (en->ag_prev * dot(n, s->Mr, s->v) + ag1 * dot(n, s->Mr, s->v1));
+  en->ag_prev = ag1;
+  double vcv = quad(n, m->C, s->v1);
+  en->inherent += 0.5 * h * (en->vcv_prev + vcv);
+  en->vcv_prev = vcv;
+  for (size_t a = 0; a < s->nvis; a++) {
+    size_t k = s->vis[a];
+    const mhf_damper *d = &m->dampers[k];
+    double r1 = dot(n, d->L, s->v1);
+    s->edis[k] += 0.5 * h * d->count * d->gain * (s->vr[k] * s->vr[k] + r1 * r1);
+    s->vr[k] = r1;
+  }
+
+  for (size_t j = 0; j < ng; j++) {
+    double dd = 0.5 * h * (s->dr[j] + s->dl1[j]), dnew = s->dl[j] + dd;
+    double F = s->F0[j] + (s->mode[j] == MODE_FIXED ? 0.0 : s->x[j]);
+    double work = F * dd, wsum = 0.0;
+    /* stuck: the relay left the force inside its bound, or the rate is
+     * exactly zero (force at the bound, e.g. capacity = load) */
+    int stuck = s->mode[j] != MODE_FIXED &&
+                ((s->bnd[j] > 0.0 && s->st[j] == 0) || s->dl1[j] == 0.0);
+    size_t a0 = s->gstart[j], a1 = s->gstart[j + 1];
+    for (size_t a = a0; a < a1; a++)
+      wsum += s->cw[s->gmem[a]];
+    for (size_t a = a0; a < a1; a++) {
+      size_t k = s->gmem[a];
+      s->edis[k] += wsum > 0 ? work * s->cw[k] / wsum : work / (double)(a1 - a0);
+      s->N[k] = s->Nn[k];
+      if (s->mode[j] == MODE_SPLIT)
+        s->P[k] = s->beta[k] * s->pk[j];
+      if (stuck) {
+        s->P[k] = s->beta[k] * dnew; /* while stuck P = delta (E4) */
+        s->stk[k]++;
+      }
+      if (s->obs) {
+        double sh = wsum > 0 ? s->cw[k] / wsum : 1.0 / (double)(a1 - a0);
+        s->o_rate[k] = s->beta[k] * s->dl1[j];
+        s->o_favg[k] = (s->beta[k] < 0 ? -1 : 1) * F * sh;
+        s->o_cap[k] = s->cw[k] / fabs(s->beta[k]);
+        s->o_stuck[k] = (signed char)stuck;
+      }
+    }
+    if (s->mode[j] != MODE_FIXED)
+      s->dir[j] = stuck ? 0 : (signed char)sgn(s->dl1[j]);
+    s->dl[j] = dnew;
+    s->dr[j] = s->dl1[j];
+  }
+  for (size_t j = ng; j < nu; j++) {
+    size_t k = s->ubr[j];
+    double dd = 0.5 * h * (s->dr[j] + s->dl1[j]), dnew = s->dl[j] + dd;
+    double fend = 2.0 * s->x[j], diss = 0.0;
+    if (s->bnd[j] <= 0.0) {
+      fend = 0.0;
+      s->z[k] = dnew;
+    } else if (s->st[j] == 0) {
+      s->z[k] = s->zt[j]; /* elastic: the device did not slip */
+    } else {
+      double zn = dnew - fend / s->kbt[j];
+      diss = fabs(fend) * fabs(zn - s->zt[j]);
+      s->z[k] = zn;
+    }
+    s->edis[k] += s->epre[j] + diss;
+    if (s->st[j] == 0 && s->epre[j] == 0.0 && s->bnd[j] > 0.0)
+      s->stk[k]++;
+    if (s->obs) {
+      s->o_rate[k] = s->dl1[j];
+      s->o_favg[k] = 0.5 * (s->f[k] + fend);
+      s->o_cap[k] = 2.0 * s->bnd[j];
+      s->o_stuck[k] = (signed char)(s->st[j] == 0 && s->epre[j] == 0.0);
+    }
+    s->f[k] = fend;
+    s->N[k] = s->Nn[k];
+    if (s->ev[j])
+      s->P[k] = s->pk[j];
+    s->dir[j] = (signed char)sgn(s->dl1[j]);
+    s->dl[j] = dnew;
+    s->dr[j] = s->dl1[j];
+  }
+  if (s->obs) {
+    for (size_t a = 0; a < s->nvis; a++) {
+      size_t k = s->vis[a];
+      s->o_rate[k] = s->vr[k];
+      s->o_favg[k] = m->dampers[k].count * m->dampers[k].gain * s->vr[k];
+      s->o_cap[k] = INFINITY;
+      s->o_stuck[k] = 0;
+    }
+    s->obs(s->obs_ctx, t1, s->o_rate, s->o_favg, s->o_cap, s->o_stuck);
+  }
+  double *t;
+  t = s->y;
+  s->y = s->y1;
+  s->y1 = t;
+  t = s->v;
+  s->v = s->v1;
+  s->v1 = t;
+  return MHF_OK;
+}
+
+/* ------------------------------------------------------------------ */
+/* outputs                                                              */
+
+/* Instantaneous forces and absolute acceleration at the current state
+ * (time t), written to sample idx of the history. Stuck groups carry the
+ * reaction that keeps their acceleration zero (E1 at acceleration level,
+ * the same relay problem with the matrix Lu M^{-1} Lu^T). */
+static int output_sample(mhf_stepper *s, const mhf_excitation *ex, double t, mhf_history *hs,
+                         size_t idx, mhf_error *err) {
+  const mhf_model *m = s->m;
+  size_t n = s->n, nu = s->nu, ng = s->ng, nd = s->nd;
+  double ag = ag_at(ex, t);
+  for (size_t i = 0; i < n; i++)
+    s->acc[i] = 0.0;
+  gemv_acc(n, s->MinvCe, s->v, -1.0, s->acc);
+  gemv_acc(n, s->MinvK, s->y, -1.0, s->acc);
+  size_t ns = 0;
+  for (size_t j = 0; j < ng; j++) {
+    double C = 0.0;
+    for (size_t a = s->gstart[j]; a < s->gstart[j + 1]; a++) {
+      size_t k = s->gmem[a];
+      const mhf_damper *d = &m->dampers[k];
+      C += fabs(s->beta[k]) * d->count * d->mu * s->N[k];
+    }
+    s->cin[j] = C;
+    if (s->dir[j] != 0)
+      s->Fin[j] = s->dir[j] * C;
+    else if (C > 0)
+      s->vidx[ns++] = j;
+    else
+      s->Fin[j] = 0.0;
+  }
+  for (size_t j = ng; j < nu; j++)
+    s->Fin[j] = s->f[s->ubr[j]];
+  for (size_t j = 0; j < nu; j++) {
+    if (s->dir[j] == 0 && j < ng && s->cin[j] > 0)
+      continue;
+    double F = s->Fin[j];
+    if (F != 0.0)
+      for (size_t i = 0; i < n; i++)
+        s->acc[i] -= s->MinvLu[j * n + i] * F;
+  }
+  if (ns) {
+    for (size_t a = 0; a < ns; a++) {
+      size_t ja = s->vidx[a];
+      for (size_t b = 0; b < ns; b++)
+        s->Hq[a + b * ns] = s->W0[ja + s->vidx[b] * nu];
+      s->uq[a] = dot(n, s->Lu + ja * n, s->acc) - ag * dot(n, s->Lu + ja * n, m->r);
+      s->bq[a] = s->cin[ja];
+      s->xq[a] = 0.0;
+      s->sq[a] = 0;
+    }
+    size_t worst;
+    if (relay_solve(ns, s->Hq, s->uq, s->bq, s->xq, s->rq, s->sq, s->qwork, s->qiw, &worst)) {
+      size_t kd = s->gmem[s->gstart[s->vidx[worst]]];
+      return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                           "friction reaction solve did not converge at t = %.9g s (damper %s)", t,
+                           m->dampers[kd].name);
+    }
+    for (size_t a = 0; a < ns; a++) {
+      size_t j = s->vidx[a];
+      s->Fin[j] = s->xq[a];
+      for (size_t i = 0; i < n; i++)
+        s->acc[i] -= s->MinvLu[j * n + i] * s->xq[a];
+    }
+  }
+  /* acc is now M^{-1}(-C y' - K y - sum L^T f) = y'' + r a_g (absolute) */
+  memcpy(hs->y + idx * n, s->y, n * sizeof(double));
+  memcpy(hs->a + idx * n, s->acc, n * sizeof(double));
+  for (size_t k = 0; k < nd; k++) {
+    const mhf_damper *d = &m->dampers[k];
+    double *row = hs->d + idx * nd;
+    row[k] = dot(n, d->L, s->y);
+    double fk = 0.0;
+    long j = s->unit_of[k];
+    if (d->law == MHF_LAW_VISCOUS)
+      fk = d->count * d->gain * dot(n, d->L, s->v);
+    else if (j >= 0 && (size_t)j < ng) {
+      double C = s->cin[j];
+      fk = C > 0 ? sgn(s->beta[k]) * d->count * d->mu * s->N[k] * s->Fin[j] / C : 0.0;
+    } else if (j >= 0)
+      fk = s->f[k];
+    hs->f[idx * nd + k] = fk;
+    hs->N[idx * nd + k] = s->N[k];
+    hs->P[idx * nd + k] = s->P[k];
+  }
+  return MHF_OK;
+}
+
+/* ------------------------------------------------------------------ */
+/* run                                                                  */
+
+int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, const double *v0,
+                    double duration, mhf_history **out, mhf_stepper_stats *stats,
+                    mhf_error *err) {
+  if (!s || !out)
+    return mhf_error_set(err, MHF_EUSAGE, NULL, 0, 0, "mhf_stepper_run: no stepper or output");
+  *out = NULL;
+  if (!(duration >= 0) || !isfinite(duration))
+    return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "duration must be finite and >= 0");
+  if (have_record(ex) && !(ex->dt > 0 && isfinite(ex->dt)))
+    return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "the record step must be > 0");
+  if (have_record(ex))
+    for (size_t k = 0; k < ex->npts; k++)
+      if (!isfinite(ex->ag[k]))
+        return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                             "the ground acceleration is not finite at sample %zu", k);
+  const mhf_model *m = s->m;
+  size_t n = s->n, nd = s->nd, nu = s->nu, ng = s->ng;
+  for (size_t i = 0; i < n; i++)
+    if ((y0 && !isfinite(y0[i])) || (v0 && !isfinite(v0[i])))
+      return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "the initial state is not finite");
+  double outdt;
+  size_t msub;
+  double h = choose_step(s, ex, &outdt, &msub);
+  if (!(h > 0))
+    return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                         "cannot choose a time step (no stiffness, no record): give dt");
+  int rc = setup_h(s, h, err);
+  if (rc)
+    return rc;
+  double ntf = floor(duration / outdt + 1e-9);
+  if (ntf > 1e12)
+    return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "too many output samples");
+  size_t nt = (size_t)ntf + 1;
+  if (nt > 1 && msub > SIZE_MAX / (nt - 1))
+    return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "too many steps");
+  size_t nsteps = (nt - 1) * msub;
+  mhf_history *hs = mhf_history_create(n, nd, nt, outdt, err);
+  if (!hs)
+    return MHF_ENOMEM;
+
+  /* initial state */
+  for (size_t i = 0; i < n; i++) {
+    s->y[i] = y0 ? y0[i] : 0.0;
+    s->v[i] = v0 ? v0[i] : 0.0;
+  }
+  for (size_t j = 0; j < nu; j++) {
+    s->dl[j] = dot(n, s->Lu + j * n, s->y);
+    s->dr[j] = dot(n, s->Lu + j * n, s->v);
+    s->dir[j] = (signed char)sgn(s->dr[j]);
+    s->st[j] = 0;
+  }
+  double e0 = 0.5 * quad(n, m->M, s->v) + 0.5 * quad(n, m->K, s->y);
+  for (size_t k = 0; k < nd; k++) {
+    const mhf_damper *d = &m->dampers[k];
+    double dk = dot(n, d->L, s->y), rk = dot(n, d->L, s->v);
+    /* E4 at t = 0: a zero initial rate makes t = 0 the latest zero of the
+     * rate, so P = delta(0); otherwise the structure was at rest: P = 0. */
+    s->P[k] = rk == 0.0 ? dk : 0.0;
+    s->N[k] = mhf__law_command(d, s->P[k], dk); /* actuator at its command */
+    s->z[k] = 0.0;
+    s->f[k] = 0.0;
+    s->edis[k] = 0.0;
+    s->stk[k] = 0;
+    s->vr[k] = rk;
+    long j = s->unit_of[k];
+    if (j >= (long)ng) {
+      /* a braced device deformed monotonically from 0 to delta(0) */
+      s->f[k] = mhf__brace_return(s->kbt[j], d->count * d->mu * s->N[k], dk, &s->z[k], NULL);
+      e0 += 0.5 * s->f[k] * s->f[k] / s->kbt[j];
+    }
+  }
+  energy_acc en = {0};
+  en.ag_prev = ag_at(ex, 0.0);
+  en.vcv_prev = quad(n, m->C, s->v);
+
+  rc = output_sample(s, ex, 0.0, hs, 0, err);
+  for (size_t it = 0; !rc && it < nsteps; it++) {
+    rc = step_once(s, ex, it, &en, err);
+    if (!rc && (it + 1) % msub == 0)
+      rc = output_sample(s, ex, (double)(it + 1) * h, hs, (it + 1) / msub, err);
+  }
+  if (rc) {
+    mhf_history_destroy(hs);
+    return rc;
+  }
+  if (stats) {
+    stats->dt_step = h;
+    stats->steps = nsteps;
+    double ed = 0.0;
+    for (size_t k = 0; k < nd; k++) {
+      ed += s->edis[k];
+      if (stats->energy_dissipated)
+        stats->energy_dissipated[k] = s->edis[k];
+      if (stats->stick_fraction)
+        stats->stick_fraction[k] = nsteps ? (double)s->stk[k] / (double)nsteps : 0.0;
+    }
+    double es = 0.5 * quad(n, m->K, s->y);
+    for (size_t j = ng; j < nu; j++) {
+      double fk = s->f[s->ubr[j]];
+      es += 0.5 * fk * fk / s->kbt[j];
+    }
+    stats->energy_input = en.in + e0;
+    stats->energy_kinetic = 0.5 * quad(n, m->M, s->v);
+    stats->energy_strain = es;
+    stats->energy_inherent = en.inherent;
+    stats->energy_dampers = ed;
+    double bal = stats->energy_kinetic + es + en.inherent + ed;
+    double in = stats->energy_input;
+    stats->energy_balance_error = in != 0 ? fabs(in - bal) / fabs(in) : fabs(bal);
+  }
+  *out = hs;
+  return MHF_OK;
+}
+
+void mhf__stepper_set_observer(mhf_stepper *s, mhf__stepper_observer fn, void *ctx) {
+  s->obs = fn;
+  s->obs_ctx = ctx;
+}

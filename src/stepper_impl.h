@@ -1,0 +1,21 @@
+/* stepper_impl.h - internal hooks of the time-stepper, for the unit tests.
+ * Not part of the public API. */
+#ifndef MHF_STEPPER_IMPL_H
+#define MHF_STEPPER_IMPL_H
+
+#include <stddef.h>
+
+#include "mhf/stepper.h"
+
+/* Called after every step with the state at its end: time t, per damper
+ * the deformation rate, the average force over the step (all devices),
+ * the capacity mu N count over the step (its bound for rigid friction)
+ * and whether the damper was stuck at the end. Arrays of length nd. */
+typedef void (*mhf__stepper_observer)(void *ctx, double t, const double *rate,
+                                      const double *favg, const double *cap,
+                                      const signed char *stuck);
+
+/* Install (fn != NULL) or remove an observer. Costs O(nd) per step while set. */
+void mhf__stepper_set_observer(mhf_stepper *s, mhf__stepper_observer fn, void *ctx);
+
+#endif
