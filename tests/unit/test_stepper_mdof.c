@@ -277,7 +277,7 @@ static void stick_case(const char *name, mhf_model *m, double amp) {
   stick_obs ob = {m->nd, 0, 0, 0, 0, 0};
   mhf__stepper_set_observer(s, observe, &ob);
   mhf_history *h;
-  double sf[8];
+  double sf[16]; /* >= nd of every case below */
   mhf_stepper_stats st = {0};
   st.stick_fraction = sf;
   if (mhf_stepper_run(s, &ex, NULL, NULL, 10.0, &h, &st, &e))
