@@ -47,6 +47,9 @@
 
 #define MHF__PI 3.14159265358979323846
 
+/* up to this many DOFs the step matrix is factored inline (see setup_h) */
+#define MHF__SMALL_N 64
+
 enum { MODE_FIXED = 0, MODE_VAR = 1, MODE_SPLIT = 2 };
 
 struct mhf_stepper {
@@ -173,6 +176,71 @@ static void chol_solve(size_t m, const double *L, double *b) {
       s -= L[k + i * m] * b[k];
     b[i] = s / L[i + i * m];
   }
+}
+
+/* Largest eigenvalue of K phi = w^2 M phi for small n, without LAPACK:
+ * B = L^{-1} K L^{-T} (M = L L^T), then cyclic Jacobi on B. Lw: n*n for
+ * the factor, B: n*n. Returns -1 if M is not positive definite. */
+static double largest_eig_small(size_t n, const double *K, const double *M, double *Lw, double *B) {
+  memcpy(Lw, M, n * n * sizeof(double));
+  if (chol(n, Lw))
+    return -1.0;
+  /* B = L^{-1} K L^{-T}: solve L X = K, then L B^T = X^T */
+  memcpy(B, K, n * n * sizeof(double));
+  for (size_t c = 0; c < n; c++) /* columns of X */
+    for (size_t i = 0; i < n; i++) {
+      double t = B[i + c * n];
+      for (size_t k = 0; k < i; k++)
+        t -= Lw[i + k * n] * B[k + c * n];
+      B[i + c * n] = t / Lw[i + i * n];
+    }
+  for (size_t r = 0; r < n; r++) /* rows of X become columns */
+    for (size_t i = 0; i < n; i++) {
+      double t = B[r + i * n];
+      for (size_t k = 0; k < i; k++)
+        t -= Lw[i + k * n] * B[r + k * n];
+      B[r + i * n] = t / Lw[i + i * n];
+    }
+  for (size_t i = 0; i < n; i++)
+    for (size_t j = i + 1; j < n; j++) {
+      double a = 0.5 * (B[i + j * n] + B[j + i * n]);
+      B[i + j * n] = B[j + i * n] = a;
+    }
+  for (int sweep = 0; sweep < 100; sweep++) {
+    double off = 0, dia = 0;
+    for (size_t i = 0; i < n; i++) {
+      dia += B[i + i * n] * B[i + i * n];
+      for (size_t j = i + 1; j < n; j++)
+        off += B[i + j * n] * B[i + j * n];
+    }
+    if (off <= 1e-30 * dia)
+      break;
+    for (size_t p = 0; p < n; p++)
+      for (size_t q = p + 1; q < n; q++) {
+        double apq = B[p + q * n];
+        if (apq == 0.0)
+          continue;
+        double app = B[p + p * n], aqq = B[q + q * n];
+        double th = 0.5 * (aqq - app) / apq;
+        double t = (th >= 0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1.0));
+        double c = 1.0 / sqrt(t * t + 1.0), sn = t * c;
+        for (size_t k = 0; k < n; k++) { /* columns p, q */
+          double bkp = B[k + p * n], bkq = B[k + q * n];
+          B[k + p * n] = c * bkp - sn * bkq;
+          B[k + q * n] = sn * bkp + c * bkq;
+        }
+        for (size_t k = 0; k < n; k++) { /* rows p, q */
+          double bpk = B[p + k * n], bqk = B[q + k * n];
+          B[p + k * n] = c * bpk - sn * bqk;
+          B[q + k * n] = sn * bpk + c * bqk;
+        }
+      }
+  }
+  double w2 = -INFINITY;
+  for (size_t i = 0; i < n; i++)
+    if (B[i + i * n] > w2)
+      w2 = B[i + i * n];
+  return w2;
 }
 
 /* ------------------------------------------------------------------ */
@@ -564,7 +632,16 @@ mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *o
     memcpy(R + nn, m->K, nn * sizeof(double));
     for (size_t j = 0; j < nu; j++)
       memcpy(R + 2 * nn + j * n, s->Lu + j * n, n * sizeof(double));
-    int info = mhf__solve_spd_work(m->M, n, R, 2 * n + nu, s->lawork);
+    int info;
+    if (n <= MHF__SMALL_N) { /* inline, see setup_h */
+      memcpy(s->lawork, m->M, nn * sizeof(double));
+      info = chol(n, s->lawork);
+      if (!info)
+        for (size_t c = 0; c < 2 * n + nu; c++)
+          chol_solve(n, s->lawork, R + c * n);
+    } else {
+      info = mhf__solve_spd_work(m->M, n, R, 2 * n + nu, s->lawork);
+    }
     if (info) {
       mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ESINGULAR, NULL, 0, 0,
                     "the mass matrix could not be factored (LAPACK info %d)", info);
@@ -585,14 +662,22 @@ mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *o
       for (size_t c = 0; c < n; c++)
         for (size_t r = 0; r < n; r++)
           Kb[r + c * n] += s->kbt[j] * s->Lu[j * n + r] * s->Lu[j * n + c];
-    int info = mhf__eig_sym(Kb, m->M, n, w2, Phi);
-    if (info) {
-      mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ENUMERIC, NULL, 0, 0,
-                    "the eigenvalue problem (K + braces) phi = w^2 M phi failed (LAPACK info %d)",
-                    info);
-      goto fail;
+    double w2max;
+    if (n <= MHF__SMALL_N) {
+      w2max = largest_eig_small(n, Kb, m->M, Phi, s->B1);
+    } else {
+      int info = mhf__eig_sym(Kb, m->M, n, w2, Phi);
+      if (info) {
+        mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ENUMERIC, NULL, 0, 0,
+                      "the eigenvalue problem (K + braces) phi = w^2 M phi failed (LAPACK info "
+                      "%d)",
+                      info);
+        goto fail;
+      }
+      w2max = w2[n - 1];
     }
-    double w2max = w2[n - 1] > 0 ? w2[n - 1] : 0.0;
+    if (!(w2max > 0))
+      w2max = 0.0;
     s->omega_max = sqrt(w2max);
     s->hmax =
         s->omega_max > 0 ? 2 * MHF__PI / s->omega_max / MHF__STEPS_PER_PERIOD : (double)INFINITY;
@@ -671,7 +756,19 @@ static int setup_h(mhf_stepper *s, double h, mhf_error *err) {
   for (size_t j = 0; j < nu; j++)
     for (size_t i = 0; i < n; i++)
       R[2 * nn + n + j * n + i] = h * s->Lu[j * n + i];
-  int info = mhf__solve_spd_work(s->A, n, R, 2 * n + 1 + nu, s->lawork);
+  int info;
+  if (n <= MHF__SMALL_N) {
+    /* Small models: an inline Cholesky. Besides being cheap it keeps a
+     * threaded BLAS from waking (and spinning) its worker pool for a 6 x 6
+     * factorisation, which would otherwise dominate the CPU time of a run. */
+    memcpy(s->lawork, s->A, nn * sizeof(double));
+    info = chol(n, s->lawork);
+    if (!info)
+      for (size_t c = 0; c < 2 * n + 1 + nu; c++)
+        chol_solve(n, s->lawork, R + c * n);
+  } else {
+    info = mhf__solve_spd_work(s->A, n, R, 2 * n + 1 + nu, s->lawork);
+  }
   if (info)
     return mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ESINGULAR, NULL, 0, 0,
                          "the step matrix M + h/2 C + h^2/4 K (h = %g) could not be factored "
