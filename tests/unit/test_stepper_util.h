@@ -15,13 +15,13 @@
 
 #define TPI 6.283185307179586476925
 
-static void die_err(const char *what, const mhf_error *e) {
+static inline void die_err(const char *what, const mhf_error *e) {
   printf("FAIL: %s: %s\n", what, e->message);
   exit(1);
 }
 
 /* SDOF m = 1, omega = 2 pi, one damper of law `law` with L = 1 (MODEL.md 4). */
-static mhf_model *sdof_model(mhf_law law, double mu, double gain) {
+static inline mhf_model *sdof_model(mhf_law law, double mu, double gain) {
   mhf_error e;
   mhf_model *m = mhf_model_create(1, 1, &e);
   if (!m)
@@ -41,7 +41,7 @@ static mhf_model *sdof_model(mhf_law law, double mu, double gain) {
 /* Six-storey frame of MODEL.md 6.2: two identical MHF dampers per storey
  * (pairs = 1) or one damper of count 2 per storey (pairs = 0); modal
  * damping zeta in every mode. */
-static mhf_model *frame_model(double g, int pairs, double zeta) {
+static inline mhf_model *frame_model(double g, int pairs, double zeta) {
   static const double Ku[6][6] = {{3.223, -2.334, 0.3078, -0.0316, 0.0030, 0.0017},
                                   {0, 3.655, -1.777, 0.2628, -0.0254, 0.0027},
                                   {0, 0, 2.892, -1.605, 0.2226, -0.0209},
@@ -98,7 +98,7 @@ static mhf_model *frame_model(double g, int pairs, double zeta) {
 }
 
 /* A synthetic ground motion: a decaying sum of sines (cm/s^2 with amp ~ 300). */
-static double *synthetic_motion(size_t npts, double dt, double amp) {
+static inline double *synthetic_motion(size_t npts, double dt, double amp) {
   double *a = malloc(npts * sizeof(double));
   for (size_t k = 0; k < npts; k++) {
     double t = (double)k * dt;
@@ -111,7 +111,7 @@ static double *synthetic_motion(size_t npts, double dt, double amp) {
 }
 
 /* Read a single-column record; NULL if missing. */
-static double *read_column(const char *path, size_t *npts) {
+static inline double *read_column(const char *path, size_t *npts) {
   FILE *f = fopen(path, "r");
   if (!f)
     return NULL;
