@@ -77,20 +77,20 @@ mhf_linear *mhf_linear_create(const mhf_model *m, mhf_linearization kind, mhf_er
   L->n = n;
   L->nd = nd;
   L->kind = kind;
+  L->K = calloc(n * n, sizeof(double));
   L->S = calloc(n * n, sizeof(double));
   L->S_full = calloc(n * n, sizeof(double));
   L->C = calloc(n * n, sizeof(double));
   L->s_damper = calloc(nd ? nd : 1, sizeof(double));
   L->c_damper = calloc(nd ? nd : 1, sizeof(double));
+  L->k_damper = calloc(nd ? nd : 1, sizeof(double));
   L->zeta_inherent = calloc(n, sizeof(double));
   L->zeta_equivalent = calloc(n, sizeof(double));
   L->alpha_modal = calloc(n, sizeof(double));
   im->rhs = malloc(n * sizeof(double complex));
-  if (!L->S || !L->S_full || !L->C || !L->s_damper || !L->c_damper || !L->zeta_inherent ||
+  if (!L->K || !L->k_damper || !L->S || !L->S_full || !L->C || !L->s_damper || !L->c_damper || !L->zeta_inherent ||
       !L->zeta_equivalent || !L->alpha_modal || !im->rhs || mhf__zsym_init(&im->zs, n) != 0)
     goto nomem_destroy;
-  mhf_linear_S(m, L->S_full);
-  mhf_model_damping_total(m, L->C);
   for (size_t k = 0; k < nd; k++) {
     const mhf_damper *d = &m->dampers[k];
     L->s_damper[k] = mhf_damper_s(d);
@@ -112,35 +112,19 @@ mhf_linear *mhf_linear_create(const mhf_model *m, mhf_linearization kind, mhf_er
                        "ignores the floor of the contact force",
                        d->name);
   }
-  mhf_error e2;
-  L->modes = mhf_modes_create(m->K, m->M, n, &e2);
-  if (!L->modes) {
-    mhf_linear_destroy(L);
-    mhf_error_set(err, e2.code, NULL, 0, 0, "%s", e2.message);
-    return NULL;
-  }
-  mhf_modes_ratios(L->modes, L->C, L->zeta_inherent);
-  for (size_t r = 0; r < n; r++) {
-    const double *p = L->modes->Phi + r * n;
-    double w2 = L->modes->omega2[r];
-    double q = mhf_quad(L->S_full, p, p, n);
-    L->zeta_equivalent[r] = w2 > 0 ? q / (2.0 * w2) : 0.0;
-    L->alpha_modal[r] = w2 > 0 ? (M_PI / 4.0) * q / w2 : 0.0;
-  }
-  if (kind == MHF_LINEARIZATION_VISCOUS) {
-    double *Cx = malloc(n * n * sizeof(double));
-    if (!Cx)
-      goto nomem_destroy;
-    if (mhf_modes_damping(L->modes, m->M, L->zeta_equivalent, Cx, err) != MHF_OK) {
-      free(Cx);
+  {
+    mhf_error e2;
+    L->modes = mhf_modes_create(m->K, m->M, n, &e2);
+    if (!L->modes) {
       mhf_linear_destroy(L);
+      mhf_error_set(err, e2.code, NULL, 0, 0, "%s", e2.message);
       return NULL;
     }
-    for (size_t k = 0; k < n * n; k++)
-      L->C[k] += Cx[k];
-    free(Cx);
-  } else
-    memcpy(L->S, L->S_full, n * n * sizeof(double));
+  }
+  if (mhf_linear_assemble(L, err) != MHF_OK) {
+    mhf_linear_destroy(L);
+    return NULL;
+  }
   /* F = -M r */
   for (size_t i = 0; i < n; i++) {
     double s = 0;
@@ -157,6 +141,43 @@ nomem:
   return NULL;
 }
 
+int mhf_linear_assemble(mhf_linear *L, mhf_error *err) {
+  const mhf_model *m = L->model;
+  size_t n = L->n, nd = L->nd;
+  memcpy(L->K, m->K, n * n * sizeof(double));
+  memcpy(L->C, m->C, n * n * sizeof(double));
+  memset(L->S_full, 0, n * n * sizeof(double));
+  for (size_t k = 0; k < nd; k++) {
+    const double *Lk = m->dampers[k].L;
+    add_outer(L->K, n, L->k_damper[k], Lk);
+    add_outer(L->S_full, n, L->s_damper[k], Lk);
+    add_outer(L->C, n, L->c_damper[k], Lk);
+  }
+  /* ratios against the undamped modes of the structure's own (K, M) */
+  mhf_modes_ratios(L->modes, L->C, L->zeta_inherent);
+  for (size_t r = 0; r < n; r++) {
+    const double *p = L->modes->Phi + r * n;
+    double w2 = L->modes->omega2[r];
+    double q = mhf_quad(L->S_full, p, p, n);
+    L->zeta_equivalent[r] = w2 > 0 ? q / (2.0 * w2) : 0.0;
+    L->alpha_modal[r] = w2 > 0 ? (M_PI / 4.0) * q / w2 : 0.0;
+  }
+  if (L->kind == MHF_LINEARIZATION_VISCOUS) {
+    double *Cx = malloc(n * n * sizeof(double));
+    if (!Cx)
+      return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory assembling C");
+    int rc = mhf_modes_damping(L->modes, m->M, L->zeta_equivalent, Cx, err);
+    if (rc == MHF_OK)
+      for (size_t k = 0; k < n * n; k++)
+        L->C[k] += Cx[k];
+    free(Cx);
+    memset(L->S, 0, n * n * sizeof(double));
+    return rc;
+  }
+  memcpy(L->S, L->S_full, n * n * sizeof(double));
+  return MHF_OK;
+}
+
 void mhf_linear_destroy(mhf_linear *L) {
   if (!L)
     return;
@@ -167,6 +188,8 @@ void mhf_linear_destroy(mhf_linear *L) {
     free(im);
   }
   mhf_modes_destroy(L->modes);
+  free(L->K);
+  free(L->k_damper);
   free(L->S);
   free(L->S_full);
   free(L->C);
@@ -189,7 +212,7 @@ int mhf_linear_solve(mhf_linear *L, double w, double complex *B, size_t nrhs, mh
   for (size_t j = 0; j < n; j++)
     for (size_t i = 0; i <= j; i++) {
       size_t k = i + j * n;
-      A[k] = (m->K[k] - w2 * m->M[k]) + I * (w * L->C[k] + sg * L->S[k]);
+      A[k] = (L->K[k] - w2 * m->M[k]) + I * (w * L->C[k] + sg * L->S[k]);
     }
   double rcond = 0;
   int info = mhf__zsym_factor(&im->zs, &rcond);

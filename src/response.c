@@ -160,7 +160,7 @@ int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, 
     double *t = malloc(n * sizeof(double));
     if (!t)
       goto nomem;
-    mhf__dgemv(n, n, m->K, m->r, t);
+    mhf__dgemv(n, n, L->K, m->r, t);
     mhf__dgemv(n, n, Minv, t, qK);
     mhf__dgemv(n, n, L->C, m->r, t);
     mhf__dgemv(n, n, Minv, t, qC);
@@ -341,7 +341,7 @@ int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, 
         h->y[t * n + i] = yv[i];
       }
       mhf__dgemv(n, n, L->C, vv, f1);
-      mhf__dgemv(n, n, m->K, yv, f2);
+      mhf__dgemv(n, n, L->K, yv, f2);
       for (size_t i = 0; i < n; i++)
         f1[i] += f2[i];
       mhf__dgemv(n, n, L->S, gv, f2);

@@ -31,6 +31,9 @@ add_test(NAME example.linear_peaks COMMAND example_linear_peaks ${CMAKE_SOURCE_D
 set_tests_properties(example.linear_peaks PROPERTIES PASS_REGULAR_EXPRESSION "y6 peak")
 
 # Installing gives a working package: find_package(mhf) and pkg-config.
+# (Not under the sanitizers: the outside consumer is built without them.)
+if(NOT MHF_SANITIZE)
 add_test(NAME install.package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_package.sh
   ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scratch/install)
 set_tests_properties(install.package PROPERTIES TIMEOUT 300)
+endif()

@@ -56,10 +56,12 @@ typedef struct mhf_linear {
   const mhf_model *model; /* borrowed */
   size_t n, nd;
   mhf_linearization kind;
+  double *K;         /* stiffness used in E10: the structure's K plus sum k_i L_i^T L_i */
   double *S;         /* hysteretic matrix used in E10 (zero for the viscous linearization) */
   double *S_full;    /* E9 whatever the linearization */
   double *C;         /* viscous matrix used in E10 */
   double *s_damper;  /* nd: s_i used for the hysteretic force j sgn(W) s_i Delta_i */
+  double *k_damper;  /* nd: in-phase equivalent stiffness k_i (0 for the ideal device) */
   double *c_damper;  /* nd: viscous coefficient (count included) of viscous dampers */
   mhf_modes *modes;  /* undamped modes of (K, M) */
   double *zeta_inherent;   /* n: phi_r^T C phi_r / (2 omega_r) */
@@ -73,6 +75,15 @@ typedef struct mhf_linear {
 mhf_linear *mhf_linear_create(const mhf_model *m, mhf_linearization kind, mhf_error *err);
 
 void mhf_linear_destroy(mhf_linear *L);
+
+/* Rebuild K, S and (for the viscous linearization) C from the per-damper
+ * equivalents k_damper, s_damper and c_damper, after a caller changed them
+ * (an amplitude-dependent describing function, say):
+ *   K = K_model + sum k_i L_i^T L_i,  S = sum s_i L_i^T L_i,
+ *   C = C_model + sum c_i L_i^T L_i (+ the modal strain energy equivalent of S
+ *   for the viscous linearization, S then being zero).
+ * zeta_equivalent and alpha_modal are updated. Cost O(nd n^2). */
+int mhf_linear_assemble(mhf_linear *L, mhf_error *err);
 
 /* Solve A(W) X = B for nrhs right-hand sides (B n x nrhs column-major,
  * overwritten with X). A singular or ill-conditioned A (reciprocal
