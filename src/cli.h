@@ -51,6 +51,23 @@ void cli_json_vec(FILE *fp, const double *v, size_t n);
 /* column-major n x n as a list of rows */
 void cli_json_mat(FILE *fp, const double *A, size_t n);
 
+/* Draw every picture that the CSV files in dir support (linear.csv,
+ * nonlinear.csv, frf.csv, element.csv, ...) as PNG and SVG into dir.
+ * Returns 0, or prints and returns an exit code. (src/plot*.c) */
+int cli_plot_dir(const char *dir);
+
+/* A progress bar with an ETA on stderr, shown only when stderr is a
+ * terminal. cli_progress_start(&p, "nonlinear", total); cli_progress(&p, done);
+ * cli_progress_end(&p). */
+typedef struct cli_progress_bar {
+  int active;
+  double total, t0, last;
+  char label[32];
+} cli_progress_bar;
+void cli_progress_start(cli_progress_bar *p, const char *label, double total);
+void cli_progress(cli_progress_bar *p, double done);
+void cli_progress_end(cli_progress_bar *p);
+
 int cmd_run(int argc, char **argv);
 int cmd_show(int argc, char **argv);
 int cmd_frf(int argc, char **argv);
