@@ -8,10 +8,12 @@
 
 #include "cli.h"
 #include "mhf/linear.h"
+#include "mhf/steady.h"
 #include "util.h"
 
 static const char *frf_help =
     "usage: mhf frf CASE [-o DIR] [--fmin HZ] [--fmax HZ] [--points N] [--log]\n"
+    "               [--nonlinear [--amplitude A]] [--plot]\n"
     "\n"
     "Frequency response of the equivalent linear system (E10) to ground\n"
     "acceleration along the case's influence vector: DIR/frf.csv with columns\n"
@@ -23,7 +25,18 @@ static const char *frf_help =
     "  --fmax HZ         highest frequency (default 2 x the highest natural frequency)\n"
     "  --points N        number of frequencies (default 1000)\n"
     "  --log             logarithmic spacing\n"
-    "  --records DIR     a folder to look for records in (repeatable)\n";
+    "  --records DIR     a folder to look for records in (repeatable)\n"
+    "  --nonlinear       also the nonlinear steady-state amplitude at every frequency\n"
+    "                    (the stepper driven by a_g = A sin(2 pi f t) until every DOF's\n"
+    "                    peak changes by less than 1e-4 over each of 3 cycles): columns\n"
+    "                    nl_abs_y<k>, per unit A; for a SDOF with ideal MHF dampers and\n"
+    "                    no inherent damping also exact_abs_y1 (MODEL.md 4). Default\n"
+    "                    --points 60 then. Empty fields: no point (f = 0, not settled,\n"
+    "                    or the exact solution does not apply there).\n"
+    "  --amplitude A     excitation amplitude for --nonlinear (default: the case's peak\n"
+    "                    ground acceleration, or 1 without a record). MHF results per\n"
+    "                    unit A do not depend on A; coulomb ones do.\n"
+    "  --plot            also draw frf.png / frf.svg\n";
 
 static int parse_num(const char *opt, const char *s, double *v) {
   size_t used = 0;
@@ -35,8 +48,8 @@ static int parse_num(const char *opt, const char *s, double *v) {
 int cmd_frf(int argc, char **argv) {
   cli_common c;
   memset(&c, 0, sizeof c);
-  double flo = NAN, fhi = NAN, pts = 1000;
-  int logsp = 0;
+  double flo = NAN, fhi = NAN, pts = NAN, amp_a = NAN;
+  int logsp = 0, nonlin = 0, plot = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -59,6 +72,16 @@ int cmd_frf(int argc, char **argv) {
         return cli_usage_error("frf: --points must be a whole number from 1 to 10000000");
     } else if (strcmp(a, "--log") == 0)
       logsp = 1;
+    else if (strcmp(a, "--nonlinear") == 0)
+      nonlin = 1;
+    else if (strcmp(a, "--plot") == 0)
+      plot = 1;
+    else if (strcmp(a, "--amplitude") == 0) {
+      if (parse_num(a, ++i < argc ? argv[i] : NULL, &amp_a))
+        return 2;
+      if (amp_a == 0)
+        return cli_usage_error("frf: --amplitude must not be zero");
+    }
     else if (strcmp(a, "--records") == 0) {
       if (++i >= argc)
         return cli_usage_error("frf: --records needs a folder");
@@ -90,6 +113,7 @@ int cmd_frf(int argc, char **argv) {
   size_t n = m->n, nd = m->nd;
   mhf_linear *L = mhf_linear_create(m, cs->linearization, &err);
   double complex *Y = NULL;
+  double *nlamp = NULL;
   mhf__afile f;
   memset(&f, 0, sizeof f);
   if (!L) {
@@ -110,6 +134,40 @@ int cmd_frf(int argc, char **argv) {
   }
   if (!isfinite(f1))
     f1 = 1.0;
+  if (isnan(pts))
+    pts = nonlin ? 60 : 1000;
+  if (isnan(amp_a)) {
+    amp_a = 0;
+    if (cs->record)
+      for (size_t k = 0; k < cs->record->npts; k++)
+        amp_a = fmax(amp_a, fabs(cs->record->a[k]));
+    if (!(amp_a > 0))
+      amp_a = 1.0;
+  }
+  /* the exact SDOF steady state applies to ideal MHF dampers without
+   * inherent damping: alpha = sum mu g count L^2 / k */
+  int exact = 0;
+  double alpha = 0, omega = 0;
+  if (nonlin && n == 1) {
+    exact = m->C[0] == 0 && m->K[0] > 0;
+    for (size_t j = 0; j < nd && exact; j++) {
+      const mhf_damper *d = &m->dampers[j];
+      if (d->law == MHF_LAW_OFF)
+        continue;
+      if (d->law != MHF_LAW_MHF || d->brace_stiffness > 0 || d->n_min > 0)
+        exact = 0;
+      alpha += d->mu * d->gain * d->count * d->L[0] * d->L[0];
+    }
+    if (exact) {
+      omega = sqrt(m->K[0] / m->M[0]);
+      alpha /= m->K[0];
+      if (!(alpha < 0.5))
+        exact = 0;
+    }
+    if (!exact)
+      fprintf(stderr, "mhf: note: exact_abs_y1 is left empty: MODEL.md 4 covers a SDOF with ideal "
+                      "MHF dampers (alpha < 1/2) and no inherent damping only\n");
+  }
   if (isnan(fhi))
     fhi = fn > 0 ? 2 * fn : 10.0;
   if (isnan(flo))
@@ -142,8 +200,18 @@ int cmd_frf(int argc, char **argv) {
     fprintf(f.fp, ",abs_y%zu,arg_y%zu", i + 1, i + 1);
   for (size_t j = 0; j < nd; j++)
     fprintf(f.fp, ",abs_d_%s", m->dampers[j].name);
+  if (nonlin) {
+    for (size_t i = 0; i < n; i++)
+      fprintf(f.fp, ",nl_abs_y%zu", i + 1);
+    if (n == 1)
+      fputs(",exact_abs_y1", f.fp);
+  }
   fputc('\n', f.fp);
   size_t np = (size_t)pts;
+  nlamp = nonlin ? malloc(n * sizeof(double)) : NULL;
+  size_t unsettled = 0;
+  cli_progress_bar bar;
+  cli_progress_start(&bar, "frf", nonlin ? (double)np : 0.0);
   for (size_t k = 0; k < np; k++) {
     double t = np > 1 ? (double)k / (double)(np - 1) : 0.0;
     double fr = logsp ? flo * pow(fhi / flo, t) : flo + (fhi - flo) * t;
@@ -165,16 +233,60 @@ int cmd_frf(int argc, char **argv) {
         d += m->dampers[j].L[i] * Y[i];
       fprintf(f.fp, ",%.17g", cabs(d));
     }
+    if (nonlin) {
+      mhf_steady_info si = {0, 0, 0};
+      int have = 0;
+      if (fr > 0) {
+        if (!nlamp) {
+          mhf_error_set(&err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
+          code = cli_fail(&err);
+          goto done;
+        }
+        if (mhf_steady_harmonic(m, fr, amp_a, NULL, nlamp, &si, &err)) {
+          code = cli_fail(&err);
+          goto done;
+        }
+        have = si.converged;
+        if (!have)
+          unsettled++;
+      }
+      for (size_t i = 0; i < n; i++) {
+        if (have)
+          fprintf(f.fp, ",%.17g", nlamp[i] / fabs(amp_a));
+        else
+          fputc(',', f.fp);
+      }
+      if (n == 1) {
+        double Yex = 0, ph = 0;
+        int valid = 0;
+        if (exact && fr > 0 &&
+            mhf_sdof_exact_steady(alpha, omega, 2 * M_PI * fr, 1.0, &Yex, &ph, &valid, NULL) ==
+                MHF_OK &&
+            valid)
+          fprintf(f.fp, ",%.17g", Yex);
+        else
+          fputc(',', f.fp);
+      }
+      cli_progress(&bar, (double)(k + 1));
+    }
     fputc('\n', f.fp);
   }
+  cli_progress_end(&bar);
+  if (unsettled)
+    fprintf(stderr, "mhf: warning: %zu nonlinear point%s did not settle (peak change >= 1e-4 "
+                    "after 3000 cycles): left empty\n",
+            unsettled, unsettled > 1 ? "s" : "");
   if (mhf__atomic_commit(&f, &err)) {
     code = cli_fail(&err);
     goto done;
   }
-  printf("%s: frequency response at %zu frequencies, %.6g to %.6g Hz -> %s\n", cs->name, np, flo,
-         fhi, path);
+  printf("%s: frequency response at %zu frequencies, %.6g to %.6g Hz%s -> %s\n", cs->name, np,
+         flo, fhi, nonlin ? " (with nonlinear steady states)" : "", path);
+  if (plot)
+    code = cli_plot_dir(c.out_dir);
 done:
   mhf__atomic_abort(&f);
+  free(nlamp);
   free(Y);
   mhf_linear_destroy(L);
   mhf_case_destroy(cs);

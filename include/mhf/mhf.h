@@ -17,6 +17,7 @@
 #include "mhf/model.h"
 #include "mhf/record.h"
 #include "mhf/response.h"
+#include "mhf/steady.h"
 #include "mhf/stepper.h"
 
 #endif
