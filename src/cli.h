@@ -71,5 +71,7 @@ void cli_progress_end(cli_progress_bar *p);
 int cmd_run(int argc, char **argv);
 int cmd_show(int argc, char **argv);
 int cmd_frf(int argc, char **argv);
+int cmd_plot(int argc, char **argv);
+int cmd_gallery(int argc, char **argv);
 
 #endif

@@ -24,7 +24,9 @@ static const char *usage_text =
     "  run CASE    time responses (linear, nonlinear or both): summary.json, linear.csv,\n"
     "              nonlinear.csv and a peak table\n"
     "  show CASE   the model: natural periods, damping ratios, S, equivalent ratios, alpha\n"
-    "  frf CASE    frequency-response curves of the equivalent linear system: frf.csv\n"
+    "  frf CASE    frequency-response curves, linear (and --nonlinear): frf.csv\n"
+    "  plot DIR    redraw the pictures of a result folder (PNG and SVG)\n"
+    "  gallery     regenerate the gallery of the model's behaviour into one folder\n"
     "\n"
     "options:\n"
     "  --help      this text (mhf COMMAND --help for a command's options)\n"
@@ -215,5 +217,9 @@ int main(int argc, char **argv) {
     return cmd_show(argc - 1, argv + 1);
   if (strcmp(cmd, "frf") == 0)
     return cmd_frf(argc - 1, argv + 1);
-  return cli_usage_error("unknown command '%s' (run, show, frf; mhf --help)", cmd);
+  if (strcmp(cmd, "plot") == 0)
+    return cmd_plot(argc - 1, argv + 1);
+  if (strcmp(cmd, "gallery") == 0)
+    return cmd_gallery(argc - 1, argv + 1);
+  return cli_usage_error("unknown command '%s' (mhf --help lists them)", cmd);
 }

@@ -9,10 +9,12 @@
 #include "mhf/linear.h"
 #include "mhf/response.h"
 #include "mhf/stepper.h"
+#include "plot.h"
 #include "util.h"
 
 static const char *run_help =
     "usage: mhf run CASE [-o DIR] [--records DIR]... [--method linear|nonlinear|both]\n"
+    "               [--plot [--outputs LIST]]\n"
     "\n"
     "Time responses of the case: the equivalent linear system through the FFT\n"
     "(linear.csv) and the nonlinear time-stepper (nonlinear.csv), with a summary\n"
@@ -21,7 +23,11 @@ static const char *run_help =
     "  -o, --output DIR   output folder (default out/<case file stem>)\n"
     "  --records DIR      a folder to look for records in (repeatable; then MHF_RECORDS,\n"
     "                     colon-separated)\n"
-    "  --method M         linear, nonlinear or both (default both)\n";
+    "  --method M         linear, nonlinear or both (default both)\n"
+    "  --plot             also draw the pictures (PNG and SVG) into DIR: time histories\n"
+    "                     (linear and nonlinear overlaid) and hysteresis loops\n"
+    "  --outputs LIST     the histories to draw (default: top DOF displacement and the\n"
+    "                     first damper's force), e.g. y3,a6,d_s1a,f_s1a\n";
 
 enum { M_LINEAR = 1, M_NONLINEAR = 2, M_BOTH = 3 };
 
@@ -142,7 +148,8 @@ static void print_row(const char *label, const char *unit, double lin, double nl
 int cmd_run(int argc, char **argv) {
   cli_common c;
   memset(&c, 0, sizeof c);
-  int method = M_BOTH;
+  int method = M_BOTH, plot = 0;
+  const char *outputs = NULL;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -160,6 +167,12 @@ int cmd_run(int argc, char **argv) {
     } else if (strncmp(a, "--records=", 10) == 0) {
       if (c.nrecord_dirs < CLI_MAX_DIRS)
         c.record_dirs[c.nrecord_dirs++] = a + 10;
+    } else if (strcmp(a, "--plot") == 0) {
+      plot = 1;
+    } else if (strcmp(a, "--outputs") == 0) {
+      if (++i >= argc)
+        return cli_usage_error("run: --outputs needs a list (y6,f_s1a)");
+      outputs = argv[i];
     } else if (strcmp(a, "--method") == 0 || strncmp(a, "--method=", 9) == 0) {
       const char *v = a[8] == '=' ? a + 9 : (++i < argc ? argv[i] : NULL);
       if (!v)
@@ -241,7 +254,7 @@ int cmd_run(int argc, char **argv) {
                        cs->record ? cs->record->dt : 0.0};
   double dt_out = cs->record ? cs->record->dt : 0.0;
   if (method & M_NONLINEAR || !cs->record) {
-    mhf_stepper_options so = {cs->dt, cs->output_dt};
+    mhf_stepper_options so = {.dt = cs->dt, .output_dt = cs->output_dt};
     st = mhf_stepper_create(m, &so, &err);
     if (!st) {
       code = cli_fail(&err);
@@ -455,6 +468,8 @@ int cmd_run(int argc, char **argv) {
     print_row(label, cs->unit_force, pl.force[j], pn.force[j], hvl, hvn);
   }
   printf("\nwrote %s\n", c.out_dir);
+  if (plot && plot_dir(c.out_dir, outputs))
+    code = 1;
 
 done:
   for (int k = 0; k < 3; k++)

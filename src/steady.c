@@ -134,7 +134,7 @@ int mhf_steady_harmonic(const mhf_model *m, double f_hz, double A, const mhf_ste
     cycles = o.cycles_max;
   /* default step T/2000: five steps per output sample, second-order error
    * ~1e-6 of the amplitude, cheap for the small models FRFs are made of */
-  mhf_stepper_options so = {o.dt > 0 ? o.dt : T / 2000.0, dtr};
+  mhf_stepper_options so = {.dt = o.dt > 0 ? o.dt : T / 2000.0, .output_dt = dtr};
   mhf_stepper *st = mhf_stepper_create(m, &so, err);
   if (!st)
     return err ? err->code : MHF_ENOMEM;
