@@ -56,7 +56,8 @@ add_executable(mhf_cli ${MHF_CLI_SOURCES} ${MHF_PLOT_SOURCES})
 set_target_properties(mhf_cli PROPERTIES OUTPUT_NAME mhf)
 target_include_directories(mhf_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(mhf_cli PRIVATE ${MHF_WARNINGS})
-target_compile_definitions(mhf_cli PRIVATE MHF_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(mhf_cli PRIVATE MHF_VERSION="${PROJECT_VERSION}"
+  MHF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(mhf_cli PRIVATE mhf m)
 if(PLPLOT_FOUND)
   target_link_libraries(mhf_cli PRIVATE PkgConfig::PLPLOT)
@@ -86,4 +87,46 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mhf.pc DESTINATION ${CMAKE_INSTALL_LIB
 if(MHF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# ---- fuzzing (docs/robustness.md) -------------------------------------------
+# libFuzzer targets for the case parser, each record reader and the whole
+# `mhf run` path, built with clang and the sanitizers:
+#   CC=clang cmake -S . -B build-fuzz -DMHF_SANITIZE=ON -DMHF_FUZZ=ON
+# Each target is also a ctest that runs it for MHF_FUZZ_SECONDS on its seed
+# corpus (tests/fuzz/corpus/<target>, regressions included), writing new
+# inputs only into the build folder.
+option(MHF_FUZZ "Build the libFuzzer targets and their ctests (clang, with MHF_SANITIZE)" OFF)
+set(MHF_FUZZ_SECONDS 10 CACHE STRING "Seconds each fuzz ctest runs its target")
+if(MHF_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MHF_FUZZ needs clang (CC=clang cmake -DMHF_FUZZ=ON ...)")
+  endif()
+  if(NOT MHF_SANITIZE)
+    message(FATAL_ERROR "MHF_FUZZ needs MHF_SANITIZE=ON (the fuzzers find bugs through the sanitizers)")
+  endif()
+  target_compile_options(mhf PRIVATE -fsanitize=fuzzer-no-link)
+  enable_testing()
+  set(MHF_FUZZ_TARGETS case run record_auto record_at2 record_single record_two_column record_csv)
+  foreach(t ${MHF_FUZZ_TARGETS})
+    if(t MATCHES "^record_(.*)$")
+      string(TOUPPER "${CMAKE_MATCH_1}" fmt)
+      add_executable(fuzz_${t} ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/fuzz_record.c)
+      target_compile_definitions(fuzz_${t} PRIVATE FUZZ_FORMAT=MHF_RECORD_${fmt})
+    else()
+      add_executable(fuzz_${t} ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/fuzz_${t}.c)
+    endif()
+    target_compile_options(fuzz_${t} PRIVATE ${MHF_WARNINGS} -fsanitize=fuzzer)
+    target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(fuzz_${t} PRIVATE mhf m)
+    set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/corpus/${t})
+    set(work ${CMAKE_CURRENT_BINARY_DIR}/fuzz/${t})
+    add_test(NAME fuzz.${t}
+      COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+        $<TARGET_FILE:fuzz_${t}> -max_total_time=${MHF_FUZZ_SECONDS} -timeout=10
+        -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1
+        -artifact_prefix=${work}/crash- ${work}/corpus ${seeds})
+    set_tests_properties(fuzz.${t} PROPERTIES TIMEOUT 300)
+    file(MAKE_DIRECTORY ${work}/corpus)
+  endforeach()
 endif()

@@ -112,11 +112,27 @@ int cmd_frf(int argc, char **argv) {
   const mhf_model *m = cs->model;
   size_t n = m->n, nd = m->nd;
   mhf_linear *L = mhf_linear_create(m, cs->linearization, &err);
+  mhf_linear *Lm = NULL; /* for the modes when L is missing */
+  mhf_model *mnc = NULL;
   double complex *Y = NULL;
   double *nlamp = NULL;
   mhf__afile f;
   memset(&f, 0, sizeof f);
-  if (!L) {
+  if (!L && err.code == MHF_EUNSUPPORTED && nonlin) {
+    /* coulomb dampers: the nonlinear columns can still be computed; the
+     * linear ones stay empty, and the modes come from the model without them */
+    fprintf(stderr, "mhf: note: the linear columns are left empty: %s\n", err.message);
+    mnc = mhf_model_copy(m, &err);
+    if (mnc)
+      for (size_t j = 0; j < nd; j++)
+        if (mnc->dampers[j].law == MHF_LAW_COULOMB)
+          mnc->dampers[j].law = MHF_LAW_OFF;
+    Lm = mnc ? mhf_linear_create(mnc, cs->linearization, &err) : NULL;
+    if (!Lm) {
+      code = cli_fail(&err);
+      goto done;
+    }
+  } else if (!L) {
     if (err.code == MHF_EUNSUPPORTED) {
       char msg[MHF_ERROR_MESSAGE_MAX];
       snprintf(msg, sizeof msg, "%s", err.message);
@@ -126,8 +142,9 @@ int cmd_frf(int argc, char **argv) {
     goto done;
   }
   double f1 = INFINITY, fn = 0;
+  const mhf_modes *modes = L ? L->modes : Lm->modes;
   for (size_t r = 0; r < n; r++) {
-    double fr = L->modes->omega[r] / (2 * M_PI);
+    double fr = modes->omega[r] / (2 * M_PI);
     if (fr > 0)
       f1 = fmin(f1, fr);
     fn = fmax(fn, fr);
@@ -215,7 +232,7 @@ int cmd_frf(int argc, char **argv) {
   for (size_t k = 0; k < np; k++) {
     double t = np > 1 ? (double)k / (double)(np - 1) : 0.0;
     double fr = logsp ? flo * pow(fhi / flo, t) : flo + (fhi - flo) * t;
-    if (mhf_linear_ground(L, 2 * M_PI * fr, Y, &err)) {
+    if (L && mhf_linear_ground(L, 2 * M_PI * fr, Y, &err)) {
       if (fr == 0) {
         char msg[MHF_ERROR_MESSAGE_MAX];
         snprintf(msg, sizeof msg, "%s", err.message);
@@ -225,13 +242,20 @@ int cmd_frf(int argc, char **argv) {
       goto done;
     }
     fprintf(f.fp, "%.17g", fr);
-    for (size_t i = 0; i < n; i++)
-      fprintf(f.fp, ",%.17g,%.17g", cabs(Y[i]), carg(Y[i]));
+    for (size_t i = 0; i < n; i++) {
+      if (L)
+        fprintf(f.fp, ",%.17g,%.17g", cabs(Y[i]), carg(Y[i]));
+      else
+        fputs(",,", f.fp);
+    }
     for (size_t j = 0; j < nd; j++) {
       double complex d = 0;
       for (size_t i = 0; i < n; i++)
         d += m->dampers[j].L[i] * Y[i];
-      fprintf(f.fp, ",%.17g", cabs(d));
+      if (L)
+        fprintf(f.fp, ",%.17g", cabs(d));
+      else
+        fputc(',', f.fp);
     }
     if (nonlin) {
       mhf_steady_info si = {0, 0, 0};
@@ -259,7 +283,13 @@ int cmd_frf(int argc, char **argv) {
       if (n == 1) {
         double Yex = 0, ph = 0;
         int valid = 0;
-        if (exact && fr > 0 &&
+        /* at W = omega / k, k >= 2, a free oscillation fits exactly into a
+         * half period: the symmetric solution of MODEL.md 4 exists but is
+         * not the one the motion settles on from rest (the stepper finds
+         * another), so no exact point is claimed there */
+        double kk = round(omega / (2 * M_PI * fr));
+        int degenerate = kk >= 2 && fabs(2 * M_PI * fr * kk - omega) < 1e-9 * omega;
+        if (exact && fr > 0 && !degenerate &&
             mhf_sdof_exact_steady(alpha, omega, 2 * M_PI * fr, 1.0, &Yex, &ph, &valid, NULL) ==
                 MHF_OK &&
             valid)
@@ -289,6 +319,8 @@ done:
   free(nlamp);
   free(Y);
   mhf_linear_destroy(L);
+  mhf_linear_destroy(Lm);
+  mhf_model_destroy(mnc);
   mhf_case_destroy(cs);
   free(c.env_dirs);
   return code;
