@@ -629,9 +629,13 @@ static int parse_direction(ctx *c, keyval *kv, mhf_case *cs) {
 }
 
 static int copy_record_error(ctx *c, const mhf_error *e2, loc at) {
-  /* a record's own file:line is the more useful location when it has one */
-  if (e2->file[0])
+  /* a record's own file:line is the more useful location when it has one;
+   * an error about the whole file (empty, no dt) points at the case's key */
+  if (e2->file[0] && e2->line > 0)
     return mhf_error_set(c->err, e2->code, e2->file, e2->line, e2->col, "%s", e2->message);
+  if (e2->file[0])
+    return mhf_error_set(c->err, e2->code, c->file, at.line, at.col, "record %s: %s", e2->file,
+                         e2->message);
   return mhf_error_set(c->err, e2->code, c->file, at.line, at.col, "%s", e2->message);
 }
 
@@ -957,13 +961,198 @@ static struct fy_diag *quiet_diag(void) {
   return d;
 }
 
+/* ---------------------------------------------------------------------- */
+/* checks on the text before a document is built                           */
+
+/* Limits that keep a malformed or hostile file from making the parser
+ * allocate without bound (libfyaml builds every node first, about 300 bytes
+ * each): the largest model (MHF__MAX_DOF) and damper list (100000) fit in a
+ * list; 2^22 numbers hold a full M and K of 1448 DOFs; a case file needs a
+ * depth of 5. Checked by a streaming pass that allocates nothing per node. */
+#define CASE_MAX_DEPTH 32
+#define CASE_MAX_LIST 100000
+#define CASE_MAX_VALUES 4194304
+
+/* UTF-8 text without NUL bytes (libfyaml 0.7.12 loops forever on some
+ * invalid bytes after a '%' directive, so they never reach it). */
+static int check_text(const char *name, const char *t, size_t len, mhf_error *err) {
+  long line = 1, col = 1;
+  /* flow nesting ([ and {), outside quotes and comments: libfyaml's scanner
+   * holds every token of an open flow collection, so a million '[' would
+   * cost gigabytes before the event pass below sees the depth */
+  int flow = 0, comment = 0;
+  char quote = 0, prev = '\n';
+  for (size_t i = 0; i < len;) {
+    unsigned char c = (unsigned char)t[i];
+    if (c == 0)
+      return mhf_error_set(err, MHF_EINPUT, name, line, col,
+                           "the case file contains a NUL byte: not a text file");
+    int blank_before = prev == ' ' || prev == '\t' || prev == '\n' || prev == '\r';
+    if (c == '\n')
+      comment = 0;
+    else if (comment)
+      ;
+    else if (quote) {
+      if (quote == '\'' && c == '\'' && i + 1 < len && t[i + 1] == '\'')
+        i++, col++; /* '' inside single quotes is one quote */
+      else if (c == (unsigned char)quote && !(quote == '"' && prev == '\\'))
+        quote = 0;
+    } else if (c == '#' && blank_before)
+      comment = 1;
+    else if ((c == '"' || c == '\'') &&
+             (blank_before || prev == '[' || prev == '{' || prev == ',' || prev == ':'))
+      quote = (char)c;
+    else if ((c == '[' || c == '{') && ++flow > CASE_MAX_DEPTH)
+      return mhf_error_set(err, MHF_EINPUT, name, line, col,
+                           "the case file nests lists and mappings more than %d deep",
+                           CASE_MAX_DEPTH);
+    else if ((c == ']' || c == '}') && flow > 0)
+      flow--;
+    /* an escaped backslash does not escape the quote after it */
+    prev = quote == '"' && c == '\\' && prev == '\\' ? 'x' : (char)c;
+    size_t k = c < 0x80 ? 1 : c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3
+             : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+    int ok = k > 0 && i + k <= len;
+    for (size_t j = 1; ok && j < k; j++)
+      ok = ((unsigned char)t[i + j] & 0xC0) == 0x80;
+    if (ok && k >= 3) {
+      unsigned char d = (unsigned char)t[i + 1];
+      ok = !((c == 0xE0 && d < 0xA0) || (c == 0xED && d >= 0xA0) || (c == 0xF0 && d < 0x90) ||
+             (c == 0xF4 && d >= 0x90));
+    }
+    if (!ok)
+      return mhf_error_set(err, MHF_EINPUT, name, line, col,
+                           "the case file is not UTF-8 text (byte 0x%02x)", c);
+    if (c == '\n')
+      line++, col = 1;
+    else
+      col++;
+    i += k;
+  }
+  return MHF_OK;
+}
+
+typedef struct scan_level {
+  int seq;      /* a sequence (else a mapping) */
+  int want_key; /* mapping: the next node is a key */
+  size_t count; /* sequence: items so far */
+  long line, col; /* where it starts */
+  char key[40]; /* mapping: the key whose value is being read */
+} scan_level;
+
+/* "structure.mass", "dampers[2].L": where level `upto` sits */
+static void scan_path(const scan_level *lv, int upto, char *buf, size_t len) {
+  size_t n = 0;
+  buf[0] = '\0';
+  for (int d = 0; d < upto && d < 8 && n + 1 < len; d++) {
+    int m = lv[d].seq ? snprintf(buf + n, len - n, "[%zu]", lv[d].count)
+                      : snprintf(buf + n, len - n, "%s%s", n ? "." : "", lv[d].key);
+    if (m < 0)
+      break;
+    n = n + (size_t)m < len ? n + (size_t)m : len - 1;
+  }
+  if (!buf[0])
+    snprintf(buf, len, "the case file");
+}
+
+/* A streaming pass over the events: depth, list lengths, the number of
+ * values, aliases and extra documents. A syntax error stops the pass
+ * silently: building the document reports it with its message. */
+static int prescan(const char *name, const char *text, size_t len, mhf_error *err) {
+  struct fy_diag *diag = quiet_diag();
+  if (!diag)
+    return mhf_error_set(err, MHF_ENOMEM, name, 0, 0, "out of memory");
+  struct fy_parse_cfg cfg = {.search_path = NULL,
+                             .flags = FYPCF_QUIET | FYPCF_DEFAULT_VERSION_1_2,
+                             .userdata = NULL,
+                             .diag = diag};
+  struct fy_parser *fyp = fy_parser_create(&cfg);
+  if (!fyp) {
+    fy_diag_destroy(diag);
+    return mhf_error_set(err, MHF_ENOMEM, name, 0, 0, "out of memory");
+  }
+  int rc = MHF_OK;
+  if (fy_parser_set_string(fyp, text, len) != 0)
+    rc = mhf_error_set(err, MHF_ENOMEM, name, 0, 0, "out of memory");
+  scan_level lv[CASE_MAX_DEPTH + 1];
+  int depth = 0;
+  size_t values = 0, docs = 0;
+  char path[256];
+  struct fy_event *ev;
+  while (rc == MHF_OK && (ev = fy_parser_parse(fyp)) != NULL) {
+    const struct fy_mark *mk = fy_event_start_mark(ev);
+    long line = mk ? mk->line + 1 : 1, col = mk ? mk->column + 1 : 1;
+    enum fy_event_type t = ev->type;
+    int node = t == FYET_SCALAR || t == FYET_ALIAS || t == FYET_SEQUENCE_START ||
+               t == FYET_MAPPING_START;
+    if (t == FYET_DOCUMENT_START && ++docs > 1)
+      rc = mhf_error_set(err, MHF_EINPUT, name, line, col,
+                         "the case file holds more than one YAML document (a second one starts "
+                         "here)");
+    if (rc == MHF_OK && node && depth > 0) {
+      scan_level *p = &lv[depth - 1];
+      if (p->seq && ++p->count > CASE_MAX_LIST) {
+        scan_path(lv, depth - 1, path, sizeof path);
+        rc = mhf_error_set(err, MHF_EINPUT, name, p->line, p->col,
+                           "%s is a list of more than %d entries (at most %d are supported)",
+                           path, CASE_MAX_LIST, CASE_MAX_LIST);
+      } else if (!p->seq && p->want_key) {
+        size_t kl = 0;
+        const char *ks = t == FYET_SCALAR ? fy_token_get_text(ev->scalar.value, &kl) : NULL;
+        if (!ks)
+          ks = "?", kl = 1;
+        if (kl >= sizeof p->key)
+          kl = sizeof p->key - 1;
+        memcpy(p->key, ks, kl);
+        p->key[kl] = '\0';
+      }
+    }
+    if (rc == MHF_OK && t == FYET_ALIAS)
+      rc = mhf_error_set(err, MHF_EINPUT, name, line, col,
+                         "YAML aliases (*name) are not supported in case files: write the value "
+                         "out");
+    if (rc == MHF_OK && t == FYET_SCALAR && ++values > CASE_MAX_VALUES)
+      rc = mhf_error_set(err, MHF_EINPUT, name, line, col,
+                         "the case file holds more than %d values (at most %d are supported)",
+                         CASE_MAX_VALUES, CASE_MAX_VALUES);
+    if (rc == MHF_OK && (t == FYET_SEQUENCE_START || t == FYET_MAPPING_START)) {
+      if (depth >= CASE_MAX_DEPTH) {
+        scan_path(lv, depth, path, sizeof path);
+        rc = mhf_error_set(err, MHF_EINPUT, name, line, col,
+                           "the case file nests lists and mappings more than %d deep (at %s)",
+                           CASE_MAX_DEPTH, path);
+      } else {
+        scan_level *l = &lv[depth++];
+        memset(l, 0, sizeof *l);
+        l->seq = t == FYET_SEQUENCE_START;
+        l->want_key = !l->seq;
+        l->line = line;
+        l->col = col;
+      }
+    }
+    if (rc == MHF_OK && (t == FYET_SEQUENCE_END || t == FYET_MAPPING_END) && depth > 0)
+      depth--;
+    /* a node at the parent level is complete: a mapping alternates key, value */
+    if (rc == MHF_OK && depth > 0 &&
+        (t == FYET_SCALAR || t == FYET_ALIAS || t == FYET_SEQUENCE_END || t == FYET_MAPPING_END) &&
+        !lv[depth - 1].seq)
+      lv[depth - 1].want_key = !lv[depth - 1].want_key;
+    fy_parser_event_free(fyp, ev);
+  }
+  fy_parser_destroy(fyp);
+  fy_diag_destroy(diag);
+  return rc;
+}
+
 int mhf_case_parse(const char *name, const char *dir, const char *text, size_t len,
                    const mhf_case_options *opt, mhf_case **out, mhf_error *err) {
   *out = NULL;
   mhf_error_clear(err);
-  for (size_t i = 0; i < len; i++)
-    if (text[i] == '\0')
-      return mhf_error_set(err, MHF_EINPUT, name, 1, 1, "the case file contains a NUL byte: not a text file");
+  int rc = check_text(name, text, len, err);
+  if (rc == MHF_OK)
+    rc = prescan(name, text, len, err);
+  if (rc != MHF_OK)
+    return rc;
   struct fy_diag *diag = quiet_diag();
   if (!diag)
     return mhf_error_set(err, MHF_ENOMEM, name, 0, 0, "out of memory");
@@ -972,7 +1161,7 @@ int mhf_case_parse(const char *name, const char *dir, const char *text, size_t l
                              .userdata = NULL,
                              .diag = diag};
   struct fy_document *doc = fy_document_build_from_string(&cfg, text, len);
-  int rc = from_document(name, dir, doc, diag, opt, out, err);
+  rc = from_document(name, dir, doc, diag, opt, out, err);
   fy_document_destroy(doc);
   fy_diag_destroy(diag);
   return rc;

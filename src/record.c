@@ -16,6 +16,7 @@
 
 #include <errno.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <locale.h>
 #include <math.h>
 #include <stdio.h>
@@ -27,6 +28,8 @@
 #define RD_AT2_HEADER_LINES 8
 /* A token longer than this is refused (no real record needs it). */
 #define RD_TOKEN_MAX 96
+/* Largest record file read (1e8 values of 20 characters). */
+#define RD_FILE_MAX ((size_t)1 << 31)
 /* Upper bound on the numbers held while parsing (all columns of a table). */
 #define RD_VALUES_MAX ((size_t)MHF_RECORD_NPTS_MAX * 8)
 
@@ -989,6 +992,13 @@ int mhf_record_read(const char *path, const mhf_record_options *opt, mhf_record 
   struct stat st;
   if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
     return mhf_error_set(err, MHF_EIO, path, 0, 0, "is a folder, not a record file");
+  /* a device or a pipe could be read forever (/dev/zero): regular files only,
+   * and of a size a record can have */
+  if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+    return mhf_error_set(err, MHF_EIO, path, 0, 0, "is not a regular file (a device or a pipe?)");
+  if (stat(path, &st) == 0 && (uintmax_t)st.st_size > RD_FILE_MAX)
+    return mhf_error_set(err, MHF_EINPUT, path, 0, 0,
+                         "the file is larger than %zu bytes: not a record", (size_t)RD_FILE_MAX);
   FILE *f = fopen(path, "rb");
   if (!f)
     return mhf_error_set(err, MHF_EIO, path, 0, 0, "cannot open: %s", strerror(errno));
@@ -1000,7 +1010,14 @@ int mhf_record_read(const char *path, const mhf_record_options *opt, mhf_record 
   }
   for (;;) {
     if (len == cap) {
-      char *nb = cap <= ((size_t)-1) / 2 ? realloc(buf, cap * 2) : NULL;
+      if (cap >= RD_FILE_MAX) { /* it grew while being read */
+        free(buf);
+        fclose(f);
+        return mhf_error_set(err, MHF_EINPUT, path, 0, 0,
+                             "the file is larger than %zu bytes: not a record",
+                             (size_t)RD_FILE_MAX);
+      }
+      char *nb = realloc(buf, cap * 2);
       if (!nb) {
         free(buf);
         fclose(f);
@@ -1103,7 +1120,10 @@ int mhf_record_resolve(const char *name, const char *base_dir, const char *const
                              len);
       return MHF_OK;
     }
-    int m = snprintf(tried + nt, sizeof tried - nt, "%s%s", nt ? ", " : "", cand);
+    struct stat cst;
+    int dir_there = stat(cand, &cst) == 0 && S_ISDIR(cst.st_mode);
+    int m = snprintf(tried + nt, sizeof tried - nt, "%s%s%s", nt ? ", " : "", cand,
+                     dir_there ? " (a folder)" : "");
     if (m > 0)
       nt = nt + (size_t)m < sizeof tried ? nt + (size_t)m : sizeof tried - 1;
   }
