@@ -2,13 +2,16 @@
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli.h"
+#include "util.h"
 
 #ifndef MHF_VERSION
 #define MHF_VERSION "unknown"
@@ -197,7 +200,34 @@ int cli_write_history_csv(FILE *fp, const mhf_history *h, const mhf_case *cs) {
   return ferror(fp) ? -1 : 0;
 }
 
+/* SIGINT, SIGTERM, SIGHUP: remove the temporary output files (outputs are
+ * renamed into place only when complete, so nothing partial remains) and
+ * exit 128 + the signal (130 for Ctrl-C). Async-signal-safe calls only. */
+static void on_signal(int sig) {
+  mhf__atomic_remove_all();
+  static const char msg[] = "\nmhf: interrupted\n";
+  ssize_t w = write(STDERR_FILENO, msg, sizeof msg - 1);
+  (void)w;
+  _exit(128 + sig);
+}
+
+/* A signal ignored on entry (a background job of a shell, nohup) stays
+ * ignored, as the shell meant. */
+static void catch_signals(void) {
+  static const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+  for (size_t k = 0; k < sizeof sigs / sizeof sigs[0]; k++) {
+    struct sigaction old, sa;
+    if (sigaction(sigs[k], NULL, &old) != 0 || old.sa_handler == SIG_IGN)
+      continue;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(sigs[k], &sa, NULL);
+  }
+}
+
 int main(int argc, char **argv) {
+  catch_signals();
   if (argc < 2) {
     fputs(usage_text, stderr);
     return 2;

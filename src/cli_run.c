@@ -1,6 +1,7 @@
 /* cli_run.c - `mhf run`: linear (FFT, E10) and nonlinear (stepper) time
  * responses, their comparison, summary.json, linear.csv, nonlinear.csv. */
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -145,6 +146,45 @@ static void print_row(const char *label, const char *unit, double lin, double nl
   printf("\n");
 }
 
+/* An input error the library could not place (it names no file) is put at
+ * the case line it comes from, so that every input error has FILE:LINE:COL. */
+static int fail_at(mhf_error *err, const mhf_case *cs, long line) {
+  if (!err->file[0] && (err->code == MHF_EINPUT || err->code == MHF_EUNSUPPORTED)) {
+    char msg[MHF_ERROR_MESSAGE_MAX];
+    snprintf(msg, sizeof msg, "%s", err->message);
+    mhf_error_set(err, err->code, cs->path, line > 0 ? line : 1, 1, "%s", msg);
+  }
+  return cli_fail(err);
+}
+
+/* Every number written must be finite: a result that overflowed (a record
+ * scaled by 1e300, say) is an error naming the first bad value, not NaN or
+ * null in the outputs. MHF_OK or MHF_ENUMERIC (exit 1). */
+static int check_finite(const mhf_history *h, const char *which, const mhf_case *cs,
+                        mhf_error *err) {
+  size_t n = h->n, nd = h->nd;
+  for (size_t k = 0; k < h->nt; k++)
+    for (size_t c = 0; c < 2 * n + 2 * nd; c++) {
+      double v = c < n ? h->y[k * n + c]
+               : c < 2 * n ? h->a[k * n + c - n]
+               : c < 2 * n + nd ? h->d[k * nd + c - 2 * n]
+                                : h->f[k * nd + c - 2 * n - nd];
+      if (isfinite(v))
+        continue;
+      char name[MHF_NAME_MAX + 8];
+      if (c < 2 * n)
+        snprintf(name, sizeof name, "%c%zu", c < n ? 'y' : 'a', c % n + 1);
+      else
+        snprintf(name, sizeof name, "%c_%s", c < 2 * n + nd ? 'd' : 'f',
+                 cs->model->dampers[(c - 2 * n) % nd].name);
+      return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                           "the %s response overflowed: %s is %g at t = %.6g %s (the excitation "
+                           "or the initial state is too large for double precision)",
+                           which, name, v, (double)k * h->dt, cs->unit_time);
+    }
+  return MHF_OK;
+}
+
 int cmd_run(int argc, char **argv) {
   cli_common c;
   memset(&c, 0, sizeof c);
@@ -245,7 +285,7 @@ int cmd_run(int argc, char **argv) {
       m_nocoul->dampers[j].law = MHF_LAW_OFF;
   lin_dur = mhf_linear_create(m_nocoul, cs->linearization, &err);
   if (!lin_dur) {
-    code = cli_fail(&err);
+    code = fail_at(&err, cs, cs->line_dampers);
     goto done;
   }
   double duration = cs->duration > 0 ? cs->duration : mhf_default_duration(lin_dur, cs->record);
@@ -257,7 +297,7 @@ int cmd_run(int argc, char **argv) {
     mhf_stepper_options so = {.dt = cs->dt, .output_dt = cs->output_dt};
     st = mhf_stepper_create(m, &so, &err);
     if (!st) {
-      code = cli_fail(&err);
+      code = fail_at(&err, cs, cs->line_dampers);
       goto done;
     }
     if (!cs->record)
@@ -290,6 +330,13 @@ int cmd_run(int argc, char **argv) {
           snprintf(msg, sizeof msg, "%s", err.message);
           mhf_error_set(&err, MHF_EINPUT, cs->path, cs->line_stiffness, 1, "%s", msg);
         }
+        code = fail_at(&err, cs, cs->line_analysis);
+        goto done;
+      }
+      if (check_finite(hl, "linear", cs, &err) ||
+          (!isfinite(rinfo.padding_energy_fraction) &&
+           mhf_error_set(&err, MHF_ENUMERIC, NULL, 0, 0,
+                         "the linear response overflowed: its energy is not finite"))) {
         code = cli_fail(&err);
         goto done;
       }
@@ -302,6 +349,22 @@ int cmd_run(int argc, char **argv) {
     int rc = mhf_stepper_run(st, &ex, cs->has_initial ? cs->y0 : NULL,
                              cs->has_initial ? cs->v0 : NULL, duration, &hn, &stats, &err);
     if (rc) {
+      code = fail_at(&err, cs, cs->line_analysis);
+      goto done;
+    }
+    double en[] = {stats.energy_input,    stats.energy_kinetic, stats.energy_strain,
+                   stats.energy_inherent, stats.energy_dampers, stats.energy_balance_error};
+    static const char *const en_name[] = {"input energy",     "kinetic energy",
+                                          "strain energy",    "energy dissipated by C",
+                                          "energy dissipated by the dampers",
+                                          "energy balance error"};
+    size_t bad_en = 0;
+    while (bad_en < 6 && isfinite(en[bad_en]))
+      bad_en++;
+    if (check_finite(hn, "nonlinear", cs, &err) ||
+        (bad_en < 6 && mhf_error_set(&err, MHF_ENUMERIC, NULL, 0, 0,
+                                     "the nonlinear response overflowed: the %s is %g",
+                                     en_name[bad_en], en[bad_en]))) {
       code = cli_fail(&err);
       goto done;
     }
@@ -427,11 +490,19 @@ int cmd_run(int argc, char **argv) {
     cli_json_str(js, warn.text[k]);
   }
   fputs("]\n}\n", js);
-  for (int k = 0; k < 3; k++)
-    if (files[k].fp && mhf__atomic_commit(&files[k], &err)) {
+  /* the renames as one step: a signal waits until the set is complete */
+  sigset_t block, old_mask;
+  sigemptyset(&block);
+  sigaddset(&block, SIGINT);
+  sigaddset(&block, SIGTERM);
+  sigaddset(&block, SIGHUP);
+  sigprocmask(SIG_BLOCK, &block, &old_mask);
+  for (int k = 0; k < 3 && !code; k++)
+    if (files[k].fp && mhf__atomic_commit(&files[k], &err))
       code = cli_fail(&err);
-      goto done;
-    }
+  sigprocmask(SIG_SETMASK, &old_mask, NULL);
+  if (code)
+    goto done;
 
   /* ---- the table ---- */
   for (size_t k = 0; k < warn.n; k++)

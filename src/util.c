@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <locale.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -166,13 +167,47 @@ void mhf__dirname(const char *path, char *out, size_t len) {
   out[l] = '\0';
 }
 
+/* Temporary files open now, for mhf__atomic_remove_all. Lock-free atomic
+ * pointers, the only objects besides volatile sig_atomic_t that a signal
+ * handler may read; a slot is claimed before the file exists and released
+ * after it is gone, so the handler never misses one. */
+#define AFILE_SLOTS 16
+static _Atomic(mhf__afile *) afile_open[AFILE_SLOTS];
+
+static void afile_track(mhf__afile *f) {
+  for (size_t k = 0; k < AFILE_SLOTS; k++) {
+    mhf__afile *none = NULL;
+    if (atomic_compare_exchange_strong(&afile_open[k], &none, f))
+      return;
+  }
+}
+
+static void afile_untrack(mhf__afile *f) {
+  for (size_t k = 0; k < AFILE_SLOTS; k++) {
+    mhf__afile *mine = f;
+    atomic_compare_exchange_strong(&afile_open[k], &mine, NULL);
+  }
+}
+
+void mhf__atomic_remove_all(void) {
+  for (size_t k = 0; k < AFILE_SLOTS; k++) {
+    mhf__afile *f = atomic_load(&afile_open[k]);
+    if (f)
+      unlink(f->tmp);
+  }
+}
+
 int mhf__atomic_open(mhf__afile *f, const char *path, mhf_error *err) {
   f->fp = NULL;
   snprintf(f->path, sizeof f->path, "%s", path);
   snprintf(f->tmp, sizeof f->tmp, "%s.tmp.%ld", path, (long)getpid());
+  afile_track(f);
   f->fp = fopen(f->tmp, "w");
-  if (!f->fp)
-    return mhf_error_set(err, MHF_EIO, path, 0, 0, "cannot write: %s", strerror(errno));
+  if (!f->fp) {
+    int e = errno;
+    afile_untrack(f);
+    return mhf_error_set(err, MHF_EIO, path, 0, 0, "cannot write: %s", strerror(e));
+  }
   return MHF_OK;
 }
 
@@ -185,14 +220,17 @@ int mhf__atomic_commit(mhf__afile *f, mhf_error *err) {
   f->fp = NULL;
   if (bad) {
     remove(f->tmp);
+    afile_untrack(f);
     return mhf_error_set(err, MHF_EIO, f->path, 0, 0, "write failed (disk full?)");
   }
   if (rename(f->tmp, f->path) != 0) {
     int e = errno;
     remove(f->tmp);
+    afile_untrack(f);
     return mhf_error_set(err, MHF_EIO, f->path, 0, 0, "cannot rename into place: %s",
                          strerror(e));
   }
+  afile_untrack(f);
   return MHF_OK;
 }
 
@@ -202,4 +240,5 @@ void mhf__atomic_abort(mhf__afile *f) {
     f->fp = NULL;
     remove(f->tmp);
   }
+  afile_untrack(f);
 }

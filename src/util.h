@@ -36,4 +36,11 @@ int mhf__atomic_open(mhf__afile *f, const char *path, mhf_error *err);
 int mhf__atomic_commit(mhf__afile *f, mhf_error *err);
 void mhf__atomic_abort(mhf__afile *f);
 
+/* Remove the temporary file of every mhf__afile open now (at most 16 are
+ * tracked; open registers, commit and abort release). Async-signal-safe
+ * (only unlink), for the CLI's SIGINT/SIGTERM handler: an interrupted run
+ * leaves no partial file. The one piece of process-wide state in the
+ * library, and only the CLI uses it. */
+void mhf__atomic_remove_all(void);
+
 #endif
