@@ -784,9 +784,9 @@ static int parse_initial(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
 }
 
 static int parse_analysis(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
-  static const char *const keys[] = {"duration", "linearization", "pad", "dt", "output_dt",
-                                     "solver", NULL};
-  keyval kv[6];
+  static const char *const keys[] = {"duration", "linearization", "pad",    "dt", "output_dt",
+                                     "solver",   "coulomb",       "causal", NULL};
+  keyval kv[8];
   int rc = mapping(c, n, at, "analysis", keys, kv);
   if (rc)
     return rc;
@@ -801,10 +801,12 @@ static int parse_analysis(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
       cs->linearization = MHF_LINEARIZATION_HYSTERETIC;
     else if (strcmp(s, "viscous") == 0)
       cs->linearization = MHF_LINEARIZATION_VISCOUS;
+    else if (strcmp(s, "causal") == 0)
+      cs->linearization = MHF_LINEARIZATION_CAUSAL;
     else {
-      static const char *const ls[] = {"hysteretic", "viscous"};
-      const char *best = mhf__closest(s, ls, 2);
-      return FAIL(c, node_loc(kv[1].val, at), "unknown linearization '%s'%s%s%s (hysteretic or viscous)", s,
+      static const char *const ls[] = {"hysteretic", "viscous", "causal"};
+      const char *best = mhf__closest(s, ls, 3);
+      return FAIL(c, node_loc(kv[1].val, at), "unknown linearization '%s'%s%s%s (hysteretic, viscous or causal)", s,
                   best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
     }
   }
@@ -836,6 +838,41 @@ static int parse_analysis(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
                   best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
     }
     cs->solver = (mhf_solver)k;
+  }
+  if (kv[6].val) {
+    /* the amplitude iteration of amplitude-dependent dampers (mhf/linear_iter.h) */
+    static const char *const ck[] = {"amplitude_ratio", "tol", "max_iter", "relax", NULL};
+    keyval cv[4];
+    if ((rc = mapping(c, kv[6].val, kv[6].at, "analysis.coulomb", ck, cv)))
+      return rc;
+    if (cv[0].val && (rc = get_positive(c, cv[0].val, cv[0].at, "analysis.coulomb.amplitude_ratio",
+                                        &cs->coulomb_amplitude_ratio)))
+      return rc;
+    if (cv[1].val &&
+        (rc = get_positive(c, cv[1].val, cv[1].at, "analysis.coulomb.tol", &cs->coulomb_tol)))
+      return rc;
+    if (cv[2].val && (rc = get_integer(c, cv[2].val, cv[2].at, "analysis.coulomb.max_iter", 1,
+                                       100000, &cs->coulomb_max_iter)))
+      return rc;
+    if (cv[3].val &&
+        (rc = get_positive(c, cv[3].val, cv[3].at, "analysis.coulomb.relax", &cs->coulomb_relax)))
+      return rc;
+    if (cv[3].val && cs->coulomb_relax > 1)
+      return FAIL(c, node_loc(cv[3].val, cv[3].at),
+                  "analysis.coulomb.relax must be in (0, 1], not %.17g", cs->coulomb_relax);
+  }
+  if (kv[7].val) {
+    /* the causal linearization (mhf/linear.h) */
+    static const char *const ck[] = {"reference_hz", "cutoff_ratio", NULL};
+    keyval cv[2];
+    if ((rc = mapping(c, kv[7].val, kv[7].at, "analysis.causal", ck, cv)))
+      return rc;
+    if (cv[0].val && (rc = get_positive(c, cv[0].val, cv[0].at, "analysis.causal.reference_hz",
+                                        &cs->causal_reference_hz)))
+      return rc;
+    if (cv[1].val && (rc = get_positive(c, cv[1].val, cv[1].at, "analysis.causal.cutoff_ratio",
+                                        &cs->causal_cutoff_ratio)))
+      return rc;
   }
   return MHF_OK;
 }

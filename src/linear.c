@@ -1,4 +1,7 @@
-/* linear.c - the equivalent linear system (MODEL.md 3, E8-E10; see mhf/linear.h). */
+/* linear.c - the equivalent linear system (MODEL.md 3, E8-E10; see
+ * mhf/linear.h): per-damper describing functions (mhf/describe.h) folded
+ * into K, S and C, and the hysteretic, viscous and causal (Biot) forms of
+ * E10. */
 #include "mhf/linear.h"
 
 #include <math.h>
@@ -8,10 +11,13 @@
 #include <string.h>
 
 #include "la.h"
+#include "mhf/describe.h"
 
 typedef struct impl {
   mhf__zsym zs;
   double complex *rhs; /* n: -M r */
+  mhf_linear_options opt;
+  double f_ref; /* Hz: the structure's fundamental, for rate-dependent describing functions */
 } impl;
 
 void mhf_warnings_add(mhf_warnings *w, const char *fmt, ...) {
@@ -55,16 +61,75 @@ void mhf_linear_S(const mhf_model *m, double *out) {
     add_outer(out, m->n, mhf_damper_s(&m->dampers[k]), m->dampers[k].L);
 }
 
+/* ---------------------------------------------------------------------- */
+/* per-damper equivalents                                                  */
+
+/* Reid with a lag has a rate-dependent describing function; it (and Reid
+ * behind a brace) is evaluated numerically at the reference frequency. */
+static int damper_equivalent(const mhf_damper *d, double A, double f_ref, double complex *k,
+                             mhf_error *err) {
+  if (mhf_describe_flags(d) & MHF_DESCRIBE_CLOSED)
+    return mhf_describe_closed(d, f_ref > 0 ? f_ref : 1.0, A, k, err);
+  return mhf_describe(d, f_ref > 0 ? f_ref : 1.0, A, k, err);
+}
+
+/* stiffness the structure offers along L: L K L^T / |L|^4 */
+static double along_stiffness(const mhf_model *m, const double *Lk) {
+  size_t n = m->n;
+  double l2 = 0;
+  for (size_t i = 0; i < n; i++)
+    l2 += Lk[i] * Lk[i];
+  double q = mhf_quad(m->K, Lk, Lk, n);
+  return l2 > 0 && q > 0 ? q / (l2 * l2) : 0.0;
+}
+
+static double fundamental_hz(const mhf_modes *modes) {
+  for (size_t r = 0; r < modes->n; r++)
+    if (modes->omega[r] > 0)
+      return modes->omega[r] / (2 * M_PI);
+  return 1.0;
+}
+
 mhf_linear *mhf_linear_create(const mhf_model *m, mhf_linearization kind, mhf_error *err) {
+  mhf_linear_options o;
+  memset(&o, 0, sizeof o);
+  o.kind = kind;
+  return mhf_linear_create_ex(m, &o, err);
+}
+
+void mhf_linear_options_from_case(const mhf_case *cs, mhf_linear_options *opt) {
+  memset(opt, 0, sizeof *opt);
+  opt->kind = cs->linearization;
+  opt->amplitude_dependent = 1;
+  opt->causal_reference_hz = cs->causal_reference_hz;
+  opt->causal_cutoff_ratio = cs->causal_cutoff_ratio;
+}
+
+mhf_linear *mhf_linear_create_ex(const mhf_model *m, const mhf_linear_options *opt,
+                                 mhf_error *err) {
+  mhf_linear_options o;
+  memset(&o, 0, sizeof o);
+  if (opt)
+    o = *opt;
   size_t n = m->n, nd = m->nd;
-  for (size_t k = 0; k < nd; k++)
-    if (m->dampers[k].law == MHF_LAW_COULOMB) {
+  for (size_t k = 0; k < nd; k++) {
+    const mhf_damper *d = &m->dampers[k];
+    if (d->law == MHF_LAW_COULOMB && !o.amplitude_dependent) {
       mhf_error_set(err, MHF_EUNSUPPORTED, NULL, 0, 0,
                     "damper %s is a coulomb (passive friction) damper: its equivalent depends on "
-                    "the amplitude and is not linearized yet; use --method nonlinear",
-                    m->dampers[k].name);
+                    "the amplitude and is not linearized by this plan (mhf_linear_create_ex with "
+                    "amplitude_dependent and mhf_linear_iterate do); use --method nonlinear",
+                    d->name);
       return NULL;
     }
+    if (d->law == MHF_LAW_VISCOUS && d->brace_stiffness > 0) {
+      mhf_error_set(err, MHF_EUNSUPPORTED, NULL, 0, 0,
+                    "damper %s: a viscous damper with a flexible connector (a Maxwell element) "
+                    "is not supported",
+                    d->name);
+      return NULL;
+    }
+  }
   mhf_linear *L = calloc(1, sizeof *L);
   impl *im = calloc(1, sizeof *im);
   if (!L || !im) {
@@ -76,7 +141,8 @@ mhf_linear *mhf_linear_create(const mhf_model *m, mhf_linearization kind, mhf_er
   L->model = m;
   L->n = n;
   L->nd = nd;
-  L->kind = kind;
+  L->kind = o.kind;
+  im->opt = o;
   L->K = calloc(n * n, sizeof(double));
   L->S = calloc(n * n, sizeof(double));
   L->S_full = calloc(n * n, sizeof(double));
@@ -84,34 +150,17 @@ mhf_linear *mhf_linear_create(const mhf_model *m, mhf_linearization kind, mhf_er
   L->s_damper = calloc(nd ? nd : 1, sizeof(double));
   L->c_damper = calloc(nd ? nd : 1, sizeof(double));
   L->k_damper = calloc(nd ? nd : 1, sizeof(double));
+  L->amplitude = calloc(nd ? nd : 1, sizeof(double));
+  L->amplitude_dependent = calloc(nd ? nd : 1, sizeof(int));
+  L->locked = calloc(nd ? nd : 1, sizeof(int));
   L->zeta_inherent = calloc(n, sizeof(double));
   L->zeta_equivalent = calloc(n, sizeof(double));
   L->alpha_modal = calloc(n, sizeof(double));
   im->rhs = malloc(n * sizeof(double complex));
-  if (!L->K || !L->k_damper || !L->S || !L->S_full || !L->C || !L->s_damper || !L->c_damper || !L->zeta_inherent ||
-      !L->zeta_equivalent || !L->alpha_modal || !im->rhs || mhf__zsym_init(&im->zs, n) != 0)
+  if (!L->K || !L->k_damper || !L->S || !L->S_full || !L->C || !L->s_damper || !L->c_damper ||
+      !L->amplitude || !L->amplitude_dependent || !L->locked || !L->zeta_inherent || !L->zeta_equivalent ||
+      !L->alpha_modal || !im->rhs || mhf__zsym_init(&im->zs, n) != 0)
     goto nomem_destroy;
-  for (size_t k = 0; k < nd; k++) {
-    const mhf_damper *d = &m->dampers[k];
-    L->s_damper[k] = mhf_damper_s(d);
-    if (d->law == MHF_LAW_VISCOUS)
-      L->c_damper[k] = d->gain * d->count;
-    if ((d->law == MHF_LAW_MHF || d->law == MHF_LAW_REID) && d->brace_stiffness > 0)
-      mhf_warnings_add(&L->warnings,
-                       "damper %s: brace_stiffness is not part of the linearization yet; the "
-                       "linear estimate uses a rigid connector",
-                       d->name);
-    if ((d->law == MHF_LAW_MHF || d->law == MHF_LAW_REID) && d->tau > 0)
-      mhf_warnings_add(&L->warnings,
-                       "damper %s: the actuator lag tau is not part of the linearization (it has "
-                       "no effect in steady harmonic motion, only in transients)",
-                       d->name);
-    if (d->n_min > 0 && d->law != MHF_LAW_OFF && d->law != MHF_LAW_VISCOUS)
-      mhf_warnings_add(&L->warnings,
-                       "damper %s: n_min is not part of the linearization; the linear estimate "
-                       "ignores the floor of the contact force",
-                       d->name);
-  }
   {
     mhf_error e2;
     L->modes = mhf_modes_create(m->K, m->M, n, &e2);
@@ -120,6 +169,51 @@ mhf_linear *mhf_linear_create(const mhf_model *m, mhf_linearization kind, mhf_er
       mhf_error_set(err, e2.code, NULL, 0, 0, "%s", e2.message);
       return NULL;
     }
+  }
+  im->f_ref = fundamental_hz(L->modes);
+  for (size_t k = 0; k < nd; k++) {
+    const mhf_damper *d = &m->dampers[k];
+    if (d->law == MHF_LAW_VISCOUS) {
+      L->c_damper[k] = d->gain * d->count;
+      continue;
+    }
+    if (d->law == MHF_LAW_OFF)
+      continue;
+    int fl = mhf_describe_flags(d);
+    mhf_damper dd = *d;
+    if (fl & MHF_DESCRIBE_AMPLITUDE) {
+      if (o.amplitude_dependent) {
+        L->amplitude_dependent[k] = 1;
+        L->n_amplitude++;
+        continue; /* zero until an amplitude is set */
+      }
+      dd.n_min = 0; /* only n_min makes MHF or Reid amplitude dependent */
+      mhf_warnings_add(&L->warnings,
+                       "damper %s: n_min is not part of this linearization (it makes the "
+                       "equivalent amplitude dependent); the linear estimate ignores the floor of "
+                       "the contact force",
+                       d->name);
+    }
+    if (d->law == MHF_LAW_MHF && d->tau > 0)
+      mhf_warnings_add(&L->warnings,
+                       "damper %s: the actuator lag tau does not change the steady-state "
+                       "describing function, so the linearization is blind to it: the transients "
+                       "it causes are not represented (docs/linearization.md)",
+                       d->name);
+    if (fl & MHF_DESCRIBE_RATE)
+      mhf_warnings_add(&L->warnings,
+                       "damper %s: a Reid damper with a lag has a rate-dependent describing "
+                       "function; it is evaluated at the fundamental frequency %.6g Hz",
+                       d->name, im->f_ref);
+    double complex kk;
+    mhf_error e2;
+    if (damper_equivalent(&dd, 1.0, im->f_ref, &kk, &e2) != MHF_OK) {
+      mhf_linear_destroy(L);
+      mhf_error_set(err, e2.code, NULL, 0, 0, "%s", e2.message);
+      return NULL;
+    }
+    L->k_damper[k] = creal(kk);
+    L->s_damper[k] = cimag(kk);
   }
   if (mhf_linear_assemble(L, err) != MHF_OK) {
     mhf_linear_destroy(L);
@@ -141,41 +235,161 @@ nomem:
   return NULL;
 }
 
+int mhf_linear_set_amplitudes(mhf_linear *L, const double *amplitude, mhf_error *err) {
+  impl *im = L->impl;
+  const mhf_model *m = L->model;
+  for (size_t k = 0; k < L->nd; k++) {
+    if (!L->amplitude_dependent[k])
+      continue;
+    const mhf_damper *d = &m->dampers[k];
+    double A = amplitude[k];
+    if (!isfinite(A))
+      return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                           "damper %s: the amplitude is not a finite number", d->name);
+    double complex kk;
+    int rc = damper_equivalent(d, A > 1e-250 ? A : 1e-250, im->f_ref, &kk, err);
+    if (rc)
+      return rc;
+    double cap = 1e6 * along_stiffness(m, d->L) * d->count;
+    double kr = creal(kk), ki = cimag(kk);
+    L->locked[k] = cap > 0 && (kr > cap || ki > cap);
+    if (cap > 0) {
+      kr = fmin(kr, cap);
+      ki = fmin(ki, cap);
+    }
+    L->k_damper[k] = kr;
+    L->s_damper[k] = ki;
+    L->amplitude[k] = A;
+  }
+  return mhf_linear_assemble(L, err);
+}
+
+/* ---------------------------------------------------------------------- */
+/* the causal (Biot) hysteretic model                                     */
+
+static double causal_beta(double r) {
+  /* -kappa(0) for eps = r W_r */
+  return log(hypot(1.0, 1.0 / r)) / atan(1.0 / r);
+}
+
+static double complex kappa(const mhf_linear *L, double w) {
+  double aw = fabs(w), eps = L->causal_eps, wr = L->causal_wr;
+  double complex v = (clog(1.0 + I * aw / eps) - log(hypot(1.0, wr / eps))) / atan(wr / eps);
+  return w < 0 ? conj(v) : v;
+}
+
+/* W_r, eps and beta for the current K and S (see mhf/linear.h). */
+static int causal_setup(mhf_linear *L, const mhf_modes *modes_eq, mhf_error *err) {
+  impl *im = L->impl;
+  size_t n = L->n;
+  double ref = im->opt.causal_reference_hz;
+  double r = im->opt.causal_cutoff_ratio > 0 ? im->opt.causal_cutoff_ratio : 0.1;
+  L->causal_wr = ref > 0 ? 2 * M_PI * ref : 2 * M_PI * fundamental_hz(modes_eq);
+  double smax = 0;
+  for (size_t k = 0; k < n * n; k++)
+    smax = fmax(smax, fabs(L->S_full[k]));
+  if (smax > 0) {
+    /* largest lambda of S phi = lambda K_eq phi: K_eq - beta S >= (1 - beta lambda) K_eq */
+    mhf_error e2;
+    mhf_modes *sk = mhf_modes_create(L->S_full, L->K, n, &e2);
+    if (!sk)
+      mhf_warnings_add(&L->warnings,
+                       "causal linearization: cannot check the static stiffness K - beta S (%s)",
+                       e2.message);
+    else {
+      double lam = sk->omega2[n - 1];
+      mhf_modes_destroy(sk);
+      if (lam * causal_beta(r) > 0.5) {
+        double lo = r, hi = r;
+        while (lam * causal_beta(hi) > 0.5 && hi < 1e6)
+          hi *= 2;
+        for (int it = 0; it < 200 && hi - lo > 1e-12 * hi; it++) {
+          double mid = 0.5 * (lo + hi);
+          if (lam * causal_beta(mid) > 0.5)
+            lo = mid;
+          else
+            hi = mid;
+        }
+        mhf_warnings_add(&L->warnings,
+                         "causal linearization: the cut-off eps / W_r was raised from %.3g to "
+                         "%.3g so that the static stiffness K - beta S keeps half of K (largest "
+                         "S/K eigenvalue %.3g)",
+                         r, hi, lam);
+        r = hi;
+      }
+    }
+  }
+  (void)err;
+  L->causal_eps = r * L->causal_wr;
+  L->causal_beta = causal_beta(r);
+  return MHF_OK;
+}
+
+double complex mhf_linear_force_extra(const mhf_linear *L, size_t j, double w) {
+  double complex x = L->k_damper[j];
+  if (L->kind == MHF_LINEARIZATION_CAUSAL && L->s_damper[j] != 0.0) {
+    double sg = w > 0 ? 1.0 : w < 0 ? -1.0 : 0.0;
+    x += L->s_damper[j] * (kappa(L, w) - I * sg);
+  }
+  return x;
+}
+
 int mhf_linear_assemble(mhf_linear *L, mhf_error *err) {
   const mhf_model *m = L->model;
   size_t n = L->n, nd = L->nd;
   memcpy(L->K, m->K, n * n * sizeof(double));
   memcpy(L->C, m->C, n * n * sizeof(double));
   memset(L->S_full, 0, n * n * sizeof(double));
+  int stiff = 0;
   for (size_t k = 0; k < nd; k++) {
     const double *Lk = m->dampers[k].L;
     add_outer(L->K, n, L->k_damper[k], Lk);
     add_outer(L->S_full, n, L->s_damper[k], Lk);
     add_outer(L->C, n, L->c_damper[k], Lk);
+    stiff |= L->k_damper[k] != 0.0;
   }
-  /* ratios against the undamped modes of the structure's own (K, M) */
+  /* inherent ratios and alpha (E14) against the undamped modes of the
+   * structure's own (K, M); the equivalent ratios against the modes of
+   * (K_eq, M) when braces add stiffness */
+  const mhf_modes *me = L->modes;
+  mhf_modes *meq = NULL;
+  if (stiff) {
+    meq = mhf_modes_create(L->K, m->M, n, err);
+    if (!meq)
+      return err ? err->code : MHF_ENUMERIC;
+    me = meq;
+  }
   mhf_modes_ratios(L->modes, L->C, L->zeta_inherent);
   for (size_t r = 0; r < n; r++) {
     const double *p = L->modes->Phi + r * n;
     double w2 = L->modes->omega2[r];
     double q = mhf_quad(L->S_full, p, p, n);
-    L->zeta_equivalent[r] = w2 > 0 ? q / (2.0 * w2) : 0.0;
     L->alpha_modal[r] = w2 > 0 ? (M_PI / 4.0) * q / w2 : 0.0;
+    const double *pe = me->Phi + r * n;
+    double w2e = me->omega2[r];
+    double qe = mhf_quad(L->S_full, pe, pe, n);
+    L->zeta_equivalent[r] = w2e > 0 ? qe / (2.0 * w2e) : 0.0;
   }
+  int rc = MHF_OK;
   if (L->kind == MHF_LINEARIZATION_VISCOUS) {
     double *Cx = malloc(n * n * sizeof(double));
-    if (!Cx)
+    if (!Cx) {
+      mhf_modes_destroy(meq);
       return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory assembling C");
-    int rc = mhf_modes_damping(L->modes, m->M, L->zeta_equivalent, Cx, err);
+    }
+    rc = mhf_modes_damping(me, m->M, L->zeta_equivalent, Cx, err);
     if (rc == MHF_OK)
       for (size_t k = 0; k < n * n; k++)
         L->C[k] += Cx[k];
     free(Cx);
     memset(L->S, 0, n * n * sizeof(double));
-    return rc;
+  } else {
+    memcpy(L->S, L->S_full, n * n * sizeof(double));
+    if (L->kind == MHF_LINEARIZATION_CAUSAL)
+      rc = causal_setup(L, me, err);
   }
-  memcpy(L->S, L->S_full, n * n * sizeof(double));
-  return MHF_OK;
+  mhf_modes_destroy(meq);
+  return rc;
 }
 
 void mhf_linear_destroy(mhf_linear *L) {
@@ -198,6 +412,9 @@ void mhf_linear_destroy(mhf_linear *L) {
   free(L->zeta_inherent);
   free(L->zeta_equivalent);
   free(L->alpha_modal);
+  free(L->amplitude);
+  free(L->amplitude_dependent);
+  free(L->locked);
   free(L);
 }
 
@@ -208,11 +425,17 @@ int mhf_linear_solve(mhf_linear *L, double w, double complex *B, size_t nrhs, mh
   double sg = w > 0 ? 1.0 : w < 0 ? -1.0 : 0.0;
   double w2 = w * w;
   double complex *A = im->zs.A;
-  /* upper triangle of -W^2 M + j W C + K + j sgn(W) S */
+  /* upper triangle of -W^2 M + j W C + K + j sgn(W) S, or kappa(W) S */
+  double sr = 0.0, si = sg;
+  if (L->kind == MHF_LINEARIZATION_CAUSAL) {
+    double complex kp = kappa(L, w);
+    sr = creal(kp);
+    si = cimag(kp);
+  }
   for (size_t j = 0; j < n; j++)
     for (size_t i = 0; i <= j; i++) {
       size_t k = i + j * n;
-      A[k] = (L->K[k] - w2 * m->M[k]) + I * (w * L->C[k] + sg * L->S[k]);
+      A[k] = (L->K[k] + sr * L->S[k] - w2 * m->M[k]) + I * (w * L->C[k] + si * L->S[k]);
     }
   double rcond = 0;
   int info = mhf__zsym_factor(&im->zs, &rcond);

@@ -242,7 +242,8 @@ int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, 
           dYx += Lj[i] * a.Yx[i];
         }
         SD[j * nb + k] = dY * Ak;
-        SF[j * nb + k] = I * (L->s_damper[j] * dYs + L->c_damper[j] * dYx) * Ak;
+        SF[j * nb + k] = (mhf_linear_force_extra(L, j, w) * dY +
+                          I * (L->s_damper[j] * dYs + L->c_damper[j] * dYx)) * Ak;
       }
     }
   } else {
@@ -359,7 +360,7 @@ int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, 
           dv += Lj[i] * vv[i];
         }
         h->d[t * nd + j] = dd;
-        h->f[t * nd + j] = L->s_damper[j] * dg + L->c_damper[j] * dv;
+        h->f[t * nd + j] = L->k_damper[j] * dd + L->s_damper[j] * dg + L->c_damper[j] * dv;
       }
     }
     double ein = 0, eall = 0;

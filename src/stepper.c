@@ -49,6 +49,9 @@
 
 #define MHF__PI 3.14159265358979323846
 
+/* Most output samples of a run (2^25, as the FFT response) */
+#define MHF__MAX_SAMPLES 33554432.0
+
 /* up to this many DOFs the step matrix is factored inline (see setup_h) */
 #define MHF__SMALL_N 64
 
@@ -95,6 +98,7 @@ struct mhf_stepper {
 
   mhf__stepper_observer obs; /* test hook (stepper_impl.h) */
   void *obs_ctx;
+  size_t relay_maxit, relay_maxsweep; /* test caps (stepper_impl.h); 0 = none */
   double *o_rate, *o_favg, *o_cap;
   signed char *o_stuck;
 
@@ -257,11 +261,15 @@ static double largest_eig_small(size_t n, const double *K, const double *M, doub
  * the free block is singular (dependent damper rows) projected
  * Gauss-Seidel, which still converges in H x (the total forces).
  * Returns 0, or 1 if not converged (*worst = the unknown with the largest
- * residual). work: m*m + m doubles, iw: m. */
+ * residual). work: m*m + m doubles, iw: m. maxit_cap, sweep_cap: 0, or
+ * limits lowered by a test (1 + active-set iterations, sweeps). */
 static int relay_solve(size_t m, const double *H, const double *u, const double *b, double *x,
-                       double *r, signed char *st, double *work, size_t *iw, size_t *worst) {
+                       double *r, signed char *st, double *work, size_t *iw, size_t *worst,
+                       size_t maxit_cap, size_t sweep_cap) {
   double *L = work, *rf = work + m * m;
   size_t maxit = 4 * m + 10;
+  if (maxit_cap && maxit_cap < maxit) /* a test hook (stepper_impl.h) */
+    maxit = maxit_cap - 1;
   *worst = 0;
   if (m == 1) { /* closed form */
     /* same rounding allowance as the active-set test below: a demand equal
@@ -366,9 +374,12 @@ pgs:
         x[i] = 0.0;
       scale += fabs(u[i]) + H[i + i * m] * b[i];
     }
-    const size_t maxsweep = 200000;
+    size_t maxsweep = 200000;
+    if (sweep_cap && sweep_cap < maxsweep)
+      maxsweep = sweep_cap;
     double maxd = 0.0;
-    for (size_t sw = 0; sw < maxsweep; sw++) {
+    int converged = 0;
+    for (size_t sw = 0; sw < maxsweep && !converged; sw++) {
       maxd = 0.0;
       for (size_t i = 0; i < m; i++) {
         double s = u[i];
@@ -386,10 +397,9 @@ pgs:
         }
         x[i] = xn;
       }
-      if (maxd <= 1e-15 * scale)
-        break;
+      converged = maxd <= 1e-15 * scale;
     }
-    if (!(maxd <= 1e-15 * scale))
+    if (!converged)
       return 1;
     for (size_t i = 0; i < m; i++) {
       double s = u[i];
@@ -907,7 +917,8 @@ static int step_once(mhf_stepper *s, const mhf_excitation *ex, size_t istep, ene
         s->sq[a] = s->st[ja];
       }
       size_t worst;
-      if (relay_solve(nv, s->Hq, s->uq, s->bq, s->xq, s->rq, s->sq, s->qwork, s->qiw, &worst)) {
+      if (relay_solve(nv, s->Hq, s->uq, s->bq, s->xq, s->rq, s->sq, s->qwork, s->qiw, &worst,
+                      s->relay_maxit, s->relay_maxsweep)) {
         size_t ju = s->vidx[worst];
         size_t kd = ju < ng ? s->gmem[s->gstart[ju]] : s->ubr[ju];
         return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
@@ -1141,7 +1152,8 @@ static int output_sample(mhf_stepper *s, const mhf_excitation *ex, double t, mhf
       s->sq[a] = 0;
     }
     size_t worst;
-    if (relay_solve(ns, s->Hq, s->uq, s->bq, s->xq, s->rq, s->sq, s->qwork, s->qiw, &worst)) {
+    if (relay_solve(ns, s->Hq, s->uq, s->bq, s->xq, s->rq, s->sq, s->qwork, s->qiw, &worst,
+                    s->relay_maxit, s->relay_maxsweep)) {
       size_t kd = s->gmem[s->gstart[s->vidx[worst]]];
       return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
                            "friction reaction solve did not converge at t = %.9g s (damper %s)", t,
@@ -1210,8 +1222,12 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
   if (rc)
     return rc;
   double ntf = floor(duration / outdt + 1e-9);
-  if (ntf > 1e12)
-    return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "too many output samples");
+  /* refused before the history is allocated (the FFT response has the same cap) */
+  if (ntf + 1 > MHF__MAX_SAMPLES)
+    return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                         "duration / output spacing = %.3g samples is more than the %zu "
+                         "supported",
+                         ntf + 1, (size_t)MHF__MAX_SAMPLES);
   size_t nt = (size_t)ntf + 1;
   if (nt > 1 && msub > SIZE_MAX / (nt - 1))
     return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "too many steps");
@@ -1297,4 +1313,9 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
 void mhf__stepper_set_observer(mhf_stepper *s, mhf__stepper_observer fn, void *ctx) {
   s->obs = fn;
   s->obs_ctx = ctx;
+}
+
+void mhf__stepper_set_relay_limits(mhf_stepper *s, size_t max_iterations, size_t max_sweeps) {
+  s->relay_maxit = max_iterations;
+  s->relay_maxsweep = max_sweeps;
 }

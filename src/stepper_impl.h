@@ -18,4 +18,10 @@ typedef void (*mhf__stepper_observer)(void *ctx, double t, const double *rate,
 /* Install (fn != NULL) or remove an observer. Costs O(nd) per step while set. */
 void mhf__stepper_set_observer(mhf_stepper *s, mhf__stepper_observer fn, void *ctx);
 
+/* Lower the iteration limits of the friction (relay) solves, so that a test
+ * can provoke the "did not converge" error: at most max_iterations - 1
+ * active-set iterations (then projected Gauss-Seidel) and max_sweeps sweeps
+ * of it; 0 keeps a limit at its default. */
+void mhf__stepper_set_relay_limits(mhf_stepper *s, size_t max_iterations, size_t max_sweeps);
+
 #endif

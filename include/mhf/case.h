@@ -26,7 +26,8 @@ typedef enum mhf_excitation_kind {
 
 typedef enum mhf_linearization {
   MHF_LINEARIZATION_HYSTERETIC = 0, /* E10                              */
-  MHF_LINEARIZATION_VISCOUS         /* modal strain energy, MODEL.md 3 */
+  MHF_LINEARIZATION_VISCOUS,        /* modal strain energy, MODEL.md 3 */
+  MHF_LINEARIZATION_CAUSAL          /* Biot's causal hysteretic model (mhf/linear.h) */
 } mhf_linearization;
 
 typedef enum mhf_solver { MHF_SOLVER_AUTO = 0, MHF_SOLVER_DIRECT, MHF_SOLVER_MODAL } mhf_solver;
@@ -56,6 +57,17 @@ typedef struct mhf_case {
 
   /* where things were written, for errors found after parsing */
   long line_mass, line_stiffness, line_damping, line_dampers, line_excitation, line_analysis;
+
+  /* analysis.coulomb: the amplitude iteration of amplitude-dependent
+   * dampers (coulomb, n_min > 0) in the linear analysis; 0 = default
+   * (mhf/linear_iter.h) */
+  double coulomb_amplitude_ratio; /* effective amplitude / peak (0.65) */
+  double coulomb_tol;             /* relative change of the amplitudes (1e-4) */
+  double coulomb_max_iter;        /* whole number (50) */
+  double coulomb_relax;           /* in (0, 1] (0.5) */
+  /* analysis.causal: the causal linearization (mhf/linear.h) */
+  double causal_reference_hz;     /* 0 = the fundamental frequency */
+  double causal_cutoff_ratio;     /* eps / W_r (0.1) */
 } mhf_case;
 
 typedef struct mhf_case_options {

@@ -1,15 +1,39 @@
-/* mhf/linear.h - the equivalent linear system (MODEL.md 3, E8-E10, E13).
+/* mhf/linear.h - the equivalent linear system (MODEL.md 3, E8-E10, E13;
+ * docs/linear.md, docs/linearization.md).
  *
- *   S = (4/pi) sum_i mu_i g_i count_i L_i^T L_i   (MHF, E9)
- *     + (2/pi) sum_i mu_i e_i count_i L_i^T L_i   (Reid: its first harmonic)
- *   [ -W^2 M + j W C + K + j sgn(W) S ] Y(W) = F(W)                    (E10)
+ * Each damper i is replaced by its steady-state describing function
+ * k_i = k'_i + j s_i (mhf/describe.h; count included):
  *
- * C here is the inherent damping plus viscous dampers; with the viscous
- * (modal strain energy) linearization S is replaced by extra classical
- * damping with zeta_r = phi_r^T S phi_r / (2 omega_r^2) (phi_r M-normal).
- * Coulomb dampers are amplitude dependent: a model with one is refused
- * (MHF_EUNSUPPORTED). Braces and actuator lag are not linearized: the ideal
- * device is used and a warning says so.
+ *   K_eq = K + sum_i k'_i L_i^T L_i,   S = sum_i s_i L_i^T L_i   (E9)
+ *   [ -W^2 M + j W C + K_eq + j sgn(W) S ] Y(W) = F(W)          (E10)
+ *
+ *  - ideal MHF: k' = 0, s = 4 mu g / pi (E8); Reid: s = 2 mu e / pi;
+ *  - MHF behind a brace (E7): the elastic-perfectly-plastic closed form
+ *    (k' > 0, s < 4 mu g / pi; pure stiffness k_b when k_b <= mu g);
+ *  - the actuator lag tau does not change the steady state: it is exact
+ *    there and invisible to the linearization (transients only);
+ *  - viscous dampers add count c L^T L to C;
+ *  - amplitude-dependent dampers (coulomb; n_min > 0) need an amplitude:
+ *    mhf_linear_create refuses coulomb (MHF_EUNSUPPORTED) and uses the
+ *    n_min-free equivalent with a warning for n_min; mhf_linear_create_ex
+ *    with amplitude_dependent = 1 plans them, and mhf_linear_iterate
+ *    finds the amplitude (src/linear_iter.c).
+ *
+ * Linearizations (mhf_linearization):
+ *  - hysteretic: E10 as written (not causal: a precursor before the
+ *    excitation, see mhf_linear_precursor);
+ *  - viscous: S replaced by extra classical damping with zeta_r =
+ *    phi_r^T S phi_r / (2 omega_r^2) (phi_r M-normal modes of (K_eq, M));
+ *  - causal: j sgn(W) S replaced by kappa(W) S with Biot's causal
+ *    hysteretic model (a 1/r spectrum of Maxwell relaxations above eps,
+ *    of which Makris's causal hysteretic element is the eps -> 0 limit),
+ *    normalised at a reference frequency W_r:
+ *      kappa(W) = [ln(1 + jW/eps) - ln|1 + jW_r/eps|] / atan(W_r/eps),
+ *    kappa(W_r) = j exactly; its real part (2/pi-like logarithm of W/W_r)
+ *    is what the Kramers-Kronig relations demand of a nearly constant
+ *    loss; at W = 0 it is -beta = -ln|1 + jW_r/eps| / atan(W_r/eps), and
+ *    eps is raised when needed so that K_eq - beta S keeps half of the
+ *    static stiffness (stability).
  *
  * mhf_linear is a plan: create it once (allocates, builds matrices, modes),
  * then solve at as many frequencies as needed without allocating.
@@ -45,11 +69,12 @@ void mhf_warnings_add(mhf_warnings *w, const char *fmt, ...)
 #endif
     ;
 
-/* Equivalent hysteretic stiffness s_i of one damper (count included):
- * 4 mu g / pi (mhf), 2 mu e / pi (reid), 0 otherwise. */
+/* Equivalent hysteretic stiffness s_i of the ideal (rigid, n_min-free)
+ * device (count included): 4 mu g / pi (mhf), 2 mu e / pi (reid), 0
+ * otherwise. The plan's s_damper includes braces (mhf/describe.h). */
 double mhf_damper_s(const mhf_damper *d);
 
-/* S of E9 into out (n x n). */
+/* S of E9 for the ideal devices into out (n x n). */
 void mhf_linear_S(const mhf_model *m, double *out);
 
 typedef struct mhf_linear {
@@ -69,10 +94,53 @@ typedef struct mhf_linear {
   double *alpha_modal;     /* n: E14 with D = (pi/4) S */
   mhf_warnings warnings;
   void *impl; /* workspace */
+  /* amplitude-dependent dampers (mhf_linear_create_ex, mhf_linear_iterate) */
+  int *amplitude_dependent; /* nd: 1 for coulomb and n_min > 0 (when planned as such) */
+  size_t n_amplitude;       /* how many */
+  double *amplitude;        /* nd: effective amplitude behind k_damper, s_damper (0 = none yet) */
+  int *locked;              /* nd: 1 when that equivalent was capped (the device locks) */
+  /* causal linearization (kind MHF_LINEARIZATION_CAUSAL) */
+  double causal_wr;   /* reference frequency W_r, rad/s */
+  double causal_eps;  /* low cut-off eps, rad/s */
+  double causal_beta; /* -kappa(0) */
 } mhf_linear;
 
-/* Plan the equivalent linear system of m (borrowed; must outlive the plan). */
+/* Options of mhf_linear_create_ex; zero-initialised = defaults. */
+typedef struct mhf_linear_options {
+  mhf_linearization kind;
+  int amplitude_dependent;    /* 1: plan coulomb and n_min dampers (equivalents zero until
+                                 mhf_linear_set_amplitudes or mhf_linear_iterate) */
+  double causal_reference_hz; /* causal: W_r / (2 pi); 0 = fundamental of (K_eq, M) */
+  double causal_cutoff_ratio; /* causal: eps / W_r; 0 = 0.1 */
+} mhf_linear_options;
+
+/* Plan the equivalent linear system of m (borrowed; must outlive the plan).
+ * Refuses coulomb dampers (MHF_EUNSUPPORTED). */
 mhf_linear *mhf_linear_create(const mhf_model *m, mhf_linearization kind, mhf_error *err);
+
+/* The same with options (opt NULL = mhf_linear_create(m, hysteretic)). */
+mhf_linear *mhf_linear_create_ex(const mhf_model *m, const mhf_linear_options *opt,
+                                 mhf_error *err);
+
+/* Options of a case: kind and causal keys of `analysis` (docs/case-format.md). */
+void mhf_linear_options_from_case(const mhf_case *cs, mhf_linear_options *opt);
+
+/* Set the effective amplitude of each amplitude-dependent damper
+ * (amplitude[j] for j with L->amplitude_dependent[j]; others ignored),
+ * recompute its k_damper, s_damper from the steady-state describing
+ * function at that amplitude (closed form, else numerical at the
+ * fundamental frequency), and reassemble. An amplitude <= 0 (a damper
+ * that does not move) gives the equivalent at a tiny amplitude, capped:
+ * s_i and k_i at most 1e6 times the stiffness L_i K L_i^T / |L_i|^4 the
+ * structure offers along L_i (the device is then effectively locked).
+ * MHF_OK or an error of the describing function or the assembly. */
+int mhf_linear_set_amplitudes(mhf_linear *L, const double *amplitude, mhf_error *err);
+
+/* The complex stiffness of damper j at W in the model, beyond the
+ * j sgn(W) s_j and j W c_j terms: k_damper[j] (hysteretic and viscous
+ * linearizations), k_damper[j] + s_j (kappa(W) - j sgn W) (causal). The
+ * damper force is then F_j = (extra + j sgn(W) s_j + j W c_j) Delta_j. */
+double complex mhf_linear_force_extra(const mhf_linear *L, size_t j, double w);
 
 void mhf_linear_destroy(mhf_linear *L);
 
@@ -86,7 +154,8 @@ void mhf_linear_destroy(mhf_linear *L);
 int mhf_linear_assemble(mhf_linear *L, mhf_error *err);
 
 /* Solve A(W) X = B for nrhs right-hand sides (B n x nrhs column-major,
- * overwritten with X). A singular or ill-conditioned A (reciprocal
+ * overwritten with X), A(W) = -W^2 M + j W C + K + j sgn(W) S (kappa(W) S
+ * for the causal linearization). A singular or ill-conditioned A (reciprocal
  * condition below 1e-13) is MHF_ESINGULAR naming the frequency. */
 int mhf_linear_solve(mhf_linear *L, double w, double complex *B, size_t nrhs, mhf_error *err);
 
