@@ -1,0 +1,8 @@
+# expect: damper d1: brace_stiffness must be > 0, not -1000
+structure:
+  mass: [1.0, 1.0]
+  stiffness: [[200, -100], [-100, 100]]
+dampers:
+  - {name: d1, law: mhf, mu: 0.2, gain: 10, L: [1, 0], brace_stiffness: -1000}
+excitation:
+  synthetic: {pga: 100, duration: 2, dt: 0.01}

@@ -1,0 +1,7 @@
+# expect: analysis.duration must be > 0, not -5
+structure:
+  mass: [1.0, 1.0]
+  stiffness: [[200, -100], [-100, 100]]
+excitation:
+  synthetic: {pga: 100, duration: 2, dt: 0.01}
+analysis: {duration: -5}

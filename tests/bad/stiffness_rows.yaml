@@ -1,0 +1,6 @@
+# expect: stiffness has 3 rows but the structure has 2 degrees of freedom
+structure:
+  mass: [1.0, 1.0]
+  stiffness: [[200, -100], [-100, 100], [0, 0]]
+excitation:
+  synthetic: {pga: 100, duration: 2, dt: 0.01}
