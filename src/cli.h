@@ -73,5 +73,6 @@ int cmd_show(int argc, char **argv);
 int cmd_frf(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_gallery(int argc, char **argv);
+int cmd_element(int argc, char **argv);
 
 #endif

@@ -28,6 +28,8 @@ static const char *usage_text =
     "              nonlinear.csv and a peak table\n"
     "  show CASE   the model: natural periods, damping ratios, S, equivalent ratios, alpha\n"
     "  frf CASE    frequency-response curves, linear (and --nonlinear): frf.csv\n"
+    "  element LAW one damper under a prescribed deformation (element.csv), or its\n"
+    "              describing function (--describe)\n"
     "  plot DIR    redraw the pictures of a result folder (PNG and SVG)\n"
     "  gallery     regenerate the gallery of the model's behaviour into one folder\n"
     "\n"
@@ -251,5 +253,7 @@ int main(int argc, char **argv) {
     return cmd_plot(argc - 1, argv + 1);
   if (strcmp(cmd, "gallery") == 0)
     return cmd_gallery(argc - 1, argv + 1);
+  if (strcmp(cmd, "element") == 0)
+    return cmd_element(argc - 1, argv + 1);
   return cli_usage_error("unknown command '%s' (mhf --help lists them)", cmd);
 }
