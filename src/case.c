@@ -430,6 +430,8 @@ static int parse_damping(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
     T[i + i * dim] += 1e-9 * (tr > 0 ? tr : 1.0);
   int pd = mhf__is_positive_definite(T, dim);
   free(T);
+  if (pd < 0)
+    return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
   if (pd == 0)
     return FAIL(c, kv[2].at, "structure.damping.matrix is not positive semidefinite");
   return MHF_OK;
@@ -494,6 +496,8 @@ static int parse_structure(ctx *c, struct fy_node *n, loc at, mhf_case *cs, size
       T[i + i * dim] += 1e-10 * (tr > 0 ? tr : 1.0);
     int pd = mhf__is_positive_definite(T, dim);
     free(T);
+    if (pd < 0)
+      return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
     if (pd == 0)
       return FAIL(c, kv[1].at, "the stiffness matrix is not positive semidefinite (it has a negative eigenvalue)");
   }
