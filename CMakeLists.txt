@@ -17,6 +17,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(LAPACK REQUIRED IMPORTED_TARGET lapack)
+# zgemm/zsyrk/ztrsm of the modal frequency solver are BLAS, which the lapack
+# module does not always bring along (Debian's OpenBLAS liblapack does not
+# export them)
+pkg_check_modules(BLAS REQUIRED IMPORTED_TARGET blas)
 pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
 if(MHF_WITH_PLOTS)
   pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
@@ -43,7 +47,7 @@ target_include_directories(mhf PUBLIC
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(mhf PRIVATE ${MHF_WARNINGS})
 target_link_libraries(mhf PRIVATE PkgConfig::FFTW3 PkgConfig::LAPACKE PkgConfig::LAPACK
-  PkgConfig::FYAML m)
+  PkgConfig::BLAS PkgConfig::FYAML m)
 set_target_properties(mhf PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
   POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(mhf PRIVATE MHF_VERSION="${PROJECT_VERSION}")
@@ -123,6 +127,7 @@ if(MHF_FUZZ)
     set(work ${CMAKE_CURRENT_BINARY_DIR}/fuzz/${t})
     add_test(NAME fuzz.${t}
       COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+        LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/lsan.supp
         $<TARGET_FILE:fuzz_${t}> -max_total_time=${MHF_FUZZ_SECONDS} -timeout=10
         -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1
         -artifact_prefix=${work}/crash- ${work}/corpus ${seeds})

@@ -145,3 +145,78 @@ int mhf__solve_spd_work(const double *A, size_t n, double *B, size_t nrhs, doubl
                                   (lapack_int)n, B, (lapack_int)n);
   return (int)info;
 }
+
+/* ---- added for the modal frequency solver (src/freq_modal.c) and bench/ ---- */
+
+/* BLAS-3 through CBLAS: zgemm/zsyrk/ztrsm are BLAS, not LAPACK, so they
+ * come from the `blas` pkg-config module linked in CMakeLists.txt. */
+#include <cblas.h>
+
+int mhf__zgeev(size_t n, double complex *A, double complex *w, double complex *V) {
+  lapack_int ln = (lapack_int)n;
+  lapack_int info = LAPACKE_zgeev(LAPACK_COL_MAJOR, 'N', 'V', ln, (lapack_complex_double *)A, ln,
+                                  (lapack_complex_double *)w, NULL, 1,
+                                  (lapack_complex_double *)V, ln);
+  return info < 0 ? -1 : (int)info;
+}
+
+int mhf__chol_upper(const double *M, size_t n, double *U) {
+  memcpy(U, M, n * n * sizeof(double));
+  lapack_int info = LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'U', (lapack_int)n, U, (lapack_int)n);
+  if (info != 0)
+    return info < 0 ? -1 : (int)info;
+  for (size_t j = 0; j < n; j++)
+    for (size_t i = j + 1; i < n; i++)
+      U[i + j * n] = 0.0;
+  return 0;
+}
+
+int mhf__sygst_upper(double *A, const double *U, size_t n) {
+  lapack_int info = LAPACKE_dsygst(LAPACK_COL_MAJOR, 1, 'U', (lapack_int)n, A, (lapack_int)n, U,
+                                   (lapack_int)n);
+  if (info != 0)
+    return info < 0 ? -1 : (int)info;
+  for (size_t j = 0; j < n; j++)
+    for (size_t i = j + 1; i < n; i++)
+      A[i + j * n] = A[j + i * n];
+  return 0;
+}
+
+void mhf__trsm_upper_complex(const double *U, size_t n, double complex *B, size_t ncol,
+                             double complex *Uc) {
+  for (size_t k = 0; k < n * n; k++)
+    Uc[k] = U[k];
+  const double complex one = 1.0;
+  cblas_ztrsm(CblasColMajor, CblasLeft, CblasUpper, CblasNoTrans, CblasNonUnit, (int)n, (int)ncol,
+              &one, Uc, (int)n, B, (int)n);
+}
+
+void mhf__zgemm(char ta, char tb, size_t m, size_t n, size_t k, double complex alpha,
+                const double complex *A, size_t lda, const double complex *B, size_t ldb,
+                double complex beta, double complex *C, size_t ldc) {
+  if (m == 0 || n == 0)
+    return;
+  cblas_zgemm(CblasColMajor, ta == 'T' ? CblasTrans : CblasNoTrans,
+              tb == 'T' ? CblasTrans : CblasNoTrans, (int)m, (int)n, (int)k, &alpha, A, (int)lda,
+              B, (int)ldb, &beta, C, (int)ldc);
+}
+
+void mhf__zsyrk_t(size_t n, size_t k, const double complex *A, size_t lda, double complex *C,
+                  size_t ldc) {
+  const double complex one = 1.0, zero = 0.0;
+  cblas_zsyrk(CblasColMajor, CblasUpper, CblasTrans, (int)n, (int)k, &one, A, (int)lda, &zero, C,
+              (int)ldc);
+}
+
+int mhf__zsysv(size_t n, double complex *A, double complex *B, size_t nrhs, int *ipiv) {
+  lapack_int ln = (lapack_int)n;
+  return (int)LAPACKE_zsysv(LAPACK_COL_MAJOR, 'U', ln, (lapack_int)nrhs,
+                            (lapack_complex_double *)A, ln, (lapack_int *)ipiv,
+                            (lapack_complex_double *)B, ln);
+}
+
+int mhf__zgesv(size_t n, double complex *A, double complex *B, size_t nrhs, int *ipiv) {
+  lapack_int ln = (lapack_int)n;
+  return (int)LAPACKE_zgesv(LAPACK_COL_MAJOR, ln, (lapack_int)nrhs, (lapack_complex_double *)A,
+                            ln, (lapack_int *)ipiv, (lapack_complex_double *)B, ln);
+}

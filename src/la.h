@@ -54,3 +54,37 @@ void mhf__dgemv(size_t m, size_t n, const double *A, const double *x, double *y)
 int mhf__solve_spd_work(const double *A, size_t n, double *B, size_t nrhs, double *work);
 
 #endif
+
+/* ---- added for the modal frequency solver (src/freq_modal.c) and bench/ ---- */
+
+/* Eigenvalues w[n] and right eigenvectors V (n x n, column-major, each of
+ * unit 2-norm) of a general complex A (zgeev; A is destroyed). */
+int mhf__zgeev(size_t n, double complex *A, double complex *w, double complex *V);
+
+/* Cholesky factor of symmetric positive definite M: M = U^T U, U upper
+ * triangular (n x n, zeros below the diagonal). */
+int mhf__chol_upper(const double *M, size_t n, double *U);
+
+/* A := U^-T A U^-1 for symmetric A (full storage in and out; dsygst). */
+int mhf__sygst_upper(double *A, const double *U, size_t n);
+
+/* B := U^-1 B for real upper triangular U (n x n) and complex B (n x ncol,
+ * leading dimension n); Uc is caller workspace of n * n complex. */
+void mhf__trsm_upper_complex(const double *U, size_t n, double complex *B, size_t ncol,
+                             double complex *Uc);
+
+/* C := alpha op(A) op(B) + beta C (zgemm; ta, tb are 'N' or 'T'; column-major
+ * with the given leading dimensions). */
+void mhf__zgemm(char ta, char tb, size_t m, size_t n, size_t k, double complex alpha,
+                const double complex *A, size_t lda, const double complex *B, size_t ldb,
+                double complex beta, double complex *C, size_t ldc);
+
+/* Upper triangle of C := A^T A (unconjugated; zsyrk), A k x n, C n x n. */
+void mhf__zsyrk_t(size_t n, size_t k, const double complex *A, size_t lda, double complex *C,
+                  size_t ldc);
+
+/* One-shot complex solves A X = B (A destroyed, B n x nrhs overwritten):
+ * the symmetric one (zsysv: upper triangle of A used) and the general one
+ * (zgesv). ipiv: n ints of caller workspace. Return LAPACK's info. */
+int mhf__zsysv(size_t n, double complex *A, double complex *B, size_t nrhs, int *ipiv);
+int mhf__zgesv(size_t n, double complex *A, double complex *B, size_t nrhs, int *ipiv);

@@ -1,5 +1,17 @@
 /* response.c - FFT time responses of the equivalent linear system
- * (MODEL.md 3, E10; see mhf/response.h for the method). */
+ * (MODEL.md 3, E10; see mhf/response.h for the method).
+ *
+ * Each bin needs, for the exactly solved frequencies x of its alias sum
+ * (the principal term, the conjugate at the Nyquist bin and, when the
+ * highest mode is not far below the sampling frequency, the nearest
+ * aliases), the sums of s2(x) {Y, sgn(x) Y, x Y, x^2 Y}. The direct solver
+ * factors E10 at every x; the modal solver (mhf/freq_modal.h) forms the
+ * same sums in modal coordinates, one scalar per mode and frequency, and
+ * takes every bin back to the requested outputs with ZGEMMs. A negative x
+ * is the conjugate of |x| (real load), carried by a second set of sums
+ * whose products are conjugated. The rest of the alias sum is the
+ * high-frequency expansion in both cases.
+ */
 #include "mhf/response.h"
 
 #include <math.h>
@@ -16,6 +28,8 @@
 #define PAD_DECAY 1e-5
 /* Largest FFT length accepted (2^25 samples, ~ 270 MB per channel set). */
 #define NFFT_MAX ((size_t)1 << 25)
+/* complex entries of one block of modal sums (8 sets): 8 x 4 MB at most */
+#define MODAL_BLOCK_ENTRIES ((size_t)1 << 18)
 
 static double sigma_min(const mhf_linear *L, double *omega1) {
   double s = INFINITY, w1 = 0;
@@ -75,9 +89,366 @@ static void add_exact(acc *a, size_t n, double s2, double x, const double comple
   }
 }
 
+/* The terms of one bin's alias sum: the exactly solved ones (x, s2) and the
+ * high-frequency sums P[p] = sum s2 / x^p, Q[p] = sum sgn(x) s2 / x^p of
+ * the others. Returns the number of exact terms (at most 2 mex + 2). */
+static size_t bin_terms(double w, double ws, double dt, int mex, int nyq, double *xs, double *s2s,
+                        double P[5], double Q[5]) {
+  for (int p = 0; p < 5; p++)
+    P[p] = Q[p] = 0;
+  double half = 0.5 * w * dt;
+  double sn2 = sin(half) * sin(half);
+  double s20 = w == 0 ? 1.0 : sn2 / (half * half);
+  size_t ne = 0;
+  xs[ne] = w;
+  s2s[ne++] = s20;
+  if (nyq) {
+    xs[ne] = -w;
+    s2s[ne++] = s20;
+  }
+  if (!(w > 0))
+    return ne;
+  for (int mm = -ALIAS_TERMS; mm <= ALIAS_TERMS; mm++) {
+    if (mm == 0 || (nyq && mm == -1))
+      continue;
+    double x = w + mm * ws;
+    double hx = 0.5 * x * dt;
+    double s2 = sn2 / (hx * hx);
+    if (abs(mm) <= mex) {
+      xs[ne] = x;
+      s2s[ne++] = s2;
+      continue;
+    }
+    double sg = x > 0 ? 1.0 : -1.0, ip = 1.0;
+    for (int p = 1; p <= 4; p++) {
+      ip /= x;
+      P[p] += s2 * ip;
+      Q[p] += sg * s2 * ip;
+    }
+  }
+  return ne;
+}
+
+/* the outputs asked for: DOF and damper indices */
+typedef struct outsel {
+  size_t ny, nds;
+  size_t *dof, *dmp; /* owned */
+} outsel;
+
+static int outsel_make(outsel *o, const mhf_response_request *req, size_t n, size_t nd,
+                       mhf_error *err) {
+  memset(o, 0, sizeof *o);
+  o->dof = malloc((n ? n : 1) * sizeof(size_t));
+  o->dmp = malloc((nd ? nd : 1) * sizeof(size_t));
+  if (!o->dof || !o->dmp)
+    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
+  if (req && req->dofs) {
+    for (size_t c = 0; c < req->ndofs; c++) {
+      size_t i = req->dofs[c];
+      if (i >= n || (c > 0 && i <= req->dofs[c - 1]))
+        return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                             "requested DOFs must be increasing indices below %zu", n);
+      o->dof[o->ny++] = i;
+    }
+  } else
+    for (size_t i = 0; i < n; i++)
+      o->dof[o->ny++] = i;
+  if (req && req->dampers) {
+    for (size_t c = 0; c < req->ndampers; c++) {
+      size_t j = req->dampers[c];
+      if (j >= nd || (c > 0 && j <= req->dampers[c - 1]))
+        return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                             "requested dampers must be increasing indices below %zu", nd);
+      o->dmp[o->nds++] = j;
+    }
+  } else
+    for (size_t j = 0; j < nd; j++)
+      o->dmp[o->nds++] = j;
+  if (o->ny + o->nds == 0)
+    return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "no outputs are requested");
+  return MHF_OK;
+}
+
+static void outsel_free(outsel *o) {
+  free(o->dof);
+  free(o->dmp);
+}
+
+/* What the ground spectra need. Channels, each nb bins: Y of the DOFs
+ * (ny), deformations (nds), absolute accelerations (ny), forces (nds). */
+typedef struct ground {
+  mhf_linear *L;
+  const mhf_model *m;
+  const outsel *o;
+  size_t n, nb;
+  double dt, dw, ws;
+  int mex;
+  const double complex *X; /* FFT of the record */
+  const double *qK, *qC, *qS;
+  double complex *spec;
+} ground_ctx;
+
+/* ---- the direct solver: E10 factored at every exact frequency ---- */
+static int ground_direct(const ground_ctx *g, mhf_error *err) {
+  size_t n = g->n, nb = g->nb, ny = g->o->ny, nds = g->o->nds;
+  const mhf_model *m = g->m;
+  mhf_linear *L = g->L;
+  double complex *Yv = malloc(5 * n * sizeof(double complex));
+  double xs[2 * 8 + 2], s2s[2 * 8 + 2];
+  if (!Yv)
+    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
+  acc a = {Yv + n, Yv + 2 * n, Yv + 3 * n, Yv + 4 * n};
+  double complex *SY = g->spec, *SD = SY + ny * nb, *SA = SD + nds * nb, *SF = SA + ny * nb;
+  int rc = MHF_OK;
+  for (size_t k = 0; k < nb; k++) {
+    double w = (double)k * g->dw;
+    int nyq = (k == nb - 1);
+    double P[5], Q[5];
+    size_t ne = bin_terms(w, g->ws, g->dt, g->mex, nyq, xs, s2s, P, Q);
+    memset(a.Y, 0, 4 * n * sizeof(double complex));
+    for (size_t t = 0; t < ne; t++) {
+      double x = xs[t];
+      if (nyq && t == 1) { /* -w: the conjugate of the principal term */
+        for (size_t i = 0; i < n; i++)
+          Yv[i] = conj(Yv[i]);
+      } else if ((rc = mhf_linear_ground(L, x, Yv, err)))
+        goto done;
+      add_exact(&a, n, s2s[t], x, Yv, m->r);
+    }
+    if (w > 0)
+      /* Y(x) ~ r/x^2 + (qK + j x qC + j sgn(x) qS)/x^4 */
+      for (size_t i = 0; i < n; i++) {
+        double r = m->r[i], qK = g->qK[i], qC = g->qC[i], qS = g->qS[i];
+        a.Y[i] += r * P[2] + qK * P[4] + I * (qC * P[3] + qS * Q[4]);
+        a.Ys[i] += r * Q[2] + qK * Q[4] + I * (qC * Q[3] + qS * P[4]);
+        a.Yx[i] += r * P[1] + qK * P[3] + I * (qC * P[2] + qS * Q[3]);
+        a.A[i] -= qK * P[2] + I * (qC * P[1] + qS * Q[2]);
+      }
+    double complex Ak = g->X[k];
+    for (size_t c = 0; c < ny; c++) {
+      size_t i = g->o->dof[c];
+      SY[c * nb + k] = a.Y[i] * Ak;
+      SA[c * nb + k] = a.A[i] * Ak;
+    }
+    for (size_t c = 0; c < nds; c++) {
+      size_t j = g->o->dmp[c];
+      const double *Lj = m->dampers[j].L;
+      double complex dY = 0, dYs = 0, dYx = 0;
+      for (size_t i = 0; i < n; i++) {
+        dY += Lj[i] * a.Y[i];
+        dYs += Lj[i] * a.Ys[i];
+        dYx += Lj[i] * a.Yx[i];
+      }
+      SD[c * nb + k] = dY * Ak;
+      SF[c * nb + k] = I * (L->s_damper[j] * dYs + L->c_damper[j] * dYx) * Ak;
+    }
+  }
+done:
+  free(Yv);
+  return rc;
+}
+
+/* ---- the modal solver: the same sums in modal coordinates ---- */
+static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mhf_error *err) {
+  size_t n = g->n, nb = g->nb, ny = g->o->ny, nds = g->o->nds, nyd = ny + nds, nm = p->nm;
+  const mhf_model *m = g->m;
+  mhf_linear *L = g->L;
+  int visc = 0;
+  for (size_t c = 0; c < nds; c++)
+    if (L->c_damper[g->o->dmp[c]] != 0)
+      visc = 1;
+  size_t nbk = MODAL_BLOCK_ENTRIES / nm;
+  if (nbk < 16)
+    nbk = 16;
+  if (nbk > nb)
+    nbk = nb;
+  size_t ncolmax = nyd > nds ? nyd : nds;
+  /* rows: [DOFs; deformations] (nyd x n), s_j L_j and c_j L_j (nds x n) */
+  double *R = calloc((nyd + 2 * nds) * n + 4 * (nyd + 2 * nds), sizeof(double));
+  double complex *Pm = malloc(nm * (nyd + 2 * nds) * sizeof(double complex));
+  double complex *G = malloc(8 * nm * nbk * sizeof(double complex));
+  double complex *T = malloc(nbk * (ncolmax ? ncolmax : 1) * sizeof(double complex));
+  double complex *h = malloc((nm + n) * sizeof(double complex));
+  double *bs = malloc(nbk * 11 * sizeof(double));
+  int rc = MHF_OK;
+  if (!R || !Pm || !G || !T || !h || !bs) {
+    rc = mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
+                       "out of memory for the modal response (%zu modes, %zu outputs)", nm, nyd);
+    goto done;
+  }
+  double *R1 = R + nyd * n, *R2 = R1 + nds * n;
+  for (size_t c = 0; c < ny; c++)
+    R[c + g->o->dof[c] * nyd] = 1.0;
+  for (size_t c = 0; c < nds; c++) {
+    size_t j = g->o->dmp[c];
+    const double *Lj = m->dampers[j].L;
+    for (size_t l = 0; l < n; l++) {
+      R[ny + c + l * nyd] = Lj[l];
+      R1[c + l * nds] = L->s_damper[j] * Lj[l];
+      R2[c + l * nds] = L->c_damper[j] * Lj[l];
+    }
+  }
+  double complex *Pyd = Pm, *P1 = Pm + nm * nyd, *P2 = P1 + nm * nds;
+  mhf_freq_modal_project(p, R, nyd, Pyd);
+  mhf_freq_modal_project(p, R1, nds, P1);
+  if (visc)
+    mhf_freq_modal_project(p, R2, nds, P2);
+  /* the high-frequency vectors r, qK, qC, qS through every row set */
+  double *hv = R2 + nds * n; /* 4 x (nyd + 2 nds) */
+  size_t nrow = nyd + 2 * nds;
+  for (size_t i = 0; i < nrow; i++) {
+    const double *Rs = i < nyd ? R : i < nyd + nds ? R1 : R2;
+    size_t ld = i < nyd ? nyd : nds, ii = i < nyd ? i : i < nyd + nds ? i - nyd : i - nyd - nds;
+    double v[4] = {0, 0, 0, 0};
+    for (size_t l = 0; l < n; l++) {
+      double a = Rs[ii + l * ld];
+      v[0] += a * m->r[l];
+      v[1] += a * g->qK[l];
+      v[2] += a * g->qC[l];
+      v[3] += a * g->qS[l];
+    }
+    for (int q = 0; q < 4; q++)
+      hv[q * nrow + i] = v[q];
+  }
+  const double *hr = hv, *hK = hv + nrow, *hC = hv + 2 * nrow, *hS = hv + 3 * nrow;
+  double complex *y0 = h + nm;
+  double complex *SY = g->spec, *SA = SY + nyd * nb, *SF = SA + ny * nb; /* SD follows SY */
+  size_t kn = nb - 1;
+  double xs[2 * 8 + 2], s2s[2 * 8 + 2];
+
+  for (size_t k0 = 0; k0 < nb; k0 += nbk) {
+    size_t nk = nb - k0 < nbk ? nb - k0 : nbk;
+    memset(G, 0, 8 * nm * nk * sizeof(double complex));
+    /* sums of s2 {1, sgn, x, x^2} beta h(|x|) A(k): plus (x > 0) and minus
+     * (x < 0, with conj(A(k)) so that conjugating the product gives A(k)) */
+    double complex *Gp[4], *Gn[4];
+    for (int q = 0; q < 4; q++) {
+      Gp[q] = G + (size_t)q * nm * nk;
+      Gn[q] = G + (size_t)(4 + q) * nm * nk;
+    }
+    size_t qa = nk, qb = 0; /* rows with minus terms */
+    for (size_t q = 0; q < nk; q++) {
+      size_t k = k0 + q;
+      double w = (double)k * g->dw;
+      double *b = bs + q * 11; /* P[1..4], Q[1..4], sum s2 */
+      double P[5], Q[5];
+      size_t ne = bin_terms(w, g->ws, g->dt, g->mex, k == kn, xs, s2s, P, Q);
+      double s2sum = 0;
+      for (size_t t = 0; t < ne; t++)
+        s2sum += s2s[t];
+      for (int pp = 1; pp <= 4; pp++) {
+        b[pp - 1] = P[pp];
+        b[3 + pp] = Q[pp];
+      }
+      b[8] = s2sum;
+      if (k == 0)
+        continue; /* solved directly below */
+      double complex Ak = g->X[k];
+      for (size_t t = 0; t < ne; t++) {
+        double x = xs[t], ax = fabs(x);
+        if ((rc = mhf_freq_modal_inverse(p, ax, h, err)))
+          goto done;
+        int neg = x < 0;
+        double complex f = s2s[t] * (neg ? conj(Ak) : Ak);
+        double sg = neg ? -1.0 : 1.0, x2 = x * x;
+        double complex *g0 = (neg ? Gn[0] : Gp[0]) + q * nm, *g1 = (neg ? Gn[1] : Gp[1]) + q * nm,
+                       *g2 = (neg ? Gn[2] : Gp[2]) + q * nm, *g3 = (neg ? Gn[3] : Gp[3]) + q * nm;
+        for (size_t r = 0; r < nm; r++) {
+          double complex v = f * p->beta[r] * h[r];
+          g0[r] += v;
+          g1[r] += sg * v;
+          g2[r] += x * v;
+          g3[r] += x2 * v;
+        }
+        if (neg) {
+          if (q < qa)
+            qa = q;
+          if (q + 1 > qb)
+            qb = q + 1;
+        }
+      }
+    }
+    /* back to the outputs: spectra rows k0 .. k0 + nk of each channel */
+    mhf__zgemm('T', 'N', nk, nyd, nm, 1.0, Gp[0], nm, Pyd, nm, 0.0, SY + k0, nb);
+    mhf__zgemm('T', 'N', nk, ny, nm, -1.0, Gp[3], nm, Pyd, nm, 0.0, SA + k0, nb);
+    mhf__zgemm('T', 'N', nk, nds, nm, I, Gp[1], nm, P1, nm, 0.0, SF + k0, nb);
+    if (visc)
+      mhf__zgemm('T', 'N', nk, nds, nm, I, Gp[2], nm, P2, nm, 1.0, SF + k0, nb);
+    if (qb > qa) {
+      size_t cnt = qb - qa;
+      mhf__zgemm('T', 'N', cnt, nyd, nm, 1.0, Gn[0] + qa * nm, nm, Pyd, nm, 0.0, T, cnt);
+      for (size_t c = 0; c < nyd; c++)
+        for (size_t q = 0; q < cnt; q++)
+          SY[c * nb + k0 + qa + q] += conj(T[q + c * cnt]);
+      mhf__zgemm('T', 'N', cnt, ny, nm, 1.0, Gn[3] + qa * nm, nm, Pyd, nm, 0.0, T, cnt);
+      for (size_t c = 0; c < ny; c++)
+        for (size_t q = 0; q < cnt; q++)
+          SA[c * nb + k0 + qa + q] -= conj(T[q + c * cnt]);
+      mhf__zgemm('T', 'N', cnt, nds, nm, 1.0, Gn[1] + qa * nm, nm, P1, nm, 0.0, T, cnt);
+      if (visc)
+        mhf__zgemm('T', 'N', cnt, nds, nm, 1.0, Gn[2] + qa * nm, nm, P2, nm, 1.0, T, cnt);
+      for (size_t c = 0; c < nds; c++)
+        for (size_t q = 0; q < cnt; q++)
+          SF[c * nb + k0 + qa + q] += I * conj(T[q + c * cnt]);
+    }
+    /* the scalar parts: r s2 of the accelerations and the high-frequency
+     * expansion, as in ground_direct */
+    for (size_t q = 0; q < nk; q++) {
+      size_t k = k0 + q;
+      const double *b = bs + q * 11;
+      double complex Ak = g->X[k];
+      if (k == 0) {
+        if ((rc = mhf_linear_ground(L, 0.0, y0, err)))
+          goto done;
+        for (size_t c = 0; c < nyd; c++) {
+          double complex s = 0;
+          for (size_t l = 0; l < n; l++)
+            s += R[c + l * nyd] * y0[l];
+          SY[c * nb] = s * Ak;
+        }
+        for (size_t c = 0; c < ny; c++)
+          SA[c * nb] = hr[c] * Ak;
+        for (size_t c = 0; c < nds; c++)
+          SF[c * nb] = 0;
+        continue;
+      }
+      double P1s = b[0], P2s = b[1], P3s = b[2], P4s = b[3];
+      double Q2s = b[5], Q3s = b[6], Q4s = b[7];
+      for (size_t c = 0; c < nyd; c++)
+        SY[c * nb + k] +=
+            (hr[c] * P2s + hK[c] * P4s + I * (hC[c] * P3s + hS[c] * Q4s)) * Ak;
+      for (size_t c = 0; c < ny; c++)
+        SA[c * nb + k] +=
+            (b[8] * hr[c] - (hK[c] * P2s + I * (hC[c] * P1s + hS[c] * Q2s))) * Ak;
+      for (size_t c = 0; c < nds; c++) {
+        size_t i1 = nyd + c, i2 = nyd + nds + c;
+        double complex ys = hr[i1] * Q2s + hK[i1] * Q4s + I * (hC[i1] * Q3s + hS[i1] * P4s);
+        double complex yx = hr[i2] * P1s + hK[i2] * P3s + I * (hC[i2] * P2s + hS[i2] * Q3s);
+        SF[c * nb + k] += I * (ys + yx) * Ak;
+      }
+    }
+  }
+done:
+  free(R);
+  free(Pm);
+  free(G);
+  free(T);
+  free(h);
+  free(bs);
+  return rc;
+}
+
 int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, const double *v0,
                         const mhf_response_options *opt, mhf_history **out,
                         mhf_response_info *info, mhf_error *err) {
+  return mhf_linear_response_request(L, rec, y0, v0, opt, NULL, out, info, NULL, err);
+}
+
+int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const double *y0,
+                                const double *v0, const mhf_response_options *opt,
+                                const mhf_response_request *req, mhf_history **out,
+                                mhf_response_info *info, mhf_solver_report *rep,
+                                mhf_error *err) {
   *out = NULL;
   const mhf_model *m = L->model;
   size_t n = L->n, nd = L->nd;
@@ -85,6 +456,12 @@ int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, 
   mhf_response_options o = {0, -1, 0};
   if (opt)
     o = *opt;
+  mhf_solver solver = req ? req->solver : MHF_SOLVER_AUTO;
+  if (rep) {
+    memset(rep, 0, sizeof *rep);
+    rep->requested = solver;
+    rep->used = MHF_SOLVER_DIRECT;
+  }
   double dt = ground ? rec->dt : (o.dt > 0 ? o.dt : mhf_default_free_dt(L));
   double D = o.duration > 0 ? o.duration : mhf_default_duration(L, rec);
   if (!(dt > 0) || !isfinite(dt))
@@ -123,31 +500,32 @@ int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, 
   if (N > NFFT_MAX * 2)
     N = NFFT_MAX;
   size_t nb = N / 2 + 1;
-  size_t nch = 2 * n + 2 * nd;
 
-  int rc = MHF_OK;
+  outsel os;
+  int rc = outsel_make(&os, req, n, nd, err);
+  if (rc) {
+    outsel_free(&os);
+    return rc;
+  }
+  size_t ny = os.ny, nds = os.nds;
+  size_t nch = ground ? 2 * ny + 2 * nds : 2 * n;
+
   mhf__fft fft;
   memset(&fft, 0, sizeof fft);
-  double complex *spec = NULL, *Yv = NULL, *work = NULL;
-  double *qK = NULL, *qC = NULL, *qS = NULL, *Minv = NULL, *ysamp = NULL;
+  double complex *spec = NULL, *Yv = NULL;
+  double *qK = NULL, *Minv = NULL, *ysamp = NULL, *fv = NULL;
   mhf_history *h = NULL;
-  acc a = {0};
+  mhf_freq_modal *plan = NULL;
   if (mhf__fft_init(&fft, N) != 0)
     goto nomem;
   spec = malloc(nch * nb * sizeof(double complex));
   Yv = malloc(n * sizeof(double complex));
-  work = malloc(4 * n * sizeof(double complex));
-  qK = malloc(3 * n * sizeof(double));
+  qK = malloc(4 * n * sizeof(double));
   Minv = malloc(n * n * sizeof(double));
   h = mhf_history_create(n, nd, nout, dt, err);
-  if (!spec || !Yv || !work || !qK || !Minv || !h)
+  if (!spec || !Yv || !qK || !Minv || !h)
     goto nomem;
-  qC = qK + n;
-  qS = qK + 2 * n;
-  a.Y = work;
-  a.Ys = work + n;
-  a.Yx = work + 2 * n;
-  a.A = work + 3 * n;
+  double *qC = qK + n, *qS = qK + 2 * n, *tv = qK + 3 * n;
   /* M^{-1} (for the high-frequency expansion and free-vibration equilibrium) */
   memset(Minv, 0, n * n * sizeof(double));
   for (size_t i = 0; i < n; i++)
@@ -156,21 +534,20 @@ int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, 
     rc = mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "the mass matrix is not positive definite");
     goto done;
   }
-  {
-    double *t = malloc(n * sizeof(double));
-    if (!t)
-      goto nomem;
-    mhf__dgemv(n, n, L->K, m->r, t);
-    mhf__dgemv(n, n, Minv, t, qK);
-    mhf__dgemv(n, n, L->C, m->r, t);
-    mhf__dgemv(n, n, Minv, t, qC);
-    mhf__dgemv(n, n, L->S, m->r, t);
-    mhf__dgemv(n, n, Minv, t, qS);
-    free(t);
-  }
+  mhf__dgemv(n, n, L->K, m->r, tv);
+  mhf__dgemv(n, n, Minv, tv, qK);
+  mhf__dgemv(n, n, L->C, m->r, tv);
+  mhf__dgemv(n, n, Minv, tv, qC);
+  mhf__dgemv(n, n, L->S, m->r, tv);
+  mhf__dgemv(n, n, Minv, tv, qS);
   double dw = 2 * M_PI / ((double)N * dt), ws = 2 * M_PI / dt;
-  double complex *SY = spec, *SA = spec + n * nb, *SD = spec + 2 * n * nb,
-                 *SF = spec + (2 * n + nd) * nb;
+  /* columns nobody asked for are NaN: not computed, and visibly so */
+  for (size_t t = 0; t < nout; t++) {
+    for (size_t i = 0; i < n; i++)
+      h->y[t * n + i] = h->a[t * n + i] = NAN;
+    for (size_t j = 0; j < nd; j++)
+      h->d[t * nd + j] = h->f[t * nd + j] = NAN;
+  }
 
   if (ground) {
     /* the high-frequency expansion of the aliases needs them well above
@@ -179,125 +556,125 @@ int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, 
     int mex = wmax < ws / 20 ? 0 : (int)ceil(4 * wmax / ws);
     if (mex > 8)
       mex = 8;
+    /* the solver: every exact alias is one more solve; the modal one is
+     * also verified at two alias frequencies when there are any */
+    size_t nsolve = nb * (size_t)(1 + 2 * mex);
+    double extra[2] = {ws - wmax * 0.5, ws + 0.25 * ws};
+    if ((rc = mhf_freq_solver_setup(L, solver, nsolve, NULL, dw, nb, extra, mex > 0 ? 2 : 0,
+                                    NULL, NULL, &plan, rep, err)))
+      goto done;
     memset(fft.x, 0, N * sizeof(double));
     for (size_t k = 0; k < rec->npts; k++)
       fft.x[k] = rec->a[k];
     mhf__fft_forward(&fft);
-    for (size_t k = 0; k < nb; k++) {
-      double w = (double)k * dw;
-      int nyq = (k == nb - 1);
-      if ((rc = mhf_linear_ground(L, w, Yv, err)))
-        goto done;
-      memset(work, 0, 4 * n * sizeof(double complex));
-      double half = 0.5 * w * dt;
-      double sn2 = sin(half) * sin(half);
-      double s20 = w == 0 ? 1.0 : sn2 / (half * half);
-      add_exact(&a, n, s20, w, Yv, m->r);
-      if (nyq) {
-        for (size_t i = 0; i < n; i++)
-          Yv[i] = conj(Yv[i]);
-        add_exact(&a, n, s20, -w, Yv, m->r);
-      }
-      if (w > 0) {
-        double P[5] = {0}, Q[5] = {0};
-        for (int mm = -ALIAS_TERMS; mm <= ALIAS_TERMS; mm++) {
-          if (mm == 0 || (nyq && mm == -1))
-            continue;
-          double x = w + mm * ws;
-          double hx = 0.5 * x * dt;
-          double s2 = sn2 / (hx * hx);
-          if (abs(mm) <= mex) {
-            if ((rc = mhf_linear_ground(L, x, Yv, err)))
-              goto done;
-            add_exact(&a, n, s2, x, Yv, m->r);
-            continue;
-          }
-          double sg = x > 0 ? 1.0 : -1.0, ip = 1.0;
-          for (int p = 1; p <= 4; p++) {
-            ip /= x;
-            P[p] += s2 * ip;
-            Q[p] += sg * s2 * ip;
-          }
-        }
-        /* Y(x) ~ r/x^2 + (qK + j x qC + j sgn(x) qS)/x^4 */
-        for (size_t i = 0; i < n; i++) {
-          double r = m->r[i];
-          a.Y[i] += r * P[2] + qK[i] * P[4] + I * (qC[i] * P[3] + qS[i] * Q[4]);
-          a.Ys[i] += r * Q[2] + qK[i] * Q[4] + I * (qC[i] * Q[3] + qS[i] * P[4]);
-          a.Yx[i] += r * P[1] + qK[i] * P[3] + I * (qC[i] * P[2] + qS[i] * Q[3]);
-          a.A[i] -= qK[i] * P[2] + I * (qC[i] * P[1] + qS[i] * Q[2]);
-        }
-      }
-      double complex Ak = fft.X[k];
-      for (size_t i = 0; i < n; i++) {
-        SY[i * nb + k] = a.Y[i] * Ak;
-        SA[i * nb + k] = a.A[i] * Ak;
-      }
-      for (size_t j = 0; j < nd; j++) {
-        const double *Lj = m->dampers[j].L;
-        double complex dY = 0, dYs = 0, dYx = 0;
-        for (size_t i = 0; i < n; i++) {
-          dY += Lj[i] * a.Y[i];
-          dYs += Lj[i] * a.Ys[i];
-          dYx += Lj[i] * a.Yx[i];
-        }
-        SD[j * nb + k] = dY * Ak;
-        SF[j * nb + k] = (mhf_linear_force_extra(L, j, w) * dY +
-                          I * (L->s_damper[j] * dYs + L->c_damper[j] * dYx)) * Ak;
-      }
-    }
+    ground_ctx g = {L, m, &os, n, nb, dt, dw, ws, mex, fft.X, qK, qC, qS, spec};
+    rc = plan ? ground_modal(&g, plan, err) : ground_direct(&g, err);
+    if (rc)
+      goto done;
+    /* force beyond j sgn(W) s + j W c (braces, causal model): linear.h */
+    for (size_t c = 0; c < os.nds; c++)
+      for (size_t k = 0; k < nb; k++)
+        spec[(2 * os.ny + os.nds + c) * nb + k] +=
+            mhf_linear_force_extra(L, os.dmp[c], (double)k * dw) * spec[(os.ny + c) * nb + k];
   } else {
     /* free vibration: load M v0 + C y0 + jW M y0; the jumps of y and y'
      * at t = 0 are carried by r(t) = (y0 + (v0 + b y0) t) e^{-bt} and
      * r_v(t) = v0 e^{-bt}, removed before the FFT and added back after */
     double beta = fmax(w1 > 0 ? w1 : 1.0, 20.0 / ((double)N * dt));
-    double *fy0 = calloc(3 * n, sizeof(double));
-    if (!fy0)
+    fv = calloc(9 * n, sizeof(double));
+    if (!fv)
       goto nomem;
-    double *y0v = fy0, *v0v = fy0 + n, *b0 = fy0 + 2 * n;
+    double *y0v = fv, *v0v = fv + n, *b0 = fv + 2 * n, *My0 = fv + 3 * n, *Cy0 = fv + 4 * n;
+    double *yv = fv + 5 * n, *vv = fv + 6 * n, *gv = fv + 7 * n, *f2 = fv + 8 * n;
     for (size_t i = 0; i < n; i++) {
       y0v[i] = y0 ? y0[i] : 0.0;
       v0v[i] = v0 ? v0[i] : 0.0;
     }
-    double *My0 = malloc(2 * n * sizeof(double));
-    if (!My0) {
-      free(fy0);
-      goto nomem;
-    }
-    double *Cy0 = My0 + n;
     mhf__dgemv(n, n, m->M, y0v, My0);
     mhf__dgemv(n, n, L->C, y0v, Cy0);
     mhf__dgemv(n, n, m->M, v0v, b0);
     for (size_t i = 0; i < n; i++)
       b0[i] += Cy0[i];
-    for (size_t k = 0; k < nb; k++) {
-      double w = (double)k * dw;
-      for (size_t i = 0; i < n; i++)
-        Yv[i] = b0[i] + I * w * My0[i];
-      if ((rc = mhf_linear_solve(L, w, Yv, 1, err))) {
-        free(fy0);
-        free(My0);
-        goto done;
+    if ((rc = mhf_freq_solver_setup(L, solver, nb, NULL, dw, nb, NULL, 0, b0, My0, &plan, rep,
+                                    err)))
+      goto done;
+    double complex *SY = spec, *SV = spec + n * nb;
+    double complex *Yb = NULL, *Gb = NULL, *Pt = NULL, *be = NULL;
+    size_t nm = plan ? plan->nm : 0, nbk = nb;
+    if (plan) {
+      nbk = MODAL_BLOCK_ENTRIES / nm;
+      nbk = nbk < 16 ? 16 : nbk > nb ? nb : nbk;
+      Yb = malloc(n * nbk * sizeof(double complex));
+      Gb = malloc(nm * nbk * sizeof(double complex));
+      Pt = malloc(nm * n * sizeof(double complex));
+      be = malloc(2 * nm * sizeof(double complex));
+      if (!Yb || !Gb || !Pt || !be) {
+        free(Yb);
+        free(Gb);
+        free(Pt);
+        free(be);
+        goto nomem;
       }
-      double complex z = beta + I * w;
-      for (size_t i = 0; i < n; i++) {
-        double complex R = y0v[i] / z + (v0v[i] + beta * y0v[i]) / (z * z);
-        double complex V = I * w * Yv[i] - y0v[i];
-        SY[i * nb + k] = (Yv[i] - R) / dt;
-        SA[i * nb + k] = (V - v0v[i] / z) / dt; /* velocity, for now */
+      for (size_t i = 0; i < n; i++)
+        for (size_t r = 0; r < nm; r++)
+          Pt[r + i * nm] = plan->Psi[i + r * n];
+      mhf_freq_modal_load(plan, b0, be);
+      mhf_freq_modal_load(plan, My0, be + nm);
+    }
+    for (size_t k0 = 0; k0 < nb && rc == MHF_OK; k0 += nbk) {
+      size_t nk = nb - k0 < nbk ? nb - k0 : nbk;
+      if (plan) {
+        /* Y(W) = Psi diag(h(W)) (beta0 + jW beta1) for the block */
+        for (size_t q = 0; q < nk && rc == MHF_OK; q++) {
+          double w = (double)(k0 + q) * dw;
+          double complex *gq = Gb + q * nm;
+          if (w == 0) {
+            memset(gq, 0, nm * sizeof(double complex));
+            continue;
+          }
+          if ((rc = mhf_freq_modal_inverse(plan, w, gq, err)))
+            break;
+          for (size_t r = 0; r < nm; r++)
+            gq[r] *= be[r] + I * w * be[nm + r];
+        }
+        if (rc)
+          break;
+        mhf__zgemm('T', 'N', n, nk, nm, 1.0, Pt, nm, Gb, nm, 0.0, Yb, n);
+      }
+      for (size_t q = 0; q < nk; q++) {
+        size_t k = k0 + q;
+        double w = (double)k * dw;
+        if (plan && w != 0)
+          memcpy(Yv, Yb + q * n, n * sizeof(double complex));
+        else {
+          for (size_t i = 0; i < n; i++)
+            Yv[i] = b0[i] + I * w * My0[i];
+          if ((rc = mhf_linear_solve(L, w, Yv, 1, err)))
+            break;
+        }
+        double complex z = beta + I * w;
+        for (size_t i = 0; i < n; i++) {
+          double complex R = y0v[i] / z + (v0v[i] + beta * y0v[i]) / (z * z);
+          double complex V = I * w * Yv[i] - y0v[i];
+          SY[i * nb + k] = (Yv[i] - R) / dt;
+          SV[i * nb + k] = (V - v0v[i] / z) / dt;
+        }
       }
     }
+    free(Yb);
+    free(Gb);
+    free(Pt);
+    free(be);
+    if (rc)
+      goto done;
     /* back to time: y and v on the whole buffer */
     ysamp = malloc(3 * n * N * sizeof(double));
-    if (!ysamp) {
-      free(fy0);
-      free(My0);
+    if (!ysamp)
       goto nomem;
-    }
     double *yt = ysamp, *vt = ysamp + n * N, *gt = ysamp + 2 * n * N;
     for (size_t i = 0; i < n; i++) {
       for (int pass = 0; pass < 2; pass++) {
-        double complex *S = pass ? SA : SY;
+        double complex *S = pass ? SV : SY;
         double *dst = pass ? vt : yt;
         memcpy(fft.X, S + i * nb, nb * sizeof(double complex));
         mhf__fft_inverse(&fft);
@@ -319,27 +696,12 @@ int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, 
         gt[i * N + t] = fft.x[t] / (double)N;
     }
     /* outputs on the window; a = -M^{-1} (C v + K y + S g) */
-    double *tmp = malloc(3 * n * sizeof(double));
-    if (!tmp) {
-      free(fy0);
-      free(My0);
-      goto nomem;
-    }
-    double *yv = tmp, *vv = tmp + n, *gv = tmp + 2 * n;
-    double *f1 = malloc(2 * n * sizeof(double));
-    if (!f1) {
-      free(tmp);
-      free(fy0);
-      free(My0);
-      goto nomem;
-    }
-    double *f2 = f1 + n;
+    double *f1 = My0; /* reused: My0 and Cy0 are no longer needed */
     for (size_t t = 0; t < nout; t++) {
       for (size_t i = 0; i < n; i++) {
         yv[i] = yt[i * N + t];
         vv[i] = vt[i * N + t];
         gv[i] = gt[i * N + t];
-        h->y[t * n + i] = yv[i];
       }
       mhf__dgemv(n, n, L->C, vv, f1);
       mhf__dgemv(n, n, L->K, yv, f2);
@@ -349,9 +711,13 @@ int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, 
       for (size_t i = 0; i < n; i++)
         f1[i] += f2[i];
       mhf__dgemv(n, n, Minv, f1, f2);
-      for (size_t i = 0; i < n; i++)
+      for (size_t c = 0; c < ny; c++) {
+        size_t i = os.dof[c];
+        h->y[t * n + i] = yv[i];
         h->a[t * n + i] = -f2[i];
-      for (size_t j = 0; j < nd; j++) {
+      }
+      for (size_t c = 0; c < nds; c++) {
+        size_t j = os.dmp[c];
         const double *Lj = m->dampers[j].L;
         double dd = 0, dg = 0, dv = 0;
         for (size_t i = 0; i < n; i++) {
@@ -363,6 +729,7 @@ int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, 
         h->f[t * nd + j] = L->k_damper[j] * dd + L->s_damper[j] * dg + L->c_damper[j] * dv;
       }
     }
+    /* every DOF is computed here, so the energy is over all of them */
     double ein = 0, eall = 0;
     for (size_t i = 0; i < n; i++)
       for (size_t t = 0; t < N; t++) {
@@ -371,10 +738,6 @@ int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, 
         if (t >= nout)
           ein += v;
       }
-    free(f1);
-    free(tmp);
-    free(fy0);
-    free(My0);
     if (info) {
       info->duration = D;
       info->pad_s = (double)(N - nout) * dt;
@@ -385,9 +748,11 @@ int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, 
     goto finish;
   }
 
-  /* ground: every channel back to time */
+  /* ground: every channel back to time; the padding energy is that of the
+   * displacements asked for (of the deformations when no DOF is) */
   {
     double ein = 0, eall = 0;
+    size_t nyd = ny + nds;
     for (size_t c = 0; c < nch; c++) {
       memcpy(fft.X, spec + c * nb, nb * sizeof(double complex));
       fft.X[0] = creal(fft.X[0]);
@@ -396,20 +761,22 @@ int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, 
       double inv = 1.0 / (double)N;
       double *dst;
       size_t stride, off;
-      if (c < n) {
-        dst = h->y, stride = n, off = c;
+      if ((ny > 0 && c < ny) || (ny == 0 && c < nds)) {
         for (size_t t = 0; t < N; t++) {
           double v = fft.x[t] * inv;
           eall += v * v;
           if (t >= nout)
             ein += v * v;
         }
-      } else if (c < 2 * n)
-        dst = h->a, stride = n, off = c - n;
-      else if (c < 2 * n + nd)
-        dst = h->d, stride = nd, off = c - 2 * n;
+      }
+      if (c < ny)
+        dst = h->y, stride = n, off = os.dof[c];
+      else if (c < nyd)
+        dst = h->d, stride = nd, off = os.dmp[c - ny];
+      else if (c < nyd + ny)
+        dst = h->a, stride = n, off = os.dof[c - nyd];
       else
-        dst = h->f, stride = nd, off = c - 2 * n - nd;
+        dst = h->f, stride = nd, off = os.dmp[c - nyd - ny];
       for (size_t t = 0; t < nout; t++)
         dst[t * stride + off] = fft.x[t] * inv;
     }
@@ -431,12 +798,14 @@ nomem:
                      "out of memory for the FFT response (%zu bins, %zu channels)", nb, nch);
 done:
   mhf__fft_free(&fft);
+  mhf_freq_modal_destroy(plan);
+  outsel_free(&os);
   free(spec);
   free(Yv);
-  free(work);
   free(qK);
   free(Minv);
   free(ysamp);
+  free(fv);
   mhf_history_destroy(h);
   return rc;
 }

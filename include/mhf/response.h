@@ -22,6 +22,7 @@
 #include <stddef.h>
 
 #include "mhf/error.h"
+#include "mhf/freq_modal.h"
 #include "mhf/history.h"
 #include "mhf/linear.h"
 #include "mhf/record.h"
@@ -60,6 +61,36 @@ double mhf_default_free_dt(const mhf_linear *L);
 int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, const double *v0,
                         const mhf_response_options *opt, mhf_history **out,
                         mhf_response_info *info, mhf_error *err);
+
+/* ---- the solver and the outputs (issue 5) ---- */
+
+/* What a response computes: the frequency-domain solver, and the outputs.
+ * dofs (0-based, increasing) are the DOFs whose displacement and absolute
+ * acceleration are wanted, dampers (0-based, increasing) the dampers whose
+ * deformation and force are; NULL means all of them, a non-NULL pointer
+ * with a count of 0 none. With the modal solver and a ground record the
+ * cost follows the outputs (the ZGEMMs have one column per output); the
+ * direct solver and free vibration solve for every DOF anyway. */
+typedef struct mhf_response_request {
+  mhf_solver solver; /* MHF_SOLVER_AUTO, _DIRECT or _MODAL (mhf/case.h) */
+  const size_t *dofs;
+  size_t ndofs;
+  const size_t *dampers;
+  size_t ndampers;
+} mhf_response_request;
+
+/* mhf_linear_response with a request (NULL: auto solver, every output).
+ * Columns of *out that were not requested are NaN. The solver is chosen
+ * and the modal one verified as mhf_freq_solver_setup says (auto falls
+ * back to direct with a warning in L->warnings; modal forced on an
+ * ill-conditioned basis is an error). With a ground record the padding
+ * energy fraction is over the requested DOFs (the requested deformations
+ * when no DOF is requested). rep (may be NULL) says which solver ran. */
+int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const double *y0,
+                                const double *v0, const mhf_response_options *opt,
+                                const mhf_response_request *req, mhf_history **out,
+                                mhf_response_info *info, mhf_solver_report *rep,
+                                mhf_error *err);
 
 #ifdef __cplusplus
 }

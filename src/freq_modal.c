@@ -1,0 +1,852 @@
+/* freq_modal.c - the equivalent linear system (E10) at many frequencies
+ * through one eigendecomposition (MODEL.md 3; see mhf/freq_modal.h).
+ *
+ * Everything is done in mass-normalised coordinates y = U^-1 q, M = U^T U
+ * (U = diag(sqrt(m_i)) for a lumped mass), where the pencil (K + jS, M)
+ * becomes the complex symmetric matrix At = U^-T (K + jS) U^-1.
+ *
+ * The limits, and why:
+ * - MHF_MODAL_DEFECT_MAX 1e-10: the modal sum uses X^T B in place of X^-1;
+ *   a defect d of X^T B X = I costs a relative error of about d (times the
+ *   spread of the modal loads), so 1e-10 leaves two orders below the 1e-8
+ *   agreement asked of the solver. Separated eigenvalues give ~ n eps
+ *   (1e-13 at n = 1000); near-repeated ones give eps / gap, and exactly
+ *   repeated eigenvalues of a non-normal pencil give O(1): zgeev returns
+ *   nearly parallel vectors for them.
+ * - MHF_MODAL_CONDITION_MAX 1e6: eigenvalue errors are eps times the
+ *   condition number; near a resonance they are divided by the half-power
+ *   bandwidth, so beyond 1e6 the 1e-8 agreement cannot be expected. A
+ *   defective pencil has an infinite condition (x^T B x = 0).
+ * - MHF_MODAL_CLASSICAL_TOL 1e-10: the off-diagonal c_rs that the classical
+ *   form drops changes the response by about c_rs^2 / (c_r c_s) at the
+ *   resonance of the pair, so the pairwise ratio 1e-10 is far below 1e-8.
+ * - SINGULAR_TOL 1e-13: as the direct solver's reciprocal condition limit,
+ *   a modal denominator this small relative to its scale means an
+ *   undamped natural frequency sits on the frequency.
+ * - MHF_MODAL_VERIFY_TOL 1e-8: the agreement asked of the modal solver.
+ */
+#include "mhf/freq_modal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "la.h"
+
+#define SINGULAR_TOL 1e-13
+/* frequencies verified against the direct solve: near the two lowest and
+ * the highest mode, three spread ones, and up to four the caller adds */
+#define SAMPLE_MAX 6
+#define EXTRA_MAX 4
+/* complex entries of one block of modal factors: bounds the workspace of
+ * mhf_freq_modal_ground to 4 MB whatever the number of frequencies */
+#define BLOCK_ENTRIES ((size_t)1 << 18)
+
+typedef struct impl {
+  double *ud; /* n: sqrt(M_ii) when M is diagonal, else NULL */
+  double *U;  /* n x n Cholesky factor when M is not diagonal, else NULL */
+} impl;
+
+void mhf_freq_modal_destroy(mhf_freq_modal *p) {
+  if (!p)
+    return;
+  impl *im = p->impl;
+  if (im) {
+    free(im->ud);
+    free(im->U);
+    free(im);
+  }
+  free(p->pole);
+  free(p->c);
+  free(p->Psi);
+  free(p->beta);
+  free(p);
+}
+
+/* A := U^-T A U^-1 (A symmetric, n x n) */
+static int to_mass(const impl *im, size_t n, double *A) {
+  if (im->ud) {
+    for (size_t j = 0; j < n; j++)
+      for (size_t i = 0; i < n; i++)
+        A[i + j * n] /= im->ud[i] * im->ud[j];
+    return 0;
+  }
+  return mhf__sygst_upper(A, im->U, n);
+}
+
+static int any_nonzero(const double *A, size_t len) {
+  for (size_t k = 0; k < len; k++)
+    if (A[k] != 0.0)
+      return 1;
+  return 0;
+}
+
+/* x := x / sqrt(x^T t) column by column (t = x for the classical form),
+ * returning the condition ||x|| ||t|| / |x^T t| of each in kappa */
+static void normalise(double complex *X, const double complex *T, size_t len, size_t ncol,
+                      double *kappa) {
+  for (size_t r = 0; r < ncol; r++) {
+    double complex *x = X + r * len;
+    const double complex *t = T ? T + r * len : x;
+    double complex s = 0;
+    double nx = 0, nt = 0;
+    for (size_t i = 0; i < len; i++) {
+      s += x[i] * t[i];
+      nx += creal(x[i]) * creal(x[i]) + cimag(x[i]) * cimag(x[i]);
+      nt += creal(t[i]) * creal(t[i]) + cimag(t[i]) * cimag(t[i]);
+    }
+    double as = cabs(s);
+    kappa[r] = as > 0 ? sqrt(nx) * sqrt(nt) / as : INFINITY;
+    if (as > 0) {
+      double complex f = 1.0 / csqrt(s);
+      for (size_t i = 0; i < len; i++)
+        x[i] *= f;
+    }
+  }
+}
+
+/* largest |G_rs - delta_rs| over the upper triangle of G (ncol x ncol) */
+static double defect_of(const double complex *G, size_t ncol) {
+  double d = 0;
+  for (size_t s = 0; s < ncol; s++)
+    for (size_t r = 0; r <= s; r++) {
+      double e = cabs(G[r + s * ncol] - (r == s ? 1.0 : 0.0));
+      if (!(e <= d))
+        d = e; /* NaN propagates */
+    }
+  return d;
+}
+
+static double max_of(const double *v, size_t len) {
+  double m = 0;
+  for (size_t k = 0; k < len; k++)
+    if (!(v[k] <= m))
+      m = v[k];
+  return m;
+}
+
+mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, double *condition,
+                                      mhf_error *err) {
+  size_t n = L->n, nn = n * n;
+  const double *M = L->model->M;
+  if (defect)
+    *defect = 0;
+  if (condition)
+    *condition = 0;
+  mhf_freq_modal *p = calloc(1, sizeof *p);
+  impl *im = calloc(1, sizeof *im);
+  double *Kt = malloc(3 * nn * sizeof(double));
+  double complex *V = NULL, *A = NULL, *W = NULL, *T = NULL, *lam = NULL;
+  double *kappa = NULL, *aux = NULL;
+  int rc = MHF_OK;
+  if (!p || !im || !Kt) {
+    free(p);
+    free(im);
+    free(Kt);
+    mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory planning the modal solver (n = %zu)",
+                  n);
+    return NULL;
+  }
+  p->impl = im;
+  p->n = n;
+  double *St = Kt + nn, *Ct = Kt + 2 * nn;
+
+  int diag = 1;
+  for (size_t j = 0; j < n && diag; j++)
+    for (size_t i = 0; i < n; i++)
+      if (i != j && M[i + j * n] != 0.0) {
+        diag = 0;
+        break;
+      }
+  if (diag) {
+    if (!(im->ud = malloc(n * sizeof(double))))
+      goto nomem;
+    for (size_t i = 0; i < n; i++) {
+      if (!(M[i + i * n] > 0)) {
+        rc = mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "the mass matrix is not positive definite");
+        goto fail;
+      }
+      im->ud[i] = sqrt(M[i + i * n]);
+    }
+  } else {
+    if (!(im->U = malloc(nn * sizeof(double))))
+      goto nomem;
+    if (mhf__chol_upper(M, n, im->U) != 0) {
+      rc = mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "the mass matrix is not positive definite");
+      goto fail;
+    }
+  }
+  memcpy(Kt, L->K, nn * sizeof(double));
+  memcpy(St, L->S, nn * sizeof(double));
+  memcpy(Ct, L->C, nn * sizeof(double));
+  if (to_mass(im, n, Kt) || to_mass(im, n, St) || to_mass(im, n, Ct)) {
+    rc = mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0, "mass normalisation failed");
+    goto fail;
+  }
+  int hasS = any_nonzero(St, nn), hasC = any_nonzero(Ct, nn);
+
+  /* ---- the classical candidate: modes of At ---- */
+  V = malloc(nn * sizeof(double complex));
+  lam = malloc(n * sizeof(double complex));
+  kappa = malloc(2 * n * sizeof(double));
+  if (!V || !lam || !kappa)
+    goto nomem;
+  if (!hasS) {
+    /* a real symmetric pencil: dsygvd gives real orthonormal vectors, even
+     * for repeated eigenvalues */
+    aux = malloc((2 * nn + n) * sizeof(double));
+    if (!aux)
+      goto nomem;
+    double *Id = aux, *Phi = aux + nn, *w2 = aux + 2 * nn;
+    memset(Id, 0, nn * sizeof(double));
+    for (size_t i = 0; i < n; i++)
+      Id[i + i * n] = 1.0;
+    int e = mhf__eig_sym(Kt, Id, n, w2, Phi);
+    if (e != 0) {
+      rc = e < 0 ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory in the eigensolver")
+                 : mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                                 "the symmetric eigensolver failed (info %d)", e);
+      goto fail;
+    }
+    for (size_t k = 0; k < nn; k++)
+      V[k] = Phi[k];
+    for (size_t r = 0; r < n; r++)
+      lam[r] = w2[r];
+    free(aux);
+    aux = NULL;
+  } else {
+    A = malloc(nn * sizeof(double complex));
+    if (!A)
+      goto nomem;
+    for (size_t k = 0; k < nn; k++)
+      A[k] = Kt[k] + I * St[k];
+    int e = mhf__zgeev(n, A, lam, V);
+    free(A);
+    A = NULL;
+    if (e != 0) {
+      rc = e < 0 ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory in the eigensolver")
+                 : mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                                 "the eigensolver (zgeev) did not converge (info %d)", e);
+      goto fail;
+    }
+  }
+  normalise(V, NULL, n, n, kappa);
+  double cond_cl = max_of(kappa, n);
+  int classical = 1;
+  double complex *cm = NULL;
+  if (hasC) {
+    /* Cm = V^T Ct V: classical when its off-diagonal is negligible */
+    T = malloc(2 * nn * sizeof(double complex));
+    if (!T)
+      goto nomem;
+    double complex *Cc = T + nn;
+    for (size_t k = 0; k < nn; k++)
+      Cc[k] = Ct[k];
+    mhf__zgemm('N', 'N', n, n, n, 1.0, Cc, n, V, n, 0.0, T, n); /* T = Ct V */
+    mhf__zgemm('T', 'N', n, n, n, 1.0, V, n, T, n, 0.0, Cc, n); /* Cc = V^T Ct V */
+    double cpl = 0;
+    for (size_t s = 0; s < n; s++)
+      for (size_t r = 0; r < s; r++) {
+        double den = sqrt(cabs(Cc[r + r * n]) * cabs(Cc[s + s * n]));
+        double q = cabs(Cc[r + s * n]) / (den > 0 ? den : 1e-300);
+        if (!(q <= cpl))
+          cpl = q;
+      }
+    p->coupling = cpl;
+    classical = cpl <= MHF_MODAL_CLASSICAL_TOL;
+    if (classical) {
+      cm = malloc(n * sizeof(double complex));
+      if (!cm)
+        goto nomem;
+      for (size_t r = 0; r < n; r++)
+        cm[r] = Cc[r + r * n];
+    }
+    free(T);
+    T = NULL;
+  }
+
+  double complex *Xd = NULL; /* displacement halves of the vectors, mass-normalised, n x nm */
+  if (classical) {
+    p->form = MHF_MODAL_CLASSICAL;
+    p->nm = n;
+    p->pole = lam;
+    lam = NULL;
+    p->c = cm ? cm : calloc(n, sizeof(double complex));
+    if (!p->c)
+      goto nomem;
+    T = malloc(nn * sizeof(double complex));
+    if (!T)
+      goto nomem;
+    mhf__zsyrk_t(n, n, V, n, T, n);
+    p->basis_defect = defect_of(T, n);
+    free(T);
+    T = NULL;
+    p->condition = cond_cl;
+    Xd = V;
+    V = NULL;
+  } else {
+    /* ---- the first-order form: Z = [0 -I; At Ct] (2n) ---- */
+    free(V);
+    V = NULL;
+    free(lam);
+    lam = NULL;
+    size_t m2 = 2 * n, mm = m2 * m2;
+    A = malloc(mm * sizeof(double complex));
+    W = malloc(mm * sizeof(double complex));
+    lam = malloc(m2 * sizeof(double complex));
+    double *k2 = realloc(kappa, m2 * sizeof(double));
+    if (k2)
+      kappa = k2;
+    if (!A || !W || !lam || !k2)
+      goto nomem;
+    memset(A, 0, mm * sizeof(double complex));
+    for (size_t j = 0; j < n; j++) {
+      A[j + (n + j) * m2] = -1.0;
+      for (size_t i = 0; i < n; i++) {
+        A[(n + i) + j * m2] = Kt[i + j * n] + I * St[i + j * n];
+        A[(n + i) + (n + j) * m2] = Ct[i + j * n];
+      }
+    }
+    int e = mhf__zgeev(m2, A, lam, W);
+    if (e != 0) {
+      rc = e < 0 ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory in the eigensolver")
+                 : mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                                 "the eigensolver (zgeev, first-order form) did not converge "
+                                 "(info %d)",
+                                 e);
+      goto fail;
+    }
+    /* B x = [Ct u + w; u] for x = [u; w], built in A (2n x 2n) */
+    double complex *Cc = malloc(nn * sizeof(double complex));
+    if (!Cc)
+      goto nomem;
+    for (size_t k = 0; k < nn; k++)
+      Cc[k] = Ct[k];
+    /* top half rows of A: Ct U (U = rows 0..n-1 of W, leading dimension 2n) */
+    mhf__zgemm('N', 'N', n, m2, n, 1.0, Cc, n, W, m2, 0.0, A, m2);
+    free(Cc);
+    for (size_t r = 0; r < m2; r++)
+      for (size_t i = 0; i < n; i++) {
+        A[i + r * m2] += W[n + i + r * m2];
+        A[n + i + r * m2] = W[i + r * m2];
+      }
+    /* normalise x^T B x = 1 (scaling B x alike), condition ||x|| ||Bx|| / |x^T B x| */
+    for (size_t r = 0; r < m2; r++) {
+      double complex *x = W + r * m2, *bx = A + r * m2, s = 0;
+      double nx = 0, nb = 0;
+      for (size_t i = 0; i < m2; i++) {
+        s += x[i] * bx[i];
+        nx += creal(x[i]) * creal(x[i]) + cimag(x[i]) * cimag(x[i]);
+        nb += creal(bx[i]) * creal(bx[i]) + cimag(bx[i]) * cimag(bx[i]);
+      }
+      double as = cabs(s);
+      kappa[r] = as > 0 ? sqrt(nx) * sqrt(nb) / as : INFINITY;
+      if (as > 0) {
+        double complex f = 1.0 / csqrt(s);
+        for (size_t i = 0; i < m2; i++) {
+          x[i] *= f;
+          bx[i] *= f;
+        }
+      }
+    }
+    /* Gamma = X^T (B X) */
+    T = malloc(mm * sizeof(double complex));
+    if (!T)
+      goto nomem;
+    mhf__zgemm('T', 'N', m2, m2, m2, 1.0, W, m2, A, m2, 0.0, T, m2);
+    p->basis_defect = defect_of(T, m2);
+    free(T);
+    T = NULL;
+    p->condition = max_of(kappa, m2);
+    p->form = MHF_MODAL_STATE_SPACE;
+    p->nm = m2;
+    p->pole = lam;
+    lam = NULL;
+    for (size_t r = 0; r < m2; r++)
+      p->pole[r] = -p->pole[r]; /* s_r = -mu_r */
+    p->c = calloc(m2, sizeof(double complex));
+    /* displacement halves, contiguous n x 2n */
+    Xd = malloc(n * m2 * sizeof(double complex));
+    if (!p->c || !Xd)
+      goto nomem;
+    for (size_t r = 0; r < m2; r++)
+      memcpy(Xd + r * n, W + r * m2, n * sizeof(double complex));
+    free(A);
+    A = NULL;
+    free(W);
+    W = NULL;
+  }
+  free(kappa);
+  kappa = NULL;
+  free(Kt);
+  Kt = NULL;
+
+  /* physical coordinates: Psi = U^-1 Xd */
+  size_t nm = p->nm;
+  if (im->ud) {
+    for (size_t r = 0; r < nm; r++)
+      for (size_t i = 0; i < n; i++)
+        Xd[i + r * n] /= im->ud[i];
+  } else {
+    double complex *Uc = malloc(nn * sizeof(double complex));
+    if (!Uc) {
+      free(Xd);
+      goto nomem;
+    }
+    mhf__trsm_upper_complex(im->U, n, Xd, nm, Uc);
+    free(Uc);
+  }
+  p->Psi = Xd;
+  p->beta = malloc(nm * sizeof(double complex));
+  aux = malloc(n * sizeof(double));
+  if (!p->beta || !aux)
+    goto nomem;
+  for (size_t i = 0; i < n; i++) {
+    double s = 0;
+    for (size_t j = 0; j < n; j++)
+      s += M[i + j * n] * L->model->r[j];
+    aux[i] = -s;
+  }
+  mhf_freq_modal_load(p, aux, p->beta);
+  free(aux);
+  aux = NULL;
+
+  if (defect)
+    *defect = p->basis_defect;
+  if (condition)
+    *condition = p->condition;
+  if (!(p->basis_defect <= MHF_MODAL_DEFECT_MAX) || !(p->condition <= MHF_MODAL_CONDITION_MAX)) {
+    rc = mhf_error_set(
+        err, MHF_ESINGULAR, NULL, 0, 0,
+        "the modal basis (%s form) is ill-conditioned: eigenvalue condition %.3g (limit %.0e), "
+        "orthogonality defect %.3g (limit %.0e); the pencil has near-repeated or defective "
+        "eigenvalues",
+        p->form == MHF_MODAL_CLASSICAL ? "classical" : "state-space", p->condition,
+        MHF_MODAL_CONDITION_MAX, p->basis_defect, MHF_MODAL_DEFECT_MAX);
+    goto fail;
+  }
+  return p;
+
+nomem:
+  rc = mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
+                     "out of memory planning the modal solver (n = %zu)", n);
+fail:
+  (void)rc;
+  free(Kt);
+  free(V);
+  free(A);
+  free(W);
+  free(T);
+  free(lam);
+  free(kappa);
+  free(aux);
+  mhf_freq_modal_destroy(p);
+  return NULL;
+}
+
+int mhf_freq_modal_inverse(const mhf_freq_modal *p, double w, double complex *h, mhf_error *err) {
+  size_t nm = p->nm;
+  const double complex *pl = p->pole;
+  int bad = 0;
+  if (p->form == MHF_MODAL_CLASSICAL) {
+    double w2 = w * w;
+    const double complex *c = p->c;
+    for (size_t r = 0; r < nm; r++) {
+      /* d = lambda - w^2 + j w c, inverted without the C99 division's
+       * special-case handling (d is finite and, below, checked non-zero) */
+      double dr = creal(pl[r]) - w2 - w * cimag(c[r]);
+      double di = cimag(pl[r]) + w * creal(c[r]);
+      double a2 = dr * dr + di * di;
+      double sc = fmax(cabs(pl[r]), w2);
+      if (!(a2 > SINGULAR_TOL * SINGULAR_TOL * sc * sc))
+        bad = 1;
+      double inv = 1.0 / a2;
+      h[r] = dr * inv - I * (di * inv);
+    }
+  } else {
+    for (size_t r = 0; r < nm; r++) {
+      double dr = -creal(pl[r]);
+      double di = w - cimag(pl[r]);
+      double a2 = dr * dr + di * di;
+      double sc = fmax(cabs(pl[r]), w);
+      if (!(a2 > SINGULAR_TOL * SINGULAR_TOL * sc * sc))
+        bad = 1;
+      double inv = 1.0 / a2;
+      h[r] = dr * inv - I * (di * inv);
+    }
+  }
+  if (bad)
+    return mhf_error_set(err, MHF_ESINGULAR, NULL, 0, 0,
+                         "the system matrix is singular at f = %.9g Hz (W = %.9g rad/s): an "
+                         "undamped natural frequency falls on this frequency",
+                         w / (2 * M_PI), w);
+  return MHF_OK;
+}
+
+void mhf_freq_modal_load(const mhf_freq_modal *p, const double *b, double complex *beta) {
+  size_t n = p->n;
+  for (size_t r = 0; r < p->nm; r++) {
+    const double complex *ps = p->Psi + r * n;
+    double complex s = 0;
+    for (size_t i = 0; i < n; i++)
+      s += ps[i] * b[i];
+    beta[r] = s;
+  }
+}
+
+void mhf_freq_modal_project(const mhf_freq_modal *p, const double *R, size_t nr,
+                            double complex *P) {
+  size_t n = p->n, nm = p->nm;
+  for (size_t i = 0; i < nr; i++) {
+    double complex *pi = P + i * nm;
+    for (size_t r = 0; r < nm; r++)
+      pi[r] = 0;
+    for (size_t l = 0; l < n; l++) {
+      double a = R[i + l * nr];
+      if (a == 0.0)
+        continue;
+      const double complex *row = p->Psi + l;
+      for (size_t r = 0; r < nm; r++)
+        pi[r] += a * row[r * n];
+    }
+  }
+}
+
+int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *R, size_t nr,
+                          const double *w, size_t nw, double complex *Y, mhf_error *err) {
+  size_t n = p->n, nm = p->nm;
+  if (!R)
+    nr = n;
+  size_t nbk = BLOCK_ENTRIES / nm;
+  if (nbk < 16)
+    nbk = 16;
+  if (nbk > nw)
+    nbk = nw;
+  double complex *P = malloc(nm * nr * sizeof(double complex));
+  double complex *G = malloc(nm * (nbk ? nbk : 1) * sizeof(double complex));
+  double complex *y0 = malloc(n * sizeof(double complex));
+  if (!P || !G || !y0) {
+    free(P);
+    free(G);
+    free(y0);
+    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
+                         "out of memory for the modal responses (%zu modes, %zu outputs)", nm, nr);
+  }
+  if (R)
+    mhf_freq_modal_project(p, R, nr, P);
+  else
+    for (size_t i = 0; i < n; i++)
+      for (size_t r = 0; r < nm; r++)
+        P[r + i * nm] = p->Psi[i + r * n];
+  int rc = MHF_OK, have0 = 0;
+  for (size_t k0 = 0; k0 < nw; k0 += nbk) {
+    size_t nk = nw - k0 < nbk ? nw - k0 : nbk;
+    for (size_t q = 0; q < nk; q++) {
+      double aw = fabs(w[k0 + q]);
+      double complex *g = G + q * nm;
+      if (aw == 0) {
+        memset(g, 0, nm * sizeof(double complex));
+        continue;
+      }
+      if ((rc = mhf_freq_modal_inverse(p, aw, g, err)))
+        goto done;
+      for (size_t r = 0; r < nm; r++)
+        g[r] *= p->beta[r];
+    }
+    /* Y(:, block) = (R Psi) G */
+    mhf__zgemm('T', 'N', nr, nk, nm, 1.0, P, nm, G, nm, 0.0, Y + k0 * nr, nr);
+    for (size_t q = 0; q < nk; q++) {
+      double wk = w[k0 + q];
+      double complex *yk = Y + (k0 + q) * nr;
+      if (wk < 0)
+        for (size_t i = 0; i < nr; i++)
+          yk[i] = conj(yk[i]);
+      else if (wk == 0) {
+        if (!have0 && (rc = mhf_linear_ground(L, 0.0, y0, err)))
+          goto done;
+        have0 = 1;
+        for (size_t i = 0; i < nr; i++) {
+          if (!R) {
+            yk[i] = y0[i];
+            continue;
+          }
+          double complex s = 0;
+          for (size_t l = 0; l < n; l++)
+            s += R[i + l * nr] * y0[l];
+          yk[i] = s;
+        }
+      }
+    }
+  }
+done:
+  free(P);
+  free(G);
+  free(y0);
+  return rc;
+}
+
+int mhf_freq_modal_verify(const mhf_freq_modal *p, mhf_linear *L, const double *b0,
+                          const double *b1, const double *w, size_t nw, double *rel,
+                          double *worst, mhf_error *err) {
+  size_t n = p->n, nm = p->nm;
+  *rel = 0;
+  if (worst)
+    *worst = 0;
+  double complex *buf = malloc((3 * nm + 2 * n) * sizeof(double complex));
+  double *bg = malloc(n * sizeof(double));
+  if (!buf || !bg) {
+    free(buf);
+    free(bg);
+    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory verifying the modal solver");
+  }
+  double complex *be0 = buf, *be1 = buf + nm, *h = buf + 2 * nm, *ym = buf + 3 * nm,
+                 *yd = ym + n;
+  const mhf_model *m = L->model;
+  if (!b0) {
+    for (size_t i = 0; i < n; i++) {
+      double s = 0;
+      for (size_t j = 0; j < n; j++)
+        s += m->M[i + j * n] * m->r[j];
+      bg[i] = -s;
+    }
+    b0 = bg;
+  }
+  mhf_freq_modal_load(p, b0, be0);
+  if (b1)
+    mhf_freq_modal_load(p, b1, be1);
+  int rc = MHF_OK;
+  for (size_t k = 0; k < nw; k++) {
+    double wk = w[k];
+    if (!(wk > 0))
+      continue;
+    if ((rc = mhf_freq_modal_inverse(p, wk, h, err)))
+      break;
+    for (size_t r = 0; r < nm; r++)
+      h[r] *= b1 ? be0[r] + I * wk * be1[r] : be0[r];
+    for (size_t i = 0; i < n; i++)
+      ym[i] = 0;
+    for (size_t r = 0; r < nm; r++) {
+      const double complex *ps = p->Psi + r * n;
+      for (size_t i = 0; i < n; i++)
+        ym[i] += ps[i] * h[r];
+    }
+    for (size_t i = 0; i < n; i++)
+      yd[i] = b0[i] + (b1 ? I * wk * b1[i] : 0.0);
+    if ((rc = mhf_linear_solve(L, wk, yd, 1, err)))
+      break;
+    double dmax = 0, ymax = 0;
+    for (size_t i = 0; i < n; i++) {
+      dmax = fmax(dmax, cabs(ym[i] - yd[i]));
+      ymax = fmax(ymax, cabs(yd[i]));
+    }
+    double e = ymax > 0 ? dmax / ymax : dmax;
+    if (!(e <= *rel)) {
+      *rel = e; /* NaN sticks */
+      if (worst)
+        *worst = wk;
+    }
+  }
+  free(buf);
+  free(bg);
+  return rc;
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* the sample of mhf_freq_modal_sample around the frequencies lo1, lo2, hi */
+static size_t sample_near(double lo1, double lo2, double hi, const double *w, double dw,
+                          size_t nw, double *out, size_t max) {
+  if (max == 0 || nw == 0)
+    return 0;
+  double target[6];
+  size_t nt = 0;
+  double wmin, wmax;
+  if (w) {
+    wmin = INFINITY, wmax = 0;
+    for (size_t k = 0; k < nw; k++)
+      if (w[k] > 0) {
+        wmin = fmin(wmin, w[k]);
+        wmax = fmax(wmax, w[k]);
+      }
+    if (!(wmax > 0))
+      return 0;
+  } else {
+    if (nw < 2)
+      return 0;
+    wmin = dw;
+    wmax = (double)(nw - 1) * dw;
+  }
+  if (isfinite(lo1))
+    target[nt++] = lo1;
+  if (isfinite(lo2))
+    target[nt++] = lo2;
+  if (hi > 0)
+    target[nt++] = hi;
+  target[nt++] = wmin + (wmax - wmin) / 3;
+  target[nt++] = wmin + 2 * (wmax - wmin) / 3;
+  target[nt++] = wmax;
+  size_t cnt = 0;
+  for (size_t t = 0; t < nt && cnt < max; t++) {
+    double want = fmin(fmax(target[t], wmin), wmax), best;
+    if (w) {
+      best = NAN;
+      double bd = INFINITY;
+      for (size_t k = 0; k < nw; k++)
+        if (w[k] > 0 && fabs(w[k] - want) < bd) {
+          bd = fabs(w[k] - want);
+          best = w[k];
+        }
+    } else {
+      double kk = floor(want / dw + 0.5);
+      kk = fmin(fmax(kk, 1.0), (double)(nw - 1));
+      best = kk * dw;
+    }
+    int dup = 0;
+    for (size_t c = 0; c < cnt; c++)
+      if (out[c] == best)
+        dup = 1;
+    if (!dup && best > 0)
+      out[cnt++] = best;
+  }
+  qsort(out, cnt, sizeof *out, cmp_double);
+  return cnt;
+}
+
+size_t mhf_freq_modal_sample(const mhf_freq_modal *p, const double *w, double dw, size_t nw,
+                             double *out, size_t max) {
+  /* the modal frequencies that matter: the two lowest and the highest */
+  double lo1 = INFINITY, lo2 = INFINITY, hi = 0;
+  for (size_t r = 0; r < p->nm; r++) {
+    double f = p->form == MHF_MODAL_CLASSICAL ? sqrt(fmax(creal(p->pole[r]), 0.0))
+                                              : fabs(cimag(p->pole[r]));
+    if (!(f > 0))
+      continue;
+    if (f < lo1) {
+      lo2 = lo1;
+      lo1 = f;
+    } else if (f < lo2 && f != lo1)
+      lo2 = f;
+    hi = fmax(hi, f);
+  }
+  return sample_near(lo1, lo2, hi, w, dw, nw, out, max);
+}
+
+int mhf_freq_modal_preferred(size_t n, size_t nsolve) {
+  /* rough costs in flops: zsytrf+zsytrs ~ (4/3) n^3 plus ~1 us of call
+   * overhead per solve; zgeev of the state-space form (2n) ~ 8 * 25 * 4 n^3
+   * (the worst case, as the form is not known yet), then per frequency
+   * ~ 8 n^2 for the modal factors and the ZGEMM */
+  double dn = (double)n;
+  double direct = (double)nsolve * (4.0 / 3.0 * dn * dn * dn + 2000.0);
+  double modal = 800.0 * dn * dn * dn + 2e4 + (double)nsolve * (16.0 * dn * dn + 40.0 * dn) +
+                 8.0 * (4.0 / 3.0 * dn * dn * dn + 2000.0);
+  return modal < direct;
+}
+
+int mhf_freq_solver_setup(mhf_linear *L, mhf_solver solver, size_t nsolve, const double *w,
+                          double dw, size_t nw, const double *extra, size_t nextra,
+                          const double *b0, const double *b1, mhf_freq_modal **plan,
+                          mhf_solver_report *rep, mhf_error *err) {
+  *plan = NULL;
+  mhf_solver_report rr;
+  memset(&rr, 0, sizeof rr);
+  rr.requested = solver;
+  rr.used = MHF_SOLVER_DIRECT;
+  if (rep)
+    *rep = rr;
+  int forced = solver == MHF_SOLVER_MODAL;
+  if (L->kind != MHF_LINEARIZATION_HYSTERETIC && L->kind != MHF_LINEARIZATION_VISCOUS) {
+    /* a frequency-dependent hysteretic coefficient is not a fixed pencil */
+    if (forced)
+      return mhf_error_set(err, MHF_EUNSUPPORTED, NULL, 0, 0,
+                           "solver modal: only the hysteretic and viscous linearizations have a "
+                           "frequency-independent pencil; use the direct solver");
+    return MHF_OK;
+  }
+  if (solver == MHF_SOLVER_DIRECT ||
+      (solver == MHF_SOLVER_AUTO && !mhf_freq_modal_preferred(L->n, nsolve)))
+    return MHF_OK;
+  mhf_error e2;
+  mhf_error_clear(&e2);
+  double defect = 0, cond = 0;
+  mhf_freq_modal *p = mhf_freq_modal_create(L, &defect, &cond, &e2);
+  rr.basis_defect = defect;
+  rr.condition = cond;
+  if (!p) {
+    if (rep)
+      *rep = rr;
+    if (forced || e2.code == MHF_ENOMEM || e2.code == MHF_EINPUT)
+      return mhf_error_set(err, e2.code, NULL, 0, 0, "%s%s", forced ? "solver modal: " : "",
+                           e2.message);
+    mhf_warnings_add(&L->warnings,
+                     "modal solver not used (solved frequency by frequency instead): %s",
+                     e2.message);
+    rr.fell_back = 1;
+    if (rep)
+      *rep = rr;
+    return MHF_OK;
+  }
+  rr.form = p->form;
+  rr.coupling = p->coupling;
+  double wv[SAMPLE_MAX + EXTRA_MAX];
+  size_t nv = mhf_freq_modal_sample(p, w, dw, nw, wv, SAMPLE_MAX);
+  for (size_t k = 0; k < nextra && k < EXTRA_MAX; k++)
+    wv[nv++] = extra[k];
+  double rel = 0, worst = 0;
+  int rc = mhf_freq_modal_verify(p, L, b0, b1, wv, nv, &rel, &worst, &e2);
+  rr.verify_rel = rel;
+  rr.verify_count = nv;
+  if (rc) {
+    /* the direct solve itself failed at a frequency that is to be solved:
+     * the case is at fault whatever the solver */
+    mhf_freq_modal_destroy(p);
+    if (rep)
+      *rep = rr;
+    return mhf_error_set(err, e2.code, NULL, 0, 0, "%s", e2.message);
+  }
+  if (!(rel <= MHF_MODAL_VERIFY_TOL)) {
+    mhf_freq_modal_destroy(p);
+    if (rep)
+      *rep = rr;
+    if (forced)
+      return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                           "solver modal: the modal solution differs from the direct one by %.3g "
+                           "(relative) at f = %.9g Hz, more than the %.0e allowed (eigenvalue "
+                           "condition %.3g, orthogonality defect %.3g)",
+                           rel, worst / (2 * M_PI), MHF_MODAL_VERIFY_TOL, cond, defect);
+    mhf_warnings_add(&L->warnings,
+                     "modal solver not used (solved frequency by frequency instead): it differs "
+                     "from the direct solve by %.3g (relative) at f = %.6g Hz, more than %.0e",
+                     rel, worst / (2 * M_PI), MHF_MODAL_VERIFY_TOL);
+    rr.fell_back = 1;
+    if (rep)
+      *rep = rr;
+    return MHF_OK;
+  }
+  rr.used = MHF_SOLVER_MODAL;
+  if (rep)
+    *rep = rr;
+  *plan = p;
+  return MHF_OK;
+}
+
+int mhf_freq_response(mhf_linear *L, mhf_solver solver, const double *w, size_t nw,
+                      double complex *Y, mhf_solver_report *rep, mhf_error *err) {
+  size_t n = L->n;
+  mhf_freq_modal *p = NULL;
+  int rc = mhf_freq_solver_setup(L, solver, nw, w, 0.0, nw, NULL, 0, NULL, NULL, &p, rep, err);
+  if (rc)
+    return rc;
+  if (p) {
+    rc = mhf_freq_modal_ground(p, L, NULL, n, w, nw, Y, err);
+    mhf_freq_modal_destroy(p);
+    return rc;
+  }
+  for (size_t k = 0; k < nw; k++)
+    if ((rc = mhf_linear_ground(L, w[k], Y + k * n, err)))
+      return rc;
+  return MHF_OK;
+}

@@ -1,0 +1,579 @@
+/* test_modal_freq.c - the modal frequency-domain solver (mhf/freq_modal.h)
+ * against the direct solve of E10 at every frequency (a different
+ * algorithm: one zsytrf per frequency), and the FFT time response through
+ * either solver:
+ *  - random-ish shear buildings with dampers in every storey: C = 0 and
+ *    S proportional to K (classical), Rayleigh C with unrelated S and a
+ *    viscous damper (state-space form), a consistent (non-diagonal) mass,
+ *    the viscous linearization (a real pencil);
+ *  - repeated frequencies (two identical uncoupled sub-structures; a
+ *    symmetric ring) and a defective pencil: where the basis is
+ *    ill-conditioned auto falls back to direct and says so, forced modal is
+ *    an error, and the answer is right either way;
+ *  - time responses (frame6 Case III, aliases solved exactly or not, a
+ *    viscous damper, free vibration) modal vs direct, and a selection of
+ *    outputs against the full run.
+ */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "harness.h"
+#include "mhf/freq_modal.h"
+#include "mhf/linear.h"
+#include "mhf/modal.h"
+#include "mhf/response.h"
+
+/* 1e-8: the agreement asked of the modal solver. The models here have
+ * condition numbers below ~1e5 at their resonances, so both solvers are
+ * good to ~1e-11: the tolerance leaves room but fails on any real error
+ * (a dropped mode or a wrong conjugate is O(1)). */
+#define TOL_AGREE 1e-8
+/* 1e-9 of the peak: time histories of the two solvers, which differ only
+ * by the rounding of the frequency-domain solves (see TOL_AGREE) */
+#define TOL_HISTORY 1e-9
+
+static unsigned long long rng_state = 0x9e3779b97f4a7c15ULL;
+static double rnd(void) {
+  rng_state = rng_state * 6364136223846793005ULL + 1442695040888963407ULL;
+  return (double)(rng_state >> 11) / 9007199254740992.0;
+}
+
+enum { C_NONE, C_RAYLEIGH };
+
+/* n-storey shear building, an MHF damper in every storey; prop: gains
+ * proportional to the storey stiffness (S proportional to K) */
+static mhf_model *shear(size_t n, int damping, int prop) {
+  mhf_model *m = mhf_model_create(n, n, NULL);
+  double *k = malloc(n * sizeof(double));
+  for (size_t i = 0; i < n; i++) {
+    m->M[i + i * n] = 1.0 + 0.5 * rnd();
+    k[i] = 800.0 * (1.0 + 0.6 * rnd());
+  }
+  for (size_t i = 0; i < n; i++) {
+    m->K[i + i * n] += k[i];
+    if (i + 1 < n) {
+      m->K[i + i * n] += k[i + 1];
+      m->K[i + (i + 1) * n] -= k[i + 1];
+      m->K[(i + 1) + i * n] -= k[i + 1];
+    }
+  }
+  for (size_t s = 0; s < n; s++) {
+    mhf_damper *d = &m->dampers[s];
+    snprintf(d->name, sizeof d->name, "s%zu", s + 1);
+    d->law = MHF_LAW_MHF;
+    d->mu = 0.2;
+    d->gain = prop ? 0.3 * k[s] : k[s] * (0.1 + 0.5 * rnd());
+    d->L[s] = 1;
+    if (s > 0)
+      d->L[s - 1] = -1;
+  }
+  if (damping == C_RAYLEIGH)
+    for (size_t i = 0; i < n * n; i++)
+      m->C[i] = 0.05 * m->M[i] + 0.001 * m->K[i];
+  free(k);
+  return m;
+}
+
+static double wmax_of(const mhf_linear *L) {
+  double w = 0;
+  for (size_t r = 0; r < L->n; r++)
+    w = fmax(w, L->modes->omega[r]);
+  return w;
+}
+
+/* frequencies: 0, negatives, a grid to 2 omega_max and each natural
+ * frequency (the resonances, where errors are largest) */
+static size_t freq_set(const mhf_linear *L, double *w, size_t max) {
+  size_t nw = 0;
+  double wm = wmax_of(L);
+  w[nw++] = 0.0;
+  for (size_t r = 0; r < L->n && nw < max; r++)
+    w[nw++] = L->modes->omega[r] * (1 + 1e-3 * (double)(r % 3));
+  for (size_t k = 1; nw < max; k++)
+    w[nw++] = (k % 7 == 0 ? -1.0 : 1.0) * 2.0 * wm * (double)k / 200.0;
+  return nw;
+}
+
+/* largest over frequencies of ||Y - Y_direct||_inf / ||Y_direct||_inf */
+static double worst_vs_direct(mhf_linear *L, const double *w, size_t nw,
+                              const double complex *Y) {
+  size_t n = L->n;
+  double complex *yd = malloc(n * sizeof(double complex));
+  double worst = 0;
+  for (size_t k = 0; k < nw; k++) {
+    if (mhf_linear_ground(L, w[k], yd, NULL) != 0) {
+      worst = INFINITY;
+      break;
+    }
+    double dm = 0, ym = 0;
+    for (size_t i = 0; i < n; i++) {
+      dm = fmax(dm, cabs(Y[i + k * n] - yd[i]));
+      ym = fmax(ym, cabs(yd[i]));
+    }
+    double e = dm / ym;
+    if (!(e <= worst))
+      worst = e;
+  }
+  free(yd);
+  return worst;
+}
+
+static void check_modal(const char *what, mhf_model *m, mhf_linearization kind,
+                        mhf_modal_form want) {
+  mhf_error err;
+  mhf_linear *L = mhf_linear_create(m, kind, &err);
+  if (!check_true(what, L != NULL))
+    return;
+  double defect = 0, cond = 0;
+  mhf_freq_modal *p = mhf_freq_modal_create(L, &defect, &cond, &err);
+  char w[256];
+  snprintf(w, sizeof w, "%s: modal plan made (defect %.2g, condition %.3g)", what, defect, cond);
+  if (!check_true(w, p != NULL)) {
+    printf("  %s\n", err.message);
+    mhf_linear_destroy(L);
+    return;
+  }
+  snprintf(w, sizeof w, "%s: form is %s (coupling %.2g)", what,
+           want == MHF_MODAL_CLASSICAL ? "classical" : "state space", p->coupling);
+  check_true(w, p->form == want);
+  double wv[300];
+  size_t nw = freq_set(L, wv, 300), n = m->n;
+  double complex *Y = malloc(n * nw * sizeof(double complex));
+  int rc = mhf_freq_modal_ground(p, L, NULL, n, wv, nw, Y, &err);
+  snprintf(w, sizeof w, "%s: modal vs direct at %zu frequencies (0, negatives, resonances)", what,
+           nw);
+  check_le(w, rc ? INFINITY : worst_vs_direct(L, wv, nw, Y), TOL_AGREE);
+  /* damper deformations through projected rows against L_j Y of the direct */
+  size_t nd = m->nd;
+  double *R = malloc(nd * n * sizeof(double));
+  for (size_t j = 0; j < nd; j++)
+    for (size_t l = 0; l < n; l++)
+      R[j + l * nd] = m->dampers[j].L[l];
+  double complex *D = malloc(nd * nw * sizeof(double complex)),
+                 *yd = malloc(n * sizeof(double complex));
+  rc = mhf_freq_modal_ground(p, L, R, nd, wv, nw, D, &err);
+  double worst = rc ? INFINITY : 0;
+  for (size_t k = 0; k < nw && !rc; k++) {
+    mhf_linear_ground(L, wv[k], yd, NULL);
+    double dm = 0, dx = 0;
+    for (size_t j = 0; j < nd; j++) {
+      double complex s = 0;
+      for (size_t l = 0; l < n; l++)
+        s += R[j + l * nd] * yd[l];
+      dm = fmax(dm, cabs(D[j + k * nd] - s));
+      dx = fmax(dx, cabs(s));
+    }
+    worst = fmax(worst, dm / dx);
+  }
+  snprintf(w, sizeof w, "%s: damper deformations (projected rows) vs direct", what);
+  check_le(w, worst, TOL_AGREE);
+  free(R);
+  free(D);
+  free(yd);
+  free(Y);
+  mhf_freq_modal_destroy(p);
+  mhf_linear_destroy(L);
+}
+
+static void test_shear_buildings(void) {
+  size_t ns[] = {3, 8, 40};
+  for (size_t q = 0; q < 3; q++) {
+    size_t n = ns[q];
+    char w[96];
+    mhf_model *m = shear(n, C_NONE, 0);
+    snprintf(w, sizeof w, "shear n=%zu, C = 0", n);
+    check_modal(w, m, MHF_LINEARIZATION_HYSTERETIC, MHF_MODAL_CLASSICAL);
+    mhf_model_destroy(m);
+    m = shear(n, C_RAYLEIGH, 1);
+    snprintf(w, sizeof w, "shear n=%zu, Rayleigh C, S prop. to K", n);
+    check_modal(w, m, MHF_LINEARIZATION_HYSTERETIC, MHF_MODAL_CLASSICAL);
+    mhf_model_destroy(m);
+    m = shear(n, C_RAYLEIGH, 0);
+    snprintf(w, sizeof w, "shear n=%zu, Rayleigh C, unrelated S", n);
+    check_modal(w, m, MHF_LINEARIZATION_HYSTERETIC, MHF_MODAL_STATE_SPACE);
+    snprintf(w, sizeof w, "shear n=%zu, viscous linearization (real pencil)", n);
+    check_modal(w, m, MHF_LINEARIZATION_VISCOUS, MHF_MODAL_CLASSICAL);
+    /* a viscous damper in storey 1 on top of C = 0: non-classical */
+    memset(m->C, 0, n * n * sizeof(double));
+    m->dampers[0].law = MHF_LAW_VISCOUS;
+    m->dampers[0].gain = 5.0;
+    snprintf(w, sizeof w, "shear n=%zu, a viscous damper in storey 1", n);
+    check_modal(w, m, MHF_LINEARIZATION_HYSTERETIC, MHF_MODAL_STATE_SPACE);
+    /* consistent-mass-like coupling: the Cholesky path */
+    for (size_t i = 0; i + 1 < n; i++)
+      m->M[i + (i + 1) * n] = m->M[(i + 1) + i * n] = 0.1;
+    snprintf(w, sizeof w, "shear n=%zu, non-diagonal mass", n);
+    check_modal(w, m, MHF_LINEARIZATION_HYSTERETIC, MHF_MODAL_STATE_SPACE);
+    mhf_model_destroy(m);
+  }
+}
+
+/* auto and forced modal on a model whose basis is ill-conditioned */
+static void check_fallback(const char *what, mhf_model *m, int expect_rejected) {
+  mhf_error err;
+  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
+  if (!check_true(what, L != NULL))
+    return;
+  double defect = 0, cond = 0;
+  mhf_freq_modal *p = mhf_freq_modal_create(L, &defect, &cond, &err);
+  char w[320];
+  int rejected = p == NULL;
+  snprintf(w, sizeof w, "%s: basis %s (defect %.3g, condition %.3g)", what,
+           expect_rejected ? "rejected as ill-conditioned" : "accepted", defect, cond);
+  check_true(w, rejected == expect_rejected);
+  if (rejected) {
+    snprintf(w, sizeof w, "%s: rejection is MHF_ESINGULAR saying why", what);
+    check_true(w, err.code == MHF_ESINGULAR && strstr(err.message, "ill-conditioned") != NULL);
+  }
+  mhf_freq_modal_destroy(p);
+  size_t n = m->n;
+  double wv[300];
+  size_t nw = freq_set(L, wv, 300);
+  double complex *Y = malloc(n * nw * sizeof(double complex));
+  /* many frequencies, so that auto would pick the modal solver by size */
+  double *wb = malloc(20000 * sizeof(double));
+  double complex *Yb = malloc(n * 20000 * sizeof(double complex));
+  for (size_t k = 0; k < 20000; k++)
+    wb[k] = wv[k % nw];
+  mhf_solver_report rep;
+  size_t nw0 = L->warnings.n;
+  int rc = mhf_freq_response(L, MHF_SOLVER_AUTO, wb, 20000, Yb, &rep, &err);
+  snprintf(w, sizeof w, "%s: auto runs", what);
+  check_true(w, rc == 0);
+  if (rejected) {
+    snprintf(w, sizeof w, "%s: auto fell back to direct", what);
+    check_true(w, rep.used == MHF_SOLVER_DIRECT && rep.fell_back);
+    snprintf(w, sizeof w, "%s: ... and says so in a warning", what);
+    check_true(w, L->warnings.n == nw0 + 1 &&
+                      strstr(L->warnings.text[nw0], "modal solver not used") != NULL);
+    if (L->warnings.n > nw0)
+      printf("  warning: %s\n", L->warnings.text[nw0]);
+  } else {
+    snprintf(w, sizeof w, "%s: auto used the modal solver", what);
+    check_true(w, rep.used == MHF_SOLVER_MODAL);
+  }
+  snprintf(w, sizeof w, "%s: auto's answer vs direct", what);
+  check_le(w, rc ? INFINITY : worst_vs_direct(L, wb, nw, Yb), TOL_AGREE);
+  rc = mhf_freq_response(L, MHF_SOLVER_MODAL, wv, nw, Y, &rep, &err);
+  if (rejected) {
+    snprintf(w, sizeof w, "%s: forced modal is an error, not an answer", what);
+    check_true(w, rc == MHF_ESINGULAR && strstr(err.message, "solver modal") != NULL);
+  } else {
+    snprintf(w, sizeof w, "%s: forced modal vs direct", what);
+    check_le(w, rc ? INFINITY : worst_vs_direct(L, wv, nw, Y), TOL_AGREE);
+  }
+  free(Y);
+  free(wb);
+  free(Yb);
+  mhf_linear_destroy(L);
+}
+
+/* two identical 3-storey sub-structures side by side, not connected */
+static mhf_model *twin(int damping) {
+  rng_state = 42;
+  mhf_model *a = shear(3, C_NONE, 0);
+  size_t n = 6;
+  mhf_model *m = mhf_model_create(n, 6, NULL);
+  for (size_t b = 0; b < 2; b++) {
+    for (size_t i = 0; i < 3; i++)
+      for (size_t j = 0; j < 3; j++) {
+        m->M[(3 * b + i) + (3 * b + j) * n] = a->M[i + j * 3];
+        m->K[(3 * b + i) + (3 * b + j) * n] = a->K[i + j * 3];
+      }
+    for (size_t s = 0; s < 3; s++) {
+      mhf_damper *d = &m->dampers[3 * b + s];
+      snprintf(d->name, sizeof d->name, "b%zus%zu", b + 1, s + 1);
+      d->law = MHF_LAW_MHF;
+      d->mu = a->dampers[s].mu;
+      d->gain = a->dampers[s].gain;
+      d->L[3 * b + s] = 1;
+      if (s > 0)
+        d->L[3 * b + s - 1] = -1;
+    }
+  }
+  if (damping == C_RAYLEIGH)
+    for (size_t i = 0; i < n * n; i++)
+      m->C[i] = 0.05 * m->M[i] + 0.001 * m->K[i];
+  mhf_model_destroy(a);
+  return m;
+}
+
+/* a symmetric plan: nr identical masses on a ring, each tied to the ground
+ * and to its neighbours, a damper on every ring spring and one from every
+ * mass to the ground: every mode but two is double, and the model does not
+ * split into blocks */
+static mhf_model *ring(size_t nr, int damping) {
+  mhf_model *m = mhf_model_create(nr, 2 * nr, NULL);
+  double k0 = 1000, k = 400;
+  for (size_t i = 0; i < nr; i++) {
+    size_t j = (i + 1) % nr;
+    m->M[i + i * nr] = 1.5;
+    m->K[i + i * nr] += k0 + 2 * k;
+    m->K[i + j * nr] -= k;
+    m->K[j + i * nr] -= k;
+    mhf_damper *d = &m->dampers[i];
+    snprintf(d->name, sizeof d->name, "r%zu", i + 1);
+    d->law = MHF_LAW_MHF;
+    d->mu = 0.2;
+    d->gain = 300;
+    d->L[i] = 1;
+    d->L[j] = -1;
+    d = &m->dampers[nr + i];
+    snprintf(d->name, sizeof d->name, "g%zu", i + 1);
+    d->law = MHF_LAW_MHF;
+    d->mu = 0.2;
+    d->gain = 100;
+    d->L[i] = 1;
+  }
+  /* the ground excites a mixture of the modes (not the uniform one only) */
+  for (size_t i = 0; i < nr; i++)
+    m->r[i] = cos(0.7 + 2 * M_PI * (double)i / (double)nr);
+  if (damping == C_RAYLEIGH)
+    for (size_t i = 0; i < nr * nr; i++)
+      m->C[i] = 0.05 * m->M[i] + 0.001 * m->K[i];
+  return m;
+}
+
+/* (K + jS, M) with M = I, K = [[k0, -k], [-k, k0]], S = diag(2k (1 + e), 0):
+ * at e = 0 the discriminant (2jk)^2 + 4k^2 vanishes and the pencil is
+ * defective (a double eigenvalue with a single eigenvector x, x^T x = 0) */
+static mhf_model *defective(double e) {
+  mhf_model *m = mhf_model_create(2, 1, NULL);
+  double k0 = 1000, k = 300;
+  m->M[0] = m->M[3] = 1;
+  m->K[0] = m->K[3] = k0;
+  m->K[1] = m->K[2] = -k;
+  mhf_damper *d = &m->dampers[0];
+  snprintf(d->name, sizeof d->name, "d1");
+  d->law = MHF_LAW_MHF;
+  d->mu = 0.2;
+  d->gain = 2 * k * (1 + e) * M_PI / (4 * 0.2); /* s = 4 mu g / pi = 2k (1 + e) */
+  d->L[0] = 1;
+  return m;
+}
+
+static void test_ill_conditioned(void) {
+  mhf_model *m = twin(C_RAYLEIGH);
+  check_fallback("twin sub-structures, Rayleigh C (state space)", m, 1);
+  mhf_model_destroy(m);
+  /* uncoupled blocks with C = 0: zgeev keeps the blocks apart and the
+   * basis is a good one (reported as such, not hidden) */
+  m = twin(C_NONE);
+  check_fallback("twin sub-structures, C = 0", m, 0);
+  mhf_model_destroy(m);
+  m = ring(6, C_NONE);
+  check_fallback("ring of 6 (symmetric plan), C = 0", m, 1);
+  mhf_model_destroy(m);
+  m = ring(6, C_RAYLEIGH);
+  check_fallback("ring of 6 (symmetric plan), Rayleigh C", m, 1);
+  mhf_model_destroy(m);
+  m = defective(0.0);
+  check_fallback("defective pencil", m, 1);
+  mhf_model_destroy(m);
+  /* near-defective: eigenvalue condition ~ 1/sqrt(1e-6), accepted, right */
+  m = defective(1e-6);
+  check_fallback("near-defective pencil (1e-6 away)", m, 0);
+  mhf_model_destroy(m);
+}
+
+/* ---- time responses ---- */
+
+static const double frame_K[6][6] = {
+    {3.223, -2.334, 0.3078, -0.0316, 0.0030, 0.0017},
+    {-2.334, 3.655, -1.777, 0.2628, -0.0254, 0.0027},
+    {0.3078, -1.777, 2.892, -1.605, 0.2226, -0.0209},
+    {-0.0316, 0.2628, -1.605, 2.454, -1.263, 0.1798},
+    {0.0030, -0.0254, 0.2226, -1.263, 2.045, -0.9818},
+    {0.0017, 0.0027, -0.0209, 0.1798, -0.9818, 0.8178}};
+
+/* MODEL.md 6.2 with 0.5 % classical damping (of the undamped modes) */
+static mhf_model *frame6(double g) {
+  mhf_model *m = mhf_model_create(6, 12, NULL);
+  for (size_t i = 0; i < 6; i++) {
+    m->M[i + i * 6] = 2.527;
+    for (size_t j = 0; j < 6; j++)
+      m->K[i + j * 6] = 1e3 * frame_K[i][j];
+  }
+  for (size_t s = 0; s < 6; s++)
+    for (size_t k = 0; k < 2; k++) {
+      mhf_damper *d = &m->dampers[2 * s + k];
+      snprintf(d->name, sizeof d->name, "s%zu%c", s + 1, k ? 'b' : 'a');
+      d->law = MHF_LAW_MHF;
+      d->mu = 0.2;
+      d->gain = g;
+      double c = s == 0 ? 0.734718 : 0.794406;
+      d->L[s] = c;
+      if (s > 0)
+        d->L[s - 1] = -c;
+    }
+  mhf_modes *md = mhf_modes_create(m->K, m->M, 6, NULL);
+  double z[6] = {0.005, 0.005, 0.005, 0.005, 0.005, 0.005};
+  mhf_modes_damping(md, m->M, z, m->C, NULL);
+  mhf_modes_destroy(md);
+  return m;
+}
+
+static double *motion(size_t npts, double dt) {
+  double *a = malloc(npts * sizeof(double));
+  for (size_t k = 0; k < npts; k++) {
+    double t = (double)k * dt;
+    a[k] = 100 * exp(-0.3 * t) * (sin(7.1 * t) + 0.6 * sin(19.3 * t + 0.4) + 0.3 * sin(41 * t)) *
+           (t < 8 ? 1.0 : 0.0);
+  }
+  a[0] = 0;
+  return a;
+}
+
+/* largest |a - b| / peak(b) over the columns both have (b's columns that
+ * are NaN in a are skipped: not requested) */
+static double hist_diff(const double *a, const double *b, size_t nt, size_t m) {
+  double e = 0, pk = 0;
+  for (size_t k = 0; k < nt * m; k++) {
+    pk = fmax(pk, fabs(b[k]));
+    if (!isnan(a[k]))
+      e = fmax(e, fabs(a[k] - b[k]));
+  }
+  return pk > 0 ? e / pk : e;
+}
+
+static void compare_solvers(const char *what, mhf_model *m, double dt, size_t npts,
+                            int free_vib) {
+  mhf_error err;
+  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
+  double *ag = motion(npts, dt);
+  mhf_record rec;
+  memset(&rec, 0, sizeof rec);
+  rec.npts = npts;
+  rec.dt = dt;
+  rec.a = ag;
+  double *y0 = calloc(m->n, sizeof(double));
+  y0[m->n - 1] = 1.0;
+  mhf_response_options ro = {free_vib ? 8.0 : 0.0, -1, free_vib ? dt : 0.0};
+  mhf_response_request rq = {MHF_SOLVER_DIRECT, NULL, 0, NULL, 0};
+  mhf_history *hd = NULL, *hm = NULL;
+  mhf_response_info id, im;
+  mhf_solver_report rd, rm;
+  int rc = mhf_linear_response_request(L, free_vib ? NULL : &rec, free_vib ? y0 : NULL, NULL, &ro,
+                                       &rq, &hd, &id, &rd, &err);
+  rq.solver = MHF_SOLVER_MODAL;
+  rc |= mhf_linear_response_request(L, free_vib ? NULL : &rec, free_vib ? y0 : NULL, NULL, &ro,
+                                    &rq, &hm, &im, &rm, &err);
+  char w[200];
+  snprintf(w, sizeof w, "%s: both solvers run (modal %s, verified to %.2g at %zu frequencies)",
+           what, rm.form == MHF_MODAL_CLASSICAL ? "classical" : "state space", rm.verify_rel,
+           rm.verify_count);
+  if (check_true(w, rc == 0 && rd.used == MHF_SOLVER_DIRECT && rm.used == MHF_SOLVER_MODAL)) {
+    size_t nt = hd->nt, n = m->n, nd = m->nd;
+    snprintf(w, sizeof w, "%s: displacements, modal vs direct (of the peak)", what);
+    check_le(w, hist_diff(hm->y, hd->y, nt, n), TOL_HISTORY);
+    snprintf(w, sizeof w, "%s: absolute accelerations, modal vs direct", what);
+    check_le(w, hist_diff(hm->a, hd->a, nt, n), TOL_HISTORY);
+    snprintf(w, sizeof w, "%s: deformations, modal vs direct", what);
+    check_le(w, hist_diff(hm->d, hd->d, nt, nd), TOL_HISTORY);
+    snprintf(w, sizeof w, "%s: damper forces, modal vs direct", what);
+    check_le(w, hist_diff(hm->f, hd->f, nt, nd), TOL_HISTORY);
+    snprintf(w, sizeof w, "%s: same padding energy fraction", what);
+    check_rel(w, im.padding_energy_fraction, id.padding_energy_fraction, 1e-6);
+  } else
+    printf("  %s\n", err.message);
+  if (!free_vib && hd) {
+    /* outputs: the top DOF and two dampers */
+    size_t dofs[1] = {m->n - 1}, dmp[2] = {0, m->nd - 1};
+    mhf_response_request sel = {MHF_SOLVER_AUTO, dofs, 1, dmp, 2};
+    mhf_history *hs = NULL;
+    rc = mhf_linear_response_request(L, &rec, NULL, NULL, &ro, &sel, &hs, NULL, NULL, &err);
+    snprintf(w, sizeof w, "%s: selected outputs run", what);
+    if (check_true(w, rc == 0)) {
+      size_t nt = hd->nt, n = m->n, nd = m->nd;
+      int nan_ok = 1, have = 1;
+      for (size_t k = 0; k < nt; k++) {
+        for (size_t i = 0; i < n; i++)
+          if ((i == dofs[0]) == (isnan(hs->y[k * n + i]) || isnan(hs->a[k * n + i])))
+            nan_ok = 0;
+        for (size_t j = 0; j < nd; j++) {
+          int want = j == dmp[0] || j == dmp[1];
+          if (want == (isnan(hs->d[k * nd + j]) || isnan(hs->f[k * nd + j])))
+            nan_ok = 0;
+        }
+      }
+      snprintf(w, sizeof w, "%s: only the selected columns are computed (others NaN)", what);
+      check_true(w, nan_ok && have);
+      snprintf(w, sizeof w, "%s: selected displacement = the full run's", what);
+      check_le(w, hist_diff(hs->y, hd->y, nt, n), TOL_HISTORY);
+      snprintf(w, sizeof w, "%s: selected acceleration = the full run's", what);
+      check_le(w, hist_diff(hs->a, hd->a, nt, n), TOL_HISTORY);
+      snprintf(w, sizeof w, "%s: selected deformations and forces = the full run's", what);
+      check_le(w, fmax(hist_diff(hs->d, hd->d, nt, nd), hist_diff(hs->f, hd->f, nt, nd)),
+               TOL_HISTORY);
+    }
+    mhf_history_destroy(hs);
+  }
+  mhf_history_destroy(hd);
+  mhf_history_destroy(hm);
+  free(ag);
+  free(y0);
+  mhf_linear_destroy(L);
+}
+
+static void test_time_responses(void) {
+  mhf_model *m = frame6(490.5);
+  /* dt 0.02: the highest mode is above ws/20, the m = +-1 aliases are exact */
+  compare_solvers("frame6 Case III, dt 0.02 (exact aliases)", m, 0.02, 600, 0);
+  /* dt 0.002: all aliases by the high-frequency expansion */
+  compare_solvers("frame6 Case III, dt 0.002", m, 0.002, 5000, 0);
+  compare_solvers("frame6 Case III, free vibration", m, 0.01, 0, 1);
+  /* a viscous damper (damper force j W c Delta) */
+  m->dampers[3].law = MHF_LAW_VISCOUS;
+  m->dampers[3].gain = 20.0;
+  compare_solvers("frame6 with a viscous damper", m, 0.02, 600, 0);
+  mhf_model_destroy(m);
+  rng_state = 7;
+  m = shear(40, C_RAYLEIGH, 0);
+  compare_solvers("shear n=40, Rayleigh C", m, 0.01, 1200, 0);
+  mhf_model_destroy(m);
+}
+
+static void test_response_fallback(void) {
+  /* the time response with an ill-conditioned basis: auto falls back with
+   * a warning, forced modal is an error */
+  mhf_model *m = defective(0.0);
+  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, NULL);
+  double *ag = motion(400, 0.01);
+  mhf_record rec;
+  memset(&rec, 0, sizeof rec);
+  rec.npts = 400;
+  rec.dt = 0.01;
+  rec.a = ag;
+  mhf_response_request rq = {MHF_SOLVER_AUTO, NULL, 0, NULL, 0};
+  mhf_history *ha = NULL, *hd = NULL, *hm = NULL;
+  mhf_solver_report rep;
+  mhf_error err;
+  size_t nw0 = L->warnings.n;
+  int rc = mhf_linear_response_request(L, &rec, NULL, NULL, NULL, &rq, &ha, NULL, &rep, &err);
+  check_true("defective pencil, time response, auto: runs on the direct solver",
+             rc == 0 && rep.used == MHF_SOLVER_DIRECT && rep.fell_back);
+  check_true("... with a warning", L->warnings.n > nw0);
+  rq.solver = MHF_SOLVER_DIRECT;
+  rc |= mhf_linear_response_request(L, &rec, NULL, NULL, NULL, &rq, &hd, NULL, NULL, &err);
+  if (rc == 0)
+    check_le("... and its answer is the direct one", hist_diff(ha->y, hd->y, ha->nt, 2), 0.0);
+  rq.solver = MHF_SOLVER_MODAL;
+  rc = mhf_linear_response_request(L, &rec, NULL, NULL, NULL, &rq, &hm, NULL, &rep, &err);
+  check_true("defective pencil, time response, forced modal: an error, no history",
+             rc == MHF_ESINGULAR && hm == NULL);
+  mhf_history_destroy(ha);
+  mhf_history_destroy(hd);
+  free(ag);
+  mhf_linear_destroy(L);
+  mhf_model_destroy(m);
+}
+
+int main(void) {
+  test_shear_buildings();
+  test_ill_conditioned();
+  test_time_responses();
+  test_response_fallback();
+  return mhf_test_summary();
+}
