@@ -530,8 +530,11 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
   memset(Minv, 0, n * n * sizeof(double));
   for (size_t i = 0; i < n; i++)
     Minv[i + i * n] = 1.0;
-  if (mhf__solve_spd(m->M, n, Minv, n) != 0) {
-    rc = mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "the mass matrix is not positive definite");
+  int spd = mhf__solve_spd(m->M, n, Minv, n);
+  if (spd != 0) { /* -1: its workspace could not be allocated */
+    rc = spd < 0 ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory inverting M")
+                 : mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                                 "the mass matrix is not positive definite");
     goto done;
   }
   mhf__dgemv(n, n, L->K, m->r, tv);
@@ -730,10 +733,12 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
       }
     }
     /* every DOF is computed here, so the energy is over all of them */
-    double ein = 0, eall = 0;
+    /* long double: the squares of a large but finite response (1e200) must
+     * not overflow the energy estimate */
+    long double ein = 0, eall = 0;
     for (size_t i = 0; i < n; i++)
       for (size_t t = 0; t < N; t++) {
-        double v = yt[i * N + t] * yt[i * N + t];
+        long double v = (long double)yt[i * N + t] * yt[i * N + t];
         eall += v;
         if (t >= nout)
           ein += v;
@@ -741,7 +746,7 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
     if (info) {
       info->duration = D;
       info->pad_s = (double)(N - nout) * dt;
-      info->padding_energy_fraction = eall > 0 ? ein / eall : 0.0;
+      info->padding_energy_fraction = eall > 0 ? (double)(ein / eall) : 0.0;
       info->nfft = N;
       info->dt = dt;
     }
@@ -751,7 +756,7 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
   /* ground: every channel back to time; the padding energy is that of the
    * displacements asked for (of the deformations when no DOF is) */
   {
-    double ein = 0, eall = 0;
+    long double ein = 0, eall = 0; /* see above */
     size_t nyd = ny + nds;
     for (size_t c = 0; c < nch; c++) {
       memcpy(fft.X, spec + c * nb, nb * sizeof(double complex));
@@ -763,7 +768,7 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
       size_t stride, off;
       if ((ny > 0 && c < ny) || (ny == 0 && c < nds)) {
         for (size_t t = 0; t < N; t++) {
-          double v = fft.x[t] * inv;
+          long double v = (long double)fft.x[t] * inv;
           eall += v * v;
           if (t >= nout)
             ein += v * v;
@@ -783,7 +788,7 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
     if (info) {
       info->duration = D;
       info->pad_s = (double)(N - nsig) * dt;
-      info->padding_energy_fraction = eall > 0 ? ein / eall : 0.0;
+      info->padding_energy_fraction = eall > 0 ? (double)(ein / eall) : 0.0;
       info->nfft = N;
       info->dt = dt;
     }
