@@ -137,6 +137,7 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
   impl *im = calloc(1, sizeof *im);
   double *Kt = malloc(3 * nn * sizeof(double));
   double complex *V = NULL, *A = NULL, *W = NULL, *T = NULL, *lam = NULL;
+  double complex *Xd = NULL; /* displacement halves of the vectors, mass-normalised, n x nm */
   double *kappa = NULL, *aux = NULL;
   int rc = MHF_OK;
   if (!p || !im || !Kt) {
@@ -265,7 +266,6 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
     T = NULL;
   }
 
-  double complex *Xd = NULL; /* displacement halves of the vectors, mass-normalised, n x nm */
   if (classical) {
     p->form = MHF_MODAL_CLASSICAL;
     p->nm = n;
@@ -389,14 +389,13 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
         Xd[i + r * n] /= im->ud[i];
   } else {
     double complex *Uc = malloc(nn * sizeof(double complex));
-    if (!Uc) {
-      free(Xd);
+    if (!Uc)
       goto nomem;
-    }
     mhf__trsm_upper_complex(im->U, n, Xd, nm, Uc);
     free(Uc);
   }
   p->Psi = Xd;
+  Xd = NULL;
   p->beta = malloc(nm * sizeof(double complex));
   aux = malloc(n * sizeof(double));
   if (!p->beta || !aux)
@@ -440,6 +439,7 @@ fail:
   free(lam);
   free(kappa);
   free(aux);
+  free(Xd);
   mhf_freq_modal_destroy(p);
   return NULL;
 }
