@@ -580,11 +580,16 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
         spec[(2 * os.ny + os.nds + c) * nb + k] +=
             mhf_linear_force_extra(L, os.dmp[c], (double)k * dw) * spec[(os.ny + c) * nb + k];
   } else {
-    /* free vibration: load M v0 + C y0 + jW M y0; the jumps of y and y'
-     * at t = 0 are carried by r(t) = (y0 + (v0 + b y0) t) e^{-bt} and
-     * r_v(t) = v0 e^{-bt}, removed before the FFT and added back after */
+    /* free vibration: load M v0 + C y0 + jW M y0; the jumps of y, y' and
+     * y'' at t = 0 are carried by r(t) = (y0 + c1 t + c2 t^2 / 2) e^{-bt}
+     * (r(0) = y0, r'(0) = v0, r''(0) = a0) and r_v(t) = (v0 + (a0 + b v0) t)
+     * e^{-bt}, removed before the FFT and added back after, so that the
+     * remainders fall off like W^-4 and W^-3 and barely alias. a0 is the
+     * viscous-elastic initial acceleration -M^{-1}(C v0 + K y0): the
+     * hysteretic force of a jump is log-singular at t = 0+ and stays in the
+     * remainder. */
     double beta = fmax(w1 > 0 ? w1 : 1.0, 20.0 / ((double)N * dt));
-    fv = calloc(9 * n, sizeof(double));
+    fv = calloc(10 * n, sizeof(double));
     if (!fv)
       goto nomem;
     double *y0v = fv, *v0v = fv + n, *b0 = fv + 2 * n, *My0 = fv + 3 * n, *Cy0 = fv + 4 * n;
@@ -598,6 +603,12 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
     mhf__dgemv(n, n, m->M, v0v, b0);
     for (size_t i = 0; i < n; i++)
       b0[i] += Cy0[i];
+    double *a0v = fv + 9 * n;
+    mhf__dgemv(n, n, L->C, v0v, yv);
+    mhf__dgemv(n, n, L->K, y0v, vv);
+    for (size_t i = 0; i < n; i++)
+      yv[i] = -(yv[i] + vv[i]);
+    mhf__dgemv(n, n, Minv, yv, a0v);
     if ((rc = mhf_freq_solver_setup(L, solver, nb, NULL, dw, nb, NULL, 0, b0, My0, &plan, rep,
                                     err)))
       goto done;
@@ -657,10 +668,13 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
         }
         double complex z = beta + I * w;
         for (size_t i = 0; i < n; i++) {
-          double complex R = y0v[i] / z + (v0v[i] + beta * y0v[i]) / (z * z);
+          double c1 = v0v[i] + beta * y0v[i];
+          double c2 = a0v[i] + 2 * beta * v0v[i] + beta * beta * y0v[i];
+          double complex R = y0v[i] / z + c1 / (z * z) + c2 / (z * z * z);
+          double complex Rv = v0v[i] / z + (a0v[i] + beta * v0v[i]) / (z * z);
           double complex V = I * w * Yv[i] - y0v[i];
           SY[i * nb + k] = (Yv[i] - R) / dt;
-          SV[i * nb + k] = (V - v0v[i] / z) / dt;
+          SV[i * nb + k] = (V - Rv) / dt;
         }
       }
     }
@@ -683,7 +697,10 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
         mhf__fft_inverse(&fft);
         for (size_t t = 0; t < N; t++) {
           double tt = (double)t * dt, e = exp(-beta * tt);
-          double add = pass ? v0v[i] * e : (y0v[i] + (v0v[i] + beta * y0v[i]) * tt) * e;
+          double c1 = v0v[i] + beta * y0v[i];
+          double c2 = a0v[i] + 2 * beta * v0v[i] + beta * beta * y0v[i];
+          double add = pass ? (v0v[i] + (a0v[i] + beta * v0v[i]) * tt) * e
+                            : (y0v[i] + c1 * tt + 0.5 * c2 * tt * tt) * e;
           dst[i * N + t] = fft.x[t] / (double)N + add;
         }
       }

@@ -333,7 +333,41 @@ static void test_singular(void) {
   mhf_model_destroy(m);
 }
 
+static void test_free_vibration(void) {
+  /* viscous SDOF from y0 = 1: y = e^{-z w t} (cos wd t + z w / wd sin wd t) */
+  double w = 2 * M_PI, z = 0.05, wd = w * sqrt(1 - z * z);
+  mhf_model *m = mhf_model_create(1, 0, NULL);
+  m->M[0] = 1;
+  m->K[0] = w * w;
+  m->C[0] = 2 * z * w;
+  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, NULL);
+  double y0 = 1.0;
+  mhf_response_options ro = {6.0, -1, 0.005};
+  mhf_history *h = NULL;
+  int rc = mhf_linear_response(L, NULL, &y0, NULL, &ro, &h, NULL, NULL);
+  check_true("free vibration response runs", rc == 0 && h);
+  if (h) {
+    double e = 0, ea = 0;
+    for (size_t k = 0; k < h->nt; k++) {
+      double t = (double)k * h->dt, ex = exp(-z * w * t);
+      double y = ex * (cos(wd * t) + z * w / wd * sin(wd * t));
+      double a = -(2 * z * w * (-ex * (w * w / wd) * sin(wd * t)) + w * w * y);
+      e = fmax(e, fabs(h->y[k] - y));
+      ea = fmax(ea, fabs(h->a[k] - a) / (w * w));
+    }
+    check_le("viscous free vibration: FFT (jumps removed) vs closed form, max error / y0", e,
+             1e-6);
+    check_le("viscous free vibration: acceleration from equilibrium, max error / (w^2 y0)", ea,
+             1e-5);
+    check_rel("free vibration starts at y0", h->y[0], 1.0, 1e-6);
+  }
+  mhf_history_destroy(h);
+  mhf_linear_destroy(L);
+  mhf_model_destroy(m);
+}
+
 int main(void) {
+  test_free_vibration();
   test_S_case3();
   test_sdof_e13();
   test_reid_harmonic();
