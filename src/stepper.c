@@ -39,6 +39,7 @@
 #include "la.h"
 #include "stepper_impl.h"
 #include "stepper_law.h"
+#include "stepper_reduce.h"
 
 /* Automatic step: at least this many steps per period of the highest mode
  * (trapezoidal period error (2 pi / 100)^2 / 12 = 3e-4 there, far less in
@@ -83,7 +84,11 @@ struct mhf_stepper {
   double *A, *RHS, *lawork;
 
   /* run state */
-  double *y, *v, *y1, *v1, *vf, *vb, *acc;
+  double *y, *v, *y1, *v1, *vf, *acc;
+  double *vb; /* nu: Lu vf, the rates of the motion without damper forces */
+  size_t *lulo, *luhi; /* nu: row j of Lu is zero outside [lulo[j], luhi[j]) */
+  signed char *gfast;  /* ng: every member's N is max(lg |P|, lc) (mhf__law_peak_form) */
+  double *la, *lg, *lc; /* nd: |beta| count mu, and g, c of that form */
   double *dl, *dr, *dl1, *F0, *bnd, *x, *uu, *Dg, *ext, *th, *pk, *dtr, *Fin, *epre, *zt;
   signed char *mode, *dir, *st, *ev;
   double *P, *N, *Nn, *z, *f, *cw, *edis, *vr;
@@ -95,6 +100,21 @@ struct mhf_stepper {
   signed char *sq;
 
   double *cin; /* nu: instantaneous capacity of a group (outputs) */
+
+  /* reduced option: m above is rz.red (n = rz.m coordinates q, y = Psi q) */
+  mhf__ritz rz;       /* rz.red == NULL for the full model */
+  size_t nfull;       /* DOFs of the user's model (= n for the full model) */
+  const mhf_model *mfull;
+  double *tmpn;       /* nfull: M y0 for the projection of the initial state */
+  double *rres;       /* nfull: r - Psi r_r, the part of r outside the basis */
+
+  /* the public handle of a reduced stepper is a shell: it keeps the modes
+   * of the full model and the stepper on the reduced model for the basis
+   * of the latest run (rebuilt when an excitation needs another basis) */
+  int shell;
+  mhf__modal *modal;
+  mhf_stepper *inner;
+  size_t inner_p;
 
   mhf__stepper_observer obs; /* test hook (stepper_impl.h) */
   void *obs_ctx;
@@ -137,6 +157,40 @@ static double quad(size_t n, const double *A, const double *x) {
       t += c[i] * x[i];
     s += t * x[j];
   }
+  return s;
+}
+
+/* x^T A x for symmetric A from its upper triangle (half the work of quad) */
+static double quad_sym(size_t n, const double *A, const double *x) {
+  double s = 0.0;
+  for (size_t j = 0; j < n; j++) {
+    const double *c = A + j * n;
+    double t = 0.0;
+    for (size_t i = 0; i < j; i++)
+      t += c[i] * x[i];
+    s += (2.0 * t + c[j] * x[j]) * x[j];
+  }
+  return s;
+}
+
+/* y = B1 v - B2 w + q a (n x n column-major B1, B2): the free motion of a step */
+static void free_motion(size_t n, const double *B1, const double *v, const double *B2,
+                        const double *w, const double *q, double a, double *y) {
+  for (size_t i = 0; i < n; i++)
+    y[i] = q[i] * a;
+  for (size_t j = 0; j < n; j++) {
+    const double *c1 = B1 + j * n, *c2 = B2 + j * n;
+    double vj = v[j], wj = w[j];
+    for (size_t i = 0; i < n; i++)
+      y[i] += c1[i] * vj - c2[i] * wj;
+  }
+}
+
+/* Dot product of a row that is nonzero only in [lo, hi) with x. */
+static double dot_band(const double *a, const double *x, size_t lo, size_t hi) {
+  double s = 0.0;
+  for (size_t i = lo; i < hi; i++)
+    s += a[i] * x[i];
   return s;
 }
 
@@ -444,8 +498,9 @@ static double ag_piece(const mhf_excitation *ex, size_t i, double t) {
   return ex->ag[i] + (ex->ag[i + 1] - ex->ag[i]) * fr;
 }
 
-/* exact average of the piecewise-linear a_g over [t0, t1] */
-static double ag_avg(const mhf_excitation *ex, double t0, double t1) {
+/* exact average of the piecewise-linear a_g over [t0, t1]; a0, a1 are
+ * ag_at(ex, t0) and ag_at(ex, t1) (the caller has them) */
+static double ag_avg(const mhf_excitation *ex, double t0, double t1, double a0, double a1) {
   if (!ex || !ex->ag || ex->npts == 0)
     return 0.0;
   double dt = ex->dt;
@@ -455,7 +510,7 @@ static double ag_avg(const mhf_excitation *ex, double t0, double t1) {
     return 0.0;
   double i0f = floor(s0 + 1e-9), i1f = ceil(s1 - 1e-9) - 1;
   if (i1f <= i0f) /* one piece: trapezoid is exact */
-    return 0.5 * (ag_at(ex, t0) + ag_at(ex, t1));
+    return 0.5 * (a0 + a1);
   double sum = 0.0;
   for (double i = i0f; i <= i1f; i += 1.0) {
     double a = fmax(t0, i * dt), b = fmin(t1, (i + 1) * dt);
@@ -475,6 +530,12 @@ void mhf_stepper_destroy(mhf_stepper *s) {
     return;
   for (size_t i = 0; i < s->nalloc; i++)
     free(s->allocs[i]);
+  mhf__ritz_free(&s->rz);
+  mhf_stepper_destroy(s->inner);
+  if (s->modal) {
+    mhf__modal_free(s->modal);
+    free(s->modal);
+  }
   free(s);
 }
 
@@ -500,37 +561,54 @@ static int parallel_rows(const double *a, const double *b, size_t n, double *bet
   return 1;
 }
 
-mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *opt,
-                                mhf_error *err) {
-  if (!m) {
-    mhf_error_set(err, MHF_EUSAGE, NULL, 0, 0, "mhf_stepper_create: no model");
-    return NULL;
-  }
-  if (mhf_model_validate(m, err))
-    return NULL;
+static int check_create(const mhf_model *m, const mhf_stepper_options *opt, mhf_error *err) {
+  if (!m)
+    return mhf_error_set(err, MHF_EUSAGE, NULL, 0, 0, "mhf_stepper_create: no model");
+  int rc = mhf_model_validate(m, err);
+  if (rc)
+    return rc;
   if (opt && (!(opt->dt >= 0) || !(opt->output_dt >= 0) || !isfinite(opt->dt) ||
-              !isfinite(opt->output_dt))) {
-    mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
-                  "stepper options: dt and output_dt must be finite and >= 0");
-    return NULL;
-  }
-  size_t n = m->n, nd = m->nd, nn = n * n;
-  for (size_t k = 0; k < nd; k++) {
+              !isfinite(opt->output_dt)))
+    return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                         "stepper options: dt and output_dt must be finite and >= 0");
+  if (opt && opt->reduced &&
+      (!(opt->cutoff >= 0) || !isfinite(opt->cutoff) || !(opt->mass_fraction >= 0) ||
+       !(opt->mass_fraction <= 1)))
+    return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                         "stepper options: the reduced basis needs a finite cutoff >= 0 and "
+                         "0 <= mass_fraction <= 1");
+  for (size_t k = 0; k < m->nd; k++) {
     const mhf_damper *d = &m->dampers[k];
-    if (d->law == MHF_LAW_VISCOUS && d->brace_stiffness > 0) {
-      mhf_error_set(err, MHF_EUNSUPPORTED, NULL, 0, 0,
-                    "damper %s: a viscous damper with a flexible connector (a Maxwell element) "
-                    "is not supported by the stepper",
-                    d->name);
-      return NULL;
-    }
+    if (d->law == MHF_LAW_VISCOUS && d->brace_stiffness > 0)
+      return mhf_error_set(err, MHF_EUNSUPPORTED, NULL, 0, 0,
+                           "damper %s: a viscous damper with a flexible connector (a Maxwell "
+                           "element) is not supported by the stepper",
+                           d->name);
   }
+  return MHF_OK;
+}
+
+/* The stepper proper, on model m (already checked). With rz (not NULL) m
+ * is rz->red: the stepper takes the basis over (rz is left empty), projects
+ * initial states with it and writes histories in the coordinates of mfull. */
+static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *opt,
+                                mhf__ritz *rz, const mhf_model *mfull, mhf_error *err) {
+  size_t n = m->n, nd = m->nd, nn = n * n;
   mhf_stepper *s = calloc(1, sizeof *s);
-  if (!s)
+  if (!s) {
+    mhf__ritz_free(rz);
     goto nomem;
+  }
+  if (rz) {
+    s->rz = *rz;
+    memset(rz, 0, sizeof *rz);
+  }
   s->m = m;
+  s->mfull = mfull;
+  s->nfull = mfull->n;
   if (opt)
     s->opt = *opt;
+  s->opt.reduced = 0;
   s->n = n;
   s->nd = nd;
   size_t U = nd ? nd : 1; /* at most one unit per damper */
@@ -561,10 +639,10 @@ mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *o
   AL(s->A, nn, double);
   AL(s->RHS, n * (2 * n + 1 + U), double);
   AL(s->lawork, nn, double);
-  double **nvec[] = {&s->y, &s->v, &s->y1, &s->v1, &s->vf, &s->vb, &s->acc};
+  double **nvec[] = {&s->y, &s->v, &s->y1, &s->v1, &s->vf, &s->acc};
   for (size_t i = 0; i < sizeof nvec / sizeof nvec[0]; i++)
     AL(*nvec[i], n, double);
-  double **uvec[] = {&s->dl, &s->dr,  &s->dl1, &s->F0,  &s->bnd, &s->x,    &s->uu, &s->Dg,
+  double **uvec[] = {&s->vb, &s->dl, &s->dr,  &s->dl1, &s->F0,  &s->bnd, &s->x,    &s->uu, &s->Dg,
                      &s->ext, &s->th, &s->pk,  &s->dtr, &s->Fin, &s->epre, &s->zt, &s->cin,
                      &s->uq, &s->bq,  &s->xq,  &s->rq};
   for (size_t i = 0; i < sizeof uvec / sizeof uvec[0]; i++)
@@ -576,6 +654,12 @@ mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *o
   for (size_t i = 0; i < sizeof dvec / sizeof dvec[0]; i++)
     AL(*dvec[i], U, double);
   AL(s->stk, U, size_t);
+  AL(s->lulo, U, size_t);
+  AL(s->gfast, U, signed char);
+  AL(s->la, U, double);
+  AL(s->lg, U, double);
+  AL(s->lc, U, double);
+  AL(s->luhi, U, size_t);
   AL(s->o_rate, U, double);
   AL(s->o_favg, U, double);
   AL(s->o_cap, U, double);
@@ -584,7 +668,16 @@ mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *o
   AL(s->qiw, U, size_t);
   AL(s->Hq, U * U, double);
   AL(s->qwork, U * U + U, double);
+  AL(s->tmpn, s->nfull, double);
+  AL(s->rres, s->nfull, double);
 #undef AL
+  if (s->rz.red) {
+    size_t nf = s->nfull;
+    memcpy(s->rres, mfull->r, nf * sizeof(double));
+    for (size_t a = 0; a < n; a++)
+      for (size_t i = 0; i < nf; i++)
+        s->rres[i] -= s->rz.Psi[i + a * nf] * m->r[a];
+  }
 
   /* ---- units: groups of rigid friction dampers with parallel rows ---- */
   for (size_t k = 0; k < nd; k++)
@@ -614,6 +707,16 @@ mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *o
   }
   s->gstart[ng] = nmem;
   s->ng = ng;
+  for (size_t j = 0; j < ng; j++) {
+    s->gfast[j] = 1;
+    for (size_t a = s->gstart[j]; a < s->gstart[j + 1]; a++) {
+      size_t k = s->gmem[a];
+      const mhf_damper *d = &m->dampers[k];
+      s->la[k] = fabs(s->beta[k]) * d->count * d->mu;
+      if (!mhf__law_peak_form(d, &s->lg[k], &s->lc[k]))
+        s->gfast[j] = 0;
+    }
+  }
   for (size_t k = 0; k < nd; k++) {
     const mhf_damper *d = &m->dampers[k];
     if (mhf__law_is_friction(d->law) && d->brace_stiffness > 0) {
@@ -629,6 +732,16 @@ mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *o
   }
   s->nu = ng + s->nb;
   size_t nu = s->nu;
+  for (size_t j = 0; j < nu; j++) { /* storey dampers touch two DOFs: skip the zeros */
+    const double *row = s->Lu + j * n;
+    size_t lo = 0, hi = n;
+    while (lo < n && row[lo] == 0.0)
+      lo++;
+    while (hi > lo && row[hi - 1] == 0.0)
+      hi--;
+    s->lulo[j] = lo;
+    s->luhi[j] = hi;
+  }
 
   /* ---- h-independent matrices ---- */
   mhf_model_damping_total(m, s->Ce);
@@ -704,6 +817,84 @@ fail:
 }
 
 /* ------------------------------------------------------------------ */
+/* the reduced option: a shell around a stepper on the reduced model     */
+
+/* Number of modes for a run with ex: the stated criterion, or by default
+ * the modes up to the Nyquist frequency of the record (all of them in free
+ * vibration, where nothing says which ones are negligible). */
+static size_t shell_modes(const mhf_stepper *s, const mhf_excitation *ex) {
+  const mhf_stepper_options *o = &s->opt;
+  if (o->cutoff > 0 || o->mass_fraction > 0 || o->modes > 0)
+    return mhf__ritz_modes_for(s->modal, o->cutoff, o->mass_fraction, o->modes);
+  if (ex && ex->ag && ex->npts > 0 && ex->dt > 0 && isfinite(ex->dt))
+    return mhf__ritz_modes_for(s->modal, 0.5 / ex->dt, 0.0, 0);
+  return s->modal->n;
+}
+
+/* A stepper on the reduced model with p modes (NULL on failure). */
+static mhf_stepper *shell_inner(const mhf_stepper *s, size_t p, mhf_error *err) {
+  mhf__ritz rz;
+  if (mhf__ritz_build(s->mfull, s->modal, p, s->opt.modes_only, &rz, err))
+    return NULL;
+  mhf_stepper *in = core_create(rz.red, &s->opt, &rz, s->mfull, err);
+  mhf__ritz_free(&rz); /* empty unless core_create failed before taking it */
+  if (in) { /* the test hooks of stepper_impl.h follow the shell */
+    in->obs = s->obs;
+    in->obs_ctx = s->obs_ctx;
+    in->relay_maxit = s->relay_maxit;
+    in->relay_maxsweep = s->relay_maxsweep;
+  }
+  return in;
+}
+
+/* Make the inner stepper the one for ex (rebuilt only when p changes). */
+static int shell_ensure(mhf_stepper *s, const mhf_excitation *ex, mhf_error *err) {
+  size_t p = shell_modes(s, ex);
+  if (s->inner && s->inner_p == p)
+    return MHF_OK;
+  mhf_stepper *in = shell_inner(s, p, err);
+  if (!in)
+    return err && err->code ? err->code : MHF_ENOMEM;
+  mhf_stepper_destroy(s->inner);
+  s->inner = in;
+  s->inner_p = p;
+  return MHF_OK;
+}
+
+mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *opt,
+                                mhf_error *err) {
+  if (check_create(m, opt, err))
+    return NULL;
+  if (!(opt && opt->reduced))
+    return core_create(m, opt, NULL, m, err);
+  mhf_stepper *s = calloc(1, sizeof *s);
+  mhf__modal *md = calloc(1, sizeof *md);
+  if (!s || !md) {
+    free(s);
+    free(md);
+    mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory creating a stepper");
+    return NULL;
+  }
+  s->shell = 1;
+  s->m = s->mfull = m;
+  s->n = s->nfull = m->n;
+  s->nd = m->nd;
+  s->opt = *opt;
+  s->modal = md;
+  if (mhf__modal_compute(m, md, err)) {
+    mhf_stepper_destroy(s);
+    return NULL;
+  }
+  /* a stated criterion does not depend on the excitation: plan it now */
+  if ((opt->cutoff > 0 || opt->mass_fraction > 0 || opt->modes > 0) &&
+      shell_ensure(s, NULL, err)) {
+    mhf_stepper_destroy(s);
+    return NULL;
+  }
+  return s;
+}
+
+/* ------------------------------------------------------------------ */
 /* step size and output grid                                            */
 
 static int have_record(const mhf_excitation *ex) {
@@ -744,6 +935,18 @@ static double choose_step(const mhf_stepper *s, const mhf_excitation *ex, double
 }
 
 double mhf_stepper_step(const mhf_stepper *s, const mhf_excitation *ex) {
+  if (!s)
+    return 0.0;
+  if (s->shell) {
+    size_t p = shell_modes(s, ex);
+    if (s->inner && s->inner_p == p)
+      return mhf_stepper_step(s->inner, ex);
+    mhf_error e;
+    mhf_stepper *in = shell_inner(s, p, &e); /* a query: planned and dropped */
+    double h = in ? mhf_stepper_step(in, ex) : 0.0;
+    mhf_stepper_destroy(in);
+    return h;
+  }
   double outdt;
   size_t msub;
   return choose_step(s, ex, &outdt, &msub);
@@ -810,6 +1013,18 @@ static double group_bounds(mhf_stepper *s, size_t j, int split, double theta, do
                            double dend, double *c1) {
   const mhf_model *m = s->m;
   double h = s->h, C = 0.0, C1 = 0.0;
+  if (!split && s->gfast[j]) { /* N = max(g |P|, c) for every member: no lag, no Reid */
+    for (size_t a = s->gstart[j]; a < s->gstart[j + 1]; a++) {
+      size_t k = s->gmem[a];
+      double u = s->lg[k] * fabs(s->P[k]);
+      u = u > s->lc[k] ? u : s->lc[k];
+      s->Nn[k] = u;
+      s->cw[k] = s->la[k] * u;
+      C += s->cw[k];
+    }
+    *c1 = 0.0;
+    return C;
+  }
   for (size_t a = s->gstart[j]; a < s->gstart[j + 1]; a++) {
     size_t k = s->gmem[a];
     const mhf_damper *d = &m->dampers[k];
@@ -834,7 +1049,7 @@ static double group_bounds(mhf_stepper *s, size_t j, int split, double theta, do
 }
 
 typedef struct energy_acc {
-  double in, inherent, vcv_prev, ag_prev;
+  double in, inherent, vcv_prev, ag_prev, mrv_prev; /* ag(t0), (M r)^T v(t0) */
 } energy_acc;
 
 static int step_once(mhf_stepper *s, const mhf_excitation *ex, size_t istep, energy_acc *en,
@@ -842,12 +1057,11 @@ static int step_once(mhf_stepper *s, const mhf_excitation *ex, size_t istep, ene
   const mhf_model *m = s->m;
   size_t n = s->n, nu = s->nu, ng = s->ng;
   double h = s->h, t0 = (double)istep * h, t1 = (double)(istep + 1) * h;
-  double aavg = ag_avg(ex, t0, t1);
+  double ag1 = ag_at(ex, t1), aavg = ag_avg(ex, t0, t1, en->ag_prev, ag1);
 
-  for (size_t i = 0; i < n; i++)
-    s->vf[i] = s->q[i] * aavg;
-  gemv_acc(n, s->B1, s->v, 1.0, s->vf);
-  gemv_acc(n, s->B2, s->y, -1.0, s->vf);
+  free_motion(n, s->B1, s->v, s->B2, s->y, s->q, aavg, s->vf);
+  for (size_t j = 0; j < nu; j++) /* rates of the free motion, Lu vf */
+    s->vb[j] = dot_band(s->Lu + j * n, s->vf, s->lulo[j], s->luhi[j]);
 
   for (size_t j = 0; j < ng; j++) {
     double c1, C = group_bounds(s, j, 0, 0.0, 0.0, s->dl[j] + h * s->dr[j], &c1);
@@ -884,16 +1098,15 @@ static int step_once(mhf_stepper *s, const mhf_excitation *ex, size_t istep, ene
 
   size_t nv = 0;
   for (size_t pass = 0; pass <= nu + 1; pass++) {
-    memcpy(s->vb, s->vf, n * sizeof(double));
+    /* rates with the known forces F0: Lu (vf - G F0) = Lu vf - W F0 */
+    memcpy(s->uu, s->vb, nu * sizeof(double));
     for (size_t j = 0; j < nu; j++)
       if (s->F0[j] != 0.0) {
-        const double *g = s->G + j * n;
+        const double *w = s->W + j * nu;
         double F = s->F0[j];
-        for (size_t i = 0; i < n; i++)
-          s->vb[i] -= g[i] * F;
+        for (size_t a = 0; a < nu; a++)
+          s->uu[a] -= w[a] * F;
       }
-    for (size_t j = 0; j < nu; j++)
-      s->uu[j] = dot(n, s->Lu + j * n, s->vb);
     nv = 0;
     for (size_t j = 0; j < nu; j++) {
       if (s->mode[j] == MODE_FIXED)
@@ -988,22 +1201,24 @@ static int step_once(mhf_stepper *s, const mhf_excitation *ex, size_t istep, ene
   }
 
   /* commit the step */
-  memcpy(s->v1, s->vb, n * sizeof(double));
-  for (size_t a = 0; a < nv; a++) {
-    size_t j = s->vidx[a];
+  memcpy(s->v1, s->vf, n * sizeof(double));
+  for (size_t j = 0; j < nu; j++) {
+    double F = s->F0[j] + (s->mode[j] != MODE_FIXED && s->bnd[j] > 0.0 ? s->x[j] : 0.0);
+    if (F == 0.0)
+      continue;
     const double *g = s->G + j * n;
-    double xx = s->x[j];
     for (size_t i = 0; i < n; i++)
-      s->v1[i] -= g[i] * xx;
+      s->v1[i] -= g[i] * F;
   }
   for (size_t i = 0; i < n; i++)
     s->y1[i] = s->y[i] + 0.5 * h * (s->v[i] + s->v1[i]);
 
   /* energy: trapezoidal quadrature of the instantaneous powers */
-  double ag1 = ag_at(ex, t1);
-  en->in -= 0.5 * h * (en->ag_prev * dot(n, s->Mr, s->v) + ag1 * dot(n, s->Mr, s->v1));
+  double mrv1 = dot(n, s->Mr, s->v1);
+  en->in -= 0.5 * h * (en->ag_prev * en->mrv_prev + ag1 * mrv1);
   en->ag_prev = ag1;
-  double vcv = quad(n, m->C, s->v1);
+  en->mrv_prev = mrv1;
+  double vcv = quad_sym(n, m->C, s->v1);
   en->inherent += 0.5 * h * (en->vcv_prev + vcv);
   en->vcv_prev = vcv;
   for (size_t a = 0; a < s->nvis; a++) {
@@ -1025,9 +1240,11 @@ static int step_once(mhf_stepper *s, const mhf_excitation *ex, size_t istep, ene
     size_t a0 = s->gstart[j], a1 = s->gstart[j + 1];
     for (size_t a = a0; a < a1; a++)
       wsum += s->cw[s->gmem[a]];
+    /* the group's work is shared in proportion to the capacities */
+    double wshare = wsum > 0 ? work / wsum : 0.0;
     for (size_t a = a0; a < a1; a++) {
       size_t k = s->gmem[a];
-      s->edis[k] += wsum > 0 ? work * s->cw[k] / wsum : work / (double)(a1 - a0);
+      s->edis[k] += wsum > 0 ? wshare * s->cw[k] : work / (double)(a1 - a0);
       s->N[k] = s->Nn[k];
       if (s->mode[j] == MODE_SPLIT)
         s->P[k] = s->beta[k] * s->pk[j];
@@ -1167,8 +1384,25 @@ static int output_sample(mhf_stepper *s, const mhf_excitation *ex, double t, mhf
     }
   }
   /* acc is now M^{-1}(-C y' - K y - sum L^T f) = y'' + r a_g (absolute) */
-  memcpy(hs->y + idx * n, s->y, n * sizeof(double));
-  memcpy(hs->a + idx * n, s->acc, n * sizeof(double));
+  if (s->rz.red) { /* back to the full coordinates: y = Psi q, a = Psi acc_r + (r - Psi r_r) a_g */
+    size_t nf = s->nfull;
+    double *yo = hs->y + idx * nf, *ao = hs->a + idx * nf;
+    for (size_t i = 0; i < nf; i++) {
+      yo[i] = 0.0;
+      ao[i] = s->rres[i] * ag;
+    }
+    for (size_t a = 0; a < n; a++) {
+      const double *psi = s->rz.Psi + a * nf;
+      double qa = s->y[a], aa = s->acc[a];
+      for (size_t i = 0; i < nf; i++) {
+        yo[i] += psi[i] * qa;
+        ao[i] += psi[i] * aa;
+      }
+    }
+  } else {
+    memcpy(hs->y + idx * n, s->y, n * sizeof(double));
+    memcpy(hs->a + idx * n, s->acc, n * sizeof(double));
+  }
   for (size_t k = 0; k < nd; k++) {
     const mhf_damper *d = &m->dampers[k];
     double *row = hs->d + idx * nd;
@@ -1198,6 +1432,13 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
   if (!s || !out)
     return mhf_error_set(err, MHF_EUSAGE, NULL, 0, 0, "mhf_stepper_run: no stepper or output");
   *out = NULL;
+  if (s->shell) {
+    /* check what the inner stepper cannot see before planning for ex */
+    if (have_record(ex) && !(ex->dt > 0 && isfinite(ex->dt)))
+      return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "the record step must be > 0");
+    int rc = shell_ensure(s, ex, err);
+    return rc ? rc : mhf_stepper_run(s->inner, ex, y0, v0, duration, out, stats, err);
+  }
   if (!(duration >= 0) || !isfinite(duration))
     return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "duration must be finite and >= 0");
   if (have_record(ex) && !(ex->dt > 0 && isfinite(ex->dt)))
@@ -1209,7 +1450,7 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
                              "the ground acceleration is not finite at sample %zu", k);
   const mhf_model *m = s->m;
   size_t n = s->n, nd = s->nd, nu = s->nu, ng = s->ng;
-  for (size_t i = 0; i < n; i++)
+  for (size_t i = 0; i < s->nfull; i++)
     if ((y0 && !isfinite(y0[i])) || (v0 && !isfinite(v0[i])))
       return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "the initial state is not finite");
   double outdt;
@@ -1232,14 +1473,32 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
   if (nt > 1 && msub > SIZE_MAX / (nt - 1))
     return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "too many steps");
   size_t nsteps = (nt - 1) * msub;
-  mhf_history *hs = mhf_history_create(n, nd, nt, outdt, err);
+  mhf_history *hs = mhf_history_create(s->nfull, nd, nt, outdt, err);
   if (!hs)
     return MHF_ENOMEM;
 
-  /* initial state */
-  for (size_t i = 0; i < n; i++) {
-    s->y[i] = y0 ? y0[i] : 0.0;
-    s->v[i] = v0 ? v0[i] : 0.0;
+  /* initial state (reduced: the M-orthogonal projection q = Psi^T M y) */
+  if (s->rz.red) {
+    const double *src[2] = {y0, v0};
+    double *dst[2] = {s->y, s->v};
+    size_t nf = s->nfull;
+    const double *Mf = s->mfull->M;
+    for (int w = 0; w < 2; w++) {
+      for (size_t a = 0; a < n; a++)
+        dst[w][a] = 0.0;
+      if (!src[w])
+        continue;
+      for (size_t i = 0; i < nf; i++)
+        s->tmpn[i] = 0.0;
+      gemv_acc(nf, Mf, src[w], 1.0, s->tmpn);
+      for (size_t a = 0; a < n; a++)
+        dst[w][a] = dot(nf, s->rz.Psi + a * nf, s->tmpn);
+    }
+  } else {
+    for (size_t i = 0; i < n; i++) {
+      s->y[i] = y0 ? y0[i] : 0.0;
+      s->v[i] = v0 ? v0[i] : 0.0;
+    }
   }
   for (size_t j = 0; j < nu; j++) {
     s->dl[j] = dot(n, s->Lu + j * n, s->y);
@@ -1269,7 +1528,8 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
   }
   energy_acc en = {0};
   en.ag_prev = ag_at(ex, 0.0);
-  en.vcv_prev = quad(n, m->C, s->v);
+  en.vcv_prev = quad_sym(n, m->C, s->v);
+  en.mrv_prev = dot(n, s->Mr, s->v);
 
   rc = output_sample(s, ex, 0.0, hs, 0, err);
   for (size_t it = 0; !rc && it < nsteps; it++) {
@@ -1310,12 +1570,42 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
   return MHF_OK;
 }
 
+int mhf_stepper_basis(mhf_stepper *s, const mhf_excitation *ex, mhf_stepper_basis_info *info,
+                      mhf_error *err) {
+  if (!s || !info)
+    return mhf_error_set(err, MHF_EUSAGE, NULL, 0, 0, "mhf_stepper_basis: no stepper or output");
+  memset(info, 0, sizeof *info);
+  if (s->shell) {
+    int rc = shell_ensure(s, ex, err);
+    if (rc)
+      return rc;
+    s = s->inner;
+  }
+  info->n = s->nfull;
+  info->size = s->n;
+  info->omega_max = s->omega_max;
+  if (s->rz.red) {
+    info->modes = s->rz.modes;
+    info->statics = s->rz.statics;
+    info->omega_mode = s->rz.omega_mode;
+    info->mass_fraction = s->rz.mass_fraction;
+  } else {
+    info->modes = s->n;
+    info->mass_fraction = 1.0;
+  }
+  return MHF_OK;
+}
+
 void mhf__stepper_set_observer(mhf_stepper *s, mhf__stepper_observer fn, void *ctx) {
   s->obs = fn;
   s->obs_ctx = ctx;
+  if (s->inner)
+    mhf__stepper_set_observer(s->inner, fn, ctx);
 }
 
 void mhf__stepper_set_relay_limits(mhf_stepper *s, size_t max_iterations, size_t max_sweeps) {
   s->relay_maxit = max_iterations;
   s->relay_maxsweep = max_sweeps;
+  if (s->inner)
+    mhf__stepper_set_relay_limits(s->inner, max_iterations, max_sweeps);
 }

@@ -1,83 +1,10 @@
 /* stepper_law.c - the damper laws shared by the stepper and the element
- * driver (MODEL.md E2-E7; see stepper_law.h). */
+ * driver (MODEL.md E2-E7; see stepper_law.h): peak location (E4) and the
+ * connector return map (E7). The contact-force laws (E3, E6) are inline in
+ * stepper_law.h. */
 #include "stepper_law.h"
 
 #include <math.h>
-
-int mhf__law_is_friction(mhf_law law) {
-  return law == MHF_LAW_MHF || law == MHF_LAW_REID || law == MHF_LAW_COULOMB;
-}
-
-double mhf__law_command(const mhf_damper *d, double P, double delta) {
-  double u;
-  switch (d->law) {
-  case MHF_LAW_MHF:
-    u = d->gain * fabs(P); /* E3 */
-    break;
-  case MHF_LAW_REID:
-    u = d->gain * fabs(delta);
-    break;
-  case MHF_LAW_COULOMB:
-    u = d->gain;
-    break;
-  default:
-    return 0.0;
-  }
-  return u > d->n_min ? u : d->n_min;
-}
-
-/* Antiderivative of max(e |x|, n) (odd in x); a = n / e is the breakpoint. */
-static double reid_primitive(double e, double n, double x) {
-  double ax = fabs(x), s = x < 0 ? -1.0 : 1.0;
-  if (e <= 0.0)
-    return n * x;
-  double a = n / e;
-  if (ax <= a)
-    return n * x;
-  return s * (n * a + 0.5 * e * (ax * ax - a * a));
-}
-
-double mhf__law_command_avg(const mhf_damper *d, double P, double delta0, double delta1) {
-  if (d->law != MHF_LAW_REID)
-    return mhf__law_command(d, P, delta0);
-  double e = d->gain, n = d->n_min;
-  double a = e > 0 ? n / e : INFINITY;
-  /* Closed forms where the path stays on one branch (no cancellation). */
-  if (delta0 >= a && delta1 >= a)
-    return 0.5 * e * (delta0 + delta1);
-  if (delta0 <= -a && delta1 <= -a)
-    return -0.5 * e * (delta0 + delta1);
-  if (fabs(delta0) <= a && fabs(delta1) <= a)
-    return n;
-  double dd = delta1 - delta0;
-  if (dd == 0.0)
-    return mhf__law_command(d, P, delta0);
-  return (reid_primitive(e, n, delta1) - reid_primitive(e, n, delta0)) / dd;
-}
-
-double mhf__law_interval(const mhf_damper *d, double P, double N0, double delta0, double delta1,
-                         double h, double *navg) {
-  if (!mhf__law_is_friction(d->law)) {
-    *navg = 0.0;
-    return 0.0;
-  }
-  if (d->tau <= 0.0) {
-    *navg = mhf__law_command_avg(d, P, delta0, delta1);
-    return mhf__law_command(d, P, delta1);
-  }
-  if (h <= 0.0) {
-    *navg = N0;
-    return N0;
-  }
-  /* tau N' = -N + u0 + s t (E6), exact. */
-  double u0 = mhf__law_command(d, P, delta0), u1 = mhf__law_command(d, P, delta1);
-  double s = (u1 - u0) / h, tau = d->tau;
-  double omE = -expm1(-h / tau); /* 1 - exp(-h / tau) without cancellation */
-  double E = 1.0 - omE;
-  double Nend = u1 + (N0 - u0) * E - s * tau * omE;
-  *navg = u0 + 0.5 * s * h - s * tau + (N0 - u0 + s * tau) * (tau / h) * omE;
-  return Nend;
-}
 
 double mhf__hermite_value(double p0, double m0, double p1, double m1, double th) {
   double t2 = th * th, t3 = t2 * th;

@@ -49,7 +49,34 @@ typedef struct mhf_stepper mhf_stepper;
 typedef struct mhf_stepper_options {
   double dt;        /* integration step; 0 = automatic (record step, highest mode, braces) */
   double output_dt; /* output spacing; 0 = the record step, or the integration step without one */
+  /* Reduced model (fast nonlinear analysis, docs/stepper.md section 8): the
+   * stepper integrates y = Psi q, Psi the undamped modes chosen below plus
+   * the static responses K^{-1} [M r, L_i^T] (Ritz vectors). The damper
+   * laws, the set-valued friction and the peak location are unchanged:
+   * the dampers see delta = L Psi q. Every criterion given is a lower bound
+   * on the number of modes p (the largest wins). With none given, the
+   * default keeps the modes up to the Nyquist frequency of the record being
+   * run, 1 / (2 dt_record) (above it the record has no content of its own,
+   * so the truncated modes respond quasi-statically, which the static
+   * vectors carry), and all modes in free vibration. */
+  int reduced;          /* 1 = reduced model; 0 = the full model (default)             */
+  double cutoff;        /* keep the modes with frequency <= cutoff (cycles per time unit) */
+  double mass_fraction; /* keep the modes until their effective mass along r reaches this
+                           fraction of r^T M r                                          */
+  size_t modes;         /* keep at least this many modes                                */
+  int modes_only;       /* 1 = no static vectors (plain modal truncation, for comparison) */
 } mhf_stepper_options;
+
+/* What a stepper integrates (mhf_stepper_basis). */
+typedef struct mhf_stepper_basis_info {
+  size_t n;             /* DOFs of the model                                   */
+  size_t size;          /* coordinates integrated: n for the full model        */
+  size_t modes;         /* undamped modes in the basis (n for the full model)  */
+  size_t statics;       /* static Ritz vectors in the basis                    */
+  double omega_mode;    /* highest retained mode (rad per time unit)           */
+  double omega_max;     /* highest frequency integrated (K + braces): sets the automatic step */
+  double mass_fraction; /* effective mass along r of the retained modes / r^T M r */
+} mhf_stepper_basis_info;
 
 /* Ground acceleration samples a_g(k dt), piecewise linear, zero after the
  * last sample. npts == 0 (or ag == NULL) means free vibration. */
@@ -75,25 +102,45 @@ typedef struct mhf_stepper_stats {
 /* Plan a stepper for model m (borrowed; must outlive the stepper and not
  * change meanwhile). opt may be NULL for defaults. Validates the model
  * (mhf_model_validate). NULL on failure, err filled; MHF_EUNSUPPORTED for a
- * viscous damper with a connector (a Maxwell element). Cost O(n^3 + nd n). */
+ * viscous damper with a connector (a Maxwell element), MHF_EINPUT for a
+ * negative or non-finite criterion of the reduced option. Cost O(n^3 + nd n)
+ * (reduced: one full eigenproblem, O(n^3), plus O(n^2 m)). */
 mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *opt,
                                 mhf_error *err);
 
 /* NULL is harmless. */
 void mhf_stepper_destroy(mhf_stepper *s);
 
+/* Describe the coordinates the stepper integrates for excitation ex (the
+ * default criterion of the reduced option depends on the record step; ex
+ * may be NULL for free vibration). A reduced stepper plans the basis for ex
+ * here if it has not yet (what the next run with ex would do). Full model:
+ * size = modes = n, statics = 0, omega_mode = 0 (modes not computed).
+ * MHF_OK, MHF_EUSAGE for NULL arguments, or an error of planning the basis. */
+int mhf_stepper_basis(mhf_stepper *s, const mhf_excitation *ex, mhf_stepper_basis_info *info,
+                      mhf_error *err);
+
 /* Integration step the stepper will use with this excitation: opt->dt if
  * given (reduced to divide the output spacing), otherwise the largest
- * sub-multiple of the record step (or of output_dt) not above T_min / 20,
- * T_min the shortest period of (K + sum count k_b L^T L, M). The output
- * spacing is output_dt, else the record step, else the step. Returns 0 if
- * no step can be chosen (no stiffness, no record, no dt). */
+ * sub-multiple of the record step (or of output_dt) not above T_min / 100,
+ * T_min the shortest period of (K + sum count k_b L^T L, M) - for a
+ * reduced stepper, of the reduced model: the highest retained Ritz vector
+ * (braces included) sets the step, not the stiffest mode of the full
+ * model. The output spacing is output_dt, else the record step, else the
+ * step. Returns 0 if no step can be chosen (no stiffness, no record, no dt). */
 double mhf_stepper_step(const mhf_stepper *s, const mhf_excitation *ex);
 
 /* Run from initial displacement y0 and velocity v0 (length n each; NULL =
  * zero) for `duration` seconds. On success *out is a new history on the
  * output grid (destroy it) and stats (may be NULL) is filled; outputs are
  * at k * spacing for k = 0 .. floor(duration / spacing).
+ * Reduced stepper: the history is in the full coordinates (y = Psi q,
+ * a = Psi (q'' + r_r a_g) + (r - Psi r_r) a_g) and the initial state is
+ * projected, q0 = Psi^T M y0 (the part outside the basis is dropped).
+ * With the default criterion the basis is planned here, before the loop,
+ * at the first run and again only when a run's record needs another one
+ * (O(n^2 m), and an allocation of the reduced stepper). Stats and damper
+ * outputs are those of the reduced model (the same quantities).
  * Errors: MHF_EINPUT (non-finite state or record, record dt <= 0, no step
  * can be chosen), MHF_ESINGULAR (step matrix), MHF_ENUMERIC (friction solve
  * did not converge: names time and damper), MHF_ENOMEM. On error *out is

@@ -15,7 +15,7 @@
 static mhf_history *run_sdof(mhf_model *m, double y0, double dur, double dt,
                              const mhf_excitation *ex) {
   mhf_error e;
-  mhf_stepper_options o = {dt, 0};
+  mhf_stepper_options o = {.dt = dt};
   mhf_stepper *s = mhf_stepper_create(m, &o, &e);
   if (!s)
     die_err("create", &e);

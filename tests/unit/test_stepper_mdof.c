@@ -11,7 +11,7 @@
 static mhf_history *run(const mhf_model *m, const mhf_excitation *ex, const double *y0,
                         double dur, double dt, mhf_stepper_stats *st) {
   mhf_error e;
-  mhf_stepper_options o = {dt, 0};
+  mhf_stepper_options o = {.dt = dt};
   mhf_stepper *s = mhf_stepper_create(m, &o, &e);
   if (!s)
     die_err("create", &e);
@@ -270,7 +270,7 @@ static void stick_case(const char *name, mhf_model *m, double amp) {
     ag[k] = amp * sin(TPI * 0.8 * (double)k * dtr);
   mhf_excitation ex = {ag, npts, dtr};
   mhf_error e;
-  mhf_stepper_options o = {0.001, 0.001};
+  mhf_stepper_options o = {.dt = 0.001, .output_dt = 0.001};
   mhf_stepper *s = mhf_stepper_create(m, &o, &e);
   if (!s)
     die_err("create", &e);
@@ -363,7 +363,7 @@ static void test_cost(void) {
   mhf_model *m = frame_model(490.5, 1, 0.005);
   mhf_excitation ex = {ag, npts, 0.02};
   mhf_error e;
-  mhf_stepper_options o = {0.001, 0};
+  mhf_stepper_options o = {.dt = 0.001};
   mhf_stepper *s = mhf_stepper_create(m, &o, &e);
   mhf_history *h;
   mhf_stepper_stats st = {0};

@@ -7,7 +7,7 @@
 static mhf_history *run_free(double alpha, double dt, double dur, mhf_stepper_stats *st) {
   mhf_model *m = sdof_model(MHF_LAW_MHF, 0.2, alpha * TPI * TPI / 0.2);
   mhf_error e;
-  mhf_stepper_options o = {dt, 0};
+  mhf_stepper_options o = {.dt = dt};
   mhf_stepper *s = mhf_stepper_create(m, &o, &e);
   if (!s)
     die_err("create", &e);
@@ -261,7 +261,7 @@ static double forced_response_at(mhf_law law, double dt, double tend) {
   mhf_model *m = sdof_model(law, 0.2, gain);
   m->C[0] = 0.2;
   mhf_error e;
-  mhf_stepper_options o = {dt, 0.01};
+  mhf_stepper_options o = {.dt = dt, .output_dt = 0.01};
   mhf_stepper *s = mhf_stepper_create(m, &o, &e);
   if (!s)
     die_err("create", &e);
