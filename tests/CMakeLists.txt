@@ -37,3 +37,10 @@ add_test(NAME install.package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_p
   ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scratch/install)
 set_tests_properties(install.package PROPERTIES TIMEOUT 300)
 endif()
+
+# ---- robustness (docs/robustness.md) ----------------------------------------
+# Allocation failures: test_alloc makes the k-th allocation of libmhf fail for
+# every k; its wrappers replace malloc, calloc, realloc, free, fftw_malloc and
+# fftw_free in the static library's objects.
+target_link_options(test_alloc PRIVATE
+  -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=fftw_malloc,--wrap=fftw_free)
