@@ -788,9 +788,9 @@ static int parse_initial(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
 }
 
 static int parse_analysis(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
-  static const char *const keys[] = {"duration", "linearization", "pad",    "dt", "output_dt",
-                                     "solver",   "coulomb",       "causal", NULL};
-  keyval kv[8];
+  static const char *const keys[] = {"duration", "linearization", "pad",    "dt",      "output_dt",
+                                     "solver",   "coulomb",       "causal", "stepper", NULL};
+  keyval kv[9];
   int rc = mapping(c, n, at, "analysis", keys, kv);
   if (rc)
     return rc;
@@ -877,6 +877,22 @@ static int parse_analysis(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
     if (cv[1].val && (rc = get_positive(c, cv[1].val, cv[1].at, "analysis.causal.cutoff_ratio",
                                         &cs->causal_cutoff_ratio)))
       return rc;
+  }
+  if (kv[8].val) {
+    /* the nonlinear stepper: full model or reduced (Ritz) basis, docs/stepper.md */
+    char s[32];
+    if ((rc = scalar_text(c, kv[8].val, kv[8].at, "analysis.stepper", s, sizeof s)))
+      return rc;
+    if (strcmp(s, "full") == 0)
+      cs->stepper_reduced = 0;
+    else if (strcmp(s, "reduced") == 0)
+      cs->stepper_reduced = 1;
+    else {
+      static const char *const ks[] = {"full", "reduced"};
+      const char *best = mhf__closest(s, ks, 2);
+      return FAIL(c, node_loc(kv[8].val, at), "unknown stepper '%s'%s%s%s (full or reduced)", s,
+                  best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
+    }
   }
   return MHF_OK;
 }

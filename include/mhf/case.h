@@ -68,6 +68,8 @@ typedef struct mhf_case {
   /* analysis.causal: the causal linearization (mhf/linear.h) */
   double causal_reference_hz;     /* 0 = the fundamental frequency */
   double causal_cutoff_ratio;     /* eps / W_r (0.1) */
+  /* analysis.stepper: 1 = reduced (Ritz) nonlinear stepper, 0 = full (default) */
+  int stepper_reduced;
 } mhf_case;
 
 typedef struct mhf_case_options {
