@@ -787,10 +787,115 @@ static int parse_initial(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
   return MHF_OK;
 }
 
+/* `all` as a scalar */
+static int is_all(struct fy_node *n) {
+  if (!n || fy_node_get_type(n) != FYNT_SCALAR)
+    return 0;
+  size_t l = 0;
+  const char *s = fy_node_get_scalar(n, &l);
+  return s && l == 3 && memcmp(s, "all", 3) == 0;
+}
+
+/* analysis.outputs: {dofs: [1-based DOFs] | all, dampers: [names] | all};
+ * a kind left out is not computed. Stored 0-based and increasing. */
+static int parse_outputs(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
+  static const char *const keys[] = {"dofs", "dampers", NULL};
+  keyval kv[2];
+  int rc = mapping(c, n, at, "analysis.outputs", keys, kv);
+  if (rc)
+    return rc;
+  const mhf_model *m = cs->model;
+  size_t nn = m->n, nd = m->nd;
+  /* flags first (any order in the file, duplicates refused), then the lists */
+  char *want = calloc(nn + nd + 1, 1);
+  cs->out_dofs = malloc((nn + 1) * sizeof(size_t));
+  cs->out_dampers = malloc((nd + 1) * sizeof(size_t));
+  if (!want || !cs->out_dofs || !cs->out_dampers) {
+    free(want);
+    return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
+  }
+  cs->has_outputs = 1;
+  for (int kind = 0; kind < 2; kind++) {
+    struct fy_node *v = kv[kind].val;
+    const char *what = kind ? "analysis.outputs.dampers" : "analysis.outputs.dofs";
+    char *flag = want + (kind ? nn : 0);
+    size_t cnt = kind ? nd : nn;
+    if (!v)
+      continue;
+    if (is_all(v)) {
+      memset(flag, 1, cnt);
+      continue;
+    }
+    if (seq_count(v) < 0) {
+      free(want);
+      return FAIL(c, node_loc(v, kv[kind].at), "%s must be a list of %s or 'all'", what,
+                  kind ? "damper names" : "DOF numbers (1 to n)");
+    }
+    void *it = NULL;
+    struct fy_node *item;
+    while ((item = fy_node_sequence_iterate(v, &it))) {
+      size_t idx;
+      if (!kind) {
+        double d;
+        if ((rc = get_integer(c, item, kv[kind].at, "analysis.outputs.dofs entry", 1, (double)nn,
+                              &d))) {
+          free(want);
+          return rc;
+        }
+        idx = (size_t)d - 1;
+      } else {
+        char name[MHF_NAME_MAX];
+        if ((rc = scalar_text(c, item, kv[kind].at, "analysis.outputs.dampers entry", name,
+                              sizeof name))) {
+          free(want);
+          return rc;
+        }
+        for (idx = 0; idx < nd; idx++)
+          if (strcmp(m->dampers[idx].name, name) == 0)
+            break;
+        if (idx == nd) {
+          const char **names = malloc((nd + 1) * sizeof(char *));
+          const char *best = NULL;
+          if (names) {
+            for (size_t j = 0; j < nd; j++)
+              names[j] = m->dampers[j].name;
+            best = mhf__closest(name, names, nd);
+          }
+          rc = FAIL(c, node_loc(item, kv[kind].at), "analysis.outputs.dampers: no damper is named '%s'%s%s%s",
+                    name, best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
+          free(names);
+          free(want);
+          return rc;
+        }
+      }
+      if (flag[idx]) {
+        free(want);
+        if (kind)
+          return FAIL(c, node_loc(item, kv[kind].at), "%s lists damper %s twice", what,
+                      m->dampers[idx].name);
+        return FAIL(c, node_loc(item, kv[kind].at), "%s lists DOF %zu twice", what, idx + 1);
+      }
+      flag[idx] = 1;
+    }
+  }
+  cs->nout_dofs = cs->nout_dampers = 0;
+  for (size_t i = 0; i < nn; i++)
+    if (want[i])
+      cs->out_dofs[cs->nout_dofs++] = i;
+  for (size_t j = 0; j < nd; j++)
+    if (want[nn + j])
+      cs->out_dampers[cs->nout_dampers++] = j;
+  free(want);
+  if (cs->nout_dofs + cs->nout_dampers == 0)
+    return FAIL(c, node_loc(n, at), "analysis.outputs names no outputs (list dofs, dampers or both)");
+  return MHF_OK;
+}
+
 static int parse_analysis(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
   static const char *const keys[] = {"duration", "linearization", "pad",    "dt",      "output_dt",
-                                     "solver",   "coulomb",       "causal", "stepper", NULL};
-  keyval kv[9];
+                                     "solver",   "coulomb",       "causal", "stepper", "outputs",
+                                     NULL};
+  keyval kv[10];
   int rc = mapping(c, n, at, "analysis", keys, kv);
   if (rc)
     return rc;
@@ -894,6 +999,8 @@ static int parse_analysis(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
                   best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
     }
   }
+  if (kv[9].val && (rc = parse_outputs(c, kv[9].val, kv[9].at, cs)))
+    return rc;
   return MHF_OK;
 }
 
@@ -1246,5 +1353,7 @@ void mhf_case_destroy(mhf_case *c) {
   mhf_record_destroy(c->record);
   free(c->y0);
   free(c->v0);
+  free(c->out_dofs);
+  free(c->out_dampers);
   free(c);
 }

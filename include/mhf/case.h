@@ -70,6 +70,11 @@ typedef struct mhf_case {
   double causal_cutoff_ratio;     /* eps / W_r (0.1) */
   /* analysis.stepper: 1 = reduced (Ritz) nonlinear stepper, 0 = full (default) */
   int stepper_reduced;
+  /* analysis.outputs: the outputs to compute and write; has_outputs 0 =
+   * every one. 0-based, increasing (owned; non-NULL when has_outputs). */
+  int has_outputs;
+  size_t *out_dofs, nout_dofs;
+  size_t *out_dampers, nout_dampers;
 } mhf_case;
 
 typedef struct mhf_case_options {
