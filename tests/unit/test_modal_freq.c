@@ -416,13 +416,14 @@ static mhf_model *frame6(double g) {
 }
 
 static double *motion(size_t npts, double dt) {
-  double *a = malloc(npts * sizeof(double));
+  double *a = malloc((npts ? npts : 1) * sizeof(double));
   for (size_t k = 0; k < npts; k++) {
     double t = (double)k * dt;
     a[k] = 100 * exp(-0.3 * t) * (sin(7.1 * t) + 0.6 * sin(19.3 * t + 0.4) + 0.3 * sin(41 * t)) *
            (t < 8 ? 1.0 : 0.0);
   }
-  a[0] = 0;
+  if (npts)
+    a[0] = 0;
   return a;
 }
 
