@@ -28,7 +28,10 @@
 #define PAD_DECAY 1e-5
 /* Largest FFT length accepted (2^25 samples, ~ 270 MB per channel set). */
 #define NFFT_MAX ((size_t)1 << 25)
-/* complex entries of one block of modal sums (8 sets): 8 x 4 MB at most */
+/* complex entries (modes x bins) of one block of modal sums: 128 kB a set,
+ * so that the block's sums stay in cache while they are formed */
+#define MODAL_CACHE_ENTRIES ((size_t)8192)
+/* bins of a block of free-vibration responses */
 #define MODAL_BLOCK_ENTRIES ((size_t)1 << 18)
 
 static double sigma_min(const mhf_linear *L, double *omega1) {
@@ -108,22 +111,25 @@ static size_t bin_terms(double w, double ws, double dt, int mex, int nyq, double
   }
   if (!(w > 0))
     return ne;
+  double c4 = 4.0 * sn2 / (dt * dt);
   for (int mm = -ALIAS_TERMS; mm <= ALIAS_TERMS; mm++) {
     if (mm == 0 || (nyq && mm == -1))
       continue;
     double x = w + mm * ws;
-    double hx = 0.5 * x * dt;
-    double s2 = sn2 / (hx * hx);
     if (abs(mm) <= mex) {
+      double hx = 0.5 * x * dt;
       xs[ne] = x;
-      s2s[ne++] = s2;
+      s2s[ne++] = sn2 / (hx * hx);
       continue;
     }
-    double sg = x > 0 ? 1.0 : -1.0, ip = 1.0;
-    for (int p = 1; p <= 4; p++) {
-      ip /= x;
-      P[p] += s2 * ip;
-      Q[p] += sg * s2 * ip;
+    /* s2 / x^p = c / x^(p+2), c = 4 sn2 / dt^2: one division per term */
+    double xi = 1.0 / x, x2 = xi * xi, t1 = c4 * x2 * xi, t2 = t1 * xi, t3 = t2 * xi, t4 = t3 * xi;
+    if (x > 0) {
+      P[1] += t1, P[2] += t2, P[3] += t3, P[4] += t4;
+      Q[1] += t1, Q[2] += t2, Q[3] += t3, Q[4] += t4;
+    } else {
+      P[1] += t1, P[2] += t2, P[3] += t3, P[4] += t4;
+      Q[1] -= t1, Q[2] -= t2, Q[3] -= t3, Q[4] -= t4;
     }
   }
   return ne;
@@ -257,16 +263,18 @@ static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mhf_error 
   for (size_t c = 0; c < nds; c++)
     if (L->c_damper[g->o->dmp[c]] != 0)
       visc = 1;
-  size_t nbk = MODAL_BLOCK_ENTRIES / nm;
-  if (nbk < 16)
-    nbk = 16;
+  /* blocks of bins: the sums of a block stay in cache for small models and
+   * the ZGEMMs keep at least 256 rows for large ones */
+  size_t nbk = MODAL_CACHE_ENTRIES / nm;
+  if (nbk < 256)
+    nbk = 256;
   if (nbk > nb)
     nbk = nb;
   size_t ncolmax = nyd > nds ? nyd : nds;
   /* rows: [DOFs; deformations] (nyd x n), s_j L_j and c_j L_j (nds x n) */
   double *R = calloc((nyd + 2 * nds) * n + 4 * (nyd + 2 * nds), sizeof(double));
   double complex *Pm = malloc(nm * (nyd + 2 * nds) * sizeof(double complex));
-  double complex *G = malloc(8 * nm * nbk * sizeof(double complex));
+  double complex *G = malloc(6 * nm * nbk * sizeof(double complex));
   double complex *T = malloc(nbk * (ncolmax ? ncolmax : 1) * sizeof(double complex));
   double complex *h = malloc((nm + n) * sizeof(double complex));
   double *bs = malloc(nbk * 11 * sizeof(double));
@@ -318,14 +326,15 @@ static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mhf_error 
 
   for (size_t k0 = 0; k0 < nb; k0 += nbk) {
     size_t nk = nb - k0 < nbk ? nb - k0 : nbk;
-    memset(G, 0, 8 * nm * nk * sizeof(double complex));
-    /* sums of s2 {1, sgn, x, x^2} beta h(|x|) A(k): plus (x > 0) and minus
-     * (x < 0, with conj(A(k)) so that conjugating the product gives A(k)) */
-    double complex *Gp[4], *Gn[4];
-    for (int q = 0; q < 4; q++) {
-      Gp[q] = G + (size_t)q * nm * nk;
-      Gn[q] = G + (size_t)(4 + q) * nm * nk;
-    }
+    /* sums of s2 {1, x, x^2} beta h(|x|) A(k): plus (x > 0) and minus
+     * (x < 0, with conj(A(k)) so that conjugating the product gives A(k));
+     * the sums weighted by sgn(x) are the plus ones and minus the minus
+     * ones, and x-weighted ones are needed for viscous dampers only */
+    int nset = visc ? 3 : 2;
+    memset(G, 0, 2 * (size_t)nset * nm * nk * sizeof(double complex));
+    double complex *Gp0 = G, *Gp3 = G + nm * nk, *Gp2 = visc ? G + 2 * nm * nk : NULL;
+    double complex *Gn0 = G + (size_t)nset * nm * nk, *Gn3 = Gn0 + nm * nk,
+                   *Gn2 = visc ? Gn0 + 2 * nm * nk : NULL;
     size_t qa = nk, qb = 0; /* rows with minus terms */
     for (size_t q = 0; q < nk; q++) {
       size_t k = k0 + q;
@@ -350,15 +359,17 @@ static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mhf_error 
           goto done;
         int neg = x < 0;
         double complex f = s2s[t] * (neg ? conj(Ak) : Ak);
-        double sg = neg ? -1.0 : 1.0, x2 = x * x;
-        double complex *g0 = (neg ? Gn[0] : Gp[0]) + q * nm, *g1 = (neg ? Gn[1] : Gp[1]) + q * nm,
-                       *g2 = (neg ? Gn[2] : Gp[2]) + q * nm, *g3 = (neg ? Gn[3] : Gp[3]) + q * nm;
+        double x2 = x * x;
+        double complex *g0 = (neg ? Gn0 : Gp0) + q * nm, *g3 = (neg ? Gn3 : Gp3) + q * nm;
         for (size_t r = 0; r < nm; r++) {
           double complex v = f * p->beta[r] * h[r];
           g0[r] += v;
-          g1[r] += sg * v;
-          g2[r] += x * v;
           g3[r] += x2 * v;
+        }
+        if (visc) {
+          double complex *g2 = (neg ? Gn2 : Gp2) + q * nm;
+          for (size_t r = 0; r < nm; r++)
+            g2[r] += x * (f * p->beta[r] * h[r]);
         }
         if (neg) {
           if (q < qa)
@@ -369,24 +380,25 @@ static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mhf_error 
       }
     }
     /* back to the outputs: spectra rows k0 .. k0 + nk of each channel */
-    mhf__zgemm('T', 'N', nk, nyd, nm, 1.0, Gp[0], nm, Pyd, nm, 0.0, SY + k0, nb);
-    mhf__zgemm('T', 'N', nk, ny, nm, -1.0, Gp[3], nm, Pyd, nm, 0.0, SA + k0, nb);
-    mhf__zgemm('T', 'N', nk, nds, nm, I, Gp[1], nm, P1, nm, 0.0, SF + k0, nb);
+    mhf__zgemm('T', 'N', nk, nyd, nm, 1.0, Gp0, nm, Pyd, nm, 0.0, SY + k0, nb);
+    mhf__zgemm('T', 'N', nk, ny, nm, -1.0, Gp3, nm, Pyd, nm, 0.0, SA + k0, nb);
+    mhf__zgemm('T', 'N', nk, nds, nm, I, Gp0, nm, P1, nm, 0.0, SF + k0, nb);
     if (visc)
-      mhf__zgemm('T', 'N', nk, nds, nm, I, Gp[2], nm, P2, nm, 1.0, SF + k0, nb);
+      mhf__zgemm('T', 'N', nk, nds, nm, I, Gp2, nm, P2, nm, 1.0, SF + k0, nb);
     if (qb > qa) {
       size_t cnt = qb - qa;
-      mhf__zgemm('T', 'N', cnt, nyd, nm, 1.0, Gn[0] + qa * nm, nm, Pyd, nm, 0.0, T, cnt);
+      mhf__zgemm('T', 'N', cnt, nyd, nm, 1.0, Gn0 + qa * nm, nm, Pyd, nm, 0.0, T, cnt);
       for (size_t c = 0; c < nyd; c++)
         for (size_t q = 0; q < cnt; q++)
           SY[c * nb + k0 + qa + q] += conj(T[q + c * cnt]);
-      mhf__zgemm('T', 'N', cnt, ny, nm, 1.0, Gn[3] + qa * nm, nm, Pyd, nm, 0.0, T, cnt);
+      mhf__zgemm('T', 'N', cnt, ny, nm, 1.0, Gn3 + qa * nm, nm, Pyd, nm, 0.0, T, cnt);
       for (size_t c = 0; c < ny; c++)
         for (size_t q = 0; q < cnt; q++)
           SA[c * nb + k0 + qa + q] -= conj(T[q + c * cnt]);
-      mhf__zgemm('T', 'N', cnt, nds, nm, 1.0, Gn[1] + qa * nm, nm, P1, nm, 0.0, T, cnt);
+      /* sgn(x) = -1 here */
+      mhf__zgemm('T', 'N', cnt, nds, nm, -1.0, Gn0 + qa * nm, nm, P1, nm, 0.0, T, cnt);
       if (visc)
-        mhf__zgemm('T', 'N', cnt, nds, nm, 1.0, Gn[2] + qa * nm, nm, P2, nm, 1.0, T, cnt);
+        mhf__zgemm('T', 'N', cnt, nds, nm, 1.0, Gn2 + qa * nm, nm, P2, nm, 1.0, T, cnt);
       for (size_t c = 0; c < nds; c++)
         for (size_t q = 0; q < cnt; q++)
           SF[c * nb + k0 + qa + q] += I * conj(T[q + c * cnt]);
@@ -545,11 +557,23 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
   mhf__dgemv(n, n, Minv, tv, qS);
   double dw = 2 * M_PI / ((double)N * dt), ws = 2 * M_PI / dt;
   /* columns nobody asked for are NaN: not computed, and visibly so */
-  for (size_t t = 0; t < nout; t++) {
-    for (size_t i = 0; i < n; i++)
-      h->y[t * n + i] = h->a[t * n + i] = NAN;
-    for (size_t j = 0; j < nd; j++)
-      h->d[t * nd + j] = h->f[t * nd + j] = NAN;
+  if (ny < n || nds < nd) {
+    char *want = calloc(n + nd + 1, 1);
+    if (!want)
+      goto nomem;
+    for (size_t c = 0; c < ny; c++)
+      want[os.dof[c]] = 1;
+    for (size_t c = 0; c < nds; c++)
+      want[n + os.dmp[c]] = 1;
+    for (size_t t = 0; t < nout; t++) {
+      for (size_t i = 0; i < n; i++)
+        if (!want[i])
+          h->y[t * n + i] = h->a[t * n + i] = NAN;
+      for (size_t j = 0; j < nd; j++)
+        if (!want[n + j])
+          h->d[t * nd + j] = h->f[t * nd + j] = NAN;
+    }
+    free(want);
   }
 
   if (ground) {

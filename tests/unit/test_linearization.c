@@ -240,7 +240,7 @@ static void test_nmin_iteration(void) {
   /* MHF with a floor: the fixed point uses N = max(g d_eff, n_min) */
   const double om = 2 * PI, W = 0.9 * om;
   mhf_model *m = sdof(1.0, om * om, MHF_LAW_MHF, 0.2, 10.0, 0.0, 0.0);
-  m->dampers[0].n_min = 30.0;
+  m->dampers[0].n_min = 100.0;
   mhf_linear_options lo = {MHF_LINEARIZATION_HYSTERETIC, 1, 0, 0};
   mhf_linear *L = mhf_linear_create_ex(m, &lo, NULL);
   mhf_record *r = harmonic(50.0, W, 60.0, 10.0, 0.01);
@@ -251,7 +251,9 @@ static void test_nmin_iteration(void) {
   int rc = mhf_linear_iterate(L, r, NULL, NULL, &ro, &it, &h, NULL, &ii, NULL);
   check_true("n_min: iteration converges", rc == 0 && ii.converged);
   double a = 0.65 * peak_window(h, 0, 0, 1e9);
-  double want = 4 * 0.2 * fmax(10.0 * a, 30.0) / (PI * a);
+  printf("  (d_eff %.4g: g d_eff = %.4g against n_min %.4g)\n", a, 10.0 * a, 100.0);
+  check_true("n_min: the floor is what acts (g d_eff < n_min)", 10.0 * a < 100.0);
+  double want = 4 * 0.2 * fmax(10.0 * a, 100.0) / (PI * a);
   check_rel("n_min: s = 4 mu max(g d_eff, n_min) / (pi d_eff) at the fixed point",
             L->s_damper[0], want, 1e-6);
   mhf_history_destroy(h);
