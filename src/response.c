@@ -580,9 +580,9 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
     /* the high-frequency expansion of the aliases needs them well above
      * every mode; otherwise solve the nearest ones exactly */
     double wmax = omega_max(L);
-    int mex = wmax < ws / 20 ? 0 : (int)ceil(4 * wmax / ws);
-    if (mex > 8)
-      mex = 8;
+    /* clamped before the conversion: a huge wmax / ws would overflow int */
+    double mexf = wmax < ws / 20 ? 0.0 : fmin(ceil(4 * wmax / ws), 8.0);
+    int mex = (int)mexf;
     /* the solver: every exact alias is one more solve; the modal one is
      * also verified at two alias frequencies when there are any */
     size_t nsolve = nb * (size_t)(1 + 2 * mex);
