@@ -52,6 +52,9 @@
 
 /* Most output samples of a run (2^25, as the FFT response) */
 #define MHF__MAX_SAMPLES 33554432.0
+/* Most integration steps of a run (hours for a frame; a six-storey frame
+ * takes 1e5 for a minute of response) */
+#define MHF__MAX_STEPS 1e10
 
 /* up to this many DOFs the step matrix is factored inline (see setup_h) */
 #define MHF__SMALL_N 64
@@ -930,7 +933,9 @@ static double choose_step(const mhf_stepper *s, const mhf_excitation *ex, double
   }
   *outdt = out;
   double ms = floor(out / h + 0.5);
-  *msub = ms < 1 ? 1 : (size_t)ms;
+  /* clamped before the conversion (a stiffness of 1e120 makes h tiny); the
+   * run refuses the step count anyway */
+  *msub = ms < 1 ? 1 : ms > 4503599627370496.0 ? (size_t)4503599627370496.0 : (size_t)ms;
   return h;
 }
 
@@ -1470,8 +1475,12 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
                          "supported",
                          ntf + 1, (size_t)MHF__MAX_SAMPLES);
   size_t nt = (size_t)ntf + 1;
-  if (nt > 1 && msub > SIZE_MAX / (nt - 1))
-    return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "too many steps");
+  /* days of computing are refused as an input error, not started */
+  if ((double)(nt - 1) * (double)msub > MHF__MAX_STEPS)
+    return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                         "duration / step = %.3g steps is more than the %.0e supported (step "
+                         "%.3g s: the highest natural frequency is %.3g rad/s)",
+                         (double)(nt - 1) * (double)msub, MHF__MAX_STEPS, h, s->omega_max);
   size_t nsteps = (nt - 1) * msub;
   mhf_history *hs = mhf_history_create(s->nfull, nd, nt, outdt, err);
   if (!hs)
