@@ -1476,11 +1476,12 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
                          ntf + 1, (size_t)MHF__MAX_SAMPLES);
   size_t nt = (size_t)ntf + 1;
   /* days of computing are refused as an input error, not started */
-  if ((double)(nt - 1) * (double)msub > MHF__MAX_STEPS)
+  double steps_d = fmax((double)(nt - 1) * (double)msub, duration / h);
+  if (steps_d > MHF__MAX_STEPS)
     return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
                          "duration / step = %.3g steps is more than the %.0e supported (step "
                          "%.3g s: the highest natural frequency is %.3g rad/s)",
-                         (double)(nt - 1) * (double)msub, MHF__MAX_STEPS, h, s->omega_max);
+                         steps_d, MHF__MAX_STEPS, h, s->omega_max);
   size_t nsteps = (nt - 1) * msub;
   mhf_history *hs = mhf_history_create(s->nfull, nd, nt, outdt, err);
   if (!hs)
