@@ -156,7 +156,9 @@ int mhf_linear_precursor(mhf_linear *L, const mhf_record *rec, const mhf_respons
     }
     lead = isfinite(s) && s > 0 ? fmin(log(1e5) / s, 100.0) : 100.0;
   }
-  size_t nlead = (size_t)ceil(lead / rec->dt);
+  /* clamped before the conversion (a tiny dt); the record then refuses it */
+  double nlead_d = ceil(lead / rec->dt);
+  size_t nlead = nlead_d > MHF_RECORD_NPTS_MAX ? (size_t)MHF_RECORD_NPTS_MAX + 1 : (size_t)nlead_d;
   mhf_record *r2 = mhf_record_create(rec->npts + nlead, rec->dt, err);
   if (!r2)
     return err ? err->code : MHF_ENOMEM;
