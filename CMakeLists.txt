@@ -127,7 +127,7 @@ if(MHF_FUZZ)
     set(work ${CMAKE_CURRENT_BINARY_DIR}/fuzz/${t})
     add_test(NAME fuzz.${t}
       COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
-        LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/lsan.supp
+        LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tests/lsan.supp
         $<TARGET_FILE:fuzz_${t}> -max_total_time=${MHF_FUZZ_SECONDS} -timeout=10
         -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1
         -artifact_prefix=${work}/crash- ${work}/corpus ${seeds})

@@ -44,3 +44,11 @@ endif()
 # fftw_free in the static library's objects.
 target_link_options(test_alloc PRIVATE
   -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=fftw_malloc,--wrap=fftw_free)
+
+# Under the sanitizers every test reads the LeakSanitizer suppressions of
+# third-party libraries (tests/lsan.supp: libfyaml, fontconfig).
+if(MHF_SANITIZE)
+  get_property(mhf_all_tests DIRECTORY PROPERTY TESTS)
+  set_property(TEST ${mhf_all_tests} APPEND PROPERTY ENVIRONMENT
+    "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/lsan.supp")
+endif()

@@ -1,0 +1,10 @@
+# expect: dof number must be a whole number from 1 to 2, not 3
+units: {force: kN, length: cm, time: s}
+structure:
+  mass: [1.0, 1.0]
+  stiffness: [[200, -100], [-100, 100]]
+dampers:
+  - {name: d1, law: mhf, mu: 0.2, gain: 10, L: {3: 1.0}}
+excitation:
+  synthetic: {pga: 100, duration: 2, dt: 0.01}
+

@@ -1,0 +1,11 @@
+# expect: 8:10: damper d1: L has 3 entries but the structure has 2 degrees of freedom
+units: {force: kN, length: cm, time: s}
+structure:
+  mass: [1.0, 1.0]
+  stiffness: [[200, -100], [-100, 100]]
+dampers:
+  - {name: d1, law: mhf, mu: 0.2, gain: 10,
+     L: [1, 0, 0]}
+excitation:
+  synthetic: {pga: 100, duration: 2, dt: 0.01}
+

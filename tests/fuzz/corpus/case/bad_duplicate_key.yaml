@@ -1,0 +1,4 @@
+# expect: YAML syntax error: duplicate key
+structure:
+  mass: [1.0]
+  mass: [2.0]

@@ -1,0 +1,7 @@
+# expect: mass matrix is not positive definite: mass 2 is -1
+structure:
+  mass: [1.0, -1.0]
+  stiffness: [[200, -100], [-100, 100]]
+excitation:
+  synthetic: {pga: 100, duration: 2, dt: 0.01}
+

@@ -1,0 +1,2 @@
+# expect: 1:1: the case file: missing required key 'structure'
+name: x

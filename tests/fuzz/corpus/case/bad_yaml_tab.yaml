@@ -1,0 +1,3 @@
+# expect: YAML syntax error
+structure:
+	mass: [1.0]
