@@ -275,6 +275,35 @@ static void test_causal(void) {
   mhf_linear_ground(Lh, om, &Yh, NULL);
   check_rel("causal = hysteretic at W_r (kappa(W_r) = j)", cabs(Yc - Yh) / cabs(Yh) + 1, 1,
             1e-12);
+  /* the causal damper force is s kappa(W) Delta: harmonic steady state at
+   * W = 2 pi / 0.8 (80 samples a period, 40 periods from t = 30 s, when
+   * the ramp's transient has decayed to ~1e-5) */
+  {
+    double w = 2 * PI / 0.8;
+    mhf_record *rh = harmonic(100.0, w, 80.0, 10.0, 0.01);
+    mhf_response_options rop = {80.0, -1, 0};
+    mhf_history *hh = NULL;
+    mhf_linear_iterate(Lc, rh, NULL, NULL, &rop, NULL, &hh, NULL, NULL, NULL);
+    double sk = 0, ck = 0, sd = 0, cd = 0;
+    for (size_t k = 3000; k < 3000 + 40 * 80; k++) {
+      double t = (double)k * hh->dt;
+      sk += hh->f[k] * sin(w * t);
+      ck += hh->f[k] * cos(w * t);
+      sd += hh->d[k] * sin(w * t);
+      cd += hh->d[k] * cos(w * t);
+    }
+    double complex kk = (sk + I * ck) / (sd + I * cd);
+    double eps = Lc->causal_eps, wr = Lc->causal_wr;
+    double complex kap = (clog(1.0 + I * w / eps) - log(hypot(1.0, wr / eps))) / atan(wr / eps);
+    double complex want = Lc->s_damper[0] * kap;
+    /* 1e-6: what is left of the ramp's transient (measured 5e-8) */
+    check_rel("causal: damper force / deformation = s kappa(W) (real part)", creal(kk),
+              creal(want), 1e-6);
+    check_rel("causal: damper force / deformation = s kappa(W) (imaginary part)", cimag(kk),
+              cimag(want), 1e-6);
+    mhf_history_destroy(hh);
+    mhf_record_destroy(rh);
+  }
   /* causality on the structure: the response before a delayed record */
   mhf_record *r = harmonic(100.0, 0.8 * om, 20.0, 0.5, 0.01);
   double fh = 0, fc = 0, lead = 0;
