@@ -446,10 +446,19 @@ int mhf_linear_solve(mhf_linear *L, double w, double complex *B, size_t nrhs, mh
                            "the system matrix is singular at W = 0 (the zero-frequency bin, where "
                            "it is K): the stiffness matrix is singular, so a ground-excited "
                            "structure has no static equilibrium (is it fixed to the ground?)");
-    return mhf_error_set(err, MHF_ESINGULAR, NULL, 0, 0,
-                         "the system matrix is %s at f = %.9g Hz (W = %.9g rad/s, reciprocal "
-                         "condition %.3g): an undamped natural frequency falls on this frequency",
-                         info != 0 ? "singular" : "ill-conditioned", f, w, rcond);
+    {
+      /* the undamped mode nearest to the bin: the one that falls on it */
+      size_t r0 = 0;
+      for (size_t r = 1; r < n; r++)
+        if (fabs(L->modes->omega[r] - fabs(w)) < fabs(L->modes->omega[r0] - fabs(w)))
+          r0 = r;
+      return mhf_error_set(err, MHF_ESINGULAR, NULL, 0, 0,
+                           "the system matrix is %s at f = %.9g Hz (W = %.9g rad/s, reciprocal "
+                           "condition %.3g): undamped mode %zu (f = %.9g Hz) falls on this "
+                           "frequency",
+                           info != 0 ? "singular" : "ill-conditioned", f, w, rcond, r0 + 1,
+                           L->modes->omega[r0] / (2.0 * M_PI));
+    }
   }
   if (mhf__zsym_solve(&im->zs, B, nrhs) != 0)
     return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0, "the solve failed at f = %.9g Hz", f);
