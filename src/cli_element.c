@@ -213,8 +213,11 @@ static int x_power(xparser *p) {
     return -1;
   x_space(p);
   if (p->s[p->pos] == '^') {
+    if (++p->depth > XMAX_DEPTH)
+      return x_fail(p, p->pos, "the expression nests too deeply%s", "");
     p->pos++;
     int b = x_unary(p);
+    p->depth--;
     if (b < 0)
       return -1;
     return x_node(p, X_POW, 0, a, b);
@@ -367,6 +370,8 @@ typedef struct xprog {
 
 /* 0, or prints "mhf: --delta: column C: message" and returns 2 */
 static int x_compile(const char *s, xprog *pr) {
+  if (strlen(s) > 10000)
+    return cli_usage_error("element: --delta: the expression is longer than 10000 characters");
   xparser p;
   memset(&p, 0, sizeof p);
   p.s = s;
@@ -379,8 +384,11 @@ static int x_compile(const char *s, xprog *pr) {
       r = x_fail(&p, p.pos, "unexpected '%s' (an operator is missing?)", ch);
     }
   }
-  if (r < 0)
-    return cli_usage_error("element: --delta '%s': column %zu: %s", s, p.col, p.msg);
+  if (r < 0) {
+    if (strlen(s) <= 80)
+      return cli_usage_error("element: --delta '%s': column %zu: %s", s, p.col, p.msg);
+    return cli_usage_error("element: --delta: column %zu: %s", p.col, p.msg);
+  }
   pr->root = r;
   return 0;
 }
