@@ -29,6 +29,15 @@ int mhf_linear_iterate(mhf_linear *L, const mhf_record *rec, const double *y0, c
                        const mhf_response_options *opt, const mhf_linear_iteration *it,
                        mhf_history **out, mhf_response_info *info,
                        mhf_linear_iteration_info *ii, mhf_error *err) {
+  return mhf_linear_iterate_request(L, rec, y0, v0, opt, NULL, it, out, info, NULL, ii, err);
+}
+
+int mhf_linear_iterate_request(mhf_linear *L, const mhf_record *rec, const double *y0,
+                               const double *v0, const mhf_response_options *opt,
+                               const mhf_response_request *req, const mhf_linear_iteration *it,
+                               mhf_history **out, mhf_response_info *info,
+                               mhf_solver_report *rep, mhf_linear_iteration_info *ii,
+                               mhf_error *err) {
   *out = NULL;
   mhf_linear_iteration o = {0.65, 1e-4, 50, 0.5};
   if (it) {
@@ -55,7 +64,15 @@ int mhf_linear_iterate(mhf_linear *L, const mhf_record *rec, const double *y0, c
                          "the causal linearization is implemented for ground excitation only, not "
                          "for free vibration from an initial state (use hysteretic or viscous)");
   if (L->n_amplitude == 0)
-    return mhf_linear_response(L, rec, y0, v0, opt, out, info, err);
+    return mhf_linear_response_request(L, rec, y0, v0, opt, req, out, info, rep, err);
+  /* the iteration needs every damper's deformation: the caller's request
+   * with all dampers (more columns than asked for, not fewer) */
+  mhf_response_request rq = {MHF_SOLVER_AUTO, NULL, 0, NULL, 0};
+  if (req) {
+    rq = *req;
+    rq.dampers = NULL;
+    rq.ndampers = 0;
+  }
 
   size_t nd = L->nd;
   const mhf_model *m = L->model;
@@ -73,7 +90,7 @@ int mhf_linear_iterate(mhf_linear *L, const mhf_record *rec, const double *y0, c
     }
   int rc = mhf_linear_assemble(L, err);
   if (!rc)
-    rc = mhf_linear_response(L, rec, y0, v0, opt, &h, info, err);
+    rc = mhf_linear_response_request(L, rec, y0, v0, opt, &rq, &h, info, rep, err);
   if (rc)
     goto done;
   deformation_peaks(h, pk);
@@ -85,7 +102,7 @@ int mhf_linear_iterate(mhf_linear *L, const mhf_record *rec, const double *y0, c
     h = NULL;
     if ((rc = mhf_linear_set_amplitudes(L, a, err)))
       goto done;
-    if ((rc = mhf_linear_response(L, rec, y0, v0, opt, &h, info, err)))
+    if ((rc = mhf_linear_response_request(L, rec, y0, v0, opt, &rq, &h, info, rep, err)))
       goto done;
     ii->iterations = k;
     deformation_peaks(h, pk);

@@ -64,6 +64,17 @@ int mhf_linear_iterate(mhf_linear *L, const mhf_record *rec, const double *y0, c
                        mhf_history **out, mhf_response_info *info,
                        mhf_linear_iteration_info *ii, mhf_error *err);
 
+/* The same through mhf_linear_response_request (solver and outputs; req
+ * NULL = auto, all). While iterating every damper's deformation is computed
+ * (the peaks are needed), so *out may hold more damper columns than req
+ * asked for. rep (may be NULL) describes the last response's solver. */
+int mhf_linear_iterate_request(mhf_linear *L, const mhf_record *rec, const double *y0,
+                               const double *v0, const mhf_response_options *opt,
+                               const mhf_response_request *req, const mhf_linear_iteration *it,
+                               mhf_history **out, mhf_response_info *info,
+                               mhf_solver_report *rep, mhf_linear_iteration_info *ii,
+                               mhf_error *err);
+
 /* The non-causal precursor under ground record rec: the record is delayed
  * by `lead` seconds (0 = ln(1e5) / sigma_min, the time the slowest mode
  * takes to decay to 1e-5, at most 100 s) and

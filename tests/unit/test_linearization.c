@@ -219,6 +219,17 @@ static void test_coulomb_iteration(void) {
   check_rel("fixed point: s = 4 mu N / (pi ratio peak)", L->s_damper[0], 4 * Ff / (PI * pk),
             1e-6);
   mhf_history_destroy(h);
+  /* the request variant (direct solver, no damper asked for) iterates the same */
+  mhf_response_request rq = {MHF_SOLVER_DIRECT, NULL, 0, NULL, 0};
+  const size_t none = 0;
+  rq.dampers = &none;
+  rc = mhf_linear_iterate_request(L, r, NULL, NULL, &ro, NULL, &it, &h, NULL, NULL, &ii, &err);
+  check_true("iterate_request runs", rc == 0 && ii.converged);
+  mhf_history_destroy(h);
+  rc = mhf_linear_iterate_request(L, r, NULL, NULL, &ro, &rq, &it, &h, NULL, NULL, &ii, &err);
+  check_true("iterate_request with no damper requested still converges", rc == 0 && ii.converged);
+  check_rel("... to the same peak", peak_window(h, 0, 0.0, 1e9), pk, 1e-6);
+  mhf_history_destroy(h);
   /* non-convergence is reported */
   mhf_linear_iteration it1 = {0.65, 1e-12, 2, 0.1};
   rc = mhf_linear_iterate(L, r, NULL, NULL, &ro, &it1, &h, NULL, &ii, &err);
