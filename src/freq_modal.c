@@ -43,8 +43,9 @@
 #define BLOCK_ENTRIES ((size_t)1 << 18)
 
 typedef struct impl {
-  double *ud; /* n: sqrt(M_ii) when M is diagonal, else NULL */
-  double *U;  /* n x n Cholesky factor when M is not diagonal, else NULL */
+  double *ud;   /* n: sqrt(M_ii) when M is diagonal, else NULL */
+  double *U;    /* n x n Cholesky factor when M is not diagonal, else NULL */
+  double *absp; /* nm: |pole_r|, the scale of the singularity test */
 } impl;
 
 void mhf_freq_modal_destroy(mhf_freq_modal *p) {
@@ -54,6 +55,7 @@ void mhf_freq_modal_destroy(mhf_freq_modal *p) {
   if (im) {
     free(im->ud);
     free(im->U);
+    free(im->absp);
     free(im);
   }
   free(p->pole);
@@ -410,6 +412,10 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
   free(aux);
   aux = NULL;
 
+  if (!(im->absp = malloc(nm * sizeof(double))))
+    goto nomem;
+  for (size_t r = 0; r < nm; r++)
+    im->absp[r] = cabs(p->pole[r]);
   if (defect)
     *defect = p->basis_defect;
   if (condition)
@@ -447,51 +453,41 @@ fail:
 int mhf_freq_modal_inverse(const mhf_freq_modal *p, double w, double complex *h, mhf_error *err) {
   size_t nm = p->nm;
   const double complex *pl = p->pole;
+  const double *ap = ((const impl *)p->impl)->absp;
+  const double tol2 = SINGULAR_TOL * SINGULAR_TOL;
   int bad = 0;
-  size_t rbad = 0;
+  /* d inverted as conj(d) / |d|^2, without the C99 division's special
+   * cases (d is finite and, checked here, not negligible) */
   if (p->form == MHF_MODAL_CLASSICAL) {
     double w2 = w * w;
     const double complex *c = p->c;
     for (size_t r = 0; r < nm; r++) {
-      /* d = lambda - w^2 + j w c, inverted without the C99 division's
-       * special-case handling (d is finite and, below, checked non-zero) */
+      /* d = lambda - w^2 + j w c */
       double dr = creal(pl[r]) - w2 - w * cimag(c[r]);
       double di = cimag(pl[r]) + w * creal(c[r]);
       double a2 = dr * dr + di * di;
-      double sc = fmax(cabs(pl[r]), w2);
-      if (!(a2 > SINGULAR_TOL * SINGULAR_TOL * sc * sc) && !bad)
-        bad = 1, rbad = r;
+      double sc = ap[r] > w2 ? ap[r] : w2;
+      bad |= !(a2 > tol2 * sc * sc);
       double inv = 1.0 / a2;
       h[r] = dr * inv - I * (di * inv);
     }
   } else {
     for (size_t r = 0; r < nm; r++) {
+      /* d = j w - s */
       double dr = -creal(pl[r]);
       double di = w - cimag(pl[r]);
       double a2 = dr * dr + di * di;
-      double sc = fmax(cabs(pl[r]), w);
-      if (!(a2 > SINGULAR_TOL * SINGULAR_TOL * sc * sc) && !bad)
-        bad = 1, rbad = r;
+      double sc = ap[r] > w ? ap[r] : w;
+      bad |= !(a2 > tol2 * sc * sc);
       double inv = 1.0 / a2;
       h[r] = dr * inv - I * (di * inv);
     }
   }
-  if (bad) {
-    /* name the mode: its rank by frequency (state space: among the poles
-     * of positive frequency) */
-    int cl = p->form == MHF_MODAL_CLASSICAL;
-    double fr = cl ? sqrt(fabs(creal(pl[rbad]))) : fabs(cimag(pl[rbad]));
-    size_t rank = 1;
-    for (size_t r = 0; r < nm; r++) {
-      double fq = cl ? sqrt(fabs(creal(pl[r]))) : cimag(pl[r]);
-      if ((cl || fq > 0) && fq < fr)
-        rank++;
-    }
+  if (bad)
     return mhf_error_set(err, MHF_ESINGULAR, NULL, 0, 0,
-                         "the system matrix is singular at f = %.9g Hz (W = %.9g rad/s): "
-                         "undamped mode %zu (f = %.9g Hz) falls on this frequency",
-                         w / (2 * M_PI), w, rank, fr / (2 * M_PI));
-  }
+                         "the system matrix is singular at f = %.9g Hz (W = %.9g rad/s): an "
+                         "undamped natural frequency falls on this frequency",
+                         w / (2 * M_PI), w);
   return MHF_OK;
 }
 
