@@ -241,6 +241,15 @@ int cmd_frf(int argc, char **argv) {
       code = cli_fail(&err);
       goto done;
     }
+    /* every number written is finite: an overflow is an error, not "inf" */
+    for (size_t i = 0; L && i < n; i++)
+      if (!isfinite(creal(Y[i])) || !isfinite(cimag(Y[i]))) {
+        mhf_error_set(&err, MHF_ENUMERIC, NULL, 0, 0,
+                      "the frequency response overflowed: y%zu is not finite at f = %.9g Hz",
+                      i + 1, fr);
+        code = cli_fail(&err);
+        goto done;
+      }
     fprintf(f.fp, "%.17g", fr);
     for (size_t i = 0; i < n; i++) {
       if (L)
