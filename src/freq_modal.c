@@ -456,6 +456,7 @@ int mhf_freq_modal_inverse(const mhf_freq_modal *p, double w, double complex *h,
   const double *ap = ((const impl *)p->impl)->absp;
   const double tol2 = SINGULAR_TOL * SINGULAR_TOL;
   int bad = 0;
+  size_t rbad = 0;
   /* d inverted as conj(d) / |d|^2, without the C99 division's special
    * cases (d is finite and, checked here, not negligible) */
   if (p->form == MHF_MODAL_CLASSICAL) {
@@ -467,7 +468,8 @@ int mhf_freq_modal_inverse(const mhf_freq_modal *p, double w, double complex *h,
       double di = cimag(pl[r]) + w * creal(c[r]);
       double a2 = dr * dr + di * di;
       double sc = ap[r] > w2 ? ap[r] : w2;
-      bad |= !(a2 > tol2 * sc * sc);
+      if (!(a2 > tol2 * sc * sc) && !bad)
+        bad = 1, rbad = r;
       double inv = 1.0 / a2;
       h[r] = dr * inv - I * (di * inv);
     }
@@ -478,16 +480,28 @@ int mhf_freq_modal_inverse(const mhf_freq_modal *p, double w, double complex *h,
       double di = w - cimag(pl[r]);
       double a2 = dr * dr + di * di;
       double sc = ap[r] > w ? ap[r] : w;
-      bad |= !(a2 > tol2 * sc * sc);
+      if (!(a2 > tol2 * sc * sc) && !bad)
+        bad = 1, rbad = r;
       double inv = 1.0 / a2;
       h[r] = dr * inv - I * (di * inv);
     }
   }
-  if (bad)
+  if (bad) {
+    /* name the mode: its rank by frequency (state space: among the poles
+     * of positive frequency) */
+    int cl = p->form == MHF_MODAL_CLASSICAL;
+    double fr = cl ? sqrt(fabs(creal(pl[rbad]))) : fabs(cimag(pl[rbad]));
+    size_t rank = 1;
+    for (size_t r = 0; r < nm; r++) {
+      double fq = cl ? sqrt(fabs(creal(pl[r]))) : cimag(pl[r]);
+      if ((cl || fq > 0) && fq < fr)
+        rank++;
+    }
     return mhf_error_set(err, MHF_ESINGULAR, NULL, 0, 0,
-                         "the system matrix is singular at f = %.9g Hz (W = %.9g rad/s): an "
-                         "undamped natural frequency falls on this frequency",
-                         w / (2 * M_PI), w);
+                         "the system matrix is singular at f = %.9g Hz (W = %.9g rad/s): "
+                         "undamped mode %zu (f = %.9g Hz) falls on this frequency",
+                         w / (2 * M_PI), w, rank, fr / (2 * M_PI));
+  }
   return MHF_OK;
 }
 
