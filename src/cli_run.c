@@ -15,6 +15,7 @@
 
 static const char *run_help =
     "usage: mhf run CASE [-o DIR] [--records DIR]... [--method linear|nonlinear|both]\n"
+    "               [--solver auto|direct|modal]\n"
     "               [--plot [--outputs LIST]]\n"
     "\n"
     "Time responses of the case: the equivalent linear system through the FFT\n"
@@ -25,6 +26,8 @@ static const char *run_help =
     "  --records DIR      a folder to look for records in (repeatable; then MHF_RECORDS,\n"
     "                     colon-separated)\n"
     "  --method M         linear, nonlinear or both (default both)\n"
+    "  --solver S         frequency-domain solver of the linear part: auto, direct or modal\n"
+    "                     (default: the case's analysis.solver, else auto)\n"
     "  --plot             also draw the pictures (PNG and SVG) into DIR: time histories\n"
     "                     (linear and nonlinear overlaid) and hysteresis loops\n"
     "  --outputs LIST     the histories to draw (default: top DOF displacement and the\n"
@@ -46,16 +49,75 @@ static int peaks_alloc(peaks *p, size_t n, size_t nd) {
   return 0;
 }
 
-static void json_peaks(FILE *fp, const peaks *p, size_t n, size_t nd) {
+/* The columns written: analysis.outputs, or every DOF and damper. */
+typedef struct colsel {
+  size_t ny, nds;
+  const size_t *dof, *dmp;
+  size_t *own;
+} colsel;
+
+static int colsel_make(colsel *s, const mhf_case *cs) {
+  size_t n = cs->model->n, nd = cs->model->nd;
+  memset(s, 0, sizeof *s);
+  if (cs->has_outputs) {
+    s->ny = cs->nout_dofs, s->nds = cs->nout_dampers;
+    s->dof = cs->out_dofs, s->dmp = cs->out_dampers;
+    return 0;
+  }
+  if (!(s->own = malloc((n + nd + 1) * sizeof(size_t))))
+    return -1;
+  for (size_t i = 0; i < n; i++)
+    s->own[i] = i;
+  for (size_t j = 0; j < nd; j++)
+    s->own[n + j] = j;
+  s->ny = n, s->nds = nd, s->dof = s->own, s->dmp = s->own + n;
+  return 0;
+}
+
+static void json_sel(FILE *fp, const double *v, const size_t *idx, size_t m) {
+  fputc('[', fp);
+  for (size_t c = 0; c < m; c++) {
+    if (c)
+      fputs(", ", fp);
+    cli_json_num(fp, v[idx[c]]);
+  }
+  fputc(']', fp);
+}
+
+static void json_peaks(FILE *fp, const peaks *p, const colsel *s) {
   fputs("{\"displacement\": ", fp);
-  cli_json_vec(fp, p->disp, n);
+  json_sel(fp, p->disp, s->dof, s->ny);
   fputs(", \"absolute_acceleration\": ", fp);
-  cli_json_vec(fp, p->acc, n);
+  json_sel(fp, p->acc, s->dof, s->ny);
   fputs(", \"damper_deformation\": ", fp);
-  cli_json_vec(fp, p->def, nd);
+  json_sel(fp, p->def, s->dmp, s->nds);
   fputs(", \"damper_force\": ", fp);
-  cli_json_vec(fp, p->force, nd);
+  json_sel(fp, p->force, s->dmp, s->nds);
   fputs("}", fp);
+}
+
+/* the history CSV of cli_write_history_csv, the selected columns only */
+static void write_csv(FILE *fp, const mhf_history *h, const mhf_case *cs, const colsel *s) {
+  size_t n = h->n, nd = h->nd;
+  fputs("t", fp);
+  for (size_t c = 0; c < s->ny; c++)
+    fprintf(fp, ",y%zu", s->dof[c] + 1);
+  for (size_t c = 0; c < s->ny; c++)
+    fprintf(fp, ",a%zu", s->dof[c] + 1);
+  for (size_t c = 0; c < s->nds; c++)
+    fprintf(fp, ",d_%s,f_%s", cs->model->dampers[s->dmp[c]].name,
+            cs->model->dampers[s->dmp[c]].name);
+  fputc('\n', fp);
+  for (size_t k = 0; k < h->nt; k++) {
+    fprintf(fp, "%.17g", (double)k * h->dt);
+    for (size_t c = 0; c < s->ny; c++)
+      fprintf(fp, ",%.17g", h->y[k * n + s->dof[c]]);
+    for (size_t c = 0; c < s->ny; c++)
+      fprintf(fp, ",%.17g", h->a[k * n + s->dof[c]]);
+    for (size_t c = 0; c < s->nds; c++)
+      fprintf(fp, ",%.17g,%.17g", h->d[k * nd + s->dmp[c]], h->f[k * nd + s->dmp[c]]);
+    fputc('\n', fp);
+  }
 }
 
 /* normalised RMS difference and correlation of two series with stride */
@@ -81,10 +143,12 @@ static void compare(const double *a, const double *b, size_t nt, size_t stride, 
   *corr = saa > 0 && sbb > 0 ? sab / sqrt(saa * sbb) : NAN;
 }
 
-static void json_cmp_list(FILE *fp, const double *lin, const double *nl, size_t m) {
+static void json_cmp_list(FILE *fp, const double *lin, const double *nl, const size_t *idx,
+                          size_t m) {
   fputc('[', fp);
-  for (size_t i = 0; i < m; i++) {
-    if (i)
+  for (size_t c = 0; c < m; c++) {
+    size_t i = idx[c];
+    if (c)
       fputs(", ", fp);
     fputs("{\"linear\": ", fp);
     cli_json_num(fp, lin[i]);
@@ -98,7 +162,7 @@ static void json_cmp_list(FILE *fp, const double *lin, const double *nl, size_t 
 }
 
 static void json_history_cmp(FILE *fp, const mhf_history *a, const mhf_history *b,
-                             const mhf_case *cs) {
+                             const mhf_case *cs, const colsel *s) {
   size_t nt = a->nt < b->nt ? a->nt : b->nt;
   size_t n = a->n, nd = a->nd;
   int first = 1;
@@ -107,7 +171,8 @@ static void json_history_cmp(FILE *fp, const mhf_history *a, const mhf_history *
     size_t m = kind < 2 ? n : nd;
     const double *x = kind == 0 ? a->y : kind == 1 ? a->a : kind == 2 ? a->d : a->f;
     const double *y = kind == 0 ? b->y : kind == 1 ? b->a : kind == 2 ? b->d : b->f;
-    for (size_t i = 0; i < m; i++) {
+    for (size_t c = 0; c < (kind < 2 ? s->ny : s->nds); c++) {
+      size_t i = kind < 2 ? s->dof[c] : s->dmp[c];
       double nr, co;
       compare(x, y, nt, m, i, &nr, &co);
       char name[MHF_NAME_MAX + 8];
@@ -161,10 +226,17 @@ static int fail_at(mhf_error *err, const mhf_case *cs, long line) {
  * scaled by 1e300, say) is an error naming the first bad value, not NaN or
  * null in the outputs. MHF_OK or MHF_ENUMERIC (exit 1). */
 static int check_finite(const mhf_history *h, const char *which, const mhf_case *cs,
-                        mhf_error *err) {
+                        const colsel *s, mhf_error *err) {
   size_t n = h->n, nd = h->nd;
   for (size_t k = 0; k < h->nt; k++)
     for (size_t c = 0; c < 2 * n + 2 * nd; c++) {
+      /* the columns not written (analysis.outputs) are not computed */
+      size_t q = c < n ? c : c < 2 * n ? c - n : c < 2 * n + nd ? c - 2 * n : c - 2 * n - nd;
+      int wanted = 0;
+      for (size_t t = 0; t < (c < 2 * n ? s->ny : s->nds) && !wanted; t++)
+        wanted = (c < 2 * n ? s->dof[t] : s->dmp[t]) == q;
+      if (!wanted)
+        continue;
       double v = c < n ? h->y[k * n + c]
                : c < 2 * n ? h->a[k * n + c - n]
                : c < 2 * n + nd ? h->d[k * nd + c - 2 * n]
@@ -188,7 +260,7 @@ static int check_finite(const mhf_history *h, const char *which, const mhf_case 
 int cmd_run(int argc, char **argv) {
   cli_common c;
   memset(&c, 0, sizeof c);
-  int method = M_BOTH, plot = 0;
+  int method = M_BOTH, plot = 0, solver = -1;
   const char *outputs = NULL;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -213,6 +285,18 @@ int cmd_run(int argc, char **argv) {
       if (++i >= argc)
         return cli_usage_error("run: --outputs needs a list (y6,f_s1a)");
       outputs = argv[i];
+    } else if (strcmp(a, "--solver") == 0 || strncmp(a, "--solver=", 9) == 0) {
+      const char *v = a[8] == '=' ? a + 9 : (++i < argc ? argv[i] : NULL);
+      if (!v)
+        return cli_usage_error("run: --solver needs auto, direct or modal");
+      if (strcmp(v, "auto") == 0)
+        solver = MHF_SOLVER_AUTO;
+      else if (strcmp(v, "direct") == 0)
+        solver = MHF_SOLVER_DIRECT;
+      else if (strcmp(v, "modal") == 0)
+        solver = MHF_SOLVER_MODAL;
+      else
+        return cli_usage_error("run: unknown solver '%s' (auto, direct or modal)", v);
     } else if (strcmp(a, "--method") == 0 || strncmp(a, "--method=", 9) == 0) {
       const char *v = a[8] == '=' ? a + 9 : (++i < argc ? argv[i] : NULL);
       if (!v)
@@ -264,8 +348,11 @@ int cmd_run(int argc, char **argv) {
   mhf__afile files[3];
   memset(files, 0, sizeof files);
   code = 0;
+  colsel sel = {0, 0, NULL, NULL, NULL};
+  mhf_solver_report srep;
+  memset(&srep, 0, sizeof srep);
 
-  if (peaks_alloc(&pl, n, nd) || peaks_alloc(&pn, n, nd) ||
+  if (colsel_make(&sel, cs) || peaks_alloc(&pl, n, nd) || peaks_alloc(&pn, n, nd) ||
       !(nl_stats = calloc(2 * nd + 1, sizeof(double)))) {
     mhf_error_set(&err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
     code = cli_fail(&err);
@@ -321,8 +408,11 @@ int cmd_run(int argc, char **argv) {
       }
     } else {
       mhf_response_options ro = {duration, cs->pad, dt_out};
-      int rc = mhf_linear_response(lin, cs->record, cs->has_initial ? cs->y0 : NULL,
-                                   cs->has_initial ? cs->v0 : NULL, &ro, &hl, &rinfo, &err);
+      mhf_response_request rq = {solver >= 0 ? (mhf_solver)solver : cs->solver, sel.dof, sel.ny,
+                                 sel.dmp, sel.nds};
+      int rc = mhf_linear_response_request(lin, cs->record, cs->has_initial ? cs->y0 : NULL,
+                                           cs->has_initial ? cs->v0 : NULL, &ro, &rq, &hl, &rinfo,
+                                           &srep, &err);
       if (rc) {
         if (rc == MHF_ESINGULAR && strstr(err.message, "W = 0")) {
           /* a structure that is not fixed: the case is at fault */
@@ -333,7 +423,7 @@ int cmd_run(int argc, char **argv) {
         code = fail_at(&err, cs, cs->line_analysis);
         goto done;
       }
-      if (check_finite(hl, "linear", cs, &err) ||
+      if (check_finite(hl, "linear", cs, &sel, &err) ||
           (!isfinite(rinfo.padding_energy_fraction) &&
            mhf_error_set(&err, MHF_ENUMERIC, NULL, 0, 0,
                          "the linear response overflowed: its energy is not finite"))) {
@@ -361,7 +451,7 @@ int cmd_run(int argc, char **argv) {
     size_t bad_en = 0;
     while (bad_en < 6 && isfinite(en[bad_en]))
       bad_en++;
-    if (check_finite(hn, "nonlinear", cs, &err) ||
+    if (check_finite(hn, "nonlinear", cs, &sel, &err) ||
         (bad_en < 6 && mhf_error_set(&err, MHF_ENUMERIC, NULL, 0, 0,
                                      "the nonlinear response overflowed: the %s is %g",
                                      en_name[bad_en], en[bad_en]))) {
@@ -397,9 +487,9 @@ int cmd_run(int argc, char **argv) {
     }
   }
   if (hl)
-    cli_write_history_csv(files[1].fp, hl, cs);
+    write_csv(files[1].fp, hl, cs, &sel);
   if (hn)
-    cli_write_history_csv(files[2].fp, hn, cs);
+    write_csv(files[2].fp, hn, cs, &sel);
   FILE *js = files[0].fp;
   fputs("{\n  \"case\": ", js);
   cli_json_str(js, cs->name);
@@ -409,7 +499,19 @@ int cmd_run(int argc, char **argv) {
       fputs(", ", js);
     cli_json_str(js, m->dampers[j].name);
   }
-  fputs("],\n  \"dt\": ", js);
+  fputs("]", js);
+  if (cs->has_outputs) {
+    fputs(",\n  \"outputs\": {\"dofs\": [", js);
+    for (size_t q = 0; q < sel.ny; q++)
+      fprintf(js, "%s%zu", q ? ", " : "", sel.dof[q] + 1);
+    fputs("], \"dampers\": [", js);
+    for (size_t q = 0; q < sel.nds; q++) {
+      fputs(q ? ", " : "", js);
+      cli_json_str(js, m->dampers[sel.dmp[q]].name);
+    }
+    fputs("]}", js);
+  }
+  fputs(",\n  \"dt\": ", js);
   cli_json_num(js, hl ? hl->dt : hn ? hn->dt : dt_out);
   fputs(",\n  \"duration\": ", js);
   cli_json_num(js, duration);
@@ -430,8 +532,16 @@ int cmd_run(int argc, char **argv) {
       fputs(", \"padding_energy_fraction\": ", js);
       cli_json_num(js, rinfo.padding_energy_fraction);
       fprintf(js, ", \"nfft\": %zu", rinfo.nfft);
+      fputs(",\n    \"solver\": ", js);
+      cli_json_str(js, srep.used == MHF_SOLVER_MODAL ? "modal" : "direct");
+      if (srep.used == MHF_SOLVER_MODAL) {
+        fputs(", \"modal_form\": ", js);
+        cli_json_str(js, srep.form == MHF_MODAL_CLASSICAL ? "classical" : "state-space");
+        fputs(", \"modal_verified_rel\": ", js);
+        cli_json_num(js, srep.verify_rel);
+      }
       fputs(",\n    \"peaks\": ", js);
-      json_peaks(js, &pl, n, nd);
+      json_peaks(js, &pl, &sel);
       fputs("}", js);
     } else {
       fputs("{\"available\": false, \"reason\": ", js);
@@ -444,7 +554,7 @@ int cmd_run(int argc, char **argv) {
     cli_json_num(js, stats.dt_step);
     fprintf(js, ", \"steps\": %zu", stats.steps);
     fputs(",\n    \"peaks\": ", js);
-    json_peaks(js, &pn, n, nd);
+    json_peaks(js, &pn, &sel);
     fputs(",\n    \"energy_dissipated\": ", js);
     cli_json_vec(js, stats.energy_dissipated, nd);
     fputs(",\n    \"stick_fraction\": ", js);
@@ -467,15 +577,15 @@ int cmd_run(int argc, char **argv) {
     fputs(",\n  \"comparison\": ", js);
     if (hl && hn) {
       fputs("{\"peaks\": {\"displacement\": ", js);
-      json_cmp_list(js, pl.disp, pn.disp, n);
+      json_cmp_list(js, pl.disp, pn.disp, sel.dof, sel.ny);
       fputs(", \"absolute_acceleration\": ", js);
-      json_cmp_list(js, pl.acc, pn.acc, n);
+      json_cmp_list(js, pl.acc, pn.acc, sel.dof, sel.ny);
       fputs(", \"damper_deformation\": ", js);
-      json_cmp_list(js, pl.def, pn.def, nd);
+      json_cmp_list(js, pl.def, pn.def, sel.dmp, sel.nds);
       fputs(", \"damper_force\": ", js);
-      json_cmp_list(js, pl.force, pn.force, nd);
+      json_cmp_list(js, pl.force, pn.force, sel.dmp, sel.nds);
       fputs("},\n    \"histories\": ", js);
-      json_history_cmp(js, hl, hn, cs);
+      json_history_cmp(js, hl, hn, cs, &sel);
       fputs("}", js);
     } else {
       fputs("{\"available\": false, \"reason\": ", js);
@@ -510,9 +620,10 @@ int cmd_run(int argc, char **argv) {
   printf("%s: n = %zu, %zu dampers, duration %.6g %s, dt %.6g %s\n", cs->name, n, nd, duration,
          cs->unit_time, hl ? hl->dt : hn ? hn->dt : dt_out, cs->unit_time);
   if (hl)
-    printf("linear (%s): zero padding %.6g s, energy in the padding %.3g\n",
+    printf("linear (%s, %s solver): zero padding %.6g s, energy in the padding %.3g\n",
            cs->linearization == MHF_LINEARIZATION_VISCOUS ? "viscous" : "hysteretic",
-           rinfo.pad_s, rinfo.padding_energy_fraction);
+           srep.used == MHF_SOLVER_MODAL ? "modal" : "direct", rinfo.pad_s,
+           rinfo.padding_energy_fraction);
   if ((method & M_LINEAR) && !hl)
     printf("linear: not computed: %s\n", lin_missing);
   if (hn)
@@ -522,19 +633,19 @@ int cmd_run(int argc, char **argv) {
   char ua[2 * MHF_UNIT_MAX + 8], label[96];
   snprintf(ua, sizeof ua, "%s/%s^2", cs->unit_length, cs->unit_time);
   int hvl = hl != NULL, hvn = hn != NULL;
-  for (size_t i = 0; i < n; i++) {
+  for (size_t q = 0, i; q < sel.ny && (i = sel.dof[q], 1); q++) {
     snprintf(label, sizeof label, "displacement y%zu", i + 1);
     print_row(label, cs->unit_length, pl.disp[i], pn.disp[i], hvl, hvn);
   }
-  for (size_t i = 0; i < n; i++) {
+  for (size_t q = 0, i; q < sel.ny && (i = sel.dof[q], 1); q++) {
     snprintf(label, sizeof label, "abs. acceleration a%zu", i + 1);
     print_row(label, ua, pl.acc[i], pn.acc[i], hvl, hvn);
   }
-  for (size_t j = 0; j < nd; j++) {
+  for (size_t q = 0, j; q < sel.nds && (j = sel.dmp[q], 1); q++) {
     snprintf(label, sizeof label, "deformation %s", m->dampers[j].name);
     print_row(label, cs->unit_length, pl.def[j], pn.def[j], hvl, hvn);
   }
-  for (size_t j = 0; j < nd; j++) {
+  for (size_t q = 0, j; q < sel.nds && (j = sel.dmp[q], 1); q++) {
     snprintf(label, sizeof label, "force %s", m->dampers[j].name);
     print_row(label, cs->unit_force, pl.force[j], pn.force[j], hvl, hvn);
   }
@@ -545,6 +656,7 @@ int cmd_run(int argc, char **argv) {
 done:
   for (int k = 0; k < 3; k++)
     mhf__atomic_abort(&files[k]);
+  free(sel.own);
   free(pl.disp);
   free(pn.disp);
   free(nl_stats);
