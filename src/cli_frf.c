@@ -7,13 +7,14 @@
 #include <string.h>
 
 #include "cli.h"
+#include "mhf/freq_modal.h"
 #include "mhf/linear.h"
 #include "mhf/steady.h"
 #include "util.h"
 
 static const char *frf_help =
     "usage: mhf frf CASE [-o DIR] [--fmin HZ] [--fmax HZ] [--points N] [--log]\n"
-    "               [--nonlinear [--amplitude A]] [--plot]\n"
+    "               [--solver auto|direct|modal] [--nonlinear [--amplitude A]] [--plot]\n"
     "\n"
     "Frequency response of the equivalent linear system (E10) to ground\n"
     "acceleration along the case's influence vector: DIR/frf.csv with columns\n"
@@ -25,6 +26,7 @@ static const char *frf_help =
     "  --fmax HZ         highest frequency (default 2 x the highest natural frequency)\n"
     "  --points N        number of frequencies (default 1000)\n"
     "  --log             logarithmic spacing\n"
+    "  --solver S        auto, direct or modal (default: the case's analysis.solver)\n"
     "  --records DIR     a folder to look for records in (repeatable)\n"
     "  --nonlinear       also the nonlinear steady-state amplitude at every frequency\n"
     "                    (the stepper driven by a_g = A sin(2 pi f t) until every DOF's\n"
@@ -49,7 +51,7 @@ int cmd_frf(int argc, char **argv) {
   cli_common c;
   memset(&c, 0, sizeof c);
   double flo = NAN, fhi = NAN, pts = NAN, amp_a = NAN;
-  int logsp = 0, nonlin = 0, plot = 0;
+  int logsp = 0, nonlin = 0, plot = 0, solver = -1;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -70,6 +72,12 @@ int cmd_frf(int argc, char **argv) {
         return 2;
       if (pts < 1 || pts > 1e7 || pts != floor(pts))
         return cli_usage_error("frf: --points must be a whole number from 1 to 10000000");
+    } else if (strcmp(a, "--solver") == 0) {
+      const char *v = ++i < argc ? argv[i] : "";
+      if (strcmp(v, "auto") == 0 || strcmp(v, "direct") == 0 || strcmp(v, "modal") == 0)
+        solver = v[0] == 'a' ? MHF_SOLVER_AUTO : v[0] == 'd' ? MHF_SOLVER_DIRECT : MHF_SOLVER_MODAL;
+      else
+        return cli_usage_error("frf: --solver needs auto, direct or modal, not '%s'", v);
     } else if (strcmp(a, "--log") == 0)
       logsp = 1;
     else if (strcmp(a, "--nonlinear") == 0)
@@ -114,7 +122,8 @@ int cmd_frf(int argc, char **argv) {
   mhf_linear *L = mhf_linear_create(m, cs->linearization, &err);
   mhf_linear *Lm = NULL; /* for the modes when L is missing */
   mhf_model *mnc = NULL;
-  double complex *Y = NULL;
+  double complex *Y = NULL, *Yall = NULL; /* Yall: a chunk of linear responses */
+  double *wl = NULL;
   double *nlamp = NULL;
   mhf__afile f;
   memset(&f, 0, sizeof f);
@@ -229,11 +238,37 @@ int cmd_frf(int argc, char **argv) {
   size_t unsettled = 0;
   cli_progress_bar bar;
   cli_progress_start(&bar, "frf", nonlin ? (double)np : 0.0);
+  /* the linear responses in chunks of frequencies, each by the solver of
+   * --solver / analysis.solver (mhf_freq_response: the modal one verified) */
+  size_t chunk = np < 16384 ? np : 16384, k0 = 0;
+  wl = L ? malloc(chunk * sizeof(double)) : NULL;
+  Yall = L ? malloc(n * chunk * sizeof(double complex)) : NULL;
+  if (L && (!wl || !Yall)) {
+    mhf_error_set(&err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
+    code = cli_fail(&err);
+    goto done;
+  }
+  size_t nwarn = L ? L->warnings.n : 0;
   for (size_t k = 0; k < np; k++) {
     double t = np > 1 ? (double)k / (double)(np - 1) : 0.0;
     double fr = logsp ? flo * pow(fhi / flo, t) : flo + (fhi - flo) * t;
-    if (L && mhf_linear_ground(L, 2 * M_PI * fr, Y, &err)) {
-      if (fr == 0) {
+    int rc = 0;
+    if (L && k % chunk == 0) {
+      k0 = k;
+      size_t nk = np - k < chunk ? np - k : chunk;
+      for (size_t q = 0; q < nk; q++) {
+        double tq = np > 1 ? (double)(k + q) / (double)(np - 1) : 0.0;
+        wl[q] = 2 * M_PI * (logsp ? flo * pow(fhi / flo, tq) : flo + (fhi - flo) * tq);
+      }
+      rc = mhf_freq_response(L, solver >= 0 ? (mhf_solver)solver : cs->solver, wl, nk, Yall, NULL,
+                             &err);
+      for (; nwarn < L->warnings.n; nwarn++)
+        fprintf(stderr, "mhf: warning: %s\n", L->warnings.text[nwarn]);
+    }
+    if (L && !rc)
+      memcpy(Y, Yall + (k - k0) * n, n * sizeof(double complex));
+    if (rc) {
+      if (strstr(err.message, "at W = 0 (")) {
         char msg[MHF_ERROR_MESSAGE_MAX];
         snprintf(msg, sizeof msg, "%s", err.message);
         mhf_error_set(&err, MHF_EINPUT, cs->path, cs->line_stiffness, 1, "%s", msg);
@@ -327,6 +362,8 @@ done:
   mhf__atomic_abort(&f);
   free(nlamp);
   free(Y);
+  free(Yall);
+  free(wl);
   mhf_linear_destroy(L);
   mhf_linear_destroy(Lm);
   mhf_model_destroy(mnc);
