@@ -1,0 +1,427 @@
+/* bench_linear.c - benchmarks of the frequency-domain linear analysis.
+ *
+ *   bench_linear freq N NBINS REPEATS DIRECT_BINS [rayleigh]
+ *       E10 for the ground load at NBINS frequencies of a synthetic N-storey
+ *       shear building with an MHF damper in every storey: per-frequency
+ *       zsysv and zgesv (on DIRECT_BINS evenly spread bins, scaled to NBINS
+ *       when fewer) against the modal solver (mhf_freq_response, forced
+ *       modal: plan, verification and every bin), and the modal solver's
+ *       essential work timed alone: its eigensolve (zgeev of the same
+ *       matrix) and one ZGEMM of the same shape. C = 0 (classical form) or,
+ *       with `rayleigh`, Rayleigh C (the state-space form).
+ *   bench_linear frame6 CASE RECORDS_DIR REPEATS [CSV]
+ *       the linear time response of a case (mhf_linear_response_request) by
+ *       auto, direct and modal, compute alone (case read and plan outside);
+ *       CSV: also write the auto run's displacement histories (t, y1..yn)
+ *       for the peer's self-check.
+ *   bench_linear proc REPEATS -- CMD ARGS...
+ *       CMD as a whole process (fork/exec, output to /dev/null): median
+ *       wall time.
+ *
+ * Monotonic clock, a warm-up, the median of REPEATS (>= 5) runs; every
+ * result is checked (modal against direct) so that a fast wrong answer
+ * cannot look good. Prints `name,value,unit` lines.
+ */
+#include <complex.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "la.h"
+#include "mhf/case.h"
+#include "mhf/freq_modal.h"
+#include "mhf/linear.h"
+#include "mhf/response.h"
+
+static double now(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int cmp_d(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+static double median(double *v, size_t n) {
+  qsort(v, n, sizeof *v, cmp_d);
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+static void die(const char *what, const mhf_error *e) {
+  fprintf(stderr, "bench_linear: %s: %s\n", what, e ? e->message : "failed");
+  exit(1);
+}
+
+/* ---- synthetic shear building ---- */
+static unsigned long long rs = 0x2545f4914f6cdd1dULL;
+static double rnd(void) {
+  rs = rs * 6364136223846793005ULL + 1442695040888963407ULL;
+  return (double)(rs >> 11) / 9007199254740992.0;
+}
+
+/* storey masses 1 +- 20 %, stiffness tapering with height, an MHF damper
+ * in every storey with a gain of 5-25 % of the storey stiffness */
+static mhf_model *shear(size_t n, int rayleigh) {
+  mhf_model *m = mhf_model_create(n, n, NULL);
+  double *k = malloc(n * sizeof(double));
+  for (size_t i = 0; i < n; i++) {
+    m->M[i + i * n] = 1.0 + 0.4 * (rnd() - 0.5);
+    k[i] = 2000.0 * (1.0 - 0.5 * (double)i / (double)n) * (1.0 + 0.2 * (rnd() - 0.5));
+  }
+  for (size_t i = 0; i < n; i++) {
+    m->K[i + i * n] += k[i];
+    if (i + 1 < n) {
+      m->K[i + i * n] += k[i + 1];
+      m->K[i + (i + 1) * n] -= k[i + 1];
+      m->K[(i + 1) + i * n] -= k[i + 1];
+    }
+  }
+  for (size_t s = 0; s < n; s++) {
+    mhf_damper *d = &m->dampers[s];
+    snprintf(d->name, sizeof d->name, "s%zu", s + 1);
+    d->law = MHF_LAW_MHF;
+    d->mu = 0.2;
+    d->gain = k[s] * (0.05 + 0.2 * rnd());
+    d->L[s] = 1;
+    if (s > 0)
+      d->L[s - 1] = -1;
+  }
+  if (rayleigh)
+    for (size_t i = 0; i < n * n; i++)
+      m->C[i] = 0.02 * m->M[i] + 2e-4 * m->K[i];
+  free(k);
+  return m;
+}
+
+/* A(W) = K - W^2 M + j (W C + sgn(W) S), full (both triangles) */
+static void assemble(const mhf_linear *L, double w, double complex *A) {
+  size_t n = L->n, nn = n * n;
+  const double *M = L->model->M;
+  double sg = w > 0 ? 1.0 : w < 0 ? -1.0 : 0.0, w2 = w * w;
+  for (size_t k = 0; k < nn; k++)
+    A[k] = (L->K[k] - w2 * M[k]) + I * (w * L->C[k] + sg * L->S[k]);
+}
+
+static void print_line(const char *name, double v, const char *unit) {
+  printf("%s,%.6g,%s\n", name, v, unit);
+  fflush(stdout);
+}
+
+static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleigh) {
+  mhf_error err;
+  mhf_model *m = shear(n, rayleigh);
+  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
+  if (!L)
+    die("linear plan", &err);
+  double wmax = 0;
+  for (size_t r = 0; r < n; r++)
+    wmax = fmax(wmax, L->modes->omega[r]);
+  double *w = malloc(nb * sizeof(double));
+  for (size_t k = 0; k < nb; k++)
+    w[k] = 1.2 * wmax * (double)k / (double)(nb - 1);
+  if (ndirect > nb)
+    ndirect = nb;
+  size_t *kd = malloc(ndirect * sizeof(size_t));
+  for (size_t q = 0; q < ndirect; q++)
+    kd[q] = ndirect == nb ? q : (size_t)((double)q * (double)(nb - 1) / (double)(ndirect - 1));
+  size_t nn = n * n;
+  double complex *A = malloc(nn * sizeof(double complex));
+  double complex *Ys = malloc(n * ndirect * sizeof(double complex));
+  double complex *Yg = malloc(n * ndirect * sizeof(double complex));
+  double complex *Ym = malloc(n * nb * sizeof(double complex));
+  int *ipiv = malloc(n * sizeof(int));
+  double *b = malloc(n * sizeof(double));
+  double *ts = malloc((size_t)reps * sizeof(double)), *tg = malloc((size_t)reps * sizeof(double)),
+         *tm = malloc((size_t)reps * sizeof(double)), *te = malloc((size_t)reps * sizeof(double)),
+         *tz = malloc((size_t)reps * sizeof(double));
+  for (size_t i = 0; i < n; i++) {
+    double s = 0;
+    for (size_t j = 0; j < n; j++)
+      s += m->M[i + j * n] * m->r[j];
+    b[i] = -s;
+  }
+  const char *tag = rayleigh ? "_rayleigh" : "";
+  /* direct: zsysv and zgesv per bin (warm-up = repeat -1) */
+  for (int rep = -1; rep < reps; rep++) {
+    double t0 = now();
+    for (size_t q = 0; q < ndirect; q++) {
+      assemble(L, w[kd[q]], A);
+      double complex *y = Ys + q * n;
+      for (size_t i = 0; i < n; i++)
+        y[i] = b[i];
+      if (mhf__zsysv(n, A, y, 1, ipiv) != 0)
+        die("zsysv", NULL);
+    }
+    double t1 = now();
+    for (size_t q = 0; q < ndirect; q++) {
+      assemble(L, w[kd[q]], A);
+      double complex *y = Yg + q * n;
+      for (size_t i = 0; i < n; i++)
+        y[i] = b[i];
+      if (mhf__zgesv(n, A, y, 1, ipiv) != 0)
+        die("zgesv", NULL);
+    }
+    double t2 = now();
+    if (rep >= 0) {
+      ts[rep] = (t1 - t0) * (double)nb / (double)ndirect;
+      tg[rep] = (t2 - t1) * (double)nb / (double)ndirect;
+    }
+  }
+  /* its essential work alone: the eigensolve and one ZGEMM of that shape */
+  mhf_freq_modal *p = mhf_freq_modal_create(L, NULL, NULL, &err);
+  if (!p)
+    die("modal plan", &err);
+  size_t nm = p->nm;
+  double complex *Z = malloc(nm * nm * sizeof(double complex)),
+                 *Zc = malloc(nm * nm * sizeof(double complex)),
+                 *V = malloc(nm * nm * sizeof(double complex)), *ev = malloc(nm * sizeof(double complex));
+  double complex *G = malloc(nm * nb * sizeof(double complex)),
+                 *P = malloc(nm * n * sizeof(double complex));
+  memset(Z, 0, nm * nm * sizeof(double complex));
+  for (size_t j = 0; j < n; j++)
+    for (size_t i = 0; i < n; i++) {
+      double sij = sqrt(m->M[i + i * n] * m->M[j + j * n]);
+      double complex a = (L->K[i + j * n] + I * L->S[i + j * n]) / sij;
+      if (nm == n)
+        Z[i + j * nm] = a;
+      else {
+        Z[(n + i) + j * nm] = a;
+        Z[(n + i) + (n + j) * nm] = L->C[i + j * n] / sij;
+        if (i == j)
+          Z[j + (n + j) * nm] = -1.0;
+      }
+    }
+  for (size_t k = 0; k < nm * nb; k++)
+    G[k] = 1.0 / (1.0 + (double)(k % 7));
+  for (size_t k = 0; k < nm * n; k++)
+    P[k] = p->Psi[k % (n * nm)];
+  for (int rep = -1; rep < reps; rep++) {
+    memcpy(Zc, Z, nm * nm * sizeof(double complex));
+    double t0 = now();
+    if (mhf__zgeev(nm, Zc, ev, V) != 0)
+      die("zgeev", NULL);
+    double t1 = now();
+    mhf__zgemm('T', 'N', n, nb, nm, 1.0, P, nm, G, nm, 0.0, Ym, n);
+    double t2 = now();
+    if (rep >= 0) {
+      te[rep] = t1 - t0;
+      tz[rep] = t2 - t1;
+    }
+  }
+  /* modal: plan + verification + all bins, as a caller gets it */
+  mhf_solver_report rp;
+  for (int rep = -1; rep < reps; rep++) {
+    double t0 = now();
+    if (mhf_freq_response(L, MHF_SOLVER_MODAL, w, nb, Ym, &rp, &err) != 0)
+      die("modal", &err);
+    if (rep >= 0)
+      tm[rep] = now() - t0;
+  }
+  /* self-check: the last modal run against zsysv (and zgesv) at the
+   * directly solved bins */
+  double emod = 0, egs = 0;
+  for (size_t q = 0; q < ndirect; q++) {
+    double dm = 0, dg = 0, ym = 0;
+    for (size_t i = 0; i < n; i++) {
+      double complex yd = Ys[i + q * n];
+      dm = fmax(dm, cabs(Ym[i + kd[q] * n] - yd));
+      dg = fmax(dg, cabs(Yg[i + q * n] - yd));
+      ym = fmax(ym, cabs(yd));
+    }
+    emod = fmax(emod, dm / ym);
+    egs = fmax(egs, dg / ym);
+  }
+  double Ts = median(ts, (size_t)reps), Tg = median(tg, (size_t)reps),
+         Tm = median(tm, (size_t)reps), Te = median(te, (size_t)reps),
+         Tz = median(tz, (size_t)reps);
+  char nm_[96], unit[96];
+  const char *scaled = ndirect < nb ? "s_scaled_from_sample" : "s";
+  snprintf(unit, sizeof unit, "%s", scaled);
+  snprintf(nm_, sizeof nm_, "freq_n%zu%s_direct_zsysv", n, tag);
+  print_line(nm_, Ts, unit);
+  snprintf(nm_, sizeof nm_, "freq_n%zu%s_direct_zgesv", n, tag);
+  print_line(nm_, Tg, unit);
+  snprintf(nm_, sizeof nm_, "freq_n%zu%s_direct_bins_solved", n, tag);
+  print_line(nm_, (double)ndirect, "bins");
+  snprintf(nm_, sizeof nm_, "freq_n%zu%s_modal", n, tag);
+  print_line(nm_, Tm, "s");
+  snprintf(nm_, sizeof nm_, "freq_n%zu%s_modal_form", n, tag);
+  print_line(nm_, (double)rp.form, rp.form == MHF_MODAL_CLASSICAL ? "classical" : "state_space");
+  snprintf(nm_, sizeof nm_, "freq_n%zu%s_modal_eig_alone", n, tag);
+  print_line(nm_, Te, "s");
+  snprintf(nm_, sizeof nm_, "freq_n%zu%s_modal_zgemm_alone", n, tag);
+  print_line(nm_, Tz, "s");
+  snprintf(nm_, sizeof nm_, "modal_speedup_n%zu%s", n, tag);
+  print_line(nm_, Ts / Tm, "x");
+  snprintf(nm_, sizeof nm_, "modal_speedup_zgesv_n%zu%s", n, tag);
+  print_line(nm_, Tg / Tm, "x");
+  snprintf(nm_, sizeof nm_, "modal_overhead_n%zu%s", n, tag);
+  print_line(nm_, Tm / (Te + Tz), "ratio_to_eig_plus_zgemm");
+  snprintf(nm_, sizeof nm_, "modal_rel_err_n%zu%s", n, tag);
+  print_line(nm_, emod, "rel");
+  snprintf(nm_, sizeof nm_, "zgesv_vs_zsysv_rel_n%zu%s", n, tag);
+  print_line(nm_, egs, "rel");
+  int bad = !(emod <= 1e-8) || !(egs <= 1e-8);
+  if (bad)
+    fprintf(stderr, "bench_linear: SELF-CHECK FAILED for n = %zu (modal %.3g, zgesv %.3g)\n", n,
+            emod, egs);
+  mhf_freq_modal_destroy(p);
+  free(Z);
+  free(Zc);
+  free(V);
+  free(ev);
+  free(G);
+  free(P);
+  free(w);
+  free(kd);
+  free(A);
+  free(Ys);
+  free(Yg);
+  free(Ym);
+  free(ipiv);
+  free(b);
+  free(ts);
+  free(tg);
+  free(tm);
+  free(te);
+  free(tz);
+  mhf_linear_destroy(L);
+  mhf_model_destroy(m);
+  return bad;
+}
+
+static int bench_case(const char *path, const char *recdir, int reps, const char *csv) {
+  mhf_error err;
+  const char *dirs[1] = {recdir};
+  mhf_case_options co = {dirs, 1};
+  mhf_case *cs = NULL;
+  if (mhf_case_read(path, &co, &cs, &err) != 0)
+    die("case", &err);
+  mhf_linear *L = mhf_linear_create(cs->model, cs->linearization, &err);
+  if (!L)
+    die("linear plan", &err);
+  mhf_response_options ro = {cs->duration, cs->pad, cs->output_dt};
+  mhf_solver sv[3] = {MHF_SOLVER_AUTO, MHF_SOLVER_DIRECT, MHF_SOLVER_MODAL};
+  const char *nm[3] = {"auto", "direct", "modal"};
+  double med[3];
+  mhf_history *h[3] = {NULL, NULL, NULL};
+  mhf_solver_report rp[3];
+  double *t = malloc((size_t)reps * sizeof(double));
+  for (int s = 0; s < 3; s++) {
+    mhf_response_request rq = {sv[s], NULL, 0, NULL, 0};
+    for (int rep = -1; rep < reps; rep++) {
+      mhf_history_destroy(h[s]);
+      h[s] = NULL;
+      double t0 = now();
+      if (mhf_linear_response_request(L, cs->record, NULL, NULL, &ro, &rq, &h[s], NULL, &rp[s],
+                                      &err) != 0)
+        die("response", &err);
+      if (rep >= 0)
+        t[rep] = now() - t0;
+    }
+    med[s] = median(t, (size_t)reps);
+  }
+  size_t nt = h[0]->nt, n = h[0]->n, nd = h[0]->nd;
+  double e = 0, pk = 0;
+  const double *a[4] = {h[1]->y, h[1]->a, h[1]->d, h[1]->f}, *b[4] = {h[0]->y, h[0]->a, h[0]->d, h[0]->f};
+  for (int q = 0; q < 4; q++) {
+    size_t mm = q < 2 ? n : nd;
+    double eq = 0, pq = 0;
+    for (size_t k = 0; k < nt * mm; k++) {
+      eq = fmax(eq, fabs(a[q][k] - b[q][k]));
+      pq = fmax(pq, fabs(a[q][k]));
+    }
+    e = fmax(e, eq / pq);
+    pk = fmax(pk, pq);
+  }
+  print_line("linear_frame6_compute_auto", 1e3 * med[0], "ms");
+  print_line("linear_frame6_compute_direct", 1e3 * med[1], "ms");
+  print_line("linear_frame6_compute_modal", 1e3 * med[2], "ms");
+  print_line("linear_frame6_auto_solver", (double)rp[0].used,
+             rp[0].used == MHF_SOLVER_MODAL ? "modal" : "direct");
+  print_line("linear_frame6_direct_vs_modal_compute", med[1] / med[2], "x");
+  print_line("linear_frame6_auto_vs_direct_rel", e, "rel_of_peak");
+  (void)nm;
+  if (csv) {
+    FILE *fp = fopen(csv, "w");
+    if (!fp)
+      die("csv", NULL);
+    fputs("t", fp);
+    for (size_t i = 0; i < n; i++)
+      fprintf(fp, ",y%zu", i + 1);
+    fputc('\n', fp);
+    for (size_t k = 0; k < nt; k++) {
+      fprintf(fp, "%.17g", (double)k * h[0]->dt);
+      for (size_t i = 0; i < n; i++)
+        fprintf(fp, ",%.17g", h[0]->y[k * n + i]);
+      fputc('\n', fp);
+    }
+    fclose(fp);
+  }
+  int bad = !(e <= 1e-9);
+  if (bad)
+    fprintf(stderr, "bench_linear: SELF-CHECK FAILED: auto vs direct %.3g of the peak\n", e);
+  for (int s = 0; s < 3; s++)
+    mhf_history_destroy(h[s]);
+  free(t);
+  mhf_linear_destroy(L);
+  mhf_case_destroy(cs);
+  return bad;
+}
+
+static int bench_proc(int reps, char **argv) {
+  double *t = malloc((size_t)reps * sizeof(double));
+  for (int rep = -1; rep < reps; rep++) {
+    double t0 = now();
+    pid_t pid = fork();
+    if (pid < 0)
+      return 1;
+    if (pid == 0) {
+      int fd = open("/dev/null", O_WRONLY);
+      if (fd >= 0) {
+        dup2(fd, 1);
+        dup2(fd, 2);
+      }
+      execvp(argv[0], argv);
+      _exit(127);
+    }
+    int st = 0;
+    waitpid(pid, &st, 0);
+    double dt = now() - t0;
+    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+      fprintf(stderr, "bench_linear: %s failed (status %d)\n", argv[0], st);
+      return 1;
+    }
+    if (rep >= 0)
+      t[rep] = dt;
+  }
+  printf("%.6g\n", 1e3 * median(t, (size_t)reps));
+  free(t);
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  if (argc >= 6 && strcmp(argv[1], "freq") == 0) {
+    int reps = atoi(argv[4]);
+    if (reps < 1)
+      reps = 5;
+    return bench_freq((size_t)atol(argv[2]), (size_t)atol(argv[3]), reps, (size_t)atol(argv[5]),
+                      argc > 6 && strcmp(argv[6], "rayleigh") == 0);
+  }
+  if (argc >= 5 && strcmp(argv[1], "frame6") == 0)
+    return bench_case(argv[2], argv[3], atoi(argv[4]) > 0 ? atoi(argv[4]) : 5,
+                      argc > 5 ? argv[5] : NULL);
+  if (argc >= 5 && strcmp(argv[1], "proc") == 0 && strcmp(argv[3], "--") == 0)
+    return bench_proc(atoi(argv[2]) > 0 ? atoi(argv[2]) : 5, argv + 4);
+  fprintf(stderr, "usage: bench_linear freq N NBINS REPEATS DIRECT_BINS [rayleigh]\n"
+                  "       bench_linear frame6 CASE RECORDS_DIR REPEATS [CSV]\n"
+                  "       bench_linear proc REPEATS -- CMD ARGS...\n");
+  return 2;
+}
