@@ -1245,11 +1245,14 @@ static int step_once(mhf_stepper *s, const mhf_excitation *ex, size_t istep, ene
     size_t a0 = s->gstart[j], a1 = s->gstart[j + 1];
     for (size_t a = a0; a < a1; a++)
       wsum += s->cw[s->gmem[a]];
-    /* the group's work is shared in proportion to the capacities */
-    double wshare = wsum > 0 ? work / wsum : 0.0;
+    /* the group's work is shared in proportion to the capacities (equally
+     * without capacity: then the work is zero anyway) */
+    double wshare = wsum > 0 ? work / wsum : 0.0, wequal = 0.0;
+    if (!(wsum > 0))
+      wequal = work / (double)(a1 - a0);
     for (size_t a = a0; a < a1; a++) {
       size_t k = s->gmem[a];
-      s->edis[k] += wsum > 0 ? wshare * s->cw[k] : work / (double)(a1 - a0);
+      s->edis[k] += wsum > 0 ? wshare * s->cw[k] : wequal;
       s->N[k] = s->Nn[k];
       if (s->mode[j] == MODE_SPLIT)
         s->P[k] = s->beta[k] * s->pk[j];
