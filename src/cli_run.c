@@ -381,7 +381,8 @@ int cmd_run(int argc, char **argv) {
                        cs->record ? cs->record->dt : 0.0};
   double dt_out = cs->record ? cs->record->dt : 0.0;
   if (method & M_NONLINEAR || !cs->record) {
-    mhf_stepper_options so = {.dt = cs->dt, .output_dt = cs->output_dt, .reduced = cs->stepper_reduced};
+    mhf_stepper_options so = {
+        .dt = cs->dt, .output_dt = cs->output_dt, .reduced = cs->stepper_reduced};
     st = mhf_stepper_create(m, &so, &err);
     if (!st) {
       code = fail_at(&err, cs, cs->line_dampers);
