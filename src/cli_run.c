@@ -8,6 +8,7 @@
 
 #include "cli.h"
 #include "mhf/linear.h"
+#include "mhf/linear_iter.h"
 #include "mhf/response.h"
 #include "mhf/stepper.h"
 #include "plot.h"
@@ -34,6 +35,17 @@ static const char *run_help =
     "                     first damper's force), e.g. y3,a6,d_s1a,f_s1a\n";
 
 enum { M_LINEAR = 1, M_NONLINEAR = 2, M_BOTH = 3 };
+
+static const char *lin_name(mhf_linearization k) {
+  switch (k) {
+  case MHF_LINEARIZATION_VISCOUS:
+    return "viscous";
+  case MHF_LINEARIZATION_CAUSAL:
+    return "causal";
+  default:
+    return "hysteretic";
+  }
+}
 
 typedef struct peaks {
   double *disp, *acc, *def, *force; /* n, n, nd, nd */
@@ -349,6 +361,8 @@ int cmd_run(int argc, char **argv) {
   memset(files, 0, sizeof files);
   code = 0;
   colsel sel = {0, 0, NULL, NULL, NULL};
+  mhf_linear_iteration_info iinfo;
+  memset(&iinfo, 0, sizeof iinfo);
   mhf_solver_report srep;
   memset(&srep, 0, sizeof srep);
 
@@ -393,7 +407,9 @@ int cmd_run(int argc, char **argv) {
   }
 
   if (method & M_LINEAR) {
-    lin = mhf_linear_create(m, cs->linearization, &err);
+    mhf_linear_options lo;
+    mhf_linear_options_from_case(cs, &lo);
+    lin = mhf_linear_create_ex(m, &lo, &err);
     if (!lin) {
       if (err.code == MHF_EUNSUPPORTED && method == M_BOTH) {
         snprintf(lin_missing, sizeof lin_missing, "%s", err.message);
@@ -411,9 +427,13 @@ int cmd_run(int argc, char **argv) {
       mhf_response_options ro = {duration, cs->pad, dt_out};
       mhf_response_request rq = {solver >= 0 ? (mhf_solver)solver : cs->solver, sel.dof, sel.ny,
                                  sel.dmp, sel.nds};
-      int rc = mhf_linear_response_request(lin, cs->record, cs->has_initial ? cs->y0 : NULL,
-                                           cs->has_initial ? cs->v0 : NULL, &ro, &rq, &hl, &rinfo,
-                                           &srep, &err);
+      /* coulomb and n_min dampers: their equivalents depend on the amplitude,
+       * found by iterating the response (a no-op for amplitude-free models) */
+      mhf_linear_iteration it;
+      mhf_linear_iteration_from_case(cs, &it);
+      int rc = mhf_linear_iterate_request(lin, cs->record, cs->has_initial ? cs->y0 : NULL,
+                                          cs->has_initial ? cs->v0 : NULL, &ro, &rq, &it, &hl,
+                                          &rinfo, &srep, &iinfo, &err);
       if (rc) {
         if (rc == MHF_ESINGULAR && strstr(err.message, "W = 0")) {
           /* a structure that is not fixed: the case is at fault */
@@ -527,12 +547,19 @@ int cmd_run(int argc, char **argv) {
     fputs(",\n  \"linear\": ", js);
     if (hl) {
       fputs("{\"linearization\": ", js);
-      cli_json_str(js, cs->linearization == MHF_LINEARIZATION_VISCOUS ? "viscous" : "hysteretic");
+      cli_json_str(js, lin_name(cs->linearization));
       fputs(", \"pad_s\": ", js);
       cli_json_num(js, rinfo.pad_s);
       fputs(", \"padding_energy_fraction\": ", js);
       cli_json_num(js, rinfo.padding_energy_fraction);
       fprintf(js, ", \"nfft\": %zu", rinfo.nfft);
+      if (iinfo.iterations > 0) {
+        fprintf(js, ",\n    \"amplitude_iteration\": {\"iterations\": %d, \"converged\": %s, "
+                    "\"change\": ",
+                iinfo.iterations, iinfo.converged ? "true" : "false");
+        cli_json_num(js, iinfo.change);
+        fprintf(js, ", \"locked_dampers\": %zu}", iinfo.locked);
+      }
       fputs(",\n    \"solver\": ", js);
       cli_json_str(js, srep.used == MHF_SOLVER_MODAL ? "modal" : "direct");
       if (srep.used == MHF_SOLVER_MODAL) {
@@ -622,7 +649,7 @@ int cmd_run(int argc, char **argv) {
          cs->unit_time, hl ? hl->dt : hn ? hn->dt : dt_out, cs->unit_time);
   if (hl)
     printf("linear (%s, %s solver): zero padding %.6g s, energy in the padding %.3g\n",
-           cs->linearization == MHF_LINEARIZATION_VISCOUS ? "viscous" : "hysteretic",
+           lin_name(cs->linearization),
            srep.used == MHF_SOLVER_MODAL ? "modal" : "direct", rinfo.pad_s,
            rinfo.padding_energy_fraction);
   if ((method & M_LINEAR) && !hl)
