@@ -1,14 +1,15 @@
 /* bench_linear.c - benchmarks of the frequency-domain linear analysis.
  *
- *   bench_linear freq N NBINS REPEATS DIRECT_BINS [rayleigh]
+ *   bench_linear freq N NBINS REPEATS DIRECT_BINS [rayleigh] [noalone]
  *       E10 for the ground load at NBINS frequencies of a synthetic N-storey
  *       shear building with an MHF damper in every storey: per-frequency
  *       zsysv and zgesv (on DIRECT_BINS evenly spread bins, scaled to NBINS
  *       when fewer) against the modal solver (mhf_freq_response, forced
  *       modal: plan, verification and every bin), and the modal solver's
  *       essential work timed alone: its eigensolve (zgeev of the same
- *       matrix) and one ZGEMM of the same shape. C = 0 (classical form) or,
- *       with `rayleigh`, Rayleigh C (the state-space form).
+ *       matrix) and one ZGEMM of the same shape (not with `noalone`). C = 0
+ *       (classical form) or, with `rayleigh`, Rayleigh C (the state-space
+ *       form).
  *   bench_linear frame6 CASE RECORDS_DIR REPEATS [CSV]
  *       the linear time response of a case (mhf_linear_response_request) by
  *       auto, direct and modal, compute alone (case read and plan outside);
@@ -114,7 +115,7 @@ static void print_line(const char *name, double v, const char *unit) {
   fflush(stdout);
 }
 
-static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleigh) {
+static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleigh, int alone) {
   mhf_error err;
   mhf_model *m = shear(n, rayleigh);
   mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
@@ -202,7 +203,7 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
     G[k] = 1.0 / (1.0 + (double)(k % 7));
   for (size_t k = 0; k < nm * n; k++)
     P[k] = p->Psi[k % (n * nm)];
-  for (int rep = -1; rep < reps; rep++) {
+  for (int rep = -1; rep < reps && alone; rep++) {
     memcpy(Zc, Z, nm * nm * sizeof(double complex));
     double t0 = now();
     if (mhf__zgeev(nm, Zc, ev, V) != 0)
@@ -239,8 +240,8 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
     egs = fmax(egs, dg / ym);
   }
   double Ts = median(ts, (size_t)reps), Tg = median(tg, (size_t)reps),
-         Tm = median(tm, (size_t)reps), Te = median(te, (size_t)reps),
-         Tz = median(tz, (size_t)reps);
+         Tm = median(tm, (size_t)reps), Te = alone ? median(te, (size_t)reps) : NAN,
+         Tz = alone ? median(tz, (size_t)reps) : NAN;
   char nm_[96], unit[96];
   const char *scaled = ndirect < nb ? "s_scaled_from_sample" : "s";
   snprintf(unit, sizeof unit, "%s", scaled);
@@ -254,16 +255,20 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
   print_line(nm_, Tm, "s");
   snprintf(nm_, sizeof nm_, "freq_n%zu%s_modal_form", n, tag);
   print_line(nm_, (double)rp.form, rp.form == MHF_MODAL_CLASSICAL ? "classical" : "state_space");
-  snprintf(nm_, sizeof nm_, "freq_n%zu%s_modal_eig_alone", n, tag);
-  print_line(nm_, Te, "s");
-  snprintf(nm_, sizeof nm_, "freq_n%zu%s_modal_zgemm_alone", n, tag);
-  print_line(nm_, Tz, "s");
+  if (alone) {
+    snprintf(nm_, sizeof nm_, "freq_n%zu%s_modal_eig_alone", n, tag);
+    print_line(nm_, Te, "s");
+    snprintf(nm_, sizeof nm_, "freq_n%zu%s_modal_zgemm_alone", n, tag);
+    print_line(nm_, Tz, "s");
+  }
   snprintf(nm_, sizeof nm_, "modal_speedup_n%zu%s", n, tag);
   print_line(nm_, Ts / Tm, "x");
   snprintf(nm_, sizeof nm_, "modal_speedup_zgesv_n%zu%s", n, tag);
   print_line(nm_, Tg / Tm, "x");
-  snprintf(nm_, sizeof nm_, "modal_overhead_n%zu%s", n, tag);
-  print_line(nm_, Tm / (Te + Tz), "ratio_to_eig_plus_zgemm");
+  if (alone) {
+    snprintf(nm_, sizeof nm_, "modal_overhead_n%zu%s", n, tag);
+    print_line(nm_, Tm / (Te + Tz), "ratio_to_eig_plus_zgemm");
+  }
   snprintf(nm_, sizeof nm_, "modal_rel_err_n%zu%s", n, tag);
   print_line(nm_, emod, "rel");
   snprintf(nm_, sizeof nm_, "zgesv_vs_zsysv_rel_n%zu%s", n, tag);
@@ -313,10 +318,14 @@ static int bench_case(const char *path, const char *recdir, int reps, const char
   double med[3];
   mhf_history *h[3] = {NULL, NULL, NULL};
   mhf_solver_report rp[3];
-  double *t = malloc((size_t)reps * sizeof(double));
-  for (int s = 0; s < 3; s++) {
-    mhf_response_request rq = {sv[s], NULL, 0, NULL, 0};
-    for (int rep = -1; rep < reps; rep++) {
+  /* round robin over the solvers, so that each sees the same state of the
+   * allocator (the first calls of a process pay for fresh pages: in this VM
+   * a page fault costs ~10 us, and a response touches ~1000 pages); two
+   * warm-up rounds */
+  double *t = malloc(3 * (size_t)reps * sizeof(double));
+  for (int rep = -2; rep < reps; rep++)
+    for (int s = 0; s < 3; s++) {
+      mhf_response_request rq = {sv[s], NULL, 0, NULL, 0};
       mhf_history_destroy(h[s]);
       h[s] = NULL;
       double t0 = now();
@@ -324,10 +333,10 @@ static int bench_case(const char *path, const char *recdir, int reps, const char
                                       &err) != 0)
         die("response", &err);
       if (rep >= 0)
-        t[rep] = now() - t0;
+        t[(size_t)s * (size_t)reps + (size_t)rep] = now() - t0;
     }
-    med[s] = median(t, (size_t)reps);
-  }
+  for (int s = 0; s < 3; s++)
+    med[s] = median(t + (size_t)s * (size_t)reps, (size_t)reps);
   size_t nt = h[0]->nt, n = h[0]->n, nd = h[0]->nd;
   double e = 0, pk = 0;
   const double *a[4] = {h[1]->y, h[1]->a, h[1]->d, h[1]->f}, *b[4] = {h[0]->y, h[0]->a, h[0]->d, h[0]->f};
@@ -412,15 +421,20 @@ int main(int argc, char **argv) {
     int reps = atoi(argv[4]);
     if (reps < 1)
       reps = 5;
+    int ray = 0, alone = 1;
+    for (int k = 6; k < argc; k++) {
+      ray |= strcmp(argv[k], "rayleigh") == 0;
+      alone &= strcmp(argv[k], "noalone") != 0;
+    }
     return bench_freq((size_t)atol(argv[2]), (size_t)atol(argv[3]), reps, (size_t)atol(argv[5]),
-                      argc > 6 && strcmp(argv[6], "rayleigh") == 0);
+                      ray, alone);
   }
   if (argc >= 5 && strcmp(argv[1], "frame6") == 0)
     return bench_case(argv[2], argv[3], atoi(argv[4]) > 0 ? atoi(argv[4]) : 5,
                       argc > 5 ? argv[5] : NULL);
   if (argc >= 5 && strcmp(argv[1], "proc") == 0 && strcmp(argv[3], "--") == 0)
     return bench_proc(atoi(argv[2]) > 0 ? atoi(argv[2]) : 5, argv + 4);
-  fprintf(stderr, "usage: bench_linear freq N NBINS REPEATS DIRECT_BINS [rayleigh]\n"
+  fprintf(stderr, "usage: bench_linear freq N NBINS REPEATS DIRECT_BINS [rayleigh] [noalone]\n"
                   "       bench_linear frame6 CASE RECORDS_DIR REPEATS [CSV]\n"
                   "       bench_linear proc REPEATS -- CMD ARGS...\n");
   return 2;
