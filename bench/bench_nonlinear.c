@@ -148,8 +148,8 @@ static double peak_err(const mhf_history *a, const mhf_history *b) {
 
 /* ---------------------------------------------------------------------- */
 
-static void bench_frame6(const char *case_path, const char *records, const char *dump,
-                         int quick, int only) {
+static void bench_frame6(const char *case_path, const char *records, const char *dump, int quick,
+                         int only) {
   mhf_case_options co = {&records, 1};
   mhf_case *cs;
   mhf_error e;
@@ -210,8 +210,9 @@ static void bench_frame6(const char *case_path, const char *records, const char 
       fprintf(stderr, "bench_nonlinear: cannot write %s\n", dump);
       exit(2);
     }
-    fprintf(f, "# mhf frame6 case3, El Centro, outputs every %g s: t, y1..y6 at dt=%g (ref), "
-               "y1..y6 at dt=%g; cpu_ms=%.6g\n",
+    fprintf(f,
+            "# mhf frame6 case3, El Centro, outputs every %g s: t, y1..y6 at dt=%g (ref), "
+            "y1..y6 at dt=%g; cpu_ms=%.6g\n",
             r.h->dt, dt / 10, dt, 1e3 * cpu);
     for (size_t k = 0; k < r.h->nt; k++) {
       fprintf(f, "%.6f", (double)k * r.h->dt);

@@ -78,7 +78,7 @@ struct mhf_stepper {
   size_t *vis; /* viscous damper indices */
 
   /* independent of h */
-  double *Ce;     /* C + viscous dampers */
+  double *Ce; /* C + viscous dampers */
   double *MinvCe, *MinvK, *MinvLu, *W0, *Mr;
 
   /* depends on h */
@@ -88,9 +88,9 @@ struct mhf_stepper {
 
   /* run state */
   double *y, *v, *y1, *v1, *vf, *acc;
-  double *vb; /* nu: Lu vf, the rates of the motion without damper forces */
-  size_t *lulo, *luhi; /* nu: row j of Lu is zero outside [lulo[j], luhi[j]) */
-  signed char *gfast;  /* ng: every member's N is max(lg |P|, lc) (mhf__law_peak_form) */
+  double *vb;           /* nu: Lu vf, the rates of the motion without damper forces */
+  size_t *lulo, *luhi;  /* nu: row j of Lu is zero outside [lulo[j], luhi[j]) */
+  signed char *gfast;   /* ng: every member's N is max(lg |P|, lc) (mhf__law_peak_form) */
   double *la, *lg, *lc; /* nd: |beta| count mu, and g, c of that form */
   double *dl, *dr, *dl1, *F0, *bnd, *x, *uu, *Dg, *ext, *th, *pk, *dtr, *Fin, *epre, *zt;
   signed char *mode, *dir, *st, *ev;
@@ -105,11 +105,11 @@ struct mhf_stepper {
   double *cin; /* nu: instantaneous capacity of a group (outputs) */
 
   /* reduced option: m above is rz.red (n = rz.m coordinates q, y = Psi q) */
-  mhf__ritz rz;       /* rz.red == NULL for the full model */
-  size_t nfull;       /* DOFs of the user's model (= n for the full model) */
+  mhf__ritz rz; /* rz.red == NULL for the full model */
+  size_t nfull; /* DOFs of the user's model (= n for the full model) */
   const mhf_model *mfull;
-  double *tmpn;       /* nfull: M y0 for the projection of the initial state */
-  double *rres;       /* nfull: r - Psi r_r, the part of r outside the basis */
+  double *tmpn; /* nfull: M y0 for the projection of the initial state */
+  double *rres; /* nfull: r - Psi r_r, the part of r outside the basis */
 
   /* the public handle of a reduced stepper is a shell: it keeps the modes
    * of the full model and the stepper on the reduced model for the basis
@@ -594,8 +594,8 @@ static int check_create(const mhf_model *m, const mhf_stepper_options *opt, mhf_
 /* The stepper proper, on model m (already checked). With rz (not NULL) m
  * is rz->red: the stepper takes the basis over (rz is left empty), projects
  * initial states with it and writes histories in the coordinates of mfull. */
-static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *opt,
-                                mhf__ritz *rz, const mhf_model *mfull, mhf_error *err) {
+static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *opt, mhf__ritz *rz,
+                                const mhf_model *mfull, mhf_error *err) {
   size_t n = m->n, nd = m->nd, nn = n * n;
   mhf_stepper *s = calloc(1, sizeof *s);
   if (!s) {
@@ -645,9 +645,9 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
   double **nvec[] = {&s->y, &s->v, &s->y1, &s->v1, &s->vf, &s->acc};
   for (size_t i = 0; i < sizeof nvec / sizeof nvec[0]; i++)
     AL(*nvec[i], n, double);
-  double **uvec[] = {&s->vb, &s->dl, &s->dr,  &s->dl1, &s->F0,  &s->bnd, &s->x,    &s->uu, &s->Dg,
-                     &s->ext, &s->th, &s->pk,  &s->dtr, &s->Fin, &s->epre, &s->zt, &s->cin,
-                     &s->uq, &s->bq,  &s->xq,  &s->rq};
+  double **uvec[] = {&s->vb,   &s->dl, &s->dr,  &s->dl1, &s->F0, &s->bnd, &s->x,
+                     &s->uu,   &s->Dg, &s->ext, &s->th,  &s->pk, &s->dtr, &s->Fin,
+                     &s->epre, &s->zt, &s->cin, &s->uq,  &s->bq, &s->xq,  &s->rq};
   for (size_t i = 0; i < sizeof uvec / sizeof uvec[0]; i++)
     AL(*uvec[i], U, double);
   signed char **cvec[] = {&s->mode, &s->dir, &s->st, &s->ev, &s->sq};
@@ -841,7 +841,7 @@ static mhf_stepper *shell_inner(const mhf_stepper *s, size_t p, mhf_error *err) 
     return NULL;
   mhf_stepper *in = core_create(rz.red, &s->opt, &rz, s->mfull, err);
   mhf__ritz_free(&rz); /* empty unless core_create failed before taking it */
-  if (in) { /* the test hooks of stepper_impl.h follow the shell */
+  if (in) {            /* the test hooks of stepper_impl.h follow the shell */
     in->obs = s->obs;
     in->obs_ctx = s->obs_ctx;
     in->relay_maxit = s->relay_maxit;
@@ -889,8 +889,7 @@ mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *o
     return NULL;
   }
   /* a stated criterion does not depend on the excitation: plan it now */
-  if ((opt->cutoff > 0 || opt->mass_fraction > 0 || opt->modes > 0) &&
-      shell_ensure(s, NULL, err)) {
+  if ((opt->cutoff > 0 || opt->mass_fraction > 0 || opt->modes > 0) && shell_ensure(s, NULL, err)) {
     mhf_stepper_destroy(s);
     return NULL;
   }
@@ -1240,8 +1239,8 @@ static int step_once(mhf_stepper *s, const mhf_excitation *ex, size_t istep, ene
     double work = F * dd, wsum = 0.0;
     /* stuck: the relay left the force inside its bound, or the rate is
      * exactly zero (force at the bound, e.g. capacity = load) */
-    int stuck = s->mode[j] != MODE_FIXED &&
-                ((s->bnd[j] > 0.0 && s->st[j] == 0) || s->dl1[j] == 0.0);
+    int stuck =
+        s->mode[j] != MODE_FIXED && ((s->bnd[j] > 0.0 && s->st[j] == 0) || s->dl1[j] == 0.0);
     size_t a0 = s->gstart[j], a1 = s->gstart[j + 1];
     for (size_t a = a0; a < a1; a++)
       wsum += s->cw[s->gmem[a]];
@@ -1435,8 +1434,7 @@ static int output_sample(mhf_stepper *s, const mhf_excitation *ex, double t, mhf
 /* run                                                                  */
 
 int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, const double *v0,
-                    double duration, mhf_history **out, mhf_stepper_stats *stats,
-                    mhf_error *err) {
+                    double duration, mhf_history **out, mhf_stepper_stats *stats, mhf_error *err) {
   if (!s || !out)
     return mhf_error_set(err, MHF_EUSAGE, NULL, 0, 0, "mhf_stepper_run: no stepper or output");
   *out = NULL;

@@ -108,7 +108,7 @@ static inline double mhf__reid_primitive(double e, double n, double x) {
  * the path divided by its length). Equal to mhf__law_command for the
  * laws that do not depend on delta. */
 static inline double mhf__law_command_avg(const mhf_damper *d, double P, double delta0,
-                                           double delta1) {
+                                          double delta1) {
   if (d->law != MHF_LAW_REID)
     return mhf__law_command(d, P, delta0);
   double e = d->gain, n = d->n_min;

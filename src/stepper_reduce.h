@@ -53,8 +53,7 @@ void mhf__modal_free(mhf__modal *md);
 /* Number of modes p for the criterion: the largest of `modes`, the count
  * of modes with frequency <= cutoff (cycles per time unit; 0 = none) and
  * the count that reaches mass_fraction of r^T M r (0 = none); 1 <= p <= n. */
-size_t mhf__ritz_modes_for(const mhf__modal *md, double cutoff, double mass_fraction,
-                           size_t modes);
+size_t mhf__ritz_modes_for(const mhf__modal *md, double cutoff, double mass_fraction, size_t modes);
 
 /* Build the basis (the first p modes plus, unless modes_only, the static
  * vectors) and the reduced model of m (validated by the caller). MHF_OK, or

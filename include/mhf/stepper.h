@@ -87,16 +87,16 @@ typedef struct mhf_excitation {
 } mhf_excitation;
 
 typedef struct mhf_stepper_stats {
-  double dt_step;               /* integration step used                     */
-  size_t steps;                 /* steps taken                               */
-  double *energy_dissipated;    /* nd, caller-allocated or NULL: per damper  */
-  double *stick_fraction;       /* nd, caller-allocated or NULL: fraction of time stuck */
-  double energy_input;          /* work of the ground load (plus initial energy) */
-  double energy_kinetic;        /* at the end                                */
-  double energy_strain;         /* at the end (structure and braces)         */
-  double energy_inherent;       /* dissipated by C                           */
-  double energy_dampers;        /* dissipated by all dampers                 */
-  double energy_balance_error;  /* |input - (kin + strain + inherent + dampers)| / input */
+  double dt_step;              /* integration step used                     */
+  size_t steps;                /* steps taken                               */
+  double *energy_dissipated;   /* nd, caller-allocated or NULL: per damper  */
+  double *stick_fraction;      /* nd, caller-allocated or NULL: fraction of time stuck */
+  double energy_input;         /* work of the ground load (plus initial energy) */
+  double energy_kinetic;       /* at the end                                */
+  double energy_strain;        /* at the end (structure and braces)         */
+  double energy_inherent;      /* dissipated by C                           */
+  double energy_dampers;       /* dissipated by all dampers                 */
+  double energy_balance_error; /* |input - (kin + strain + inherent + dampers)| / input */
 } mhf_stepper_stats;
 
 /* Plan a stepper for model m (borrowed; must outlive the stepper and not
@@ -105,8 +105,7 @@ typedef struct mhf_stepper_stats {
  * viscous damper with a connector (a Maxwell element), MHF_EINPUT for a
  * negative or non-finite criterion of the reduced option. Cost O(n^3 + nd n)
  * (reduced: one full eigenproblem, O(n^3), plus O(n^2 m)). */
-mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *opt,
-                                mhf_error *err);
+mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *opt, mhf_error *err);
 
 /* NULL is harmless. */
 void mhf_stepper_destroy(mhf_stepper *s);
