@@ -12,7 +12,8 @@
  *    an error, and the answer is right either way;
  *  - time responses (frame6 Case III, aliases solved exactly or not, a
  *    viscous damper, free vibration) modal vs direct, and a selection of
- *    outputs against the full run.
+ *    outputs against the full run;
+ *  - the case key analysis.outputs: what it stores, and its errors.
  */
 #include <complex.h>
 #include <math.h>
@@ -20,6 +21,7 @@
 #include <string.h>
 
 #include "harness.h"
+#include "mhf/case.h"
 #include "mhf/freq_modal.h"
 #include "mhf/linear.h"
 #include "mhf/modal.h"
@@ -571,10 +573,73 @@ static void test_response_fallback(void) {
   mhf_model_destroy(m);
 }
 
+/* ---- analysis.outputs in a case file ---- */
+
+static int parse_outputs(const char *outputs, mhf_case **cs, mhf_error *err) {
+  char text[1024];
+  snprintf(text, sizeof text,
+           "structure: {mass: [1, 1, 1], stiffness: [[2, -1, 0], [-1, 2, -1], [0, -1, 1]]}\n"
+           "dampers:\n"
+           "  - {name: a, law: mhf, mu: 0.2, gain: 1, L: {1: 1}}\n"
+           "  - {name: b, law: mhf, mu: 0.2, gain: 1, L: {1: -1, 2: 1}}\n"
+           "  - {name: top, law: viscous, gain: 0.1, L: {2: -1, 3: 1}}\n"
+           "initial: {displacement: [0, 0, 1]}\n"
+           "analysis:\n"
+           "  outputs: %s\n",
+           outputs);
+  return mhf_case_parse("outputs.yaml", NULL, text, strlen(text), NULL, cs, err);
+}
+
+static void test_case_outputs(void) {
+  mhf_case *cs = NULL;
+  mhf_error err;
+  int rc = parse_outputs("{dofs: [3, 1], dampers: [top, a]}", &cs, &err);
+  check_true("outputs {dofs: [3, 1], dampers: [top, a]} parses", rc == 0);
+  if (!rc)
+    check_true("... stored 0-based, increasing: dofs {0, 2}, dampers {0, 2}",
+               cs->has_outputs && cs->nout_dofs == 2 && cs->out_dofs[0] == 0 &&
+                   cs->out_dofs[1] == 2 && cs->nout_dampers == 2 && cs->out_dampers[0] == 0 &&
+                   cs->out_dampers[1] == 2);
+  mhf_case_destroy(cs);
+  cs = NULL;
+  rc = parse_outputs("{dofs: all}", &cs, &err);
+  check_true("outputs {dofs: all}: every DOF, no damper",
+             rc == 0 && cs->has_outputs && cs->nout_dofs == 3 && cs->nout_dampers == 0);
+  mhf_case_destroy(cs);
+  cs = NULL;
+  /* without the key: everything, has_outputs 0 */
+  const char *plain = "structure: {mass: 1, stiffness: 4}\ninitial: {displacement: [1]}\n";
+  rc = mhf_case_parse("plain.yaml", NULL, plain, strlen(plain), NULL, &cs, &err);
+  check_true("no outputs key: has_outputs 0", rc == 0 && !cs->has_outputs);
+  mhf_case_destroy(cs);
+  struct {
+    const char *val, *msg;
+  } bad[] = {{"{dampers: [tp]}", "no damper is named 'tp' (did you mean 'top'?)"},
+             {"{dofs: [4]}", "whole number from 1 to 3"},
+             {"{dofs: [2, 2]}", "lists DOF 2 twice"},
+             {"{dampers: [a, a]}", "lists damper a twice"},
+             {"{dofs: []}", "names no outputs"},
+             {"{}", "names no outputs"},
+             {"{dof: [1]}", "unknown key 'dof' in analysis.outputs (did you mean 'dofs'?)"},
+             {"[1, 2]", "must be a mapping"}};
+  for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
+    cs = NULL;
+    rc = parse_outputs(bad[k].val, &cs, &err);
+    char w[256];
+    snprintf(w, sizeof w, "outputs: %s is an input error at line 8 saying \"%s\"", bad[k].val,
+             bad[k].msg);
+    check_true(w, rc == MHF_EINPUT && err.line == 8 && strstr(err.message, bad[k].msg) != NULL);
+    if (rc == MHF_EINPUT && !strstr(err.message, bad[k].msg))
+      printf("  got: %s\n", err.message);
+    mhf_case_destroy(cs);
+  }
+}
+
 int main(void) {
   test_shear_buildings();
   test_ill_conditioned();
   test_time_responses();
   test_response_fallback();
+  test_case_outputs();
   return mhf_test_summary();
 }
