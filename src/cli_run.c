@@ -36,6 +36,11 @@ static const char *run_help =
 
 enum { M_LINEAR = 1, M_NONLINEAR = 2, M_BOTH = 3 };
 
+/* the stepper's progress, on the bar when stderr is a terminal */
+static void run_progress(void *user, double fraction) {
+  cli_progress((cli_progress_bar *)user, fraction);
+}
+
 static const char *lin_name(mhf_linearization k) {
   switch (k) {
   case MHF_LINEARIZATION_VISCOUS:
@@ -361,6 +366,8 @@ int cmd_run(int argc, char **argv) {
   memset(files, 0, sizeof files);
   code = 0;
   colsel sel = {0, 0, NULL, NULL, NULL};
+  cli_progress_bar bar;
+  memset(&bar, 0, sizeof bar);
   mhf_linear_iteration_info iinfo;
   memset(&iinfo, 0, sizeof iinfo);
   mhf_solver_report srep;
@@ -395,8 +402,11 @@ int cmd_run(int argc, char **argv) {
                        cs->record ? cs->record->dt : 0.0};
   double dt_out = cs->record ? cs->record->dt : 0.0;
   if (method & M_NONLINEAR || !cs->record) {
-    mhf_stepper_options so = {
-        .dt = cs->dt, .output_dt = cs->output_dt, .reduced = cs->stepper_reduced};
+    mhf_stepper_options so = {.dt = cs->dt,
+                              .output_dt = cs->output_dt,
+                              .reduced = cs->stepper_reduced,
+                              .progress = run_progress,
+                              .progress_user = &bar};
     st = mhf_stepper_create(m, &so, &err);
     if (!st) {
       code = fail_at(&err, cs, cs->line_dampers);
@@ -457,8 +467,12 @@ int cmd_run(int argc, char **argv) {
     }
   }
   if (method & M_NONLINEAR) {
+    /* a bar only for runs that take a while: a few seconds of response */
+    cli_progress_start(&bar, "nonlinear", duration > 5.0 ? 1.0 : 0.0);
     int rc = mhf_stepper_run(st, &ex, cs->has_initial ? cs->y0 : NULL,
                              cs->has_initial ? cs->v0 : NULL, duration, &hn, &stats, &err);
+    cli_progress(&bar, 1.0);
+    cli_progress_end(&bar);
     if (rc) {
       code = fail_at(&err, cs, cs->line_analysis);
       goto done;

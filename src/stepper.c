@@ -1544,6 +1544,8 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
 
   rc = output_sample(s, ex, 0.0, hs, 0, err);
   for (size_t it = 0; !rc && it < nsteps; it++) {
+    if (s->opt.progress && (it & 4095) == 0)
+      s->opt.progress(s->opt.progress_user, (double)it / (double)nsteps);
     rc = step_once(s, ex, it, &en, err);
     if (!rc && (it + 1) % msub == 0)
       rc = output_sample(s, ex, (double)(it + 1) * h, hs, (it + 1) / msub, err);

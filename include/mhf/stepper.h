@@ -65,6 +65,11 @@ typedef struct mhf_stepper_options {
                            fraction of r^T M r                                          */
   size_t modes;         /* keep at least this many modes                                */
   int modes_only;       /* 1 = no static vectors (plain modal truncation, for comparison) */
+  /* Progress: when set, called from mhf_stepper_run every 4096 steps with
+   * the fraction of the steps done (0 .. 1); it must not call the stepper.
+   * The CLI draws its progress bar with it. */
+  void (*progress)(void *user, double fraction);
+  void *progress_user;
 } mhf_stepper_options;
 
 /* What a stepper integrates (mhf_stepper_basis). */
