@@ -351,6 +351,24 @@ static int parse_mass(ctx *c, struct fy_node *n, loc at, mhf_case *cs, size_t *d
   (void)cs;
 }
 
+/* 1 if symmetric A is positive semidefinite: A + eps tr|A| I is positive
+ * definite (eps relative: the rounding of printed entries); 0 if not; -1 no
+ * memory */
+static int is_semidefinite(const double *A, size_t dim, double eps) {
+  double tr = 0;
+  for (size_t i = 0; i < dim; i++)
+    tr += fabs(A[i + i * dim]);
+  double *T = malloc(dim * dim * sizeof(double));
+  if (!T)
+    return -1;
+  memcpy(T, A, dim * dim * sizeof(double));
+  for (size_t i = 0; i < dim; i++)
+    T[i + i * dim] += eps * (tr > 0 ? tr : 1.0);
+  int pd = mhf__is_positive_definite(T, dim);
+  free(T);
+  return pd;
+}
+
 static int parse_damping(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
   static const char *const keys[] = {"modal", "rayleigh", "matrix", NULL};
   keyval kv[3];
@@ -418,21 +436,10 @@ static int parse_damping(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
   }
   if ((rc = get_matrix(c, kv[2].val, kv[2].at, "structure.damping.matrix", dim, m->C)))
     return rc;
-  /* positive semidefinite: C + eps I positive definite */
-  double tr = 0;
-  for (size_t i = 0; i < dim; i++)
-    tr += fabs(m->C[i + i * dim]);
-  double *T = malloc(dim * dim * sizeof(double));
-  if (!T)
+  int psd = is_semidefinite(m->C, dim, 1e-9);
+  if (psd < 0)
     return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
-  memcpy(T, m->C, dim * dim * sizeof(double));
-  for (size_t i = 0; i < dim; i++)
-    T[i + i * dim] += 1e-9 * (tr > 0 ? tr : 1.0);
-  int pd = mhf__is_positive_definite(T, dim);
-  free(T);
-  if (pd < 0)
-    return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
-  if (pd == 0)
+  if (psd == 0)
     return FAIL(c, kv[2].at, "structure.damping.matrix is not positive semidefinite");
   return MHF_OK;
 }
@@ -484,23 +491,11 @@ static int parse_structure(ctx *c, struct fy_node *n, loc at, mhf_case *cs, size
   /* K positive semidefinite (a fixed structure has it definite; a free one
    * may not, and a ground-excited analysis then fails at W = 0 with its own
    * message) */
-  {
-    double tr = 0;
-    for (size_t i = 0; i < dim; i++)
-      tr += fabs(m->K[i + i * dim]);
-    double *T = malloc(dim * dim * sizeof(double));
-    if (!T)
-      return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
-    memcpy(T, m->K, dim * dim * sizeof(double));
-    for (size_t i = 0; i < dim; i++)
-      T[i + i * dim] += 1e-10 * (tr > 0 ? tr : 1.0);
-    int pd = mhf__is_positive_definite(T, dim);
-    free(T);
-    if (pd < 0)
-      return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
-    if (pd == 0)
-      return FAIL(c, kv[1].at, "the stiffness matrix is not positive semidefinite (it has a negative eigenvalue)");
-  }
+  int psd = is_semidefinite(m->K, dim, 1e-10);
+  if (psd < 0)
+    return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
+  if (psd == 0)
+    return FAIL(c, kv[1].at, "the stiffness matrix is not positive semidefinite (it has a negative eigenvalue)");
   *damping = kv[2].val;
   *damping_at = kv[2].at;
   return MHF_OK;
