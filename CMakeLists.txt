@@ -10,7 +10,6 @@ endif()
 
 option(MHF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MHF_BUILD_TESTS "Build the tests" ON)
-option(MHF_WITH_PLOTS "Build the PLplot pictures" ON)
 
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
@@ -22,9 +21,8 @@ pkg_check_modules(LAPACK REQUIRED IMPORTED_TARGET lapack)
 # export them)
 pkg_check_modules(BLAS REQUIRED IMPORTED_TARGET blas)
 pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
-if(MHF_WITH_PLOTS)
-  pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
-endif()
+# the CLI draws its pictures with PLplot (cairo driver: plplot-driver-cairo)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 set(MHF_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(MHF_SANITIZE)
@@ -53,20 +51,14 @@ set_target_properties(mhf PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
 target_compile_definitions(mhf PRIVATE MHF_VERSION="${PROJECT_VERSION}")
 
 file(GLOB MHF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli_*.c)
-if(PLPLOT_FOUND)
-  file(GLOB MHF_PLOT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/plot*.c)
-endif()
+file(GLOB MHF_PLOT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/plot*.c)
 add_executable(mhf_cli ${MHF_CLI_SOURCES} ${MHF_PLOT_SOURCES})
 set_target_properties(mhf_cli PROPERTIES OUTPUT_NAME mhf)
 target_include_directories(mhf_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(mhf_cli PRIVATE ${MHF_WARNINGS})
 target_compile_definitions(mhf_cli PRIVATE MHF_VERSION="${PROJECT_VERSION}"
   MHF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(mhf_cli PRIVATE mhf m)
-if(PLPLOT_FOUND)
-  target_link_libraries(mhf_cli PRIVATE PkgConfig::PLPLOT)
-  target_compile_definitions(mhf_cli PRIVATE MHF_HAVE_PLPLOT=1)
-endif()
+target_link_libraries(mhf_cli PRIVATE mhf m PkgConfig::PLPLOT)
 
 # ---- install: library, headers, binary, pkg-config, CMake package ----
 install(TARGETS mhf EXPORT mhfTargets

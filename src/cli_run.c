@@ -445,7 +445,7 @@ int cmd_run(int argc, char **argv) {
                                           cs->has_initial ? cs->v0 : NULL, &ro, &rq, &it, &hl,
                                           &rinfo, &srep, &iinfo, &err);
       if (rc) {
-        if (rc == MHF_ESINGULAR && strstr(err.message, "W = 0")) {
+        if (rc == MHF_ESINGULAR && strstr(err.message, "at W = 0 (")) {
           /* a structure that is not fixed: the case is at fault */
           char msg[MHF_ERROR_MESSAGE_MAX];
           snprintf(msg, sizeof msg, "%s", err.message);
