@@ -30,6 +30,15 @@ int cli_usage_error(const char *fmt, ...)
 #endif
     ;
 
+/* The arguments every case command shares, for the last branch of its
+ * option loop: -o/--output DIR (when out_ok), --records DIR and
+ * --records=DIR, the one CASE, and the error for any other option. Returns
+ * 0 when argv[*i] was taken (and *i moved past its value), or prints a
+ * usage error and returns 2. */
+int cli_common_arg(cli_common *c, const char *cmd, int out_ok, int argc, char **argv, int *i);
+/* After the loop: a case must have been named. 0, or prints and returns 2. */
+int cli_common_need_case(const cli_common *c, const char *cmd);
+
 /* Add the MHF_RECORDS folders after the --records ones. */
 void cli_add_env_dirs(cli_common *c);
 /* Read the case with the record search path; on failure prints and returns the exit code. */

@@ -57,10 +57,6 @@ int cmd_frf(int argc, char **argv) {
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
       fputs(frf_help, stdout);
       return 0;
-    } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
-      if (++i >= argc)
-        return cli_usage_error("frf: %s needs a folder", a);
-      c.out_dir = argv[i];
     } else if (strcmp(a, "--fmin") == 0) {
       if (parse_num(a, ++i < argc ? argv[i] : NULL, &flo))
         return 2;
@@ -89,21 +85,11 @@ int cmd_frf(int argc, char **argv) {
         return 2;
       if (amp_a == 0)
         return cli_usage_error("frf: --amplitude must not be zero");
-    }
-    else if (strcmp(a, "--records") == 0) {
-      if (++i >= argc)
-        return cli_usage_error("frf: --records needs a folder");
-      if (c.nrecord_dirs < CLI_MAX_DIRS)
-        c.record_dirs[c.nrecord_dirs++] = argv[i];
-    } else if (a[0] == '-' && a[1] != '\0')
-      return cli_usage_error("frf: unknown option '%s' (mhf frf --help)", a);
-    else if (!c.case_path)
-      c.case_path = a;
-    else
-      return cli_usage_error("frf: one case file at a time ('%s' is extra)", a);
+    } else if (cli_common_arg(&c, "frf", 1, argc, argv, &i))
+      return 2;
   }
-  if (!c.case_path)
-    return cli_usage_error("frf: which case? (mhf frf CASE)");
+  if (cli_common_need_case(&c, "frf"))
+    return 2;
   mhf_case *cs = NULL;
   int code = cli_read_case(&c, &cs);
   if (code) {

@@ -64,6 +64,33 @@ int cli_usage_error(const char *fmt, ...) {
   return 2;
 }
 
+int cli_common_arg(cli_common *c, const char *cmd, int out_ok, int argc, char **argv, int *i) {
+  const char *a = argv[*i];
+  if (out_ok && (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0)) {
+    if (++*i >= argc)
+      return cli_usage_error("%s: %s needs a folder", cmd, a);
+    c->out_dir = argv[*i];
+  } else if (strcmp(a, "--records") == 0 || strncmp(a, "--records=", 10) == 0) {
+    const char *v = a[9] == '=' ? a + 10 : (++*i < argc ? argv[*i] : NULL);
+    if (!v || !*v)
+      return cli_usage_error("%s: --records needs a folder", cmd);
+    if (c->nrecord_dirs < CLI_MAX_DIRS)
+      c->record_dirs[c->nrecord_dirs++] = v;
+  } else if (a[0] == '-' && a[1] != '\0')
+    return cli_usage_error("%s: unknown option '%s' (mhf %s --help)", cmd, a, cmd);
+  else if (!c->case_path)
+    c->case_path = a;
+  else
+    return cli_usage_error("%s: one case file at a time ('%s' is extra)", cmd, a);
+  return 0;
+}
+
+int cli_common_need_case(const cli_common *c, const char *cmd) {
+  if (!c->case_path)
+    return cli_usage_error("%s: which case? (mhf %s CASE; mhf %s --help)", cmd, cmd, cmd);
+  return 0;
+}
+
 void cli_add_env_dirs(cli_common *c) {
   const char *env = getenv("MHF_RECORDS");
   if (!env || !*env)

@@ -284,18 +284,6 @@ int cmd_run(int argc, char **argv) {
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
       fputs(run_help, stdout);
       return 0;
-    } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
-      if (++i >= argc)
-        return cli_usage_error("run: %s needs a folder", a);
-      c.out_dir = argv[i];
-    } else if (strcmp(a, "--records") == 0) {
-      if (++i >= argc)
-        return cli_usage_error("run: --records needs a folder");
-      if (c.nrecord_dirs < CLI_MAX_DIRS)
-        c.record_dirs[c.nrecord_dirs++] = argv[i];
-    } else if (strncmp(a, "--records=", 10) == 0) {
-      if (c.nrecord_dirs < CLI_MAX_DIRS)
-        c.record_dirs[c.nrecord_dirs++] = a + 10;
     } else if (strcmp(a, "--plot") == 0) {
       plot = 1;
     } else if (strcmp(a, "--outputs") == 0) {
@@ -326,15 +314,11 @@ int cmd_run(int argc, char **argv) {
         method = M_BOTH;
       else
         return cli_usage_error("run: unknown method '%s' (linear, nonlinear or both)", v);
-    } else if (a[0] == '-' && a[1] != '\0')
-      return cli_usage_error("run: unknown option '%s' (mhf run --help)", a);
-    else if (!c.case_path)
-      c.case_path = a;
-    else
-      return cli_usage_error("run: one case file at a time ('%s' is extra)", a);
+    } else if (cli_common_arg(&c, "run", 1, argc, argv, &i))
+      return 2;
   }
-  if (!c.case_path)
-    return cli_usage_error("run: which case? (mhf run CASE; mhf run --help)");
+  if (cli_common_need_case(&c, "run"))
+    return 2;
 
   mhf_case *cs = NULL;
   int code = cli_read_case(&c, &cs);

@@ -40,23 +40,11 @@ int cmd_show(int argc, char **argv) {
       return 0;
     } else if (strcmp(a, "--json") == 0)
       json = 1;
-    else if (strcmp(a, "--records") == 0) {
-      if (++i >= argc)
-        return cli_usage_error("show: --records needs a folder");
-      if (c.nrecord_dirs < CLI_MAX_DIRS)
-        c.record_dirs[c.nrecord_dirs++] = argv[i];
-    } else if (strncmp(a, "--records=", 10) == 0) {
-      if (c.nrecord_dirs < CLI_MAX_DIRS)
-        c.record_dirs[c.nrecord_dirs++] = a + 10;
-    } else if (a[0] == '-' && a[1] != '\0')
-      return cli_usage_error("show: unknown option '%s' (mhf show --help)", a);
-    else if (!c.case_path)
-      c.case_path = a;
-    else
-      return cli_usage_error("show: one case file at a time ('%s' is extra)", a);
+    else if (cli_common_arg(&c, "show", 0, argc, argv, &i))
+      return 2;
   }
-  if (!c.case_path)
-    return cli_usage_error("show: which case? (mhf show CASE)");
+  if (cli_common_need_case(&c, "show"))
+    return 2;
   mhf_case *cs = NULL;
   int code = cli_read_case(&c, &cs);
   if (code) {
