@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "frame6.h"
 #include "harness.h"
 #include "mhf/case.h"
 #include "mhf/freq_modal.h"
@@ -382,39 +383,9 @@ static void test_ill_conditioned(void) {
 
 /* ---- time responses ---- */
 
-static const double frame_K[6][6] = {
-    {3.223, -2.334, 0.3078, -0.0316, 0.0030, 0.0017},
-    {-2.334, 3.655, -1.777, 0.2628, -0.0254, 0.0027},
-    {0.3078, -1.777, 2.892, -1.605, 0.2226, -0.0209},
-    {-0.0316, 0.2628, -1.605, 2.454, -1.263, 0.1798},
-    {0.0030, -0.0254, 0.2226, -1.263, 2.045, -0.9818},
-    {0.0017, 0.0027, -0.0209, 0.1798, -0.9818, 0.8178}};
-
 /* MODEL.md 6.2 with 0.5 % classical damping (of the undamped modes) */
 static mhf_model *frame6(double g) {
-  mhf_model *m = mhf_model_create(6, 12, NULL);
-  for (size_t i = 0; i < 6; i++) {
-    m->M[i + i * 6] = 2.527;
-    for (size_t j = 0; j < 6; j++)
-      m->K[i + j * 6] = 1e3 * frame_K[i][j];
-  }
-  for (size_t s = 0; s < 6; s++)
-    for (size_t k = 0; k < 2; k++) {
-      mhf_damper *d = &m->dampers[2 * s + k];
-      snprintf(d->name, sizeof d->name, "s%zu%c", s + 1, k ? 'b' : 'a');
-      d->law = MHF_LAW_MHF;
-      d->mu = 0.2;
-      d->gain = g;
-      double c = s == 0 ? 0.734718 : 0.794406;
-      d->L[s] = c;
-      if (s > 0)
-        d->L[s - 1] = -c;
-    }
-  mhf_modes *md = mhf_modes_create(m->K, m->M, 6, NULL);
-  double z[6] = {0.005, 0.005, 0.005, 0.005, 0.005, 0.005};
-  mhf_modes_damping(md, m->M, z, m->C, NULL);
-  mhf_modes_destroy(md);
-  return m;
+  return test_frame6(g, 0.005);
 }
 
 static double *motion(size_t npts, double dt) {
