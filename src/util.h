@@ -14,6 +14,15 @@
  * *used receives the characters consumed. 0 on success, -1 if no number. */
 int mhf__parse_double(const char *s, double *out, size_t *used);
 
+/* The shortest decimal that reads back (strtod) as x, in the style of
+ * "%.17g" (fixed or exponent notation as %g chooses at precision 17):
+ * writes at most MHF__DTOA_SIZE bytes with the NUL, returns the length.
+ * About 10x faster than printf (src/dtoa.c says how). */
+#define MHF__DTOA_SIZE 32
+size_t mhf__dtoa(double x, char *out);
+/* mhf__dtoa to a stream. */
+void mhf__put_double(FILE *fp, double x);
+
 /* The candidate closest to `word` by edit distance when close enough to be
  * a likely typo (distance <= max(1, len/3)), else NULL. */
 const char *mhf__closest(const char *word, const char *const *cands, size_t n);

@@ -1,0 +1,188 @@
+/* dtoa.c - the shortest decimal that reads back as the same double, fast.
+ *
+ * The CSV outputs hold hundreds of thousands of numbers; glibc's "%.17g"
+ * prints each exactly with multi-precision arithmetic (about 250 ns a
+ * number, most of a linear run's time). This prints the same style
+ * (%.17g's choice of fixed or exponent notation) with the fewest digits
+ * that round-trip, in fixed-width integer arithmetic:
+ *
+ * 1. x = m 2^e2 exactly. With 10^p = P 2^E from a 128-bit table (floor of
+ *    the exact value, tools/gen_pow10.py), V = x 10^p is formed as a
+ *    120-bit fixed-point number T 2^-sh, p chosen so that V lies in
+ *    [1e16, 1e17). The relative error of T is below 2^-110.
+ * 2. D = V rounded: a 17-digit integer. |D - V| <= 1/2 + 2^-50 while half
+ *    an ulp of x is at least 0.555 in these units (1e16 / 2^54), so D
+ *    always reads back as x.
+ * 3. Fewer digits n: the two n-digit neighbours of D are tried against
+ *    x's rounding interval (half an ulp each side, a quarter below a power
+ *    of two), in the same fixed point, with a margin of 2^-40 units for the
+ *    errors of steps 1-2. A candidate inside by more than the margin reads
+ *    back as x (nearest rounding); one that is not stays rejected, which at
+ *    worst keeps a digit too many, never a wrong digit. The smallest n is
+ *    found by bisection (the property is monotone in n).
+ *
+ * Verified in tests/unit/test_dtoa.c: round trip for millions of random
+ * bit patterns, subnormals, powers of two and ten, and length against a
+ * %.{1..17}g search. */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "pow10_table.h"
+#include "util.h"
+
+__extension__ typedef unsigned __int128 u128;
+
+static const uint64_t TEN[18] = {1u,
+                                 10u,
+                                 100u,
+                                 1000u,
+                                 10000u,
+                                 100000u,
+                                 1000000u,
+                                 10000000u,
+                                 100000000u,
+                                 1000000000u,
+                                 10000000000u,
+                                 100000000000u,
+                                 1000000000000u,
+                                 10000000000000u,
+                                 100000000000000u,
+                                 1000000000000000u,
+                                 10000000000000000u,
+                                 100000000000000000u};
+
+/* two digits at a time */
+static const char DIG2[201] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+                              "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+                              "8081828384858687888990919293949596979899";
+
+size_t mhf__dtoa(double x, char *out) {
+  if (!isfinite(x))
+    return (size_t)snprintf(out, MHF__DTOA_SIZE, "%.17g", x);
+  uint64_t bits;
+  memcpy(&bits, &x, sizeof bits);
+  char *s = out;
+  if (bits >> 63)
+    *s++ = '-';
+  uint64_t frac = bits & ((UINT64_C(1) << 52) - 1);
+  int bexp = (int)((bits >> 52) & 0x7ff);
+  if (bexp == 0 && frac == 0) {
+    *s++ = '0';
+    *s = '\0';
+    return (size_t)(s - out);
+  }
+  uint64_t m = bexp ? frac | UINT64_C(1) << 52 : frac;
+  int e2 = bexp ? bexp - 1075 : -1074;
+  int lower_half = bexp > 1 && frac == 0; /* the double below is nearer */
+  int sh0 = __builtin_clzll(m);
+  uint64_t mm = m << sh0; /* x = mm 2^e, mm in [2^63, 2^64) */
+  int e = e2 - sh0;
+  /* the decimal exponent X of x is X0 or X0 + 1 */
+  int l2 = e + 63; /* floor(l2 log10(2)), exact for |l2| < 1650 */
+  int X = l2 >= 0 ? (l2 * 78913) >> 18 : -((-l2 * 78913 + (1 << 18) - 1) >> 18);
+  u128 T = 0, P = 0;
+  int sh = 0, exact = 0;
+  for (int pass = 0; pass < 2; pass++) {
+    int p = 16 - X;
+    P = (u128)mhf__pow10[p - MHF__POW10_MIN].hi << 64 | mhf__pow10[p - MHF__POW10_MIN].lo;
+    u128 a = (u128)mm * mhf__pow10[p - MHF__POW10_MIN].hi;
+    u128 b = (u128)mm * mhf__pow10[p - MHF__POW10_MIN].lo;
+    u128 t = a + (b >> 64);
+    T = t >> 8; /* x 10^p = T 2^-sh */
+    sh = -(72 + e + mhf__pow10[p - MHF__POW10_MIN].e);
+    /* T is exact when 10^p is (0 <= p <= 55: 5^p fits in 128 bits) and no
+     * bit was dropped; only then can V be a tie (for p < 0, V = k + 1/2
+     * would need more than 53 bits) */
+    exact = p >= 0 && p <= 55 && (uint64_t)b == 0 && (t & 0xff) == 0;
+    if ((T >> sh) < TEN[17])
+      break;
+    X++;
+  }
+  /* D = V rounded to nearest, ties to even as printf */
+  u128 one = (u128)1 << sh, F = T & (one - 1), half = one >> 1;
+  uint64_t D = (uint64_t)(T >> sh);
+  D += F > half || (F == half && (!exact || (D & 1)));
+  /* the candidates: integers c (units 10^(X - 16)) with
+   * T - lo + margin < c 2^sh < T + hi - margin, that is a < c <= b */
+  u128 hi = P >> (73 - sh0), lo = lower_half ? hi >> 1 : hi;
+  u128 margin = (u128)1 << (sh - 40);
+  uint64_t a = (uint64_t)((T - lo + margin) >> sh);
+  uint64_t b = (uint64_t)((T + hi - margin - 1) >> sh);
+  if (!(a < D && D <= b)) /* cannot happen (step 2); printf as the safe way */
+    return (size_t)(s - out) + (size_t)snprintf(s, MHF__DTOA_SIZE - 1, "%.17g", fabs(x));
+  /* drop digits while a multiple of the next power of ten is a candidate;
+   * d follows D, rounded at the end (nearest, ties up: D is itself
+   * rounded, so a tie here is not one of x) */
+  uint64_t d = D;
+  int j = 0, last = 0;
+  while (a / 10 < b / 10) {
+    a /= 10;
+    b /= 10;
+    last = (int)(d % 10);
+    d /= 10;
+    j++;
+  }
+  uint64_t c = d + (j > 0 && last >= 5);
+  if (c > b)
+    c = b;
+  if (c <= a)
+    c = a + 1;
+  /* the digits of c, last first (no trailing zero: a multiple of 10 in
+   * (a, b] would have let the loop go on) */
+  char dig[24];
+  int nd = 0;
+  while (c >= 100) {
+    uint64_t q = c / 100;
+    int r = (int)(c - q * 100);
+    dig[nd++] = DIG2[2 * r + 1];
+    dig[nd++] = DIG2[2 * r];
+    c = q;
+  }
+  if (c >= 10) {
+    dig[nd++] = DIG2[2 * c + 1];
+    dig[nd++] = DIG2[2 * c];
+  } else {
+    dig[nd++] = (char)('0' + c);
+  }
+  X += j;
+  int lead = X - 16 + nd - 1; /* decimal exponent of the first digit */
+  int z = 0;
+  while (z < nd - 1 && dig[z] == '0')
+    z++;
+  int ns = nd - z; /* significant digits, dig[nd-1] down to dig[z] */
+  if (lead < -4 || lead >= 17) {
+    *s++ = dig[nd - 1];
+    if (ns > 1) {
+      *s++ = '.';
+      for (int k = nd - 2; k >= z; k--)
+        *s++ = dig[k];
+    }
+    s += snprintf(s, 8, "e%c%02d", lead < 0 ? '-' : '+', lead < 0 ? -lead : lead);
+    return (size_t)(s - out);
+  }
+  if (lead < 0) {
+    *s++ = '0';
+    *s++ = '.';
+    for (int k = 0; k < -lead - 1; k++)
+      *s++ = '0';
+    for (int k = nd - 1; k >= z; k--)
+      *s++ = dig[k];
+  } else {
+    for (int k = 0; k <= lead; k++)
+      *s++ = k < ns ? dig[nd - 1 - k] : '0';
+    if (ns > lead + 1) {
+      *s++ = '.';
+      for (int k = lead + 1; k < ns; k++)
+        *s++ = dig[nd - 1 - k];
+    }
+  }
+  *s = '\0';
+  return (size_t)(s - out);
+}
+
+void mhf__put_double(FILE *fp, double x) {
+  char b[MHF__DTOA_SIZE];
+  fwrite(b, 1, mhf__dtoa(x, b), fp);
+}
