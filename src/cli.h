@@ -50,9 +50,6 @@ void cli_default_out(const char *case_path, char *buf, size_t len);
 /* 1 if writing to `path` would overwrite one of the inputs of the case. */
 int cli_is_input(const mhf_case *cs, const char *path);
 
-/* History CSV: t, y1..yn, a1..an, then d_<name>, f_<name> per damper. */
-int cli_write_history_csv(FILE *fp, const mhf_history *h, const mhf_case *cs);
-
 /* numbers that round-trip, JSON-safe (NaN/Inf -> null) */
 void cli_json_num(FILE *fp, double v);
 void cli_json_str(FILE *fp, const char *s);

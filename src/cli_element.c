@@ -577,7 +577,13 @@ static int parse_law(const char *s, mhf_law *law) {
 }
 
 static void write_row(FILE *fp, double t, const mhf_element_state *s) {
-  fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g\n", t, s->delta, s->P, s->N, s->f);
+  const double v[5] = {t, s->delta, s->P, s->N, s->f};
+  for (int k = 0; k < 5; k++) {
+    if (k)
+      fputc(',', fp);
+    mhf__put_double(fp, v[k]);
+  }
+  fputc('\n', fp);
 }
 
 #define ELEMENT_MAX_STEPS 20000000.0
@@ -678,7 +684,13 @@ int cmd_element(int argc, char **argv) {
         double complex k;
         if (mhf_describe(&d, freqs[i], amps[j], &k, &err))
           return cli_fail(&err);
-        printf("%.17g,%.17g,%.17g,%.17g\n", freqs[i], amps[j], creal(k), cimag(k));
+        const double v[4] = {freqs[i], amps[j], creal(k), cimag(k)};
+        for (int q = 0; q < 4; q++) {
+          if (q)
+            putchar(',');
+          mhf__put_double(stdout, v[q]);
+        }
+        putchar('\n');
       }
     return ferror(stdout) ? cli_usage_error("element: cannot write to stdout") : 0;
   }

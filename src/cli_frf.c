@@ -40,6 +40,12 @@ static const char *frf_help =
     "                    unit A do not depend on A; coulomb ones do.\n"
     "  --plot            also draw frf.png / frf.svg\n";
 
+/* ",x" with the shortest round-trip digits */
+static void put_num(FILE *fp, double x) {
+  fputc(',', fp);
+  mhf__put_double(fp, x);
+}
+
 static int parse_num(const char *opt, const char *s, double *v) {
   size_t used = 0;
   if (!s || mhf__parse_double(s, v, &used) != 0 || s[used] != '\0' || !isfinite(*v))
@@ -271,10 +277,10 @@ int cmd_frf(int argc, char **argv) {
         code = cli_fail(&err);
         goto done;
       }
-    fprintf(f.fp, "%.17g", fr);
+    mhf__put_double(f.fp, fr);
     for (size_t i = 0; i < n; i++) {
       if (L)
-        fprintf(f.fp, ",%.17g,%.17g", cabs(Y[i]), carg(Y[i]));
+        put_num(f.fp, cabs(Y[i])), put_num(f.fp, carg(Y[i]));
       else
         fputs(",,", f.fp);
     }
@@ -283,7 +289,7 @@ int cmd_frf(int argc, char **argv) {
       for (size_t i = 0; i < n; i++)
         d += m->dampers[j].L[i] * Y[i];
       if (L)
-        fprintf(f.fp, ",%.17g", cabs(d));
+        put_num(f.fp, cabs(d));
       else
         fputc(',', f.fp);
     }
@@ -306,7 +312,7 @@ int cmd_frf(int argc, char **argv) {
       }
       for (size_t i = 0; i < n; i++) {
         if (have)
-          fprintf(f.fp, ",%.17g", nlamp[i] / fabs(amp_a));
+          put_num(f.fp, nlamp[i] / fabs(amp_a));
         else
           fputc(',', f.fp);
       }
@@ -323,7 +329,7 @@ int cmd_frf(int argc, char **argv) {
             mhf_sdof_exact_steady(alpha, omega, 2 * M_PI * fr, 1.0, &Yex, &ph, &valid, NULL) ==
                 MHF_OK &&
             valid)
-          fprintf(f.fp, ",%.17g", Yex);
+          put_num(f.fp, Yex);
         else
           fputc(',', f.fp);
       }

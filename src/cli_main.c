@@ -163,7 +163,7 @@ void cli_json_num(FILE *fp, double v) {
   if (!isfinite(v))
     fputs("null", fp);
   else
-    fprintf(fp, "%.17g", v);
+    mhf__put_double(fp, v);
 }
 
 void cli_json_str(FILE *fp, const char *s) {
@@ -204,29 +204,6 @@ void cli_json_mat(FILE *fp, const double *A, size_t n) {
     fputc(']', fp);
   }
   fputc(']', fp);
-}
-
-int cli_write_history_csv(FILE *fp, const mhf_history *h, const mhf_case *cs) {
-  size_t n = h->n, nd = h->nd;
-  fputs("t", fp);
-  for (size_t i = 0; i < n; i++)
-    fprintf(fp, ",y%zu", i + 1);
-  for (size_t i = 0; i < n; i++)
-    fprintf(fp, ",a%zu", i + 1);
-  for (size_t j = 0; j < nd; j++)
-    fprintf(fp, ",d_%s,f_%s", cs->model->dampers[j].name, cs->model->dampers[j].name);
-  fputc('\n', fp);
-  for (size_t k = 0; k < h->nt; k++) {
-    fprintf(fp, "%.17g", (double)k * h->dt);
-    for (size_t i = 0; i < n; i++)
-      fprintf(fp, ",%.17g", h->y[k * n + i]);
-    for (size_t i = 0; i < n; i++)
-      fprintf(fp, ",%.17g", h->a[k * n + i]);
-    for (size_t j = 0; j < nd; j++)
-      fprintf(fp, ",%.17g,%.17g", h->d[k * nd + j], h->f[k * nd + j]);
-    fputc('\n', fp);
-  }
-  return ferror(fp) ? -1 : 0;
 }
 
 /* SIGINT, SIGTERM, SIGHUP: remove the temporary output files (outputs are

@@ -114,7 +114,7 @@ static void json_peaks(FILE *fp, const peaks *p, const colsel *s) {
 }
 
 /* the history CSV of cli_write_history_csv, the selected columns only */
-static void write_csv(FILE *fp, const mhf_history *h, const mhf_case *cs, const colsel *s) {
+static int write_csv(FILE *fp, const mhf_history *h, const mhf_case *cs, const colsel *s) {
   size_t n = h->n, nd = h->nd;
   fputs("t", fp);
   for (size_t c = 0; c < s->ny; c++)
@@ -125,16 +125,34 @@ static void write_csv(FILE *fp, const mhf_history *h, const mhf_case *cs, const 
     fprintf(fp, ",d_%s,f_%s", cs->model->dampers[s->dmp[c]].name,
             cs->model->dampers[s->dmp[c]].name);
   fputc('\n', fp);
+  /* a row at a time into a buffer: mhf__dtoa is ~10x faster than printf,
+   * which otherwise takes most of a linear run's time */
+  size_t ncol = 1 + 2 * s->ny + 2 * s->nds;
+  char *row = malloc(ncol * (MHF__DTOA_SIZE + 1) + 1);
+  if (!row)
+    return -1;
   for (size_t k = 0; k < h->nt; k++) {
-    fprintf(fp, "%.17g", (double)k * h->dt);
-    for (size_t c = 0; c < s->ny; c++)
-      fprintf(fp, ",%.17g", h->y[k * n + s->dof[c]]);
-    for (size_t c = 0; c < s->ny; c++)
-      fprintf(fp, ",%.17g", h->a[k * n + s->dof[c]]);
-    for (size_t c = 0; c < s->nds; c++)
-      fprintf(fp, ",%.17g,%.17g", h->d[k * nd + s->dmp[c]], h->f[k * nd + s->dmp[c]]);
-    fputc('\n', fp);
+    char *p = row;
+    p += mhf__dtoa((double)k * h->dt, p);
+    for (size_t c = 0; c < s->ny; c++) {
+      *p++ = ',';
+      p += mhf__dtoa(h->y[k * n + s->dof[c]], p);
+    }
+    for (size_t c = 0; c < s->ny; c++) {
+      *p++ = ',';
+      p += mhf__dtoa(h->a[k * n + s->dof[c]], p);
+    }
+    for (size_t c = 0; c < s->nds; c++) {
+      *p++ = ',';
+      p += mhf__dtoa(h->d[k * nd + s->dmp[c]], p);
+      *p++ = ',';
+      p += mhf__dtoa(h->f[k * nd + s->dmp[c]], p);
+    }
+    *p++ = '\n';
+    fwrite(row, 1, (size_t)(p - row), fp);
   }
+  free(row);
+  return 0;
 }
 
 /* normalised RMS difference and correlation of two series with stride */
@@ -505,10 +523,11 @@ int cmd_run(int argc, char **argv) {
       goto done;
     }
   }
-  if (hl)
-    write_csv(files[1].fp, hl, cs, &sel);
-  if (hn)
-    write_csv(files[2].fp, hn, cs, &sel);
+  if ((hl && write_csv(files[1].fp, hl, cs, &sel)) || (hn && write_csv(files[2].fp, hn, cs, &sel))) {
+    mhf_error_set(&err, MHF_ENOMEM, NULL, 0, 0, "out of memory writing the history CSV");
+    code = cli_fail(&err);
+    goto done;
+  }
   FILE *js = files[0].fp;
   fputs("{\n  \"case\": ", js);
   cli_json_str(js, cs->name);
