@@ -1,7 +1,9 @@
 /* fft.h - the thin internal layer over FFTW3 (only fft.c includes fftw3.h).
- * A plan for one real length N (even): forward r2c to N/2+1 bins and the
- * unnormalised inverse c2r. Plans are made once per size (FFTW_ESTIMATE:
- * deterministic and quick to plan) and executed many times. */
+ * A plan for one real length N (even): forward real-to-complex to N/2+1
+ * bins and the unnormalised inverse, as FFTW's r2c and c2r (done with
+ * complex transforms, which plan faster: fft.c). Plans are made once per
+ * size (FFTW_ESTIMATE: deterministic and quick to plan) and executed many
+ * times. */
 #ifndef MHF_FFT_H
 #define MHF_FFT_H
 
@@ -12,13 +14,14 @@ typedef struct mhf__fft {
   size_t n;
   double *x;         /* n real samples (fftw_malloc) */
   double complex *X; /* n/2 + 1 bins (fftw_malloc) */
+  double complex *z; /* n: the complex transform's work array */
   void *fwd, *inv;
 } mhf__fft;
 
 int mhf__fft_init(mhf__fft *f, size_t n);
 void mhf__fft_free(mhf__fft *f);
 void mhf__fft_forward(mhf__fft *f); /* x -> X */
-void mhf__fft_inverse(mhf__fft *f); /* X -> x, times n (unnormalised); X is destroyed */
+void mhf__fft_inverse(mhf__fft *f); /* X -> x, times n (unnormalised); X is kept */
 
 /* Smallest m >= n of the form 2^a 3^b 5^c 7^d, even. */
 size_t mhf__fft_good_size(size_t n);
