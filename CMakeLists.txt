@@ -14,12 +14,9 @@ option(MHF_BUILD_TESTS "Build the tests" ON)
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
-pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
-pkg_check_modules(LAPACK REQUIRED IMPORTED_TARGET lapack)
-# zgemm/zsyrk/ztrsm of the modal frequency solver are BLAS, which the lapack
-# module does not always bring along (Debian's OpenBLAS liblapack does not
-# export them)
-pkg_check_modules(BLAS REQUIRED IMPORTED_TARGET blas)
+# LAPACK (Fortran interface) and CBLAS from the one OpenBLAS library: see
+# src/la.c for why not LAPACKE
+pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
 # the CLI draws its pictures with PLplot (cairo driver: plplot-driver-cairo)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
@@ -44,8 +41,7 @@ target_include_directories(mhf PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(mhf PRIVATE ${MHF_WARNINGS})
-target_link_libraries(mhf PRIVATE PkgConfig::FFTW3 PkgConfig::LAPACKE PkgConfig::LAPACK
-  PkgConfig::BLAS PkgConfig::FYAML m)
+target_link_libraries(mhf PRIVATE PkgConfig::FFTW3 PkgConfig::OPENBLAS PkgConfig::FYAML m)
 set_target_properties(mhf PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
   POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(mhf PRIVATE MHF_VERSION="${PROJECT_VERSION}")

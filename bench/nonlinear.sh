@@ -56,7 +56,7 @@ log=$(mktemp "${TMPDIR:-/tmp}/mhf-nonlinear.XXXXXX")
 dump="$log.frame6.csv"
 trap 'rm -f "$log" "$dump"' EXIT
 make -C "$bld" -j"$(nproc)" mhf >/dev/null 2>"$log" || { cat "$log" >&2; exit 1; }
-libs=$(pkg-config --libs fftw3 lapacke lapack blas libfyaml)
+libs=$(pkg-config --libs fftw3 openblas libfyaml)
 cc -O2 -std=c11 -D_XOPEN_SOURCE=700 -Wall -Wextra -I"$root/include" \
   "$root/bench/bench_nonlinear.c" "$bld/libmhf.a" $libs -lm -o "$bld/bench_nonlinear" ||
   { echo "bench/nonlinear.sh: building bench_nonlinear failed" >&2; exit 1; }

@@ -1,32 +1,104 @@
-/* la.c - LAPACKE/CBLAS wrappers (see la.h). */
+/* la.c - LAPACK/CBLAS wrappers (see la.h).
+ *
+ * LAPACK is called through its Fortran interface in OpenBLAS (which holds
+ * LAPACK and CBLAS in one library), not LAPACKE: LAPACKE's shared library
+ * pulls in a second copy of LAPACK and libtmglib, and loading and binding
+ * them was a quarter of a short run's process time. What LAPACKE did for
+ * us is done here: workspace queries, and the NaN checks of its high-level
+ * functions (a NaN argument returns a negative code, as LAPACKE's -i).
+ * Character arguments pass gfortran's hidden lengths. */
 #include "la.h"
 
-#include <lapacke.h>
+#include <cblas.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-_Static_assert(sizeof(lapack_int) == sizeof(int), "la.h stores pivots as int");
+typedef int f_int; /* LAPACK's INTEGER: OpenBLAS without 64-bit integers */
+typedef size_t f_len;
+
+void dpotrf_(const char *uplo, const f_int *n, double *a, const f_int *lda, f_int *info, f_len);
+void dsygvd_(const f_int *itype, const char *jobz, const char *uplo, const f_int *n, double *a,
+             const f_int *lda, double *b, const f_int *ldb, double *w, double *work,
+             const f_int *lwork, f_int *iwork, const f_int *liwork, f_int *info, f_len, f_len);
+void dposv_(const char *uplo, const f_int *n, const f_int *nrhs, double *a, const f_int *lda,
+            double *b, const f_int *ldb, f_int *info, f_len);
+void dsygst_(const f_int *itype, const char *uplo, const f_int *n, double *a, const f_int *lda,
+             const double *b, const f_int *ldb, f_int *info, f_len);
+void zsytrf_(const char *uplo, const f_int *n, double complex *a, const f_int *lda, f_int *ipiv,
+             double complex *work, const f_int *lwork, f_int *info, f_len);
+void zsycon_(const char *uplo, const f_int *n, const double complex *a, const f_int *lda,
+             const f_int *ipiv, const double *anorm, double *rcond, double complex *work,
+             f_int *info, f_len);
+void zsytrs_(const char *uplo, const f_int *n, const f_int *nrhs, const double complex *a,
+             const f_int *lda, const f_int *ipiv, double complex *b, const f_int *ldb, f_int *info,
+             f_len);
+void zsysv_(const char *uplo, const f_int *n, const f_int *nrhs, double complex *a,
+            const f_int *lda, f_int *ipiv, double complex *b, const f_int *ldb,
+            double complex *work, const f_int *lwork, f_int *info, f_len);
+void zgesv_(const f_int *n, const f_int *nrhs, double complex *a, const f_int *lda, f_int *ipiv,
+            double complex *b, const f_int *ldb, f_int *info);
+void zgeev_(const char *jobvl, const char *jobvr, const f_int *n, double complex *a,
+            const f_int *lda, double complex *w, double complex *vl, const f_int *ldvl,
+            double complex *vr, const f_int *ldvr, double complex *work, const f_int *lwork,
+            double *rwork, f_int *info, f_len, f_len);
+
+/* 1 if any of the len doubles is NaN */
+static int has_nan(const double *a, size_t len) {
+  for (size_t k = 0; k < len; k++)
+    if (isnan(a[k]))
+      return 1;
+  return 0;
+}
+
+static f_int dpotrf_upper(double *A, size_t n) {
+  f_int ln = (f_int)n, info = 0;
+  if (has_nan(A, n * n))
+    return -4;
+  dpotrf_("U", &ln, A, &ln, &info, 1);
+  return info;
+}
+
+static f_int dposv_upper(double *A, size_t n, double *B, size_t nrhs) {
+  f_int ln = (f_int)n, lr = (f_int)nrhs, info = 0;
+  if (has_nan(A, n * n))
+    return -5;
+  if (has_nan(B, n * nrhs))
+    return -7;
+  dposv_("U", &ln, &lr, A, &ln, B, &ln, &info, 1);
+  return info;
+}
 
 int mhf__is_positive_definite(const double *A, size_t n) {
   double *T = malloc(n * n * sizeof(double));
   if (!T)
     return -1;
   memcpy(T, A, n * n * sizeof(double));
-  lapack_int info = LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'U', (lapack_int)n, T, (lapack_int)n);
+  f_int info = dpotrf_upper(T, n);
   free(T);
   return info == 0;
 }
 
 int mhf__eig_sym(const double *K, const double *M, size_t n, double *w2, double *Phi) {
-  double *B = malloc(n * n * sizeof(double));
-  if (!B)
+  if (has_nan(K, n * n) || has_nan(M, n * n))
     return -1;
+  f_int ln = (f_int)n, one = 1, info = 0, lwq = -1, liwq = -1, iwq = 0;
+  double wq = 0;
+  dsygvd_(&one, "V", "U", &ln, Phi, &ln, NULL, &ln, w2, &wq, &lwq, &iwq, &liwq, &info, 1, 1);
+  f_int lw = info == 0 ? (f_int)wq : 1 + 6 * ln + 2 * ln * ln;
+  f_int liw = info == 0 ? iwq : 3 + 5 * ln;
+  double *B = malloc(n * n * sizeof(double) + (size_t)lw * sizeof(double));
+  f_int *iw = malloc((size_t)liw * sizeof(f_int));
+  if (!B || !iw) {
+    free(B);
+    free(iw);
+    return -1;
+  }
   memcpy(B, M, n * n * sizeof(double));
   memcpy(Phi, K, n * n * sizeof(double));
-  lapack_int info = LAPACKE_dsygvd(LAPACK_COL_MAJOR, 1, 'V', 'U', (lapack_int)n, Phi,
-                                   (lapack_int)n, B, (lapack_int)n, w2);
+  dsygvd_(&one, "V", "U", &ln, Phi, &ln, B, &ln, w2, B + n * n, &lw, iw, &liw, &info, 1, 1);
   free(B);
+  free(iw);
   if (info != 0)
     return info < 0 ? -1 : (int)info;
   for (size_t j = 0; j < n; j++) {
@@ -47,8 +119,7 @@ int mhf__solve_spd(const double *A, size_t n, double *B, size_t nrhs) {
   if (!T)
     return -1;
   memcpy(T, A, n * n * sizeof(double));
-  lapack_int info = LAPACKE_dposv(LAPACK_COL_MAJOR, 'U', (lapack_int)n, (lapack_int)nrhs, T,
-                                  (lapack_int)n, B, (lapack_int)n);
+  f_int info = dposv_upper(T, n, B, nrhs);
   free(T);
   return (int)info;
 }
@@ -64,11 +135,9 @@ int mhf__zsym_init(mhf__zsym *w, size_t n) {
     return -1;
   }
   /* workspace query */
-  lapack_complex_double q;
-  lapack_int ln = (lapack_int)n;
-  lapack_int info =
-      LAPACKE_zsytrf_work(LAPACK_COL_MAJOR, 'U', ln, (lapack_complex_double *)w->A, ln,
-                          (lapack_int *)w->ipiv, &q, -1);
+  double complex q = 0;
+  f_int ln = (f_int)n, lwq = -1, info = 0;
+  zsytrf_("U", &ln, w->A, &ln, w->ipiv, &q, &lwq, &info, 1);
   size_t lw = info == 0 ? (size_t)creal(q) : 64 * n;
   if (lw < 2 * n)
     lw = 2 * n; /* zsycon needs 2n */
@@ -90,7 +159,7 @@ void mhf__zsym_free(mhf__zsym *w) {
 }
 
 int mhf__zsym_factor(mhf__zsym *w, double *rcond) {
-  lapack_int ln = (lapack_int)w->n;
+  f_int ln = (f_int)w->n, lw = (f_int)w->lwork, info = 0;
   double anorm = 0.0;
   if (rcond) {
     /* 1-norm of the symmetric matrix from its upper triangle */
@@ -102,26 +171,21 @@ int mhf__zsym_factor(mhf__zsym *w, double *rcond) {
         anorm = s;
     }
   }
-  lapack_int info = LAPACKE_zsytrf_work(LAPACK_COL_MAJOR, 'U', ln, (lapack_complex_double *)w->A,
-                                        ln, (lapack_int *)w->ipiv,
-                                        (lapack_complex_double *)w->work, (lapack_int)w->lwork);
+  zsytrf_("U", &ln, w->A, &ln, w->ipiv, w->work, &lw, &info, 1);
   if (info != 0)
     return (int)info;
   if (rcond) {
     double rc = 0;
-    info = LAPACKE_zsycon_work(LAPACK_COL_MAJOR, 'U', ln, (const lapack_complex_double *)w->A, ln,
-                               (const lapack_int *)w->ipiv, anorm, &rc,
-                               (lapack_complex_double *)w->work);
+    zsycon_("U", &ln, w->A, &ln, w->ipiv, &anorm, &rc, w->work, &info, 1);
     *rcond = info == 0 ? rc : 0.0;
   }
   return 0;
 }
 
 int mhf__zsym_solve(mhf__zsym *w, double complex *B, size_t nrhs) {
-  lapack_int ln = (lapack_int)w->n;
-  return (int)LAPACKE_zsytrs_work(LAPACK_COL_MAJOR, 'U', ln, (lapack_int)nrhs,
-                                  (const lapack_complex_double *)w->A, ln,
-                                  (const lapack_int *)w->ipiv, (lapack_complex_double *)B, ln);
+  f_int ln = (f_int)w->n, lr = (f_int)nrhs, info = 0;
+  zsytrs_("U", &ln, &lr, w->A, &ln, w->ipiv, B, &ln, &info, 1);
+  return (int)info;
 }
 
 void mhf__dgemv(size_t m, size_t n, const double *A, const double *x, double *y) {
@@ -141,28 +205,35 @@ void mhf__dgemv(size_t m, size_t n, const double *A, const double *x, double *y)
 
 int mhf__solve_spd_work(const double *A, size_t n, double *B, size_t nrhs, double *work) {
   memcpy(work, A, n * n * sizeof(double));
-  lapack_int info = LAPACKE_dposv(LAPACK_COL_MAJOR, 'U', (lapack_int)n, (lapack_int)nrhs, work,
-                                  (lapack_int)n, B, (lapack_int)n);
-  return (int)info;
+  return (int)dposv_upper(work, n, B, nrhs);
 }
 
 /* ---- added for the modal frequency solver (src/freq_modal.c) and bench/ ---- */
 
-/* BLAS-3 through CBLAS: zgemm/zsyrk/ztrsm are BLAS, not LAPACK, so they
- * come from the `blas` pkg-config module linked in CMakeLists.txt. */
-#include <cblas.h>
-
 int mhf__zgeev(size_t n, double complex *A, double complex *w, double complex *V) {
-  lapack_int ln = (lapack_int)n;
-  lapack_int info = LAPACKE_zgeev(LAPACK_COL_MAJOR, 'N', 'V', ln, (lapack_complex_double *)A, ln,
-                                  (lapack_complex_double *)w, NULL, 1,
-                                  (lapack_complex_double *)V, ln);
+  if (has_nan((const double *)A, 2 * n * n))
+    return -1;
+  f_int ln = (f_int)n, one = 1, lwq = -1, info = 0;
+  double complex q = 0, vl = 0;
+  double rq[2] = {0, 0};
+  zgeev_("N", "V", &ln, A, &ln, w, &vl, &one, V, &ln, &q, &lwq, rq, &info, 1, 1);
+  f_int lw = info == 0 && creal(q) >= 2 * n ? (f_int)creal(q) : (f_int)(2 * n > 1 ? 2 * n : 1);
+  double complex *work = malloc((size_t)lw * sizeof(double complex));
+  double *rwork = malloc((2 * n > 1 ? 2 * n : 1) * sizeof(double));
+  if (!work || !rwork) {
+    free(work);
+    free(rwork);
+    return -1;
+  }
+  zgeev_("N", "V", &ln, A, &ln, w, &vl, &one, V, &ln, work, &lw, rwork, &info, 1, 1);
+  free(work);
+  free(rwork);
   return info < 0 ? -1 : (int)info;
 }
 
 int mhf__chol_upper(const double *M, size_t n, double *U) {
   memcpy(U, M, n * n * sizeof(double));
-  lapack_int info = LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'U', (lapack_int)n, U, (lapack_int)n);
+  f_int info = dpotrf_upper(U, n);
   if (info != 0)
     return info < 0 ? -1 : (int)info;
   for (size_t j = 0; j < n; j++)
@@ -172,8 +243,10 @@ int mhf__chol_upper(const double *M, size_t n, double *U) {
 }
 
 int mhf__sygst_upper(double *A, const double *U, size_t n) {
-  lapack_int info = LAPACKE_dsygst(LAPACK_COL_MAJOR, 1, 'U', (lapack_int)n, A, (lapack_int)n, U,
-                                   (lapack_int)n);
+  if (has_nan(A, n * n) || has_nan(U, n * n))
+    return -1;
+  f_int ln = (f_int)n, one = 1, info = 0;
+  dsygst_(&one, "U", &ln, A, &ln, U, &ln, &info, 1);
   if (info != 0)
     return info < 0 ? -1 : (int)info;
   for (size_t j = 0; j < n; j++)
@@ -209,14 +282,24 @@ void mhf__zsyrk_t(size_t n, size_t k, const double complex *A, size_t lda, doubl
 }
 
 int mhf__zsysv(size_t n, double complex *A, double complex *B, size_t nrhs, int *ipiv) {
-  lapack_int ln = (lapack_int)n;
-  return (int)LAPACKE_zsysv(LAPACK_COL_MAJOR, 'U', ln, (lapack_int)nrhs,
-                            (lapack_complex_double *)A, ln, (lapack_int *)ipiv,
-                            (lapack_complex_double *)B, ln);
+  if (has_nan((const double *)A, 2 * n * n) || has_nan((const double *)B, 2 * n * nrhs))
+    return -5;
+  f_int ln = (f_int)n, lr = (f_int)nrhs, lwq = -1, info = 0;
+  double complex q = 0;
+  zsysv_("U", &ln, &lr, A, &ln, ipiv, B, &ln, &q, &lwq, &info, 1);
+  f_int lw = info == 0 && creal(q) >= 1 ? (f_int)creal(q) : (f_int)(64 * n);
+  double complex *work = malloc((size_t)lw * sizeof(double complex));
+  if (!work)
+    return -1;
+  zsysv_("U", &ln, &lr, A, &ln, ipiv, B, &ln, work, &lw, &info, 1);
+  free(work);
+  return (int)info;
 }
 
 int mhf__zgesv(size_t n, double complex *A, double complex *B, size_t nrhs, int *ipiv) {
-  lapack_int ln = (lapack_int)n;
-  return (int)LAPACKE_zgesv(LAPACK_COL_MAJOR, ln, (lapack_int)nrhs, (lapack_complex_double *)A,
-                            ln, (lapack_int *)ipiv, (lapack_complex_double *)B, ln);
+  if (has_nan((const double *)A, 2 * n * n) || has_nan((const double *)B, 2 * n * nrhs))
+    return -4;
+  f_int ln = (f_int)n, lr = (f_int)nrhs, info = 0;
+  zgesv_(&ln, &lr, A, &ln, ipiv, B, &ln, &info);
+  return (int)info;
 }

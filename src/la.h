@@ -1,5 +1,5 @@
-/* la.h - the thin internal layer over LAPACKE/CBLAS. Only la.c includes
- * lapacke.h. Matrices are column-major n x n. Functions return 0 on success,
+/* la.h - the thin internal layer over LAPACK and CBLAS (OpenBLAS). Only
+ * la.c calls them. Matrices are column-major n x n. Functions return 0 on success,
  * > 0 for a numerical failure (LAPACK's info), < 0 for no memory, unless
  * documented otherwise. Internal: not part of the public API.
  */

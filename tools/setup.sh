@@ -5,7 +5,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 
-pkgs=(build-essential cmake pkg-config libfftw3-dev liblapacke-dev libopenblas-dev
+pkgs=(build-essential cmake pkg-config libfftw3-dev libopenblas-dev
       libfyaml-dev libplplot-dev plplot-driver-cairo python3)
 missing=()
 for p in "${pkgs[@]}"; do

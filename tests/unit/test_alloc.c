@@ -14,7 +14,7 @@
  * allocated (the wrappers keep a table of live blocks); under the
  * sanitizers AddressSanitizer also sees use-after-free and double frees on
  * those paths, and LeakSanitizer any leak the table cannot see.
- * Allocations inside shared libraries (libfyaml, LAPACKE, FFTW's planner)
+ * Allocations inside shared libraries (libfyaml, LAPACK, FFTW's planner)
  * are not wrapped: this tests mhf's own handling. */
 #include <stdint.h>
 #include <stdio.h>
