@@ -46,15 +46,30 @@ set_target_properties(mhf PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
   POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(mhf PRIVATE MHF_VERSION="${PROJECT_VERSION}")
 
+# The drawing (PLplot) is a module the CLI loads only when it draws: linking
+# PLplot into the CLI made every command load and bind a dozen libraries.
+# Build tree: next to the executable; installed: ${libdir}/mhf, found
+# relative to the executable (relocatable), else at its configured path.
+add_library(mhf_plot MODULE ${CMAKE_CURRENT_SOURCE_DIR}/src/plot_plplot.c)
+set_target_properties(mhf_plot PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_include_directories(mhf_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(mhf_plot PRIVATE ${MHF_WARNINGS})
+target_link_libraries(mhf_plot PRIVATE PkgConfig::PLPLOT m)
+set(MHF_PLOT_MODULE_DIR ${CMAKE_INSTALL_LIBDIR}/mhf)
+file(RELATIVE_PATH MHF_PLOT_MODULE_REL "${CMAKE_INSTALL_FULL_BINDIR}"
+  "${CMAKE_INSTALL_PREFIX}/${MHF_PLOT_MODULE_DIR}")
+
 file(GLOB MHF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli_*.c)
-file(GLOB MHF_PLOT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/plot*.c)
-add_executable(mhf_cli ${MHF_CLI_SOURCES} ${MHF_PLOT_SOURCES})
+add_executable(mhf_cli ${MHF_CLI_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/src/plot.c)
 set_target_properties(mhf_cli PROPERTIES OUTPUT_NAME mhf)
 target_include_directories(mhf_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(mhf_cli PRIVATE ${MHF_WARNINGS})
 target_compile_definitions(mhf_cli PRIVATE MHF_VERSION="${PROJECT_VERSION}"
-  MHF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(mhf_cli PRIVATE mhf m PkgConfig::PLPLOT)
+  MHF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" MHF_PLOT_MODULE_NAME="mhf_plot.so"
+  MHF_PLOT_MODULE_REL="${MHF_PLOT_MODULE_REL}"
+  MHF_PLOT_MODULE_INSTALLED="${CMAKE_INSTALL_PREFIX}/${MHF_PLOT_MODULE_DIR}/mhf_plot.so")
+target_link_libraries(mhf_cli PRIVATE mhf m ${CMAKE_DL_LIBS})
+add_dependencies(mhf_cli mhf_plot)
 
 # ---- install: library, headers, binary, pkg-config, CMake package ----
 install(TARGETS mhf EXPORT mhfTargets
@@ -62,6 +77,7 @@ install(TARGETS mhf EXPORT mhfTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS mhf_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS mhf_plot LIBRARY DESTINATION ${MHF_PLOT_MODULE_DIR})
 install(DIRECTORY include/mhf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT mhfTargets NAMESPACE mhf:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mhf)
 include(CMakePackageConfigHelpers)

@@ -1,156 +1,64 @@
-/* plot.c - pictures with PLplot (cairo: PNG and SVG) from the CSV files the
- * commands write: time histories (linear and nonlinear overlaid),
+/* plot.c - pictures with PLplot (cairo: PNG and SVG; drawn by the module
+ * of plot_plplot.c, loaded on first use) from the CSV files the commands
+ * write: time histories (linear and nonlinear overlaid),
  * hysteresis loops, frequency responses, element loops and the prior-peak
  * operator. `mhf plot` redraws them; --plot on run, frf and element calls
  * the same code. */
 #include "plot.h"
 
+#include <dlfcn.h>
 #include <math.h>
-#include <plplot.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "util.h"
 
-/* white, black, then a colour-blind-friendly set */
-static const int palette[][3] = {{255, 255, 255}, {0, 0, 0},       {31, 119, 180}, {214, 39, 40},
-                                 {44, 160, 44},   {255, 127, 14},  {148, 103, 189}, {127, 127, 127},
-                                 {140, 86, 75},   {227, 119, 194}, {23, 190, 207}};
-#define NPAL ((int)(sizeof palette / sizeof *palette))
+/* ---- drawing: PLplot in a module loaded on first use ---- */
 
-static int series_color(int k) {
-  return 2 + (k % (NPAL - 2));
-}
+typedef int (*chart_fn)(const char *, const plot_chart *, const plot_series *, size_t);
 
-/* finite (and, on log axes, positive) points, transformed for the axes */
-static size_t clean(const plot_series *s, const plot_chart *c, PLFLT *x, PLFLT *y) {
-  size_t m = 0;
-  for (size_t i = 0; i < s->n; i++) {
-    double a = s->x[i], b = s->y[i];
-    if (!isfinite(a) || !isfinite(b))
+/* The module next to the executable (build tree), else where install puts
+ * it relative to the executable (MHF_PLOT_MODULE_REL: relocatable), else
+ * the configured install path. */
+static chart_fn load_module(void) {
+  static chart_fn fn = NULL;
+  static int tried = 0;
+  if (tried)
+    return fn;
+  tried = 1;
+  char exe[4096], dir[4096], path[3][8400];
+  ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  exe[len > 0 ? len : 0] = '\0';
+  mhf__dirname(exe, dir, sizeof dir);
+  snprintf(path[0], sizeof path[0], "%s/" MHF_PLOT_MODULE_NAME, dir);
+  snprintf(path[1], sizeof path[1], "%s/" MHF_PLOT_MODULE_REL "/" MHF_PLOT_MODULE_NAME, dir);
+  snprintf(path[2], sizeof path[2], "%s", MHF_PLOT_MODULE_INSTALLED);
+  const char *why = "not found";
+  for (int k = 0; k < 3; k++) {
+    if (access(path[k], R_OK) != 0)
       continue;
-    if ((c->logx && a <= 0) || (c->logy && b <= 0))
+    void *h = dlopen(path[k], RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+      why = dlerror();
       continue;
-    x[m] = c->logx ? log10(a) : a;
-    y[m] = c->logy ? log10(b) : b;
-    m++;
-  }
-  return m;
-}
-
-static int draw(const char *dev, const char *file, const plot_chart *c, const plot_series *s,
-                size_t ns) {
-  size_t nmax = 1;
-  for (size_t k = 0; k < ns; k++)
-    if (s[k].n > nmax)
-      nmax = s[k].n;
-  PLFLT *x = malloc(nmax * sizeof(PLFLT)), *y = malloc(nmax * sizeof(PLFLT));
-  if (!x || !y) {
-    free(x);
-    free(y);
-    return -1;
-  }
-  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  for (size_t k = 0; k < ns; k++) {
-    size_t m = clean(&s[k], c, x, y);
-    for (size_t i = 0; i < m; i++) {
-      x0 = fmin(x0, x[i]);
-      x1 = fmax(x1, x[i]);
-      y0 = fmin(y0, y[i]);
-      y1 = fmax(y1, y[i]);
     }
+    fn = (chart_fn)(uintptr_t)dlsym(h, "mhf_plot_chart_write_plplot");
+    if (fn)
+      return fn;
+    why = "it has no mhf_plot_chart_write_plplot";
   }
-  if (!(x1 >= x0) || !(y1 >= y0)) {
-    free(x);
-    free(y);
-    fprintf(stderr, "mhf: %s: nothing to draw\n", file);
-    return -1;
-  }
-  if (x1 == x0) {
-    x0 -= 0.5;
-    x1 += 0.5;
-  }
-  if (y1 == y0) {
-    y0 -= fabs(y0) > 0 ? 0.1 * fabs(y0) : 0.5;
-    y1 += fabs(y1) > 0 ? 0.1 * fabs(y1) : 0.5;
-  }
-  double pad = 0.05 * (y1 - y0);
-  y0 -= pad;
-  y1 += c->logy ? pad : 2.5 * pad; /* room for the legend */
-  plsdev(dev);
-  plsfnam(file);
-  plspage(0, 0, 1000, 600, 0, 0);
-  for (int i = 0; i < NPAL; i++)
-    plscol0(i, palette[i][0], palette[i][1], palette[i][2]);
-  plinit();
-  pladv(0);
-  plvpor(0.10, 0.96, 0.12, 0.90);
-  plwind(x0, x1, y0, y1);
-  plcol0(1);
-  plwidth(1.0);
-  pllsty(1);
-  plschr(0, 1.1);
-  plbox(c->logx ? "bcnstl" : "bcnst", 0, 0, c->logy ? "bcnstvl" : "bcnstv", 0, 0);
-  pllab(c->xlabel ? c->xlabel : "", c->ylabel ? c->ylabel : "", c->title ? c->title : "");
-  PLINT opts[16], lcol[16], lsty[16], scol[16], snum[16], tcol[16];
-  PLFLT lw[16], ss[16];
-  const char *text[16], *sym[16];
-  int nl = 0;
-  for (size_t k = 0; k < ns; k++) {
-    size_t m = clean(&s[k], c, x, y);
-    int col = s[k].color > 1 ? s[k].color : series_color((int)k);
-    plcol0(col);
-    int pts = s[k].style == PLOT_POINTS || s[k].style == PLOT_CROSSES;
-    const char *glyph = s[k].style == PLOT_CROSSES ? "\xc3\x97" : "\xe2\x97\x8f"; /* × ● */
-    if (pts) {
-      plschr(0, s[k].style == PLOT_CROSSES ? 1.5 : 0.9);
-      if (m)
-        plstring((PLINT)m, x, y, glyph);
-      plschr(0, 1.1);
-    } else {
-      pllsty(s[k].style == PLOT_DASHED ? 2 : 1);
-      plwidth(s[k].style == PLOT_DASHED ? 1.6 : 1.8);
-      if (m > 1)
-        plline((PLINT)m, x, y);
-      pllsty(1);
-    }
-    if (s[k].label && nl < 16) {
-      opts[nl] = pts ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE;
-      lcol[nl] = scol[nl] = col;
-      tcol[nl] = 1;
-      lsty[nl] = s[k].style == PLOT_DASHED ? 2 : 1;
-      lw[nl] = 1.8;
-      ss[nl] = s[k].style == PLOT_CROSSES ? 1.5 : 0.9;
-      snum[nl] = 1;
-      sym[nl] = glyph;
-      text[nl] = s[k].label;
-      nl++;
-    }
-  }
-  if (nl > 0) {
-    PLFLT lw_out, lh_out;
-    plwidth(1.0);
-    pllegend(&lw_out, &lh_out, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-             PL_POSITION_INSIDE | PL_POSITION_TOP | (c->legend_left ? PL_POSITION_LEFT : PL_POSITION_RIGHT),
-             0.01, 0.01, 0.06, 0, 1, 1, 0, 0, nl, opts, 0.8, 0.9, 1.6, 0.0, tcol, text, NULL,
-             NULL, NULL, NULL, lcol, lsty, lw, scol, ss, snum, sym);
-  }
-  plend1();
-  free(x);
-  free(y);
-  return 0;
+  fprintf(stderr, "mhf: cannot load the plotting module %s (%s)\n", path[2], why);
+  return NULL;
 }
 
 int plot_chart_write(const char *base, const plot_chart *c, const plot_series *s, size_t ns) {
-  char file[4200];
-  snprintf(file, sizeof file, "%s.png", base);
-  if (draw("pngcairo", file, c, s, ns))
-    return -1;
-  snprintf(file, sizeof file, "%s.svg", base);
-  return draw("svgcairo", file, c, s, ns);
+  chart_fn fn = load_module();
+  return fn ? fn(base, c, s, ns) : -1;
 }
 
 /* ---- CSV ---- */
@@ -403,7 +311,7 @@ static int plot_frf(const char *dir) {
     const double *v = t->data + c * t->nrow;
     if (strncmp(nm, "abs_y", 5) == 0) {
       snprintf(labels[ns], sizeof labels[ns], "%s linear", nm + 4);
-      s[ns] = (plot_series){f, v, t->nrow, labels[ns], series_color(k++), PLOT_LINE};
+      s[ns] = (plot_series){f, v, t->nrow, labels[ns], plot_series_color(k++), PLOT_LINE};
       ns++;
     }
   }
@@ -413,7 +321,7 @@ static int plot_frf(const char *dir) {
     const double *v = t->data + c * t->nrow;
     if (strncmp(nm, "nl_abs_y", 8) == 0) {
       snprintf(labels[ns], sizeof labels[ns], "%s nonlinear (stepped)", nm + 7);
-      s[ns] = (plot_series){f, v, t->nrow, labels[ns], series_color(k++), PLOT_POINTS};
+      s[ns] = (plot_series){f, v, t->nrow, labels[ns], plot_series_color(k++), PLOT_POINTS};
       ns++;
     } else if (strcmp(nm, "exact_abs_y1") == 0) {
       snprintf(labels[ns], sizeof labels[ns], "y1 exact (MODEL.md 4)");
@@ -508,13 +416,13 @@ int plot_frf_compare(const char *const *dirs, size_t ndirs, const char *out_base
     b = b && b[1] ? b + 1 : dirs[i];
     if (fz && plot_csv_col(t, col) && ns < 62) {
       snprintf(labels[ns], sizeof labels[ns], "%s: y%d linear", b, ny);
-      s[ns] = (plot_series){fz, plot_csv_col(t, col), t->nrow, labels[ns], series_color((int)i),
+      s[ns] = (plot_series){fz, plot_csv_col(t, col), t->nrow, labels[ns], plot_series_color((int)i),
                             PLOT_LINE};
       ns++;
     }
     if (fz && plot_csv_col(t, nlcol) && ns < 62) {
       snprintf(labels[ns], sizeof labels[ns], "%s: nonlinear", b);
-      s[ns] = (plot_series){fz, plot_csv_col(t, nlcol), t->nrow, labels[ns], series_color((int)i),
+      s[ns] = (plot_series){fz, plot_csv_col(t, nlcol), t->nrow, labels[ns], plot_series_color((int)i),
                             PLOT_POINTS};
       ns++;
     }

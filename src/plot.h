@@ -11,6 +11,13 @@
 
 typedef enum plot_style { PLOT_LINE = 0, PLOT_POINTS, PLOT_DASHED, PLOT_CROSSES } plot_style;
 
+/* series colours: palette indices 2 .. 2 + PLOT_NCOLORS - 1 (0 and 1 are
+ * the background and the axes) */
+#define PLOT_NCOLORS 9
+static inline int plot_series_color(int k) {
+  return 2 + k % PLOT_NCOLORS;
+}
+
 typedef struct plot_series {
   const double *x, *y;
   size_t n;
