@@ -129,54 +129,69 @@ size_t mhf__dtoa(double x, char *out) {
     c = b;
   if (c <= a)
     c = a + 1;
-  /* the digits of c, last first (no trailing zero: a multiple of 10 in
-   * (a, b] would have let the loop go on) */
-  char dig[24];
-  int nd = 0;
-  while (c >= 100) {
-    uint64_t q = c / 100;
-    int r = (int)(c - q * 100);
-    dig[nd++] = DIG2[2 * r + 1];
-    dig[nd++] = DIG2[2 * r];
-    c = q;
-  }
-  if (c >= 10) {
-    dig[nd++] = DIG2[2 * c + 1];
-    dig[nd++] = DIG2[2 * c];
-  } else {
-    dig[nd++] = (char)('0' + c);
-  }
-  X += j;
-  int lead = X - 16 + nd - 1; /* decimal exponent of the first digit */
-  int z = 0;
-  while (z < nd - 1 && dig[z] == '0')
-    z++;
-  int ns = nd - z; /* significant digits, dig[nd-1] down to dig[z] */
-  if (lead < -4 || lead >= 17) {
-    *s++ = dig[nd - 1];
-    if (ns > 1) {
-      *s++ = '.';
-      for (int k = nd - 2; k >= z; k--)
-        *s++ = dig[k];
+  /* the digits of c, right-aligned in buf (no trailing zero: a multiple
+   * of 10 in (a, b] would have let the loop go on): eight at a time, then
+   * pairs */
+  char buf[24], *end = buf + sizeof buf, *q = end;
+  while (c >= 100000000u) {
+    uint32_t low = (uint32_t)(c % 100000000u);
+    c /= 100000000u;
+    for (int k = 0; k < 4; k++) {
+      uint32_t r = low % 100;
+      low /= 100;
+      q -= 2;
+      memcpy(q, DIG2 + 2 * r, 2);
     }
-    s += snprintf(s, 8, "e%c%02d", lead < 0 ? '-' : '+', lead < 0 ? -lead : lead);
-    return (size_t)(s - out);
   }
-  if (lead < 0) {
+  uint32_t v = (uint32_t)c;
+  while (v >= 100) {
+    uint32_t r = v % 100;
+    v /= 100;
+    q -= 2;
+    memcpy(q, DIG2 + 2 * r, 2);
+  }
+  if (v >= 10) {
+    q -= 2;
+    memcpy(q, DIG2 + 2 * v, 2);
+  } else {
+    *--q = (char)('0' + v);
+  }
+  int nd = (int)(end - q);
+  int lead = X + j - 16 + nd - 1; /* decimal exponent of the first digit */
+  if (lead < -4 || lead >= 17) { /* d.ddde+XX, as %g */
+    *s++ = q[0];
+    if (nd > 1) {
+      *s++ = '.';
+      memcpy(s, q + 1, (size_t)nd - 1);
+      s += nd - 1;
+    }
+    int ae = lead < 0 ? -lead : lead;
+    *s++ = 'e';
+    *s++ = lead < 0 ? '-' : '+';
+    if (ae >= 100) {
+      *s++ = (char)('0' + ae / 100);
+      ae %= 100;
+    }
+    memcpy(s, DIG2 + 2 * ae, 2);
+    s += 2;
+  } else if (lead < 0) { /* 0.000ddd */
     *s++ = '0';
     *s++ = '.';
-    for (int k = 0; k < -lead - 1; k++)
-      *s++ = '0';
-    for (int k = nd - 1; k >= z; k--)
-      *s++ = dig[k];
-  } else {
-    for (int k = 0; k <= lead; k++)
-      *s++ = k < ns ? dig[nd - 1 - k] : '0';
-    if (ns > lead + 1) {
-      *s++ = '.';
-      for (int k = lead + 1; k < ns; k++)
-        *s++ = dig[nd - 1 - k];
-    }
+    memset(s, '0', (size_t)(-lead - 1));
+    s += -lead - 1;
+    memcpy(s, q, (size_t)nd);
+    s += nd;
+  } else if (nd <= lead + 1) { /* ddd000 */
+    memcpy(s, q, (size_t)nd);
+    s += nd;
+    memset(s, '0', (size_t)(lead + 1 - nd));
+    s += lead + 1 - nd;
+  } else { /* ddd.ddd */
+    memcpy(s, q, (size_t)lead + 1);
+    s += lead + 1;
+    *s++ = '.';
+    memcpy(s, q + lead + 1, (size_t)(nd - lead - 1));
+    s += nd - lead - 1;
   }
   *s = '\0';
   return (size_t)(s - out);
