@@ -13,6 +13,7 @@ option(MHF_BUILD_TESTS "Build the tests" ON)
 
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 # LAPACK (Fortran interface) and CBLAS from the one OpenBLAS library: see
 # src/la.c for why not LAPACKE
@@ -68,7 +69,7 @@ target_compile_definitions(mhf_cli PRIVATE MHF_VERSION="${PROJECT_VERSION}"
   MHF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" MHF_PLOT_MODULE_NAME="mhf_plot.so"
   MHF_PLOT_MODULE_REL="${MHF_PLOT_MODULE_REL}"
   MHF_PLOT_MODULE_INSTALLED="${CMAKE_INSTALL_PREFIX}/${MHF_PLOT_MODULE_DIR}/mhf_plot.so")
-target_link_libraries(mhf_cli PRIVATE mhf m ${CMAKE_DL_LIBS})
+target_link_libraries(mhf_cli PRIVATE mhf m ${CMAKE_DL_LIBS} Threads::Threads)
 add_dependencies(mhf_cli mhf_plot)
 
 # ---- install: library, headers, binary, pkg-config, CMake package ----

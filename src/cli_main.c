@@ -1,12 +1,16 @@
 /* cli_main.c - the mhf command: dispatch, errors, shared output helpers. */
+#define _DEFAULT_SOURCE /* madvise, MADV_HUGEPAGE (Linux) */
 #include <errno.h>
 #include <limits.h>
+#include <malloc.h>
 #include <math.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -232,7 +236,30 @@ static void catch_signals(void) {
   }
 }
 
+/* Memory policy of the process (the CLI's to set, not the library's).
+ * Every fresh 4 kB page costs a fault when first touched, and on the
+ * virtual machines most runs happen on a fault costs ~10 us: a six-storey
+ * linear run touches ~4 MB, 1000 faults, a quarter of its time. So big
+ * blocks stay on the heap (not one mmap each, faulted afresh every time),
+ * freed memory is kept for reuse, and the first 32 MB of heap is offered to
+ * transparent huge pages (one fault per 2 MB; a no-op where THP is off). */
+#define HEAP_HUGE ((size_t)32 << 20)
+static void tune_memory(void) {
+  if (!mallopt(M_MMAP_THRESHOLD, 64 << 20) || !mallopt(M_TRIM_THRESHOLD, 256 << 20))
+    return;
+  char *p = malloc(HEAP_HUGE);
+  if (!p)
+    return;
+  const uintptr_t huge = (uintptr_t)2 << 20;
+  uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
+  uintptr_t b = ((uintptr_t)p + HEAP_HUGE) & ~(huge - 1);
+  if (b > a)
+    madvise((void *)a, b - a, MADV_HUGEPAGE);
+  free(p); /* stays mapped (below the trim threshold) for what follows */
+}
+
 int main(int argc, char **argv) {
+  tune_memory();
   catch_signals();
   if (argc < 2) {
     fputs(usage_text, stderr);

@@ -1,6 +1,7 @@
 /* cli_run.c - `mhf run`: linear (FFT, E10) and nonlinear (stepper) time
  * responses, their comparison, summary.json, linear.csv, nonlinear.csv. */
 #include <math.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -113,26 +114,21 @@ static void json_peaks(FILE *fp, const peaks *p, const colsel *s) {
   fputs("}", fp);
 }
 
-/* the history CSV of cli_write_history_csv, the selected columns only */
-static int write_csv(FILE *fp, const mhf_history *h, const mhf_case *cs, const colsel *s) {
+/* rows k0 .. k1 of the history CSV formatted into buf */
+typedef struct csv_job {
+  const mhf_history *h;
+  const colsel *s;
+  size_t k0, k1, len;
+  char *buf;
+} csv_job;
+
+static void *csv_rows(void *arg) {
+  csv_job *jb = arg;
+  const mhf_history *h = jb->h;
+  const colsel *s = jb->s;
   size_t n = h->n, nd = h->nd;
-  fputs("t", fp);
-  for (size_t c = 0; c < s->ny; c++)
-    fprintf(fp, ",y%zu", s->dof[c] + 1);
-  for (size_t c = 0; c < s->ny; c++)
-    fprintf(fp, ",a%zu", s->dof[c] + 1);
-  for (size_t c = 0; c < s->nds; c++)
-    fprintf(fp, ",d_%s,f_%s", cs->model->dampers[s->dmp[c]].name,
-            cs->model->dampers[s->dmp[c]].name);
-  fputc('\n', fp);
-  /* a row at a time into a buffer: mhf__dtoa is ~10x faster than printf,
-   * which otherwise takes most of a linear run's time */
-  size_t ncol = 1 + 2 * s->ny + 2 * s->nds;
-  char *row = malloc(ncol * (MHF__DTOA_SIZE + 1) + 1);
-  if (!row)
-    return -1;
-  for (size_t k = 0; k < h->nt; k++) {
-    char *p = row;
+  char *p = jb->buf;
+  for (size_t k = jb->k0; k < jb->k1; k++) {
     p += mhf__dtoa((double)k * h->dt, p);
     for (size_t c = 0; c < s->ny; c++) {
       *p++ = ',';
@@ -149,9 +145,49 @@ static int write_csv(FILE *fp, const mhf_history *h, const mhf_case *cs, const c
       p += mhf__dtoa(h->f[k * nd + s->dmp[c]], p);
     }
     *p++ = '\n';
-    fwrite(row, 1, (size_t)(p - row), fp);
   }
-  free(row);
+  jb->len = (size_t)(p - jb->buf);
+  return NULL;
+}
+
+/* The history CSV (t, y<i>, a<i>, then d_<name>, f_<name> per damper), the
+ * selected columns only. Formatting is most of the cost of a short run
+ * (mhf__dtoa, ~55 ns a number), so blocks of rows are formatted two at a
+ * time, the second by a thread, and written in order (one thread when a
+ * thread cannot be made). -1: out of memory. */
+#define CSV_BLOCK_BYTES ((size_t)1 << 20)
+static int write_csv(FILE *fp, const mhf_history *h, const mhf_case *cs, const colsel *s) {
+  fputs("t", fp);
+  for (size_t c = 0; c < s->ny; c++)
+    fprintf(fp, ",y%zu", s->dof[c] + 1);
+  for (size_t c = 0; c < s->ny; c++)
+    fprintf(fp, ",a%zu", s->dof[c] + 1);
+  for (size_t c = 0; c < s->nds; c++)
+    fprintf(fp, ",d_%s,f_%s", cs->model->dampers[s->dmp[c]].name,
+            cs->model->dampers[s->dmp[c]].name);
+  fputc('\n', fp);
+  size_t rowmax = (1 + 2 * s->ny + 2 * s->nds) * (MHF__DTOA_SIZE + 1) + 1;
+  size_t rows = CSV_BLOCK_BYTES / rowmax > 0 ? CSV_BLOCK_BYTES / rowmax : 1;
+  char *buf = malloc(2 * rows * rowmax);
+  if (!buf)
+    return -1;
+  csv_job jb[2] = {{h, s, 0, 0, 0, buf}, {h, s, 0, 0, 0, buf + rows * rowmax}};
+  for (size_t k0 = 0; k0 < h->nt; k0 += 2 * rows) {
+    jb[0].k0 = k0;
+    jb[0].k1 = k0 + rows < h->nt ? k0 + rows : h->nt;
+    jb[1].k0 = jb[0].k1;
+    jb[1].k1 = jb[1].k0 + rows < h->nt ? jb[1].k0 + rows : h->nt;
+    pthread_t th;
+    int threaded = jb[1].k1 > jb[1].k0 && pthread_create(&th, NULL, csv_rows, &jb[1]) == 0;
+    csv_rows(&jb[0]);
+    if (threaded)
+      pthread_join(th, NULL);
+    else
+      csv_rows(&jb[1]);
+    fwrite(jb[0].buf, 1, jb[0].len, fp);
+    fwrite(jb[1].buf, 1, jb[1].len, fp);
+  }
+  free(buf);
   return 0;
 }
 
