@@ -299,27 +299,26 @@ static int fail_at(mhf_error *err, const mhf_case *cs, long line) {
 static int check_finite(const mhf_history *h, const char *which, const mhf_case *cs,
                         const colsel *s, mhf_error *err) {
   size_t n = h->n, nd = h->nd;
+  /* the columns written only (analysis.outputs: the others are not
+   * computed), in the CSV's order: y, a, d, f */
   for (size_t k = 0; k < h->nt; k++)
-    for (size_t c = 0; c < 2 * n + 2 * nd; c++) {
-      /* the columns not written (analysis.outputs) are not computed */
-      size_t q = c < n ? c : c < 2 * n ? c - n : c < 2 * n + nd ? c - 2 * n : c - 2 * n - nd;
-      int wanted = 0;
-      for (size_t t = 0; t < (c < 2 * n ? s->ny : s->nds) && !wanted; t++)
-        wanted = (c < 2 * n ? s->dof[t] : s->dmp[t]) == q;
-      if (!wanted)
-        continue;
-      double v = c < n ? h->y[k * n + c]
-               : c < 2 * n ? h->a[k * n + c - n]
-               : c < 2 * n + nd ? h->d[k * nd + c - 2 * n]
-                                : h->f[k * nd + c - 2 * n - nd];
+    for (size_t c = 0; c < 2 * s->ny + 2 * s->nds; c++) {
+      int kind = c < s->ny ? 0 : c < 2 * s->ny ? 1 : c < 2 * s->ny + s->nds ? 2 : 3;
+      size_t q = kind == 0   ? s->dof[c]
+                 : kind == 1 ? s->dof[c - s->ny]
+                 : kind == 2 ? s->dmp[c - 2 * s->ny]
+                             : s->dmp[c - 2 * s->ny - s->nds];
+      double v = kind == 0   ? h->y[k * n + q]
+                 : kind == 1 ? h->a[k * n + q]
+                 : kind == 2 ? h->d[k * nd + q]
+                             : h->f[k * nd + q];
       if (isfinite(v))
         continue;
       char name[MHF_NAME_MAX + 8];
-      if (c < 2 * n)
-        snprintf(name, sizeof name, "%c%zu", c < n ? 'y' : 'a', c % n + 1);
+      if (kind < 2)
+        snprintf(name, sizeof name, "%c%zu", kind == 0 ? 'y' : 'a', q + 1);
       else
-        snprintf(name, sizeof name, "%c_%s", c < 2 * n + nd ? 'd' : 'f',
-                 cs->model->dampers[(c - 2 * n) % nd].name);
+        snprintf(name, sizeof name, "%c_%s", kind == 2 ? 'd' : 'f', cs->model->dampers[q].name);
       return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
                            "the %s response overflowed: %s is %g at t = %.6g %s (the excitation "
                            "or the initial state is too large for double precision)",
