@@ -152,7 +152,7 @@ static void *csv_rows(void *arg) {
 
 /* The history CSV (t, y<i>, a<i>, then d_<name>, f_<name> per damper), the
  * selected columns only. Formatting is most of the cost of a short run
- * (mhf__dtoa, ~55 ns a number), so blocks of rows are formatted two at a
+ * (mhf__dtoa, ~40 ns a number), so blocks of rows are formatted two at a
  * time, the second by a thread, and written in order (one thread when a
  * thread cannot be made). -1: out of memory. */
 #define CSV_BLOCK_BYTES ((size_t)1 << 20)

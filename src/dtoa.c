@@ -13,13 +13,16 @@
  * 2. D = V rounded: a 17-digit integer. |D - V| <= 1/2 + 2^-50 while half
  *    an ulp of x is at least 0.555 in these units (1e16 / 2^54), so D
  *    always reads back as x.
- * 3. Fewer digits n: the two n-digit neighbours of D are tried against
- *    x's rounding interval (half an ulp each side, a quarter below a power
- *    of two), in the same fixed point, with a margin of 2^-40 units for the
- *    errors of steps 1-2. A candidate inside by more than the margin reads
- *    back as x (nearest rounding); one that is not stays rejected, which at
- *    worst keeps a digit too many, never a wrong digit. The smallest n is
- *    found by bisection (the property is monotone in n).
+ * 3. Fewer digits: the integers c (same units) inside x's rounding
+ *    interval (half an ulp each side, a quarter below a power of two) by
+ *    more than a margin of 2^-40 units (for the errors of steps 1-2) are
+ *    a < c <= b; each reads back as x. Digits are dropped from a, b and D
+ *    while (a, b] still holds a multiple of the next power of ten, and the
+ *    rounded D is kept within (a, b]. The margin can at worst keep a digit
+ *    too many, never give a wrong one.
+ * 4. The digits are made eight, then two at a time, and placed with
+ *    fixed-size copies (hence MHF__DTOA_SIZE > the longest output).
+ * About 40 ns a number.
  *
  * Verified in tests/unit/test_dtoa.c: round trip for millions of random
  * bit patterns, subnormals, powers of two and ten, and length against a
@@ -101,15 +104,21 @@ size_t mhf__dtoa(double x, char *out) {
     X++;
   }
   /* D = V rounded to nearest, ties to even as printf */
-  u128 one = (u128)1 << sh, F = T & (one - 1), half = one >> 1;
-  uint64_t D = (uint64_t)(T >> sh);
-  D += F > half || (F == half && (!exact || (D & 1)));
+  /* sh is 62..66 and every quotient below fits 64 bits: shift the 128-bit
+   * values by a constant 61 first, the rest in 64 bits */
+  int s61 = sh - 61;
+  uint64_t r2 = (uint64_t)(T >> 61) >> (s61 - 1); /* 2V, truncated */
+  uint64_t D = r2 >> 1;
+  if (r2 & 1) { /* V - D >= 1/2: up, unless an exact tie goes to even */
+    u128 below = T & (((u128)1 << (sh - 1)) - 1);
+    D += below != 0 || !exact || (D & 1);
+  }
   /* the candidates: integers c (units 10^(X - 16)) with
    * T - lo + margin < c 2^sh < T + hi - margin, that is a < c <= b */
   u128 hi = P >> (73 - sh0), lo = lower_half ? hi >> 1 : hi;
   u128 margin = (u128)1 << (sh - 40);
-  uint64_t a = (uint64_t)((T - lo + margin) >> sh);
-  uint64_t b = (uint64_t)((T + hi - margin - 1) >> sh);
+  uint64_t a = (uint64_t)((T - lo + margin) >> 61) >> s61;
+  uint64_t b = (uint64_t)((T + hi - margin - 1) >> 61) >> s61;
   if (!(a < D && D <= b)) /* cannot happen (step 2); printf as the safe way */
     return (size_t)(s - out) + (size_t)snprintf(s, MHF__DTOA_SIZE - 1, "%.17g", fabs(x));
   /* drop digits while a multiple of the next power of ten is a candidate;
@@ -129,10 +138,10 @@ size_t mhf__dtoa(double x, char *out) {
     c = b;
   if (c <= a)
     c = a + 1;
-  /* the digits of c, right-aligned in buf (no trailing zero: a multiple
-   * of 10 in (a, b] would have let the loop go on): eight at a time, then
-   * pairs */
-  char buf[24], *end = buf + sizeof buf, *q = end;
+  /* the digits of c, right-aligned at buf + 24 (no trailing zero: a
+   * multiple of 10 in (a, b] would have let the loop go on): eight at a
+   * time, then pairs. buf has room for the fixed-size copies below. */
+  char buf[48], *end = buf + 24, *q = end;
   while (c >= 100000000u) {
     uint32_t low = (uint32_t)(c % 100000000u);
     c /= 100000000u;
@@ -158,13 +167,13 @@ size_t mhf__dtoa(double x, char *out) {
   }
   int nd = (int)(end - q);
   int lead = X + j - 16 + nd - 1; /* decimal exponent of the first digit */
+  /* fixed-size copies (the output has MHF__DTOA_SIZE bytes): the bytes
+   * past the end are overwritten or ignored */
   if (lead < -4 || lead >= 17) { /* d.ddde+XX, as %g */
-    *s++ = q[0];
-    if (nd > 1) {
-      *s++ = '.';
-      memcpy(s, q + 1, (size_t)nd - 1);
-      s += nd - 1;
-    }
+    s[0] = q[0];
+    s[1] = '.';
+    memcpy(s + 2, q + 1, 16);
+    s += nd > 1 ? nd + 1 : 1;
     int ae = lead < 0 ? -lead : lead;
     *s++ = 'e';
     *s++ = lead < 0 ? '-' : '+';
@@ -174,24 +183,20 @@ size_t mhf__dtoa(double x, char *out) {
     }
     memcpy(s, DIG2 + 2 * ae, 2);
     s += 2;
-  } else if (lead < 0) { /* 0.000ddd */
-    *s++ = '0';
-    *s++ = '.';
-    memset(s, '0', (size_t)(-lead - 1));
-    s += -lead - 1;
-    memcpy(s, q, (size_t)nd);
+  } else if (lead < 0) { /* 0.000ddd, at most three zeros */
+    memcpy(s, "0.000", 5);
+    s += 1 - lead;
+    memcpy(s, q, 24);
     s += nd;
   } else if (nd <= lead + 1) { /* ddd000 */
-    memcpy(s, q, (size_t)nd);
-    s += nd;
-    memset(s, '0', (size_t)(lead + 1 - nd));
-    s += lead + 1 - nd;
-  } else { /* ddd.ddd */
-    memcpy(s, q, (size_t)lead + 1);
+    memcpy(s, q, 17);
+    memset(s + nd, '0', 17);
     s += lead + 1;
-    *s++ = '.';
-    memcpy(s, q + lead + 1, (size_t)(nd - lead - 1));
-    s += nd - lead - 1;
+  } else { /* ddd.ddd */
+    memcpy(s, q, 24);
+    memcpy(s + lead + 2, q + lead + 1, 16);
+    s[lead + 1] = '.';
+    s += nd + 1;
   }
   *s = '\0';
   return (size_t)(s - out);

@@ -16,9 +16,10 @@ int mhf__parse_double(const char *s, double *out, size_t *used);
 
 /* The shortest decimal that reads back (strtod) as x, in the style of
  * "%.17g" (fixed or exponent notation as %g chooses at precision 17):
- * writes at most MHF__DTOA_SIZE bytes with the NUL, returns the length.
- * About 10x faster than printf (src/dtoa.c says how). */
-#define MHF__DTOA_SIZE 32
+ * returns its length (at most 24) and NUL-terminates it, but may write
+ * anything up to MHF__DTOA_SIZE bytes (fixed-size copies are faster).
+ * About 6x faster than printf (src/dtoa.c says how). */
+#define MHF__DTOA_SIZE 48
 size_t mhf__dtoa(double x, char *out);
 /* mhf__dtoa to a stream. */
 void mhf__put_double(FILE *fp, double x);

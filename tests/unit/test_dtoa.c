@@ -52,15 +52,20 @@ static int trimmed_digits(const char *s) { /* digits without trailing zeros */
 }
 
 int main(void) {
-  char b[MHF__DTOA_SIZE];
-  /* 1. round trip over random bit patterns (every exponent) */
-  long bad = 0, longer = 0, n_rand = 2000000;
+  char b[MHF__DTOA_SIZE], guard[MHF__DTOA_SIZE + 16];
+  /* 1. round trip over random bit patterns (every exponent); nothing is
+   * written past MHF__DTOA_SIZE bytes */
+  long bad = 0, longer = 0, n_rand = 2000000, overrun = 0;
   char first_bad[128] = "";
   for (long i = 0; i < n_rand; i++) {
     double x = from_bits(next());
     if (!isfinite(x))
       continue;
-    size_t len = mhf__dtoa(x, b);
+    memset(guard, 0x5a, sizeof guard);
+    size_t len = mhf__dtoa(x, guard);
+    for (size_t k = MHF__DTOA_SIZE; k < sizeof guard; k++)
+      overrun += guard[k] != 0x5a;
+    memcpy(b, guard, sizeof b);
     double y = strtod(b, NULL);
     if (memcmp(&x, &y, sizeof x) != 0 || len != strlen(b) || len >= MHF__DTOA_SIZE) {
       if (!bad++)
@@ -69,6 +74,7 @@ int main(void) {
   }
   mhf_test_report_(bad == 0, "%ld random bit patterns read back exactly (failures %ld%s%s)", n_rand,
                    bad, bad ? ", first: " : "", first_bad);
+  mhf_test_report_(overrun == 0, "no byte written past MHF__DTOA_SIZE (%ld)", overrun);
 
   /* 2. hard places: subnormals, the edges of every binade, powers of ten,
    * multiples of 0.02 (the time column), integers */
