@@ -450,59 +450,82 @@ fail:
   return NULL;
 }
 
-int mhf_freq_modal_inverse(const mhf_freq_modal *p, double w, double complex *h, mhf_error *err) {
+/* h_r = beta_r / d_r(w) (beta NULL: 1 / d_r), d inverted as conj(d) / |d|^2
+ * without the C99 division's special cases (d is finite and, checked
+ * here, not negligible). Branch-free over the modes (vectorisable); returns
+ * 1 when some |d_r| is negligible, which the caller then names. */
+static int factors(const mhf_freq_modal *p, double w, const double complex *beta,
+                   double complex *h) {
   size_t nm = p->nm;
-  const double complex *pl = p->pole;
+  const double *pl = (const double *)p->pole, *bt = (const double *)beta;
   const double *ap = ((const impl *)p->impl)->absp;
+  double *ho = (double *)h;
   const double tol2 = SINGULAR_TOL * SINGULAR_TOL;
   int bad = 0;
-  size_t rbad = 0;
-  /* d inverted as conj(d) / |d|^2, without the C99 division's special
-   * cases (d is finite and, checked here, not negligible) */
   if (p->form == MHF_MODAL_CLASSICAL) {
+    const double *c = (const double *)p->c;
     double w2 = w * w;
-    const double complex *c = p->c;
     for (size_t r = 0; r < nm; r++) {
       /* d = lambda - w^2 + j w c */
-      double dr = creal(pl[r]) - w2 - w * cimag(c[r]);
-      double di = cimag(pl[r]) + w * creal(c[r]);
+      double dr = pl[2 * r] - w2 - w * c[2 * r + 1];
+      double di = pl[2 * r + 1] + w * c[2 * r];
       double a2 = dr * dr + di * di;
       double sc = ap[r] > w2 ? ap[r] : w2;
-      if (!(a2 > tol2 * sc * sc) && !bad)
-        bad = 1, rbad = r;
-      double inv = 1.0 / a2;
-      h[r] = dr * inv - I * (di * inv);
+      bad |= !(a2 > tol2 * sc * sc);
+      double inv = 1.0 / a2, hr = dr * inv, hi = -di * inv;
+      double br = beta ? bt[2 * r] : 1.0, bi = beta ? bt[2 * r + 1] : 0.0;
+      ho[2 * r] = br * hr - bi * hi;
+      ho[2 * r + 1] = br * hi + bi * hr;
     }
   } else {
     for (size_t r = 0; r < nm; r++) {
       /* d = j w - s */
-      double dr = -creal(pl[r]);
-      double di = w - cimag(pl[r]);
+      double dr = -pl[2 * r];
+      double di = w - pl[2 * r + 1];
       double a2 = dr * dr + di * di;
       double sc = ap[r] > w ? ap[r] : w;
-      if (!(a2 > tol2 * sc * sc) && !bad)
-        bad = 1, rbad = r;
-      double inv = 1.0 / a2;
-      h[r] = dr * inv - I * (di * inv);
+      bad |= !(a2 > tol2 * sc * sc);
+      double inv = 1.0 / a2, hr = dr * inv, hi = -di * inv;
+      double br = beta ? bt[2 * r] : 1.0, bi = beta ? bt[2 * r + 1] : 0.0;
+      ho[2 * r] = br * hr - bi * hi;
+      ho[2 * r + 1] = br * hi + bi * hr;
     }
   }
-  if (bad) {
-    /* name the mode: its rank by frequency (state space: among the poles
-     * of positive frequency) */
-    int cl = p->form == MHF_MODAL_CLASSICAL;
-    double fr = cl ? sqrt(fabs(creal(pl[rbad]))) : fabs(cimag(pl[rbad]));
-    size_t rank = 1;
-    for (size_t r = 0; r < nm; r++) {
-      double fq = cl ? sqrt(fabs(creal(pl[r]))) : cimag(pl[r]);
-      if ((cl || fq > 0) && fq < fr)
-        rank++;
+  return bad;
+}
+
+/* the error of a negligible |d_r| at w: the mode named by its rank in
+ * frequency (state space: among the poles of positive frequency) */
+static int singular_at(const mhf_freq_modal *p, double w, mhf_error *err) {
+  size_t nm = p->nm, rbad = 0;
+  const double complex *pl = p->pole;
+  const double *ap = ((const impl *)p->impl)->absp;
+  const double tol2 = SINGULAR_TOL * SINGULAR_TOL;
+  int cl = p->form == MHF_MODAL_CLASSICAL;
+  for (size_t r = 0; r < nm; r++) {
+    double dr = cl ? creal(pl[r]) - w * w - w * cimag(p->c[r]) : -creal(pl[r]);
+    double di = cl ? cimag(pl[r]) + w * creal(p->c[r]) : w - cimag(pl[r]);
+    double sc = cl ? (ap[r] > w * w ? ap[r] : w * w) : (ap[r] > w ? ap[r] : w);
+    if (!(dr * dr + di * di > tol2 * sc * sc)) {
+      rbad = r;
+      break;
     }
-    return mhf_error_set(err, MHF_ESINGULAR, NULL, 0, 0,
-                         "the system matrix is singular at f = %.9g Hz (W = %.9g rad/s): "
-                         "undamped mode %zu (f = %.9g Hz) falls on this frequency",
-                         w / (2 * M_PI), w, rank, fr / (2 * M_PI));
   }
-  return MHF_OK;
+  double fr = cl ? sqrt(fabs(creal(pl[rbad]))) : fabs(cimag(pl[rbad]));
+  size_t rank = 1;
+  for (size_t r = 0; r < nm; r++) {
+    double fq = cl ? sqrt(fabs(creal(pl[r]))) : cimag(pl[r]);
+    if ((cl || fq > 0) && fq < fr)
+      rank++;
+  }
+  return mhf_error_set(err, MHF_ESINGULAR, NULL, 0, 0,
+                       "the system matrix is singular at f = %.9g Hz (W = %.9g rad/s): "
+                       "undamped mode %zu (f = %.9g Hz) falls on this frequency",
+                       w / (2 * M_PI), w, rank, fr / (2 * M_PI));
+}
+
+int mhf_freq_modal_inverse(const mhf_freq_modal *p, double w, double complex *h, mhf_error *err) {
+  return factors(p, w, NULL, h) ? singular_at(p, w, err) : MHF_OK;
 }
 
 void mhf_freq_modal_load(const mhf_freq_modal *p, const double *b, double complex *beta) {
@@ -570,10 +593,10 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *
         memset(g, 0, nm * sizeof(double complex));
         continue;
       }
-      if ((rc = mhf_freq_modal_inverse(p, aw, g, err)))
+      if (factors(p, aw, p->beta, g)) {
+        rc = singular_at(p, aw, err);
         goto done;
-      for (size_t r = 0; r < nm; r++)
-        g[r] *= p->beta[r];
+      }
     }
     /* Y(:, block) = (R Psi) G */
     mhf__zgemm('T', 'N', nr, nk, nm, 1.0, P, nm, G, nm, 0.0, Y + k0 * nr, nr);
@@ -690,8 +713,8 @@ static size_t sample_near(double lo1, double lo2, double hi, const double *w, do
     wmin = INFINITY, wmax = 0;
     for (size_t k = 0; k < nw; k++)
       if (w[k] > 0) {
-        wmin = fmin(wmin, w[k]);
-        wmax = fmax(wmax, w[k]);
+        wmin = w[k] < wmin ? w[k] : wmin;
+        wmax = w[k] > wmax ? w[k] : wmax;
       }
     if (!(wmax > 0))
       return 0;
@@ -710,28 +733,61 @@ static size_t sample_near(double lo1, double lo2, double hi, const double *w, do
   target[nt++] = wmin + (wmax - wmin) / 3;
   target[nt++] = wmin + 2 * (wmax - wmin) / 3;
   target[nt++] = wmax;
+  /* the nearest frequency of the set to each target (one pass) */
+  double best[6], bd[6];
+  for (size_t t = 0; t < nt; t++) {
+    target[t] = target[t] < wmin ? wmin : target[t] > wmax ? wmax : target[t];
+    best[t] = NAN;
+    bd[t] = INFINITY;
+  }
+  int sorted = w != NULL;
+  for (size_t k = 1; sorted && k < nw; k++)
+    sorted = w[k] >= w[k - 1];
+  if (sorted) { /* ascending (the usual case): bisection */
+    for (size_t t = 0; t < nt; t++) {
+      size_t lo = 0, up = nw; /* first w[k] >= target */
+      while (lo < up) {
+        size_t mid = lo + (up - lo) / 2;
+        if (w[mid] < target[t])
+          lo = mid + 1;
+        else
+          up = mid;
+      }
+      for (size_t k = lo > 0 ? lo - 1 : 0; k <= lo && k < nw; k++) {
+        double d = fabs(w[k] - target[t]);
+        if (w[k] > 0 && d < bd[t]) {
+          bd[t] = d;
+          best[t] = w[k];
+        }
+      }
+    }
+  } else if (w) {
+    for (size_t k = 0; k < nw; k++) {
+      if (!(w[k] > 0))
+        continue;
+      for (size_t t = 0; t < nt; t++) {
+        double d = fabs(w[k] - target[t]);
+        if (d < bd[t]) {
+          bd[t] = d;
+          best[t] = w[k];
+        }
+      }
+    }
+  } else {
+    for (size_t t = 0; t < nt; t++) {
+      double kk = floor(target[t] / dw + 0.5);
+      kk = kk < 1.0 ? 1.0 : kk > (double)(nw - 1) ? (double)(nw - 1) : kk;
+      best[t] = kk * dw;
+    }
+  }
   size_t cnt = 0;
   for (size_t t = 0; t < nt && cnt < max; t++) {
-    double want = fmin(fmax(target[t], wmin), wmax), best;
-    if (w) {
-      best = NAN;
-      double bd = INFINITY;
-      for (size_t k = 0; k < nw; k++)
-        if (w[k] > 0 && fabs(w[k] - want) < bd) {
-          bd = fabs(w[k] - want);
-          best = w[k];
-        }
-    } else {
-      double kk = floor(want / dw + 0.5);
-      kk = fmin(fmax(kk, 1.0), (double)(nw - 1));
-      best = kk * dw;
-    }
     int dup = 0;
     for (size_t c = 0; c < cnt; c++)
-      if (out[c] == best)
+      if (out[c] == best[t])
         dup = 1;
-    if (!dup && best > 0)
-      out[cnt++] = best;
+    if (!dup && best[t] > 0)
+      out[cnt++] = best[t];
   }
   qsort(out, cnt, sizeof *out, cmp_double);
   return cnt;
