@@ -42,7 +42,8 @@ target_include_directories(mhf PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(mhf PRIVATE ${MHF_WARNINGS})
-target_link_libraries(mhf PRIVATE PkgConfig::FFTW3 PkgConfig::OPENBLAS PkgConfig::FYAML m)
+target_link_libraries(mhf PRIVATE PkgConfig::FFTW3 PkgConfig::OPENBLAS PkgConfig::FYAML m
+  Threads::Threads)
 set_target_properties(mhf PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
   POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(mhf PRIVATE MHF_VERSION="${PROJECT_VERSION}")

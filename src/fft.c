@@ -8,7 +8,13 @@
 #include "fft.h"
 
 #include <fftw3.h>
+#include <pthread.h>
 #include <string.h>
+
+/* FFTW's planner is not thread-safe (only fftw_execute is): plans are made
+ * and destroyed under this lock, so that responses may run in parallel
+ * threads. */
+static pthread_mutex_t planner_lock = PTHREAD_MUTEX_INITIALIZER;
 
 int mhf__fft_init(mhf__fft *f, size_t n) {
   memset(f, 0, sizeof *f);
@@ -20,10 +26,12 @@ int mhf__fft_init(mhf__fft *f, size_t n) {
     mhf__fft_free(f);
     return -1;
   }
+  pthread_mutex_lock(&planner_lock);
   f->fwd = fftw_plan_dft_1d((int)n, (fftw_complex *)f->z, (fftw_complex *)f->z, FFTW_FORWARD,
                             FFTW_ESTIMATE);
   f->inv = fftw_plan_dft_1d((int)n, (fftw_complex *)f->z, (fftw_complex *)f->z, FFTW_BACKWARD,
                             FFTW_ESTIMATE);
+  pthread_mutex_unlock(&planner_lock);
   if (!f->fwd || !f->inv) {
     mhf__fft_free(f);
     return -1;
@@ -32,10 +40,12 @@ int mhf__fft_init(mhf__fft *f, size_t n) {
 }
 
 void mhf__fft_free(mhf__fft *f) {
+  pthread_mutex_lock(&planner_lock);
   if (f->fwd)
     fftw_destroy_plan(f->fwd);
   if (f->inv)
     fftw_destroy_plan(f->inv);
+  pthread_mutex_unlock(&planner_lock);
   fftw_free(f->x);
   fftw_free(f->X);
   fftw_free(f->z);

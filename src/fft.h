@@ -18,6 +18,7 @@ typedef struct mhf__fft {
   void *fwd, *inv;
 } mhf__fft;
 
+/* 0, or -1 when out of memory. Thread-safe (plans are made under a lock). */
 int mhf__fft_init(mhf__fft *f, size_t n);
 void mhf__fft_free(mhf__fft *f);
 void mhf__fft_forward(mhf__fft *f); /* x -> X */
