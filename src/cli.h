@@ -42,6 +42,9 @@ int cli_common_need_case(const cli_common *c, const char *cmd);
 /* Add the MHF_RECORDS folders after the --records ones. */
 void cli_add_env_dirs(cli_common *c);
 /* Read the case with the record search path; on failure prints and returns the exit code. */
+/* Read the case (errors printed). Models of CLI_BLAS_THREADS_MIN_N DOFs or
+ * more get OpenBLAS's threads back (the CLI starts with one). */
+#define CLI_BLAS_THREADS_MIN_N 100
 int cli_read_case(cli_common *c, mhf_case **cs);
 /* mkdir -p; 0 on success, else prints and returns 2. */
 int cli_make_dir(const char *dir);

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "la.h"
 #include "util.h"
 
 #ifndef MHF_VERSION
@@ -108,6 +109,9 @@ void cli_add_env_dirs(cli_common *c) {
       c->record_dirs[c->nrecord_dirs++] = tok;
 }
 
+/* OpenBLAS's thread count at start-up; main runs with one BLAS thread. */
+static int blas_threads_default = 0;
+
 int cli_read_case(cli_common *c, mhf_case **cs) {
   cli_add_env_dirs(c);
   mhf_case_options opt = {c->record_dirs, c->nrecord_dirs};
@@ -116,6 +120,11 @@ int cli_read_case(cli_common *c, mhf_case **cs) {
   int rc = mhf_case_read(c->case_path, &opt, cs, &err);
   if (rc)
     return cli_fail(&err);
+  /* threaded BLAS pays for large models only: below, OpenBLAS's worker
+   * threads spin on the other core after each call (for ~0.1 s), where
+   * they slow the CLI's own threads by more than they help */
+  if ((*cs)->model->n >= CLI_BLAS_THREADS_MIN_N)
+    mhf__blas_threads(blas_threads_default);
   return 0;
 }
 
@@ -260,6 +269,7 @@ static void tune_memory(void) {
 
 int main(int argc, char **argv) {
   tune_memory();
+  blas_threads_default = mhf__blas_threads(1);
   catch_signals();
   if (argc < 2) {
     fputs(usage_text, stderr);

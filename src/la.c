@@ -303,3 +303,14 @@ int mhf__zgesv(size_t n, double complex *A, double complex *B, size_t nrhs, int 
   zgesv_(&ln, &lr, A, &ln, ipiv, B, &ln, &info);
   return (int)info;
 }
+
+/* OpenBLAS's own calls, when the BLAS is OpenBLAS (weak: absent otherwise) */
+int openblas_get_num_threads(void) __attribute__((weak));
+void openblas_set_num_threads(int) __attribute__((weak));
+
+int mhf__blas_threads(int nthreads) {
+  int old = openblas_get_num_threads ? openblas_get_num_threads() : 0;
+  if (nthreads > 0 && openblas_set_num_threads)
+    openblas_set_num_threads(nthreads);
+  return old;
+}
