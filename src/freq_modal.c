@@ -11,8 +11,8 @@
  *   spread of the modal loads), so 1e-10 leaves two orders below the 1e-8
  *   agreement asked of the solver. Separated eigenvalues give ~ n eps
  *   (1e-13 at n = 1000); near-repeated ones give eps / gap, and exactly
- *   repeated eigenvalues of a non-normal pencil give O(1): zgeev returns
- *   nearly parallel vectors for them.
+ *   repeated eigenvalues O(1) until their clusters are re-orthonormalised
+ *   (orthonormalise_clusters below).
  * - MHF_MODAL_CONDITION_MAX 1e6: eigenvalue errors are eps times the
  *   condition number; near a resonance they are divided by the half-power
  *   bandwidth, so beyond 1e6 the 1e-8 agreement cannot be expected. A
@@ -127,6 +127,79 @@ static double max_of(const double *v, size_t len) {
   return m;
 }
 
+/* Exactly repeated eigenvalues (symmetric plans, identical substructures)
+ * leave zgeev free to return any basis of their eigenspace, which is not
+ * orthogonal in the unconjugated product: the vectors of each cluster of
+ * equal eigenvalues (|lam_r - lam_s| <= CLUSTER_TOL max(|lam_r|, |lam_s|))
+ * are made orthonormal in x^T B x by modified Gram-Schmidt (B X kept in
+ * BX; BX NULL: B = I), and the cluster's eigenvalues set to their mean.
+ * Eigenvalues that are close but not equal within this tolerance are left
+ * alone: the defect test then rejects the basis, as it should (mixing
+ * their vectors would be wrong by the gap). Returns the number of vectors
+ * re-orthonormalised, -1 when out of memory. */
+#define CLUSTER_TOL 1e-11
+static long orthonormalise_clusters(double complex *X, double complex *BX, size_t len,
+                                    size_t ncol, double complex *lam) {
+  size_t *id = malloc(ncol * sizeof(size_t)), *mem = malloc(ncol * sizeof(size_t)), done = 0;
+  if (!id || !mem) {
+    free(id);
+    free(mem);
+    return -1;
+  }
+  for (size_t r = 0; r < ncol; r++)
+    id[r] = (size_t)-1;
+  for (size_t r = 0; r < ncol; r++) {
+    if (id[r] != (size_t)-1)
+      continue;
+    size_t k = 0;
+    mem[k++] = r;
+    id[r] = r;
+    for (size_t q = r + 1; q < ncol; q++) {
+      double sc = fmax(cabs(lam[r]), cabs(lam[q]));
+      if (id[q] == (size_t)-1 && cabs(lam[q] - lam[r]) <= CLUSTER_TOL * sc) {
+        id[q] = r;
+        mem[k++] = q;
+      }
+    }
+    if (k < 2)
+      continue;
+    double complex mean = 0;
+    for (size_t a = 0; a < k; a++)
+      mean += lam[mem[a]];
+    mean /= (double)k;
+    for (size_t a = 0; a < k; a++) {
+      double complex *xa = X + mem[a] * len, *ba = BX ? BX + mem[a] * len : xa;
+      for (size_t b = 0; b < a; b++) {
+        const double complex *xb = X + mem[b] * len, *bb = BX ? BX + mem[b] * len : xb;
+        double complex pr = 0;
+        for (size_t i = 0; i < len; i++)
+          pr += bb[i] * xa[i];
+        for (size_t i = 0; i < len; i++)
+          xa[i] -= pr * xb[i];
+        if (BX)
+          for (size_t i = 0; i < len; i++)
+            ba[i] -= pr * bb[i];
+      }
+      double complex nrm = 0;
+      for (size_t i = 0; i < len; i++)
+        nrm += xa[i] * ba[i];
+      if (cabs(nrm) > 0) {
+        double complex f = 1.0 / csqrt(nrm);
+        for (size_t i = 0; i < len; i++)
+          xa[i] *= f;
+        if (BX)
+          for (size_t i = 0; i < len; i++)
+            ba[i] *= f;
+      }
+      lam[mem[a]] = mean;
+    }
+    done += k;
+  }
+  free(id);
+  free(mem);
+  return (long)done;
+}
+
 mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, double *condition,
                                       mhf_error *err) {
   size_t n = L->n, nn = n * n;
@@ -235,6 +308,13 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
   }
   normalise(V, NULL, n, n, kappa);
   double cond_cl = max_of(kappa, n);
+  long oc = hasS ? orthonormalise_clusters(V, NULL, n, n, lam) : 0;
+  if (oc < 0)
+    goto nomem;
+  if (oc > 0) {
+    normalise(V, NULL, n, n, kappa); /* the conditions of the new vectors */
+    cond_cl = max_of(kappa, n);
+  }
   int classical = 1;
   double complex *cm = NULL;
   if (hasC) {
@@ -349,6 +429,22 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
           x[i] *= f;
           bx[i] *= f;
         }
+      }
+    }
+    long oc2 = orthonormalise_clusters(W, A, m2, m2, lam);
+    if (oc2 < 0)
+      goto nomem;
+    if (oc2 > 0) {
+      for (size_t r = 0; r < m2; r++) { /* the conditions of the new vectors */
+        const double complex *x = W + r * m2, *bx = A + r * m2;
+        double complex sxb = 0;
+        double nx = 0, nb = 0;
+        for (size_t i = 0; i < m2; i++) {
+          sxb += x[i] * bx[i];
+          nx += creal(x[i]) * creal(x[i]) + cimag(x[i]) * cimag(x[i]);
+          nb += creal(bx[i]) * creal(bx[i]) + cimag(bx[i]) * cimag(bx[i]);
+        }
+        kappa[r] = cabs(sxb) > 0 ? sqrt(nx) * sqrt(nb) / cabs(sxb) : INFINITY;
       }
     }
     /* Gamma = X^T (B X) */

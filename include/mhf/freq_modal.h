@@ -16,9 +16,11 @@
  * displacement half,
  *     A(W)^{-1} = sum_r psi_r psi_r^T / (jW - s_r).
  * The eigenvectors of a complex symmetric matrix are orthogonal in the
- * unconjugated product only when they are well determined: near-repeated
- * or defective eigenvalues make the basis ill-conditioned, which the plan
- * measures (the defect of Psi^T B Psi = I and the eigenvalue condition
+ * unconjugated product only when they are well determined. Exactly
+ * repeated eigenvalues (symmetric plans) are handled: each cluster's
+ * vectors are re-orthonormalised in that product. Near-repeated (not
+ * equal) or defective eigenvalues make the basis ill-conditioned, which the
+ * plan measures (the defect of Psi^T B Psi = I and the eigenvalue condition
  * numbers) and refuses. A plan never gives a silently wrong answer: callers
  * also verify it at sample frequencies against the direct solve
  * (mhf_freq_modal_verify; mhf_freq_solver_setup does both).

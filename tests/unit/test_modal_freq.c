@@ -357,20 +357,48 @@ static mhf_model *defective(double e) {
   return m;
 }
 
+/* twin with the second sub-structure stiffer by a factor 1 + e: its
+ * frequencies are the first one's times sqrt(1 + e), near-repeated */
+static mhf_model *twin_detuned(int damping, double e) {
+  mhf_model *m = twin(damping);
+  size_t n = m->n;
+  for (size_t i = 3; i < 6; i++)
+    for (size_t j = 3; j < 6; j++)
+      m->K[i + j * n] *= 1 + e;
+  return m;
+}
+
 static void test_ill_conditioned(void) {
+  /* exactly repeated frequencies (identical sub-structures, symmetric
+   * plans): the vectors of each cluster are re-orthonormalised and the
+   * modal solver is right (CLUSTER_TOL in freq_modal.c) */
   mhf_model *m = twin(C_RAYLEIGH);
-  check_fallback("twin sub-structures, Rayleigh C (state space)", m, 1);
+  check_fallback("twin sub-structures, Rayleigh C (state space, repeated poles)", m, 0);
   mhf_model_destroy(m);
-  /* uncoupled blocks with C = 0: zgeev keeps the blocks apart and the
-   * basis is a good one (reported as such, not hidden) */
   m = twin(C_NONE);
   check_fallback("twin sub-structures, C = 0", m, 0);
   mhf_model_destroy(m);
   m = ring(6, C_NONE);
-  check_fallback("ring of 6 (symmetric plan), C = 0", m, 1);
+  check_fallback("ring of 6 (symmetric plan, double modes), C = 0", m, 0);
   mhf_model_destroy(m);
   m = ring(6, C_RAYLEIGH);
-  check_fallback("ring of 6 (symmetric plan), Rayleigh C", m, 1);
+  check_fallback("ring of 6 (symmetric plan, double modes), Rayleigh C", m, 0);
+  mhf_model_destroy(m);
+  m = ring(9, C_RAYLEIGH);
+  check_fallback("ring of 9 (symmetric plan, double modes), Rayleigh C", m, 0);
+  mhf_model_destroy(m);
+  /* near-repeated, not equal: ill-determined vectors (eps / gap) are not
+   * mixed, so the basis is refused - except where the blocks are uncoupled
+   * (C = 0): zgeev keeps them apart and the basis is a good one */
+  m = twin_detuned(C_NONE, 1e-8);
+  check_fallback("twin detuned by 1e-8 (near-repeated, uncoupled blocks), C = 0", m, 0);
+  mhf_model_destroy(m);
+  m = twin_detuned(C_RAYLEIGH, 1e-8);
+  check_fallback("twin detuned by 1e-8 (near-repeated), Rayleigh C", m, 1);
+  mhf_model_destroy(m);
+  /* far enough apart: accepted and right */
+  m = twin_detuned(C_RAYLEIGH, 1e-3);
+  check_fallback("twin detuned by 1e-3, Rayleigh C", m, 0);
   mhf_model_destroy(m);
   m = defective(0.0);
   check_fallback("defective pencil", m, 1);
