@@ -304,13 +304,21 @@ int mhf__zgesv(size_t n, double complex *A, double complex *B, size_t nrhs, int 
   return (int)info;
 }
 
-/* OpenBLAS's own calls, when the BLAS is OpenBLAS (weak: absent otherwise) */
+/* OpenBLAS's own calls, when the BLAS is OpenBLAS (weak: absent otherwise).
+ * blas_thread_shutdown_ is what OpenBLAS runs before a fork: it stops its
+ * worker threads, which it starts again by itself when more than one
+ * thread is asked for. */
 int openblas_get_num_threads(void) __attribute__((weak));
 void openblas_set_num_threads(int) __attribute__((weak));
+int blas_thread_shutdown_(void) __attribute__((weak));
 
 int mhf__blas_threads(int nthreads) {
   int old = openblas_get_num_threads ? openblas_get_num_threads() : 0;
   if (nthreads > 0 && openblas_set_num_threads)
     openblas_set_num_threads(nthreads);
+  /* one thread: the idle workers would still spin (sched_yield) for ~0.1 s
+   * after start-up and after every threaded call */
+  if (nthreads == 1 && old > 1 && blas_thread_shutdown_)
+    blas_thread_shutdown_();
   return old;
 }

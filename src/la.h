@@ -54,8 +54,9 @@ void mhf__dgemv(size_t m, size_t n, const double *A, const double *x, double *y)
 int mhf__solve_spd_work(const double *A, size_t n, double *B, size_t nrhs, double *work);
 
 /* Set OpenBLAS's number of threads (nthreads <= 0: leave it) and return
- * the previous one (0 when the BLAS is not OpenBLAS, then a no-op). Process
- * policy: for the CLI, not the library. */
+ * the previous one (0 when the BLAS is not OpenBLAS, then a no-op); one
+ * thread also stops the idle worker threads, which would spin on the other
+ * cores. Process policy: for the CLI, not the library. */
 int mhf__blas_threads(int nthreads);
 
 #endif
