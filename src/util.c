@@ -1,11 +1,14 @@
 /* util.c - internal helpers (see util.h). */
+#define _GNU_SOURCE /* renameat2, RENAME_EXCHANGE (Linux) */
 #include "util.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <locale.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 int mhf__parse_double(const char *s, double *out, size_t *used) {
@@ -211,6 +214,24 @@ int mhf__atomic_open(mhf__afile *f, const char *path, mhf_error *err) {
   return MHF_OK;
 }
 
+/* rename(tmp, path), atomically replacing path. Over an existing file,
+ * ext4 (auto_da_alloc) makes rename allocate and write out the new file's
+ * blocks there and then, ~0.5 ms a megabyte; exchanging the two names
+ * (also atomic: a reader sees the old file or the new one) and removing
+ * the old one does not. Plain rename where exchange is not supported or
+ * there is nothing to replace. */
+static int replace_file(const char *tmp, const char *path) {
+#ifdef RENAME_EXCHANGE
+  struct stat st; /* only a regular file is exchanged (rename refuses a folder) */
+  if (lstat(path, &st) == 0 && S_ISREG(st.st_mode) &&
+      renameat2(AT_FDCWD, tmp, AT_FDCWD, path, RENAME_EXCHANGE) == 0) {
+    unlink(tmp); /* the old file, now under the temporary name */
+    return 0;
+  }
+#endif
+  return rename(tmp, path);
+}
+
 int mhf__atomic_commit(mhf__afile *f, mhf_error *err) {
   if (!f->fp)
     return mhf_error_set(err, MHF_EIO, f->path, 0, 0, "not open");
@@ -223,7 +244,7 @@ int mhf__atomic_commit(mhf__afile *f, mhf_error *err) {
     afile_untrack(f);
     return mhf_error_set(err, MHF_EIO, f->path, 0, 0, "write failed (disk full?)");
   }
-  if (rename(f->tmp, f->path) != 0) {
+  if (replace_file(f->tmp, f->path) != 0) {
     int e = errno;
     remove(f->tmp);
     afile_untrack(f);
