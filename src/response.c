@@ -92,6 +92,9 @@ static void add_exact(acc *a, size_t n, double s2, double x, const double comple
   }
 }
 
+/* two doubles (GCC/Clang vector extension: one SSE2 operation) */
+typedef double v2d __attribute__((vector_size(16)));
+
 /* The terms of one bin's alias sum: the exactly solved ones (x, s2) and the
  * high-frequency sums P[p] = sum s2 / x^p, Q[p] = sum sgn(x) s2 / x^p of
  * the others. Returns the number of exact terms (at most 2 mex + 2). */
@@ -112,25 +115,40 @@ static size_t bin_terms(double w, double ws, double dt, int mex, int nyq, double
   if (!(w > 0))
     return ne;
   double c4 = 4.0 * sn2 / (dt * dt);
-  for (int mm = -ALIAS_TERMS; mm <= ALIAS_TERMS; mm++) {
+  /* the exactly solved aliases: |m| <= mex (and m = -1 at the Nyquist bin,
+   * the conjugate above) */
+  for (int mm = -mex; mm <= mex; mm++) {
     if (mm == 0 || (nyq && mm == -1))
       continue;
-    double x = w + mm * ws;
-    if (abs(mm) <= mex) {
-      double hx = 0.5 * x * dt;
-      xs[ne] = x;
-      s2s[ne++] = sn2 / (hx * hx);
-      continue;
+    double x = w + mm * ws, hx = 0.5 * x * dt;
+    xs[ne] = x;
+    s2s[ne++] = sn2 / (hx * hx);
+  }
+  /* the others: s2 / x^p = c4 / x^(p+2), summed over m > 0 (x > 0) and
+   * m < 0 (x < 0) apart, two terms at a time (one vector division) */
+  v2d sp[4] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}}, sn[4] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
+  for (int side = 0; side < 2; side++) {
+    int m0 = mex + 1 + (side && nyq && mex == 0); /* m = -1 is the conjugate term */
+    v2d *sum = side ? sn : sp;
+    double sg = side ? -1.0 : 1.0;
+    int mm = m0;
+    for (; mm + 1 <= ALIAS_TERMS; mm += 2) {
+      v2d x = {w + sg * mm * ws, w + sg * (mm + 1) * ws};
+      v2d xi = 1.0 / x, x2 = xi * xi, t1 = x2 * xi, t2 = t1 * xi, t3 = t2 * xi, t4 = t3 * xi;
+      sum[0] += t1, sum[1] += t2, sum[2] += t3, sum[3] += t4;
     }
-    /* s2 / x^p = c / x^(p+2), c = 4 sn2 / dt^2: one division per term */
-    double xi = 1.0 / x, x2 = xi * xi, t1 = c4 * x2 * xi, t2 = t1 * xi, t3 = t2 * xi, t4 = t3 * xi;
-    if (x > 0) {
-      P[1] += t1, P[2] += t2, P[3] += t3, P[4] += t4;
-      Q[1] += t1, Q[2] += t2, Q[3] += t3, Q[4] += t4;
-    } else {
-      P[1] += t1, P[2] += t2, P[3] += t3, P[4] += t4;
-      Q[1] -= t1, Q[2] -= t2, Q[3] -= t3, Q[4] -= t4;
+    if (mm <= ALIAS_TERMS) {
+      double xi = 1.0 / (w + sg * mm * ws), x2 = xi * xi, t1 = x2 * xi, t2 = t1 * xi,
+             t3 = t2 * xi, t4 = t3 * xi;
+      v2d t[4] = {{t1, 0}, {t2, 0}, {t3, 0}, {t4, 0}};
+      for (int q = 0; q < 4; q++)
+        sum[q] += t[q];
     }
+  }
+  for (int q = 0; q < 4; q++) {
+    double a = sp[q][0] + sp[q][1], b = sn[q][0] + sn[q][1];
+    P[q + 1] = c4 * (a + b);
+    Q[q + 1] = c4 * (a - b);
   }
   return ne;
 }
