@@ -217,7 +217,7 @@ int mhf__zgeev(size_t n, double complex *A, double complex *w, double complex *V
   double complex q = 0, vl = 0;
   double rq[2] = {0, 0};
   zgeev_("N", "V", &ln, A, &ln, w, &vl, &one, V, &ln, &q, &lwq, rq, &info, 1, 1);
-  f_int lw = info == 0 && creal(q) >= 2 * n ? (f_int)creal(q) : (f_int)(2 * n > 1 ? 2 * n : 1);
+  f_int lw = info == 0 && creal(q) >= (double)(2 * n) ? (f_int)creal(q) : (f_int)(2 * n > 1 ? 2 * n : 1);
   double complex *work = malloc((size_t)lw * sizeof(double complex));
   double *rwork = malloc((2 * n > 1 ? 2 * n : 1) * sizeof(double));
   if (!work || !rwork) {
