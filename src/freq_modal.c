@@ -83,26 +83,35 @@ static int any_nonzero(const double *A, size_t len) {
   return 0;
 }
 
-/* x := x / sqrt(x^T t) column by column (t = x for the classical form),
- * returning the condition ||x|| ||t|| / |x^T t| of each in kappa */
-static void normalise(double complex *X, const double complex *T, size_t len, size_t ncol,
+/* ||x|| ||t|| / |x^T t| (infinite when x^T t = 0), x^T t in *s */
+static double condition_of(const double complex *x, const double complex *t, size_t len,
+                           double complex *s) {
+  double complex p = 0;
+  double nx = 0, nt = 0;
+  for (size_t i = 0; i < len; i++) {
+    p += x[i] * t[i];
+    nx += creal(x[i]) * creal(x[i]) + cimag(x[i]) * cimag(x[i]);
+    nt += creal(t[i]) * creal(t[i]) + cimag(t[i]) * cimag(t[i]);
+  }
+  *s = p;
+  double as = cabs(p);
+  return as > 0 ? sqrt(nx) * sqrt(nt) / as : INFINITY;
+}
+
+/* x := x / sqrt(x^T t) column by column (t = x for the classical form; t
+ * scaled alike when it is not x), returning the condition of each in kappa */
+static void normalise(double complex *X, double complex *T, size_t len, size_t ncol,
                       double *kappa) {
   for (size_t r = 0; r < ncol; r++) {
-    double complex *x = X + r * len;
-    const double complex *t = T ? T + r * len : x;
-    double complex s = 0;
-    double nx = 0, nt = 0;
-    for (size_t i = 0; i < len; i++) {
-      s += x[i] * t[i];
-      nx += creal(x[i]) * creal(x[i]) + cimag(x[i]) * cimag(x[i]);
-      nt += creal(t[i]) * creal(t[i]) + cimag(t[i]) * cimag(t[i]);
-    }
-    double as = cabs(s);
-    kappa[r] = as > 0 ? sqrt(nx) * sqrt(nt) / as : INFINITY;
-    if (as > 0) {
+    double complex *x = X + r * len, *t = T ? T + r * len : x, s;
+    kappa[r] = condition_of(x, t, len, &s);
+    if (cabs(s) > 0) {
       double complex f = 1.0 / csqrt(s);
       for (size_t i = 0; i < len; i++)
         x[i] *= f;
+      if (T)
+        for (size_t i = 0; i < len; i++)
+          t[i] *= f;
     }
   }
 }
@@ -413,40 +422,12 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
         A[n + i + r * m2] = W[i + r * m2];
       }
     /* normalise x^T B x = 1 (scaling B x alike), condition ||x|| ||Bx|| / |x^T B x| */
-    for (size_t r = 0; r < m2; r++) {
-      double complex *x = W + r * m2, *bx = A + r * m2, s = 0;
-      double nx = 0, nb = 0;
-      for (size_t i = 0; i < m2; i++) {
-        s += x[i] * bx[i];
-        nx += creal(x[i]) * creal(x[i]) + cimag(x[i]) * cimag(x[i]);
-        nb += creal(bx[i]) * creal(bx[i]) + cimag(bx[i]) * cimag(bx[i]);
-      }
-      double as = cabs(s);
-      kappa[r] = as > 0 ? sqrt(nx) * sqrt(nb) / as : INFINITY;
-      if (as > 0) {
-        double complex f = 1.0 / csqrt(s);
-        for (size_t i = 0; i < m2; i++) {
-          x[i] *= f;
-          bx[i] *= f;
-        }
-      }
-    }
+    normalise(W, A, m2, m2, kappa);
     long oc2 = orthonormalise_clusters(W, A, m2, m2, lam);
     if (oc2 < 0)
       goto nomem;
-    if (oc2 > 0) {
-      for (size_t r = 0; r < m2; r++) { /* the conditions of the new vectors */
-        const double complex *x = W + r * m2, *bx = A + r * m2;
-        double complex sxb = 0;
-        double nx = 0, nb = 0;
-        for (size_t i = 0; i < m2; i++) {
-          sxb += x[i] * bx[i];
-          nx += creal(x[i]) * creal(x[i]) + cimag(x[i]) * cimag(x[i]);
-          nb += creal(bx[i]) * creal(bx[i]) + cimag(bx[i]) * cimag(bx[i]);
-        }
-        kappa[r] = cabs(sxb) > 0 ? sqrt(nx) * sqrt(nb) / cabs(sxb) : INFINITY;
-      }
-    }
+    if (oc2 > 0)
+      normalise(W, A, m2, m2, kappa); /* the conditions of the new vectors */
     /* Gamma = X^T (B X) */
     T = malloc(mm * sizeof(double complex));
     if (!T)
