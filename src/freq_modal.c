@@ -32,11 +32,17 @@
 #include <string.h>
 
 #include "la.h"
+#include "util.h"
 
 #define SINGULAR_TOL 1e-13
 /* frequencies verified against the direct solve: near the two lowest and
- * the highest mode, three spread ones, and up to four the caller adds */
+ * the highest mode, three spread ones, and up to four the caller adds;
+ * from SAMPLE_LARGE_N DOFs, where each check is an O(n^3) factorisation
+ * (1.5 % of the modal path at n = 1000), the first three only: the
+ * extreme resonances, where a poor basis shows first */
 #define SAMPLE_MAX 6
+#define SAMPLE_LARGE_N 300
+#define SAMPLE_LARGE 3
 #define EXTRA_MAX 4
 /* complex entries of one block of modal factors: bounds the workspace of
  * mhf_freq_modal_ground to 4 MB whatever the number of frequencies */
@@ -219,7 +225,7 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
     *condition = 0;
   mhf_freq_modal *p = calloc(1, sizeof *p);
   impl *im = calloc(1, sizeof *im);
-  double *Kt = malloc(3 * nn * sizeof(double));
+  double *Kt = mhf__malloc_big(3 * nn * sizeof(double));
   double complex *V = NULL, *A = NULL, *W = NULL, *T = NULL, *lam = NULL;
   double complex *Xd = NULL; /* displacement halves of the vectors, mass-normalised, n x nm */
   double *kappa = NULL, *aux = NULL;
@@ -271,7 +277,7 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
   int hasS = any_nonzero(St, nn), hasC = any_nonzero(Ct, nn);
 
   /* ---- the classical candidate: modes of At ---- */
-  V = malloc(nn * sizeof(double complex));
+  V = mhf__malloc_big(nn * sizeof(double complex));
   lam = malloc(n * sizeof(double complex));
   kappa = malloc(2 * n * sizeof(double));
   if (!V || !lam || !kappa)
@@ -300,7 +306,7 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
     free(aux);
     aux = NULL;
   } else {
-    A = malloc(nn * sizeof(double complex));
+    A = mhf__malloc_big(nn * sizeof(double complex));
     if (!A)
       goto nomem;
     for (size_t k = 0; k < nn; k++)
@@ -328,7 +334,7 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
   double complex *cm = NULL;
   if (hasC) {
     /* Cm = V^T Ct V: classical when its off-diagonal is negligible */
-    T = malloc(2 * nn * sizeof(double complex));
+    T = mhf__malloc_big(2 * nn * sizeof(double complex));
     if (!T)
       goto nomem;
     double complex *Cc = T + nn;
@@ -365,7 +371,7 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
     p->c = cm ? cm : calloc(n, sizeof(double complex));
     if (!p->c)
       goto nomem;
-    T = malloc(nn * sizeof(double complex));
+    T = mhf__malloc_big(nn * sizeof(double complex));
     if (!T)
       goto nomem;
     mhf__zsyrk_t(n, n, V, n, T, n);
@@ -382,8 +388,8 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
     free(lam);
     lam = NULL;
     size_t m2 = 2 * n, mm = m2 * m2;
-    A = malloc(mm * sizeof(double complex));
-    W = malloc(mm * sizeof(double complex));
+    A = mhf__malloc_big(mm * sizeof(double complex));
+    W = mhf__malloc_big(mm * sizeof(double complex));
     lam = malloc(m2 * sizeof(double complex));
     double *k2 = realloc(kappa, m2 * sizeof(double));
     if (k2)
@@ -408,7 +414,7 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
       goto fail;
     }
     /* B x = [Ct u + w; u] for x = [u; w], built in A (2n x 2n) */
-    double complex *Cc = malloc(nn * sizeof(double complex));
+    double complex *Cc = mhf__malloc_big(nn * sizeof(double complex));
     if (!Cc)
       goto nomem;
     for (size_t k = 0; k < nn; k++)
@@ -429,7 +435,7 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
     if (oc2 > 0)
       normalise(W, A, m2, m2, kappa); /* the conditions of the new vectors */
     /* Gamma = X^T (B X) */
-    T = malloc(mm * sizeof(double complex));
+    T = mhf__malloc_big(mm * sizeof(double complex));
     if (!T)
       goto nomem;
     mhf__zgemm('T', 'N', m2, m2, m2, 1.0, W, m2, A, m2, 0.0, T, m2);
@@ -445,7 +451,7 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
       p->pole[r] = -p->pole[r]; /* s_r = -mu_r */
     p->c = calloc(m2, sizeof(double complex));
     /* displacement halves, contiguous n x 2n */
-    Xd = malloc(n * m2 * sizeof(double complex));
+    Xd = mhf__malloc_big(n * m2 * sizeof(double complex));
     if (!p->c || !Xd)
       goto nomem;
     for (size_t r = 0; r < m2; r++)
@@ -467,7 +473,7 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
       for (size_t i = 0; i < n; i++)
         Xd[i + r * n] /= im->ud[i];
   } else {
-    double complex *Uc = malloc(nn * sizeof(double complex));
+    double complex *Uc = mhf__malloc_big(nn * sizeof(double complex));
     if (!Uc)
       goto nomem;
     mhf__trsm_upper_complex(im->U, n, Xd, nm, Uc);
@@ -644,10 +650,12 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *
     nbk = 16;
   if (nbk > nw)
     nbk = nw;
-  double complex *P = malloc(nm * nr * sizeof(double complex));
-  double complex *G = malloc(nm * (nbk ? nbk : 1) * sizeof(double complex));
+  /* every DOF: Y = Psi G straight from the plan's vectors; else the
+   * projections (R Psi)^T */
+  double complex *P = R ? mhf__malloc_big(nm * nr * sizeof(double complex)) : NULL;
+  double complex *G = mhf__malloc_big(nm * (nbk ? nbk : 1) * sizeof(double complex));
   double complex *y0 = malloc(n * sizeof(double complex));
-  if (!P || !G || !y0) {
+  if ((R && !P) || !G || !y0) {
     free(P);
     free(G);
     free(y0);
@@ -656,10 +664,6 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *
   }
   if (R)
     mhf_freq_modal_project(p, R, nr, P);
-  else
-    for (size_t i = 0; i < n; i++)
-      for (size_t r = 0; r < nm; r++)
-        P[r + i * nm] = p->Psi[i + r * n];
   int rc = MHF_OK, have0 = 0;
   for (size_t k0 = 0; k0 < nw; k0 += nbk) {
     size_t nk = nw - k0 < nbk ? nw - k0 : nbk;
@@ -676,7 +680,10 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *
       }
     }
     /* Y(:, block) = (R Psi) G */
-    mhf__zgemm('T', 'N', nr, nk, nm, 1.0, P, nm, G, nm, 0.0, Y + k0 * nr, nr);
+    if (R)
+      mhf__zgemm('T', 'N', nr, nk, nm, 1.0, P, nm, G, nm, 0.0, Y + k0 * nr, nr);
+    else
+      mhf__zgemm('N', 'N', n, nk, nm, 1.0, p->Psi, n, G, nm, 0.0, Y + k0 * nr, nr);
     for (size_t q = 0; q < nk; q++) {
       double wk = w[k0 + q];
       double complex *yk = Y + (k0 + q) * nr;
@@ -947,7 +954,8 @@ int mhf_freq_solver_setup(mhf_linear *L, mhf_solver solver, size_t nsolve, const
   rr.form = p->form;
   rr.coupling = p->coupling;
   double wv[SAMPLE_MAX + EXTRA_MAX];
-  size_t nv = mhf_freq_modal_sample(p, w, dw, nw, wv, SAMPLE_MAX);
+  size_t nv = mhf_freq_modal_sample(p, w, dw, nw, wv,
+                                     p->n >= SAMPLE_LARGE_N ? SAMPLE_LARGE : SAMPLE_MAX);
   for (size_t k = 0; k < nextra && k < EXTRA_MAX; k++)
     wv[nv++] = extra[k];
   double rel = 0, worst = 0;

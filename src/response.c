@@ -20,6 +20,7 @@
 
 #include "fft.h"
 #include "la.h"
+#include "util.h"
 
 /* Aliases beyond the principal band: terms decay like 1/m^4, so 64 pairs
  * leave < 1e-7 of an already small correction. */
@@ -292,7 +293,7 @@ static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mhf_error 
   /* rows: [DOFs; deformations] (nyd x n), s_j L_j and c_j L_j (nds x n) */
   double *R = calloc((nyd + 2 * nds) * n + 4 * (nyd + 2 * nds), sizeof(double));
   double complex *Pm = malloc(nm * (nyd + 2 * nds) * sizeof(double complex));
-  double complex *G = malloc(6 * nm * nbk * sizeof(double complex));
+  double complex *G = mhf__malloc_big(6 * nm * nbk * sizeof(double complex));
   double complex *T = malloc(nbk * (ncolmax ? ncolmax : 1) * sizeof(double complex));
   double complex *h = malloc((nm + n) * sizeof(double complex));
   double *bs = malloc(nbk * 11 * sizeof(double));
@@ -548,7 +549,7 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
   mhf_freq_modal *plan = NULL;
   if (mhf__fft_init(&fft, N) != 0)
     goto nomem;
-  spec = malloc(nch * nb * sizeof(double complex));
+  spec = mhf__malloc_big(nch * nb * sizeof(double complex));
   Yv = malloc(n * sizeof(double complex));
   qK = malloc(4 * n * sizeof(double));
   Minv = malloc(n * n * sizeof(double));
@@ -727,7 +728,7 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
     if (rc)
       goto done;
     /* back to time: y and v on the whole buffer */
-    ysamp = malloc(3 * n * N * sizeof(double));
+    ysamp = mhf__malloc_big(3 * n * N * sizeof(double));
     if (!ysamp)
       goto nomem;
     double *yt = ysamp, *vt = ysamp + n * N, *gt = ysamp + 2 * n * N;

@@ -6,8 +6,10 @@
 #include <fcntl.h>
 #include <locale.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -262,4 +264,16 @@ void mhf__atomic_abort(mhf__afile *f) {
     remove(f->tmp);
   }
   afile_untrack(f);
+}
+
+void *mhf__malloc_big(size_t size) {
+  void *p = malloc(size);
+  const uintptr_t huge = (uintptr_t)2 << 20;
+  if (p && size >= 2 * huge) {
+    uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
+    uintptr_t b = ((uintptr_t)p + size) & ~(huge - 1);
+    if (b > a)
+      madvise((void *)a, b - a, MADV_HUGEPAGE); /* advice: failure is harmless */
+  }
+  return p;
 }

@@ -24,6 +24,12 @@ size_t mhf__dtoa(double x, char *out);
 /* mhf__dtoa to a stream. */
 void mhf__put_double(FILE *fp, double x);
 
+/* malloc for big work arrays (matrices of large models, spectra): the
+ * 2 MB-aligned interior of a block of 4 MB or more is offered to
+ * transparent huge pages (madvise), one page fault per 2 MB instead of
+ * 512 (each fault is ~5-10 us on a virtual machine). Free with free(). */
+void *mhf__malloc_big(size_t size);
+
 /* The candidate closest to `word` by edit distance when close enough to be
  * a likely typo (distance <= max(1, len/3)), else NULL. */
 const char *mhf__closest(const char *word, const char *const *cands, size_t n);

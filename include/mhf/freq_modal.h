@@ -142,7 +142,8 @@ int mhf_freq_modal_preferred(size_t n, size_t nsolve);
 /* Choose and prepare the solver for nsolve solves: DIRECT -> *plan NULL;
  * MODAL, or AUTO when preferred -> a plan, verified against the direct
  * solve (for the load b0 + jW b1, as mhf_freq_modal_verify) at up to six
- * frequencies of the set (w, dw, nw) chosen by mhf_freq_modal_sample, plus
+ * frequencies of the set (w, dw, nw) chosen by mhf_freq_modal_sample (three
+ * from 300 DOFs: those nearest the two lowest and the highest mode), plus
  * up to four `extra` ones (aliases, say).
  * With MHF_SOLVER_MODAL an ill-conditioned basis is MHF_ESINGULAR and a
  * failed check MHF_ENUMERIC, each saying why (an error, not a wrong
