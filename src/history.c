@@ -1,46 +1,60 @@
 /* history.c - response histories (see mhf/history.h). */
+#define _DEFAULT_SOURCE /* madvise, MADV_HUGEPAGE (Linux) */
 #include "mhf/history.h"
 
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
 
+/* One block holds the struct and the six arrays. From 1 MB of arrays, the
+ * arrays start on a 2 MB boundary with room to the next one and are
+ * offered to transparent huge pages: a history is written sample by
+ * sample, and its fresh pages would otherwise fault in one by one (~350
+ * faults for a six-storey minute at the record step, a fifth of the
+ * run's time on a virtual machine). */
+#define HUGE ((size_t)2 << 20)
 mhf_history *mhf_history_create(size_t n, size_t nd, size_t nt, double dt, mhf_error *err) {
-  mhf_history *h = calloc(1, sizeof *h);
-  if (!h)
+  size_t nn = nt * n > 0 ? nt * n : 1, nnd = nt * nd > 0 ? nt * nd : 1;
+  size_t head = (sizeof(mhf_history) + 63) & ~(size_t)63, bytes = 0, room = 0;
+  int big = 0;
+  if (nt && (n > SIZE_MAX / nt || nd > SIZE_MAX / nt))
     goto nomem;
+  if (nn > (SIZE_MAX / 8 - HUGE * 4) / 6 || nnd > (SIZE_MAX / 8 - HUGE * 4) / 6)
+    goto nomem;
+  bytes = (2 * nn + 4 * nnd) * sizeof(double);
+  big = bytes >= HUGE / 2;
+  room = big ? HUGE + ((bytes + HUGE - 1) & ~(HUGE - 1)) : bytes;
+  char *blk = malloc(head + room);
+  if (!blk)
+    goto nomem;
+  mhf_history *h = (mhf_history *)(void *)blk;
+  char *arr = blk + head;
+  if (big) {
+    arr = (char *)(((uintptr_t)arr + HUGE - 1) & ~(uintptr_t)(HUGE - 1));
+    madvise(arr, (bytes + HUGE - 1) & ~(HUGE - 1), MADV_HUGEPAGE); /* advice only */
+  }
+  memset(arr, 0, bytes);
+  double *x = (double *)(void *)arr;
   h->n = n;
   h->nd = nd;
   h->nt = nt;
   h->dt = dt;
-  if (nt && (n > SIZE_MAX / nt || nd > SIZE_MAX / nt))
-    goto nomem;
-  size_t nn = nt * n > 0 ? nt * n : 1, nnd = nt * nd > 0 ? nt * nd : 1;
-  h->y = calloc(nn, sizeof(double));
-  h->a = calloc(nn, sizeof(double));
-  h->d = calloc(nnd, sizeof(double));
-  h->f = calloc(nnd, sizeof(double));
-  h->N = calloc(nnd, sizeof(double));
-  h->P = calloc(nnd, sizeof(double));
-  if (!h->y || !h->a || !h->d || !h->f || !h->N || !h->P)
-    goto nomem;
+  h->y = x;
+  h->a = h->y + nn;
+  h->d = h->a + nn;
+  h->f = h->d + nnd;
+  h->N = h->f + nnd;
+  h->P = h->N + nnd;
   return h;
 nomem:
-  mhf_history_destroy(h);
   mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory for a history of %zu samples", nt);
   return NULL;
 }
 
 void mhf_history_destroy(mhf_history *h) {
-  if (!h)
-    return;
-  free(h->y);
-  free(h->a);
-  free(h->d);
-  free(h->f);
-  free(h->N);
-  free(h->P);
-  free(h);
+  free(h); /* the arrays are in the same block */
 }
 
 static void peaks(const double *x, size_t nt, size_t m, double *out) {
