@@ -15,6 +15,13 @@
 #include <string.h>
 
 typedef int f_int; /* LAPACK's INTEGER: OpenBLAS without 64-bit integers */
+
+/* Elements of slack after every LAPACK workspace and factored matrix:
+ * OpenBLAS's zgemv_n kernel, called by zsytrf's zlasyf with a vector of
+ * stride LDW = n inside the workspace, loads up to three strides past the
+ * vector's last element (seen at n = 1000: 449 elements past the end of
+ * the workspace, into an unmapped guard page). Unread by LAPACK itself. */
+#define WORK_SLACK(n) (4 * (size_t)(n) + 64)
 typedef size_t f_len;
 
 void dpotrf_(const char *uplo, const f_int *n, double *a, const f_int *lda, f_int *info, f_len);
@@ -87,7 +94,7 @@ int mhf__eig_sym(const double *K, const double *M, size_t n, double *w2, double 
   dsygvd_(&one, "V", "U", &ln, Phi, &ln, NULL, &ln, w2, &wq, &lwq, &iwq, &liwq, &info, 1, 1);
   f_int lw = info == 0 ? (f_int)wq : 1 + 6 * ln + 2 * ln * ln;
   f_int liw = info == 0 ? iwq : 3 + 5 * ln;
-  double *B = malloc(n * n * sizeof(double) + (size_t)lw * sizeof(double));
+  double *B = malloc(n * n * sizeof(double) + ((size_t)lw + WORK_SLACK(n)) * sizeof(double));
   f_int *iw = malloc((size_t)liw * sizeof(f_int));
   if (!B || !iw) {
     free(B);
@@ -127,7 +134,7 @@ int mhf__solve_spd(const double *A, size_t n, double *B, size_t nrhs) {
 int mhf__zsym_init(mhf__zsym *w, size_t n) {
   memset(w, 0, sizeof *w);
   w->n = n;
-  w->A = malloc(n * n * sizeof(double complex));
+  w->A = malloc((n * n + WORK_SLACK(n)) * sizeof(double complex));
   w->ipiv = malloc(n * sizeof(int));
   w->rwork = malloc(2 * n * sizeof(double));
   if (!w->A || !w->ipiv || !w->rwork) {
@@ -142,7 +149,7 @@ int mhf__zsym_init(mhf__zsym *w, size_t n) {
   if (lw < 2 * n)
     lw = 2 * n; /* zsycon needs 2n */
   w->lwork = lw;
-  w->work = malloc(lw * sizeof(double complex));
+  w->work = malloc((lw + WORK_SLACK(n)) * sizeof(double complex));
   if (!w->work) {
     mhf__zsym_free(w);
     return -1;
@@ -218,8 +225,8 @@ int mhf__zgeev(size_t n, double complex *A, double complex *w, double complex *V
   double rq[2] = {0, 0};
   zgeev_("N", "V", &ln, A, &ln, w, &vl, &one, V, &ln, &q, &lwq, rq, &info, 1, 1);
   f_int lw = info == 0 && creal(q) >= (double)(2 * n) ? (f_int)creal(q) : (f_int)(2 * n > 1 ? 2 * n : 1);
-  double complex *work = malloc((size_t)lw * sizeof(double complex));
-  double *rwork = malloc((2 * n > 1 ? 2 * n : 1) * sizeof(double));
+  double complex *work = malloc(((size_t)lw + WORK_SLACK(n)) * sizeof(double complex));
+  double *rwork = malloc((2 * n + WORK_SLACK(n)) * sizeof(double));
   if (!work || !rwork) {
     free(work);
     free(rwork);
@@ -288,7 +295,7 @@ int mhf__zsysv(size_t n, double complex *A, double complex *B, size_t nrhs, int 
   double complex q = 0;
   zsysv_("U", &ln, &lr, A, &ln, ipiv, B, &ln, &q, &lwq, &info, 1);
   f_int lw = info == 0 && creal(q) >= 1 ? (f_int)creal(q) : (f_int)(64 * n);
-  double complex *work = malloc((size_t)lw * sizeof(double complex));
+  double complex *work = malloc(((size_t)lw + WORK_SLACK(n)) * sizeof(double complex));
   if (!work)
     return -1;
   zsysv_("U", &ln, &lr, A, &ln, ipiv, B, &ln, work, &lw, &info, 1);
