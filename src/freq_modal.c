@@ -195,17 +195,8 @@ static long orthonormalise_clusters(double complex *X, double complex *BX, size_
           for (size_t i = 0; i < len; i++)
             ba[i] -= pr * bb[i];
       }
-      double complex nrm = 0;
-      for (size_t i = 0; i < len; i++)
-        nrm += xa[i] * ba[i];
-      if (cabs(nrm) > 0) {
-        double complex f = 1.0 / csqrt(nrm);
-        for (size_t i = 0; i < len; i++)
-          xa[i] *= f;
-        if (BX)
-          for (size_t i = 0; i < len; i++)
-            ba[i] *= f;
-      }
+      double kap; /* the caller measures the conditions afterwards */
+      normalise(xa, BX ? ba : NULL, len, 1, &kap);
       lam[mem[a]] = mean;
     }
     done += k;
