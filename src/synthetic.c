@@ -399,9 +399,9 @@ int mhf_record_synthetic(const mhf_synthetic *p, mhf_record **out, mhf_error *er
   double nd = floor(p->duration / p->dt + 0.5);
   if (nd < 2)
     return SY_BAD("duration %g is less than two steps of dt %g", p->duration, p->dt);
-  if (nd > MHF_RECORD_NPTS_MAX)
+  if (nd > MHF_SYNTHETIC_NPTS_MAX)
     return SY_BAD("duration / dt = %.3g samples is more than the %d allowed", nd,
-                  MHF_RECORD_NPTS_MAX);
+                  MHF_SYNTHETIC_NPTS_MAX);
   if (!(p->omega_g > 0) || !isfinite(p->omega_g) || !(p->zeta_g > 0) || !isfinite(p->zeta_g))
     return SY_BAD("omega_g %g and zeta_g %g must be positive", p->omega_g, p->zeta_g);
   if (!(p->omega_g * p->dt < 3.141592653589793))

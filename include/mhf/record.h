@@ -41,6 +41,11 @@ const char *mhf_record_format_name(mhf_record_format f);
 /* Refused before anything is allocated: an NPTS or a sample count above this. */
 #define MHF_RECORD_NPTS_MAX 100000000
 
+/* The most samples of a synthetic motion: 2^22, 11.6 h at dt = 0.01 s (an
+ * analysis outputs at most 2^25 samples anyway; generating 10^8 took tens
+ * of seconds and 800 MB for what was a typo in a duration). */
+#define MHF_SYNTHETIC_NPTS_MAX 4194304
+
 /* Relative tolerance for two statements of dt to agree (header, time column,
  * options, comments) and for the steps of a time column to be uniform. */
 #define MHF_RECORD_DT_RTOL 1e-6
@@ -132,8 +137,8 @@ void mhf_synthetic_defaults(mhf_synthetic *p);
  * (FLT_EVAL_METHOD 0, no FMA contraction): own PRNG (xoshiro256** seeded by
  * splitmix64), a ziggurat for the Gaussians and own exp/log, so no libm
  * function whose last bit varies is used. Method in docs/records.md.
- * Errors: MHF_EINPUT for a parameter out of range (message names it),
- * MHF_ENOMEM. Cost O(npts). */
+ * Errors: MHF_EINPUT for a parameter out of range (message names it; more
+ * than MHF_SYNTHETIC_NPTS_MAX samples is one), MHF_ENOMEM. Cost O(npts). */
 int mhf_record_synthetic(const mhf_synthetic *p, mhf_record **out, mhf_error *err);
 
 /* Allocate an empty record of npts samples (zeroed; npts may be 0, then
