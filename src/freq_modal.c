@@ -524,46 +524,43 @@ fail:
   return NULL;
 }
 
+/* d_r(w) = lambda_r - w^2 + j w c_r (classical) or j w - s_r (state space),
+ * and the scale of its singularity test */
+static inline void denominator(const mhf_freq_modal *p, size_t r, double w, double *dr,
+                               double *di, double *sc) {
+  const double *pl = (const double *)p->pole, *c = (const double *)p->c;
+  double ap = ((const impl *)p->impl)->absp[r];
+  if (p->form == MHF_MODAL_CLASSICAL) {
+    double w2 = w * w;
+    *dr = pl[2 * r] - w2 - w * c[2 * r + 1];
+    *di = pl[2 * r + 1] + w * c[2 * r];
+    *sc = ap > w2 ? ap : w2;
+  } else {
+    *dr = -pl[2 * r];
+    *di = w - pl[2 * r + 1];
+    *sc = ap > w ? ap : w;
+  }
+}
+
 /* h_r = beta_r / d_r(w) (beta NULL: 1 / d_r), d inverted as conj(d) / |d|^2
  * without the C99 division's special cases (d is finite and, checked
- * here, not negligible). Branch-free over the modes (vectorisable); returns
- * 1 when some |d_r| is negligible, which the caller then names. */
+ * here, not negligible). Branch-free over the modes; returns 1 when some
+ * |d_r| is negligible, which the caller then names. */
 static int factors(const mhf_freq_modal *p, double w, const double complex *beta,
                    double complex *h) {
-  size_t nm = p->nm;
-  const double *pl = (const double *)p->pole, *bt = (const double *)beta;
-  const double *ap = ((const impl *)p->impl)->absp;
+  const double *bt = (const double *)beta;
   double *ho = (double *)h;
   const double tol2 = SINGULAR_TOL * SINGULAR_TOL;
   int bad = 0;
-  if (p->form == MHF_MODAL_CLASSICAL) {
-    const double *c = (const double *)p->c;
-    double w2 = w * w;
-    for (size_t r = 0; r < nm; r++) {
-      /* d = lambda - w^2 + j w c */
-      double dr = pl[2 * r] - w2 - w * c[2 * r + 1];
-      double di = pl[2 * r + 1] + w * c[2 * r];
-      double a2 = dr * dr + di * di;
-      double sc = ap[r] > w2 ? ap[r] : w2;
-      bad |= !(a2 > tol2 * sc * sc);
-      double inv = 1.0 / a2, hr = dr * inv, hi = -di * inv;
-      double br = beta ? bt[2 * r] : 1.0, bi = beta ? bt[2 * r + 1] : 0.0;
-      ho[2 * r] = br * hr - bi * hi;
-      ho[2 * r + 1] = br * hi + bi * hr;
-    }
-  } else {
-    for (size_t r = 0; r < nm; r++) {
-      /* d = j w - s */
-      double dr = -pl[2 * r];
-      double di = w - pl[2 * r + 1];
-      double a2 = dr * dr + di * di;
-      double sc = ap[r] > w ? ap[r] : w;
-      bad |= !(a2 > tol2 * sc * sc);
-      double inv = 1.0 / a2, hr = dr * inv, hi = -di * inv;
-      double br = beta ? bt[2 * r] : 1.0, bi = beta ? bt[2 * r + 1] : 0.0;
-      ho[2 * r] = br * hr - bi * hi;
-      ho[2 * r + 1] = br * hi + bi * hr;
-    }
+  for (size_t r = 0; r < p->nm; r++) {
+    double dr, di, sc;
+    denominator(p, r, w, &dr, &di, &sc);
+    double a2 = dr * dr + di * di;
+    bad |= !(a2 > tol2 * sc * sc);
+    double inv = 1.0 / a2, hr = dr * inv, hi = -di * inv;
+    double br = beta ? bt[2 * r] : 1.0, bi = beta ? bt[2 * r + 1] : 0.0;
+    ho[2 * r] = br * hr - bi * hi;
+    ho[2 * r + 1] = br * hi + bi * hr;
   }
   return bad;
 }
@@ -573,13 +570,11 @@ static int factors(const mhf_freq_modal *p, double w, const double complex *beta
 static int singular_at(const mhf_freq_modal *p, double w, mhf_error *err) {
   size_t nm = p->nm, rbad = 0;
   const double complex *pl = p->pole;
-  const double *ap = ((const impl *)p->impl)->absp;
   const double tol2 = SINGULAR_TOL * SINGULAR_TOL;
   int cl = p->form == MHF_MODAL_CLASSICAL;
   for (size_t r = 0; r < nm; r++) {
-    double dr = cl ? creal(pl[r]) - w * w - w * cimag(p->c[r]) : -creal(pl[r]);
-    double di = cl ? cimag(pl[r]) + w * creal(p->c[r]) : w - cimag(pl[r]);
-    double sc = cl ? (ap[r] > w * w ? ap[r] : w * w) : (ap[r] > w ? ap[r] : w);
+    double dr, di, sc;
+    denominator(p, r, w, &dr, &di, &sc);
     if (!(dr * dr + di * di > tol2 * sc * sc)) {
       rbad = r;
       break;
