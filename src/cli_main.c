@@ -1,5 +1,4 @@
 /* cli_main.c - the mhf command: dispatch, errors, shared output helpers. */
-#define _DEFAULT_SOURCE /* madvise, MADV_HUGEPAGE (Linux) */
 #include <errno.h>
 #include <limits.h>
 #include <malloc.h>
@@ -8,9 +7,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <stdint.h>
 #include <string.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -259,11 +256,7 @@ static void tune_memory(void) {
   char *p = malloc(HEAP_HUGE);
   if (!p)
     return;
-  const uintptr_t huge = (uintptr_t)2 << 20;
-  uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
-  uintptr_t b = ((uintptr_t)p + HEAP_HUGE) & ~(huge - 1);
-  if (b > a)
-    madvise((void *)a, b - a, MADV_HUGEPAGE);
+  mhf__advise_huge(p, HEAP_HUGE);
   free(p); /* stays mapped (below the trim threshold) for what follows */
 }
 

@@ -1,12 +1,12 @@
 /* history.c - response histories (see mhf/history.h). */
-#define _DEFAULT_SOURCE /* madvise, MADV_HUGEPAGE (Linux) */
 #include "mhf/history.h"
 
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
+
+#include "util.h"
 
 /* One block holds the struct and the six arrays. From 1 MB of arrays, the
  * arrays start on a 2 MB boundary with room to the next one and are
@@ -14,7 +14,7 @@
  * sample, and its fresh pages would otherwise fault in one by one (~350
  * faults for a six-storey minute at the record step, a fifth of the
  * run's time on a virtual machine). */
-#define HUGE ((size_t)2 << 20)
+#define HUGE MHF__HUGE_PAGE
 mhf_history *mhf_history_create(size_t n, size_t nd, size_t nt, double dt, mhf_error *err) {
   size_t nn = nt * n > 0 ? nt * n : 1, nnd = nt * nd > 0 ? nt * nd : 1;
   size_t head = (sizeof(mhf_history) + 63) & ~(size_t)63, bytes = 0, room = 0;
@@ -33,7 +33,7 @@ mhf_history *mhf_history_create(size_t n, size_t nd, size_t nt, double dt, mhf_e
   char *arr = blk + head;
   if (big) {
     arr = (char *)(((uintptr_t)arr + HUGE - 1) & ~(uintptr_t)(HUGE - 1));
-    madvise(arr, (bytes + HUGE - 1) & ~(HUGE - 1), MADV_HUGEPAGE); /* advice only */
+    mhf__advise_huge(arr, (bytes + HUGE - 1) & ~(HUGE - 1));
   }
   memset(arr, 0, bytes);
   double *x = (double *)(void *)arr;

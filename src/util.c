@@ -266,14 +266,17 @@ void mhf__atomic_abort(mhf__afile *f) {
   afile_untrack(f);
 }
 
+void mhf__advise_huge(void *p, size_t len) {
+  const uintptr_t huge = MHF__HUGE_PAGE;
+  uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
+  uintptr_t b = ((uintptr_t)p + len) & ~(huge - 1);
+  if (b > a)
+    madvise((void *)a, b - a, MADV_HUGEPAGE); /* advice: failure is harmless */
+}
+
 void *mhf__malloc_big(size_t size) {
   void *p = malloc(size);
-  const uintptr_t huge = (uintptr_t)2 << 20;
-  if (p && size >= 2 * huge) {
-    uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
-    uintptr_t b = ((uintptr_t)p + size) & ~(huge - 1);
-    if (b > a)
-      madvise((void *)a, b - a, MADV_HUGEPAGE); /* advice: failure is harmless */
-  }
+  if (p && size >= 2 * MHF__HUGE_PAGE)
+    mhf__advise_huge(p, size);
   return p;
 }

@@ -24,6 +24,11 @@ size_t mhf__dtoa(double x, char *out);
 /* mhf__dtoa to a stream. */
 void mhf__put_double(FILE *fp, double x);
 
+/* Offer the 2 MB-aligned pages inside [p, p + len) to transparent huge
+ * pages (madvise MADV_HUGEPAGE: advice only, a no-op where THP is off). */
+#define MHF__HUGE_PAGE ((size_t)2 << 20)
+void mhf__advise_huge(void *p, size_t len);
+
 /* malloc for big work arrays (matrices of large models, spectra): the
  * 2 MB-aligned interior of a block of 4 MB or more is offered to
  * transparent huge pages (madvise), one page fault per 2 MB instead of
