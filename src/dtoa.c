@@ -37,24 +37,8 @@
 
 __extension__ typedef unsigned __int128 u128;
 
-static const uint64_t TEN[18] = {1u,
-                                 10u,
-                                 100u,
-                                 1000u,
-                                 10000u,
-                                 100000u,
-                                 1000000u,
-                                 10000000u,
-                                 100000000u,
-                                 1000000000u,
-                                 10000000000u,
-                                 100000000000u,
-                                 1000000000000u,
-                                 10000000000000u,
-                                 100000000000000u,
-                                 1000000000000000u,
-                                 10000000000000000u,
-                                 100000000000000000u};
+/* V is brought into [1e16, 1e17): this is its upper end */
+#define E17 UINT64_C(100000000000000000)
 
 /* two digits at a time */
 static const char DIG2[201] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
@@ -99,7 +83,7 @@ size_t mhf__dtoa(double x, char *out) {
      * bit was dropped; only then can V be a tie (for p < 0, V = k + 1/2
      * would need more than 53 bits) */
     exact = p >= 0 && p <= 55 && (uint64_t)b == 0 && (t & 0xff) == 0;
-    if ((T >> sh) < TEN[17])
+    if ((T >> sh) < E17)
       break;
     X++;
   }
