@@ -576,14 +576,19 @@ static int parse_law(const char *s, mhf_law *law) {
   return cli_usage_error("element: unknown law '%s' (mhf, reid, coulomb, viscous or off)", s);
 }
 
-static void write_row(FILE *fp, double t, const mhf_element_state *s) {
-  const double v[5] = {t, s->delta, s->P, s->N, s->f};
-  for (int k = 0; k < 5; k++) {
+/* one CSV row of n numbers (shortest round-trip digits) */
+static void put_row(FILE *fp, const double *v, size_t n) {
+  for (size_t k = 0; k < n; k++) {
     if (k)
       fputc(',', fp);
     mhf__put_double(fp, v[k]);
   }
   fputc('\n', fp);
+}
+
+static void write_row(FILE *fp, double t, const mhf_element_state *s) {
+  const double v[5] = {t, s->delta, s->P, s->N, s->f};
+  put_row(fp, v, 5);
 }
 
 #define ELEMENT_MAX_STEPS 20000000.0
@@ -685,12 +690,7 @@ int cmd_element(int argc, char **argv) {
         if (mhf_describe(&d, freqs[i], amps[j], &k, &err))
           return cli_fail(&err);
         const double v[4] = {freqs[i], amps[j], creal(k), cimag(k)};
-        for (int q = 0; q < 4; q++) {
-          if (q)
-            putchar(',');
-          mhf__put_double(stdout, v[q]);
-        }
-        putchar('\n');
+        put_row(stdout, v, 4);
       }
     return ferror(stdout) ? cli_usage_error("element: cannot write to stdout") : 0;
   }
