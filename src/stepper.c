@@ -79,6 +79,14 @@ struct mhf_stepper {
   double *beta;   /* nd: delta_k = beta_k * delta_unit */
   size_t *gstart; /* ng + 1: members of group j are gmem[gstart[j] .. gstart[j+1]) */
   size_t *gmem;
+  /* the hot loops see each run of identical members of a group (twins: the
+   * same law, parameters and L, so always the same state) once: group j's
+   * distinct members are rmem[rstart[j] .. rstart[j+1]), rmem[a] standing
+   * for rmul[a] members in a row; a twin's state is copied from the member
+   * it repeats (twin_of) by sync_twins before anything reads it */
+  size_t *rstart, *rmem, *rmul;
+  size_t *twin, *twin_of, ntwin;
+  int gone; /* every group has one distinct member (rstart[j] = j) */
   size_t *vis; /* viscous damper indices */
 
   /* independent of h */
@@ -200,6 +208,17 @@ HOT_INLINE void free_motion(size_t n, const double *restrict B1, const double *r
 HOT_INLINE void axpy_sub(size_t n, const double *restrict a, double F, double *restrict y) {
   for (size_t i = 0; i < n; i++)
     y[i] -= a[i] * F;
+}
+
+/* y -= A x (m x c column-major A): axpy_sub column by column, without
+ * skipping the zero entries of x (the same bits up to the sign of a zero) */
+HOT_INLINE void gemv_sub(size_t m, size_t c, const double *restrict A, const double *restrict x,
+                         double *restrict y) {
+  for (size_t j = 0; j < c; j++) {
+    double xj = x[j];
+    for (size_t i = 0; i < m; i++)
+      y[i] -= A[i + j * m] * xj;
+  }
 }
 
 /* Dot product of a row that is nonzero only in [lo, hi) with x. */
@@ -579,6 +598,50 @@ static int parallel_rows(const double *a, const double *b, size_t n, double *bet
   return 1;
 }
 
+/* Two friction dampers that always have the same state: the same law and
+ * parameters and the same L, bit for bit (then beta, P, N are the same) */
+static int twins(const mhf_damper *a, const mhf_damper *b, size_t n) {
+  return a->law == b->law && a->mu == b->mu && a->gain == b->gain && a->count == b->count &&
+         a->tau == b->tau && a->brace_stiffness == b->brace_stiffness && a->n_min == b->n_min &&
+         memcmp(a->L, b->L, n * sizeof(double)) == 0;
+}
+
+/* the state of each twin from the member it repeats (see rstart) */
+static void sync_twins(mhf_stepper *s) {
+  for (size_t t = 0; t < s->ntwin; t++) {
+    size_t k = s->twin[t], r = s->twin_of[t];
+    s->P[k] = s->P[r];
+    s->N[k] = s->N[r];
+    s->cw[k] = s->cw[r];
+    s->edis[k] = s->edis[r];
+    s->stk[k] = s->stk[r];
+  }
+}
+
+/* rstart, rmem, rmul and the twins of the groups; merge = 0: every member
+ * on its own (the test hook's generic step) */
+static void build_runs(mhf_stepper *s, int merge) {
+  size_t nr = 0;
+  s->ntwin = 0;
+  for (size_t j = 0; j < s->ng; j++) {
+    s->rstart[j] = nr;
+    for (size_t a = s->gstart[j]; a < s->gstart[j + 1]; a++) {
+      size_t k = s->gmem[a];
+      if (merge && a > s->gstart[j] &&
+          twins(&s->m->dampers[s->rmem[nr - 1]], &s->m->dampers[k], s->n)) {
+        s->rmul[nr - 1]++;
+        s->twin[s->ntwin] = k;
+        s->twin_of[s->ntwin++] = s->rmem[nr - 1];
+      } else {
+        s->rmem[nr] = k;
+        s->rmul[nr++] = 1;
+      }
+    }
+  }
+  s->rstart[s->ng] = nr;
+  s->gone = nr == s->ng;
+}
+
 static int check_create(const mhf_model *m, const mhf_stepper_options *opt, mhf_error *err) {
   if (!m)
     return mhf_error_set(err, MHF_EUSAGE, NULL, 0, 0, "mhf_stepper_create: no model");
@@ -642,6 +705,11 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
   AL(s->beta, U, double);
   AL(s->gstart, U + 1, size_t);
   AL(s->gmem, U, size_t);
+  AL(s->rstart, U + 1, size_t);
+  AL(s->rmem, U, size_t);
+  AL(s->rmul, U, size_t);
+  AL(s->twin, U, size_t);
+  AL(s->twin_of, U, size_t);
   AL(s->vis, U, size_t);
   AL(s->Ce, nn, double);
   AL(s->MinvCe, nn, double);
@@ -725,6 +793,7 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
   }
   s->gstart[ng] = nmem;
   s->ng = ng;
+  build_runs(s, 1);
   for (size_t j = 0; j < ng; j++) {
     s->gfast[j] = 1;
     for (size_t a = s->gstart[j]; a < s->gstart[j + 1]; a++) {
@@ -861,7 +930,8 @@ static mhf_stepper *shell_inner(const mhf_stepper *s, size_t p, mhf_error *err) 
     in->obs_ctx = s->obs_ctx;
     in->relay_maxit = s->relay_maxit;
     in->relay_maxsweep = s->relay_maxsweep;
-    in->generic = s->generic;
+    if (s->generic)
+      mhf__stepper_set_generic(in, 1);
   }
   return in;
 }
@@ -1030,38 +1100,52 @@ static int setup_h(mhf_stepper *s, double h, mhf_error *err) {
  * the capacity before the peak, the return value the one after it. dend is
  * the expected end deformation of the unit (for the Reid law). */
 HOT_INLINE double group_bounds(mhf_stepper *s, size_t j, int split, double theta, double pkv,
-                               double dend, double *c1) {
+                               double dend, double *c1, const int one) {
   const mhf_model *m = s->m;
+  const size_t *const rmem = s->rmem, *const rmul = s->rmul;
+  /* one: every group has one distinct member (s->gone), rmem[j] */
+  const size_t a0 = one ? j : s->rstart[j], a1 = one ? j + 1 : s->rstart[j + 1];
+  double *const Nn = s->Nn, *const cw = s->cw;
+  const double *const P = s->P;
   double h = s->h, C = 0.0, C1 = 0.0;
+  /* a run of twins adds its capacity once per member, in the order of the
+   * members (the same sum as over every member) */
   if (!split && s->gfast[j]) { /* N = max(g |P|, c) for every member: no lag, no Reid */
-    for (size_t a = s->gstart[j]; a < s->gstart[j + 1]; a++) {
-      size_t k = s->gmem[a];
-      double u = s->lg[k] * fabs(s->P[k]);
-      u = u > s->lc[k] ? u : s->lc[k];
-      s->Nn[k] = u;
-      s->cw[k] = s->la[k] * u;
-      C += s->cw[k];
+    const double *const lg = s->lg, *const lc = s->lc, *const la = s->la;
+    for (size_t a = a0; a < a1; a++) {
+      size_t k = rmem[a];
+      double u = lg[k] * fabs(P[k]);
+      u = u > lc[k] ? u : lc[k];
+      Nn[k] = u;
+      double c = la[k] * u;
+      cw[k] = c;
+      C += c;
+      for (size_t r = 1; r < rmul[a]; r++)
+        C += c;
     }
     *c1 = 0.0;
     return C;
   }
-  for (size_t a = s->gstart[j]; a < s->gstart[j + 1]; a++) {
-    size_t k = s->gmem[a];
+  for (size_t a = a0; a < a1; a++) {
+    size_t k = rmem[a];
     const mhf_damper *d = &m->dampers[k];
     double bt = s->beta[k], ab = fabs(bt), cm = d->count * d->mu;
     double d0 = bt * s->dl[j], d1 = bt * dend;
     if (!split) {
       double na;
-      s->Nn[k] = mhf__law_interval(d, s->P[k], s->N[k], d0, d1, h, &na);
-      s->cw[k] = ab * cm * na;
-      C += s->cw[k];
+      Nn[k] = mhf__law_interval(d, P[k], s->N[k], d0, d1, h, &na);
+      cw[k] = ab * cm * na;
+      for (size_t r = 0; r < rmul[a]; r++)
+        C += cw[k];
     } else {
       double na1, na2, dp = bt * pkv;
-      double Nt = mhf__law_interval(d, s->P[k], s->N[k], d0, dp, theta * h, &na1);
-      s->Nn[k] = mhf__law_interval(d, dp, Nt, dp, d1, (1 - theta) * h, &na2);
-      C1 += ab * cm * na1;
-      C += ab * cm * na2;
-      s->cw[k] = ab * cm * (theta * na1 + (1 - theta) * na2);
+      double Nt = mhf__law_interval(d, P[k], s->N[k], d0, dp, theta * h, &na1);
+      Nn[k] = mhf__law_interval(d, dp, Nt, dp, d1, (1 - theta) * h, &na2);
+      for (size_t r = 0; r < rmul[a]; r++) {
+        C1 += ab * cm * na1;
+        C += ab * cm * na2;
+      }
+      cw[k] = ab * cm * (theta * na1 + (1 - theta) * na2);
     }
   }
   *c1 = C1;
@@ -1077,7 +1161,8 @@ typedef struct energy_acc {
  * dir, st, ev) may alias any object, so a field read through s would be
  * loaded again after every such store. */
 HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep, energy_acc *en,
-                         mhf_error *err, const size_t n, const size_t nu, const size_t ng) {
+                         mhf_error *err, const size_t n, const size_t nu, const size_t ng,
+                         const int one) {
   const mhf_model *m = s->m;
   const mhf_damper *const dam = m->dampers;
   const double h = s->h, t0 = (double)istep * h, t1 = (double)(istep + 1) * h;
@@ -1090,6 +1175,7 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
   const double *const W = s->W, *const beta = s->beta, *const kbt = s->kbt;
   signed char *const mode = s->mode, *const dir = s->dir, *const st = s->st, *const ev = s->ev;
   const size_t *const gstart = s->gstart, *const gmem = s->gmem, *const ubr = s->ubr;
+  const size_t *const rstart = s->rstart, *const rmem = s->rmem, *const rmul = s->rmul;
   size_t *const vidx = s->vidx, *const stk = s->stk;
   const mhf__stepper_observer obs = s->obs;
   double ag1 = ag_at(ex, t1), aavg = ag_avg(ex, t0, t1, en->ag_prev, ag1);
@@ -1104,7 +1190,7 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
 
   for (size_t j = 0; j < ng; j++) {
     /* (Dg and ext of a group stay 0, ev is for braces only) */
-    double c1, C = group_bounds(s, j, 0, 0.0, 0.0, dl[j] + h * dr[j], &c1);
+    double c1, C = group_bounds(s, j, 0, 0.0, 0.0, dl[j] + h * dr[j], &c1, one);
     cg[j] = C;
     x[j] = 0.0;
     if (dir[j]) {
@@ -1138,11 +1224,14 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
   for (size_t pass = 0; pass <= nu + 1; pass++) {
     /* rates with the known forces F0: Lu (vf - G F0) = Lu vf - W F0 */
     memcpy(uu, vb, nu * sizeof(double));
-    for (size_t j = 0; j < nu; j++) {
-      double F = F0[j];
-      if (F != 0.0)
-        axpy_sub(nu, W + j * nu, F, uu);
-    }
+    if (one) /* small and dense: no branches */
+      gemv_sub(nu, nu, W, F0, uu);
+    else
+      for (size_t j = 0; j < nu; j++) {
+        double F = F0[j];
+        if (F != 0.0)
+          axpy_sub(nu, W + j * nu, F, uu);
+      }
     nv = 0;
     for (size_t j = 0; j < nu; j++) {
       if (mode[j] == MODE_FIXED)
@@ -1202,7 +1291,7 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
       }
       th[j] = tj;
       pk[j] = pv;
-      double c1, C = group_bounds(s, j, 1, tj, pv, p1, &c1);
+      double c1, C = group_bounds(s, j, 1, tj, pv, p1, &c1, one);
       F0[j] = tj * c1 * dir[j];
       bnd[j] = (1 - tj) * C;
       mode[j] = MODE_SPLIT;
@@ -1246,9 +1335,12 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
   for (size_t j = 0; j < nu; j++)
     Ft[j] = F0[j] + (mode[j] != MODE_FIXED && bnd[j] > 0.0 ? x[j] : 0.0);
   memcpy(v1, vf, n * sizeof(double));
-  for (size_t j = 0; j < nu; j++)
-    if (Ft[j] != 0.0)
-      axpy_sub(n, s->G + j * n, Ft[j], v1);
+  if (one)
+    gemv_sub(n, nu, s->G, Ft, v1);
+  else
+    for (size_t j = 0; j < nu; j++)
+      if (Ft[j] != 0.0)
+        axpy_sub(n, s->G + j * n, Ft[j], v1);
   for (size_t i = 0; i < n; i++)
     y1[i] = y[i] + 0.5 * h * (v[i] + v1[i]);
 
@@ -1268,6 +1360,8 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
     s->vr[k] = r1;
   }
 
+  if (obs) /* its loop below reads the twins' cw */
+    sync_twins(s);
   for (size_t j = 0; j < ng; j++) {
     const int md = mode[j];
     double dd = 0.5 * h * (dr[j] + dl1[j]), dnew = dl[j] + dd;
@@ -1276,35 +1370,38 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
     /* stuck: the relay left the force inside its bound, or the rate is
      * exactly zero (force at the bound, e.g. capacity = load) */
     int stuck = md != MODE_FIXED && ((bnd[j] > 0.0 && st[j] == 0) || dl1[j] == 0.0);
-    size_t a0 = gstart[j], a1 = gstart[j + 1];
+    size_t a0 = one ? j : rstart[j], a1 = one ? j + 1 : rstart[j + 1];
     if (md == MODE_SPLIT) /* the split recomputed cw */
       for (size_t a = a0; a < a1; a++)
-        wsum += cw[gmem[a]];
+        for (size_t r = 0; r < rmul[a]; r++)
+          wsum += cw[rmem[a]];
     else /* the same sum in the same order (group_bounds) */
       wsum = cg[j];
     /* the group's work is shared in proportion to the capacities (equally
      * without capacity: then the work is zero anyway); while stuck P =
      * delta (E4), after a peak P is the peak */
+    size_t nmem = gstart[j + 1] - gstart[j];
     double wshare = wsum > 0 ? work / wsum : 0.0;
-    double wequal = wsum > 0 ? 0.0 : work / (double)(a1 - a0);
+    double wequal = wsum > 0 ? 0.0 : work / (double)nmem;
     int setp = stuck || md == MODE_SPLIT;
     double pu = stuck ? dnew : pk[j];
     for (size_t a = a0; a < a1; a++) {
-      size_t k = gmem[a];
+      size_t k = rmem[a];
       edis[k] += wsum > 0 ? wshare * cw[k] : wequal;
       if (setp)
         P[k] = beta[k] * pu;
       stk[k] += (size_t)stuck;
     }
-    if (obs)
-      for (size_t a = a0; a < a1; a++) {
+    if (obs) {
+      for (size_t a = gstart[j]; a < gstart[j + 1]; a++) {
         size_t k = gmem[a];
-        double sh = wsum > 0 ? cw[k] / wsum : 1.0 / (double)(a1 - a0);
+        double sh = wsum > 0 ? cw[k] / wsum : 1.0 / (double)nmem;
         s->o_rate[k] = beta[k] * dl1[j];
         s->o_favg[k] = (beta[k] < 0 ? -1 : 1) * F * sh;
         s->o_cap[k] = cw[k] / fabs(beta[k]);
         s->o_stuck[k] = (signed char)stuck;
       }
+    }
     if (md != MODE_FIXED)
       dir[j] = stuck ? 0 : (signed char)sgn(dl1[j]);
     dl[j] = dnew;
@@ -1363,13 +1460,14 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
 
 /* The size n of the copies of step_core and output_core compiled with
  * n = nu = ng constant, for the small models whose friction dampers are
- * rigid and one group per DOF (a damper, or a pair, in every storey: the
- * frame); 0 for the generic body. Constant trip counts let the compiler
+ * rigid, one group per DOF, each group one damper or a run of twins (a
+ * damper, or an identical pair, in every storey: the frame); 0 for the
+ * generic body. Constant trip counts let the compiler
  * unroll and vectorise their loops (a quarter less time per step for the
  * frame). */
 #define COPY_N_MAX 8
 static size_t copy_size(const mhf_stepper *s) {
-  return !s->generic && s->nu == s->n && s->ng == s->n && s->n <= COPY_N_MAX ? s->n : 0;
+  return !s->generic && s->gone && s->nu == s->n && s->ng == s->n && s->n <= COPY_N_MAX ? s->n : 0;
 }
 
 /* CALL(c) for the constant c = copy_size(s), when there is a copy */
@@ -1384,10 +1482,10 @@ static size_t copy_size(const mhf_stepper *s) {
 
 static int step_once(mhf_stepper *s, const mhf_excitation *ex, size_t istep, energy_acc *en,
                      mhf_error *err) {
-#define STEP_COPY(c) return step_core(s, ex, istep, en, err, c, c, c)
+#define STEP_COPY(c) return step_core(s, ex, istep, en, err, c, c, c, 1)
   WITH_COPY_SIZE(s, STEP_COPY)
 #undef STEP_COPY
-  return step_core(s, ex, istep, en, err, s->n, s->nu, s->ng);
+  return step_core(s, ex, istep, en, err, s->n, s->nu, s->ng, 0);
 }
 
 /* ------------------------------------------------------------------ */
@@ -1403,6 +1501,7 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
   const mhf_model *m = s->m;
   size_t nd = s->nd;
   double ag = ag_at(ex, t);
+  sync_twins(s);
   for (size_t i = 0; i < n; i++)
     s->acc[i] = 0.0;
   gemv_acc(n, s->MinvCe, s->v, -1.0, s->acc);
@@ -1631,6 +1730,7 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
     mhf_history_destroy(hs);
     return rc;
   }
+  sync_twins(s);
   if (stats) {
     stats->dt_step = h;
     stats->steps = nsteps;
@@ -1694,11 +1794,13 @@ void mhf__stepper_set_observer(mhf_stepper *s, mhf__stepper_observer fn, void *c
 }
 
 void mhf__stepper_set_generic(mhf_stepper *s, int generic) {
-  if (s) {
-    s->generic = generic;
-    if (s->inner)
-      s->inner->generic = generic;
-  }
+  if (!s)
+    return;
+  s->generic = generic;
+  if (!s->shell)
+    build_runs(s, !generic);
+  if (s->inner)
+    mhf__stepper_set_generic(s->inner, generic);
 }
 
 void mhf__stepper_set_relay_limits(mhf_stepper *s, size_t max_iterations, size_t max_sweeps) {

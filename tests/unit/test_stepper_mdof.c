@@ -356,12 +356,14 @@ static void test_stick(void) {
   }
 }
 
-/* The copies of the step compiled per size (n = nu = ng <= 8) against the
- * generic body: every output of every sample and the statistics, bit for
- * bit, for models that take the copies (the frame with pairs and with one
- * damper a storey, Reid, Coulomb with a floor, lag, a viscous damper
- * beside the friction ones, free vibration from a displaced start) and one
- * that does not (braces). */
+/* The copies of the step compiled per size (n = nu = ng <= 8), with each
+ * run of twins in a group stepped once, against the generic body with
+ * every member on its own: every output of every sample and the
+ * statistics, bit for bit, for models that take the copies (the frame with
+ * pairs of twins and with one damper a storey, Reid, Coulomb with a floor,
+ * lag, a viscous damper beside the friction ones, free vibration from a
+ * displaced start) and some that do not (pairs that are not twins, a run of
+ * three twins beside another damper, braces). */
 static int same_bits(const double *a, const double *b, size_t len) {
   return memcmp(a, b, len * sizeof(double)) == 0;
 }
@@ -408,7 +410,25 @@ static void test_specialised(void) {
   mhf_excitation ex = {ag, npts, 0.02};
   specialised_case("frame, pairs", frame_model(490.5, 1, 0.005), &ex, NULL);
   specialised_case("frame, one a storey", frame_model(98.1, 0, 0.005), &ex, NULL);
+  /* the laws alternate by storey: each storey's pair are twins */
   mhf_model *m = frame_model(490.5, 1, 0.005);
+  for (size_t k = 0; k < m->nd; k++)
+    if (k / 2 % 2) {
+      m->dampers[k].law = MHF_LAW_REID;
+      m->dampers[k].gain = 2000.0;
+    } else {
+      m->dampers[k].tau = 0.03;
+    }
+  specialised_case("frame, Reid and lag by storey", m, &ex, NULL);
+  m = frame_model(490.5, 1, 0.005);
+  for (size_t k = 0; k < m->nd; k++) {
+    m->dampers[k].law = k / 2 % 2 ? MHF_LAW_COULOMB : MHF_LAW_MHF;
+    m->dampers[k].gain = k / 2 % 2 ? 100.0 : 490.5;
+    m->dampers[k].n_min = 20.0;
+  }
+  specialised_case("frame, Coulomb and n_min by storey", m, &ex, NULL);
+  /* the laws alternate in each pair: no twins (generic either way) */
+  m = frame_model(490.5, 1, 0.005);
   for (size_t k = 0; k < m->nd; k++)
     if (k % 2) {
       m->dampers[k].law = MHF_LAW_REID;
@@ -416,14 +436,16 @@ static void test_specialised(void) {
     } else {
       m->dampers[k].tau = 0.03;
     }
-  specialised_case("frame, Reid and lag", m, &ex, NULL);
+  specialised_case("frame, Reid and lag in each pair", m, &ex, NULL);
+  /* storey 1: a damper, another unlike it, then two twins of the first
+   * (a run of two that is not next to its like); storey 2 without dampers */
   m = frame_model(490.5, 1, 0.005);
-  for (size_t k = 0; k < m->nd; k++) {
-    m->dampers[k].law = k % 2 ? MHF_LAW_COULOMB : MHF_LAW_MHF;
-    m->dampers[k].gain = k % 2 ? 100.0 : 490.5;
-    m->dampers[k].n_min = 20.0;
+  m->dampers[1].mu = 0.1;
+  for (size_t k = 2; k < 4; k++) {
+    m->dampers[k].L[0] = m->dampers[0].L[0];
+    m->dampers[k].L[1] = 0.0;
   }
-  specialised_case("frame, Coulomb and n_min", m, &ex, NULL);
+  specialised_case("frame, storey 1 with four dampers, two of them twins", m, &ex, NULL);
   m = frame_model(490.5, 1, 0.005);
   m->dampers[3].law = MHF_LAW_VISCOUS; /* storey 2 keeps its other damper */
   m->dampers[3].gain = 5.0;
