@@ -1480,14 +1480,6 @@ static size_t copy_size(const mhf_stepper *s) {
   }
 // clang-format on
 
-static int step_once(mhf_stepper *s, const mhf_excitation *ex, size_t istep, energy_acc *en,
-                     mhf_error *err) {
-#define STEP_COPY(c) return step_core(s, ex, istep, en, err, c, c, c, 1)
-  WITH_COPY_SIZE(s, STEP_COPY)
-#undef STEP_COPY
-  return step_core(s, ex, istep, en, err, s->n, s->nu, s->ng, 0);
-}
-
 /* ------------------------------------------------------------------ */
 /* outputs                                                              */
 
@@ -1606,6 +1598,34 @@ static int output_sample(mhf_stepper *s, const mhf_excitation *ex, double t, mhf
   return output_core(s, ex, t, hs, idx, err, s->n, s->nu, s->ng);
 }
 
+/* The steps 0 .. nsteps-1 with an output sample after every msub of them,
+ * for n DOFs, nu units, ng groups: the loop is compiled with each copy of
+ * step_core, so that the per-size choice is made once a run. */
+HOT_INLINE int run_core(mhf_stepper *s, const mhf_excitation *ex, size_t nsteps, size_t msub,
+                        mhf_history *hs, energy_acc *en, mhf_error *err, const size_t n,
+                        const size_t nu, const size_t ng, const int one) {
+  const double h = s->h;
+  int rc = 0;
+  for (size_t it = 0, next = msub; !rc && it < nsteps; it++) {
+    if (s->opt.progress && (it & 4095) == 0)
+      s->opt.progress(s->opt.progress_user, (double)it / (double)nsteps);
+    rc = step_core(s, ex, it, en, err, n, nu, ng, one);
+    if (!rc && it + 1 == next) {
+      rc = output_sample(s, ex, (double)(it + 1) * h, hs, (it + 1) / msub, err);
+      next += msub;
+    }
+  }
+  return rc;
+}
+
+static int run_steps(mhf_stepper *s, const mhf_excitation *ex, size_t nsteps, size_t msub,
+                     mhf_history *hs, energy_acc *en, mhf_error *err) {
+#define RUN_COPY(c) return run_core(s, ex, nsteps, msub, hs, en, err, c, c, c, 1)
+  WITH_COPY_SIZE(s, RUN_COPY)
+#undef RUN_COPY
+  return run_core(s, ex, nsteps, msub, hs, en, err, s->n, s->nu, s->ng, 0);
+}
+
 /* ------------------------------------------------------------------ */
 /* run                                                                  */
 
@@ -1719,13 +1739,8 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
   en.mrv_prev = dot(n, s->Mr, s->v);
 
   rc = output_sample(s, ex, 0.0, hs, 0, err);
-  for (size_t it = 0; !rc && it < nsteps; it++) {
-    if (s->opt.progress && (it & 4095) == 0)
-      s->opt.progress(s->opt.progress_user, (double)it / (double)nsteps);
-    rc = step_once(s, ex, it, &en, err);
-    if (!rc && (it + 1) % msub == 0)
-      rc = output_sample(s, ex, (double)(it + 1) * h, hs, (it + 1) / msub, err);
-  }
+  if (!rc)
+    rc = run_steps(s, ex, nsteps, msub, hs, &en, err);
   if (rc) {
     mhf_history_destroy(hs);
     return rc;
