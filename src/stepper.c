@@ -87,6 +87,12 @@ struct mhf_stepper {
   size_t *rstart, *rmem, *rmul;
   size_t *twin, *twin_of, ntwin;
   int gone; /* every group has one distinct member (rstart[j] = j) */
+  /* the quick step (step_core): while every group slides on, a step with
+   * no reversal keeps the bounds and forces of the step before, so it
+   * reuses their products wF = W F0 (nu) and gF = G Ft (n) */
+  int quick_ok; /* every group's N is the peak form (gfast), no braces */
+  int steady;   /* the latest step had every group sliding throughout */
+  double *wF, *gF;
   size_t *vis; /* viscous damper indices */
 
   /* independent of h */
@@ -204,20 +210,19 @@ HOT_INLINE void free_motion(size_t n, const double *restrict B1, const double *r
   }
 }
 
-/* y -= a F (length n): one column's share of a matrix-vector product */
-HOT_INLINE void axpy_sub(size_t n, const double *restrict a, double F, double *restrict y) {
-  for (size_t i = 0; i < n; i++)
-    y[i] -= a[i] * F;
-}
-
-/* y -= A x (m x c column-major A): axpy_sub column by column, without
- * skipping the zero entries of x (the same bits up to the sign of a zero) */
-HOT_INLINE void gemv_sub(size_t m, size_t c, const double *restrict A, const double *restrict x,
-                         double *restrict y) {
+/* y = A x (m x c column-major A), summed from +0 column by column; with
+ * skip, the columns of the zero entries of x are left out, which gives the
+ * same bits (from +0, adding a zero never changes a sum nor makes a -0) */
+HOT_INLINE void gemv_set(size_t m, size_t c, const double *restrict A, const double *restrict x,
+                         double *restrict y, const int skip) {
+  for (size_t i = 0; i < m; i++)
+    y[i] = 0.0;
   for (size_t j = 0; j < c; j++) {
     double xj = x[j];
+    if (skip && xj == 0.0)
+      continue;
     for (size_t i = 0; i < m; i++)
-      y[i] -= A[i + j * m] * xj;
+      y[i] += A[i + j * m] * xj;
   }
 }
 
@@ -642,6 +647,14 @@ static void build_runs(mhf_stepper *s, int merge) {
   s->gone = nr == s->ng;
 }
 
+/* quick steps allowed (allow = 0: never, the test hook's generic step)
+ * when every group's N is the peak form and there are no braces */
+static void set_quick(mhf_stepper *s, int allow) {
+  s->quick_ok = allow && s->nb == 0;
+  for (size_t j = 0; j < s->ng; j++)
+    s->quick_ok &= s->gfast[j];
+}
+
 static int check_create(const mhf_model *m, const mhf_stepper_options *opt, mhf_error *err) {
   if (!m)
     return mhf_error_set(err, MHF_EUSAGE, NULL, 0, 0, "mhf_stepper_create: no model");
@@ -710,6 +723,8 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
   AL(s->rmul, U, size_t);
   AL(s->twin, U, size_t);
   AL(s->twin_of, U, size_t);
+  AL(s->wF, U, double);
+  AL(s->gF, n, double);
   AL(s->vis, U, size_t);
   AL(s->Ce, nn, double);
   AL(s->MinvCe, nn, double);
@@ -818,6 +833,7 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
     }
   }
   s->nu = ng + s->nb;
+  set_quick(s, 1);
   size_t nu = s->nu;
   for (size_t j = 0; j < nu; j++) { /* storey dampers touch two DOFs: skip the zeros */
     const double *row = s->Lu + j * n;
@@ -1188,6 +1204,21 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
       vb[j] = dot_band(Lu + j * n, vf, lulo[j], luhi[j]);
   }
 
+  /* The quick step: after a step in which every group slid throughout
+   * (steady), the bounds, F0 and W F0 are those of that step (P did not
+   * change, and N is the peak form of P); if no group's rate reverses,
+   * the step is the full one's with nothing to recompute. */
+  int quick = s->steady;
+  if (quick) {
+    const double *const wF = s->wF;
+    for (size_t j = 0; j < nu; j++)
+      dl1[j] = vb[j] - wF[j];
+    for (size_t j = 0; j < ng; j++)
+      quick &= dir[j] > 0 ? dl1[j] > 0.0 : dl1[j] < 0.0;
+  }
+  if (quick)
+    goto commit;
+
   for (size_t j = 0; j < ng; j++) {
     /* (Dg and ext of a group stay 0, ev is for braces only) */
     double c1, C = group_bounds(s, j, 0, 0.0, 0.0, dl[j] + h * dr[j], &c1, one);
@@ -1222,16 +1253,11 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
 
   size_t nv = 0;
   for (size_t pass = 0; pass <= nu + 1; pass++) {
-    /* rates with the known forces F0: Lu (vf - G F0) = Lu vf - W F0 */
-    memcpy(uu, vb, nu * sizeof(double));
-    if (one) /* small and dense: no branches */
-      gemv_sub(nu, nu, W, F0, uu);
-    else
-      for (size_t j = 0; j < nu; j++) {
-        double F = F0[j];
-        if (F != 0.0)
-          axpy_sub(nu, W + j * nu, F, uu);
-      }
+    /* rates with the known forces F0: Lu (vf - G F0) = Lu vf - W F0
+     * (small and dense: no branches) */
+    gemv_set(nu, nu, W, F0, s->wF, !one);
+    for (size_t j = 0; j < nu; j++)
+      uu[j] = vb[j] - s->wF[j];
     nv = 0;
     for (size_t j = 0; j < nu; j++) {
       if (mode[j] == MODE_FIXED)
@@ -1330,17 +1356,20 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
   }
 
   /* commit the step */
+commit:;
   double *const y = s->y, *const v = s->v, *const y1 = s->y1, *const v1 = s->v1;
   double *const Ft = s->Ft; /* the units' average forces over the step */
-  for (size_t j = 0; j < nu; j++)
-    Ft[j] = F0[j] + (mode[j] != MODE_FIXED && bnd[j] > 0.0 ? x[j] : 0.0);
-  memcpy(v1, vf, n * sizeof(double));
-  if (one)
-    gemv_sub(n, nu, s->G, Ft, v1);
-  else
-    for (size_t j = 0; j < nu; j++)
-      if (Ft[j] != 0.0)
-        axpy_sub(n, s->G + j * n, Ft[j], v1);
+  double *const gF = s->gF;
+  int steady = s->quick_ok;
+  for (size_t j = 0; j < nu; j++) {
+    int fr = mode[j] != MODE_FIXED;
+    Ft[j] = fr && bnd[j] > 0.0 ? F0[j] + x[j] : F0[j];
+    steady &= !fr;
+  }
+  if (!quick) /* (a quick step's Ft is the step before's) */
+    gemv_set(n, nu, s->G, Ft, gF, !one);
+  for (size_t i = 0; i < n; i++)
+    v1[i] = vf[i] - gF[i];
   for (size_t i = 0; i < n; i++)
     y1[i] = y[i] + 0.5 * h * (v[i] + v1[i]);
 
@@ -1452,9 +1481,12 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
   s->v = v1;
   s->v1 = v;
   /* N = Nn: every friction damper's Nn was written in this step (the
-   * others keep 0 in both arrays) */
-  s->N = Nn;
-  s->Nn = N;
+   * others keep 0 in both arrays); a quick step wrote none, N holds */
+  if (!quick) {
+    s->N = Nn;
+    s->Nn = N;
+  }
+  s->steady = steady;
   return MHF_OK;
 }
 
@@ -1738,6 +1770,7 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
   en.vcv_prev = quad_sym(n, m->C, s->v);
   en.mrv_prev = dot(n, s->Mr, s->v);
 
+  s->steady = 0; /* (the quick step needs a full one before it) */
   rc = output_sample(s, ex, 0.0, hs, 0, err);
   if (!rc)
     rc = run_steps(s, ex, nsteps, msub, hs, &en, err);
@@ -1812,8 +1845,10 @@ void mhf__stepper_set_generic(mhf_stepper *s, int generic) {
   if (!s)
     return;
   s->generic = generic;
-  if (!s->shell)
+  if (!s->shell) {
     build_runs(s, !generic);
+    set_quick(s, !generic);
+  }
   if (s->inner)
     mhf__stepper_set_generic(s->inner, generic);
 }

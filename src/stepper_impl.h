@@ -24,9 +24,9 @@ void mhf__stepper_set_observer(mhf_stepper *s, mhf__stepper_observer fn, void *c
 void mhf__stepper_set_relay_limits(mhf_stepper *s, size_t max_iterations, size_t max_sweeps);
 
 /* Run every step through the generic body (generic != 0) instead of the
- * copies compiled per size, and every member of a group on its own instead
- * of each run of twins once, so that a test can check the two give the same
- * bits. */
+ * copies compiled per size, every member of a group on its own instead of
+ * each run of twins once, and never the quick step, so that a test can
+ * check the two give the same bits. */
 void mhf__stepper_set_generic(mhf_stepper *s, int generic);
 
 #endif

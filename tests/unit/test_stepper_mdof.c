@@ -357,8 +357,9 @@ static void test_stick(void) {
 }
 
 /* The copies of the step compiled per size (n = nu = ng <= 8), with each
- * run of twins in a group stepped once, against the generic body with
- * every member on its own: every output of every sample and the
+ * run of twins in a group stepped once and the quick steps, against the
+ * generic body with every member on its own and every step in full: every
+ * output of every sample and the
  * statistics, bit for bit, for models that take the copies (the frame with
  * pairs of twins and with one damper a storey, Reid, Coulomb with a floor,
  * lag, a viscous damper beside the friction ones, free vibration from a
