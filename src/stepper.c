@@ -1391,7 +1391,25 @@ commit:;
 
   if (obs) /* its loop below reads the twins' cw */
     sync_twins(s);
-  for (size_t j = 0; j < ng; j++) {
+  /* every group slid (a fixed force) throughout: only the work and the
+   * deformation move, as in the loop below for MODE_FIXED */
+  for (size_t j = 0; steady && !obs && j < ng; j++) {
+    double dd = 0.5 * h * (dr[j] + dl1[j]);
+    double work = Ft[j] * dd, wsum = cg[j];
+    size_t a0 = one ? j : rstart[j], a1 = one ? j + 1 : rstart[j + 1];
+    if (wsum > 0) {
+      double wshare = work / wsum;
+      for (size_t a = a0; a < a1; a++)
+        edis[rmem[a]] += wshare * cw[rmem[a]];
+    } else {
+      double wequal = work / (double)(gstart[j + 1] - gstart[j]);
+      for (size_t a = a0; a < a1; a++)
+        edis[rmem[a]] += wequal;
+    }
+    dl[j] += dd;
+    dr[j] = dl1[j];
+  }
+  for (size_t j = 0; !(steady && !obs) && j < ng; j++) {
     const int md = mode[j];
     double dd = 0.5 * h * (dr[j] + dl1[j]), dnew = dl[j] + dd;
     double F = Ft[j]; /* F0 + x: x is 0 where the bound is not positive */
