@@ -513,6 +513,12 @@ pgs:
 /* ------------------------------------------------------------------ */
 /* ground acceleration: piecewise linear, zero after the last sample     */
 
+/* t0 / dt and floor(t0 / dt + 1e-9) of a step: its t1's from the step
+ * before (see ag_step) */
+typedef struct ag_cursor {
+  double s0, i0f;
+} ag_cursor;
+
 HOT_INLINE double ag_at(const mhf_excitation *ex, double t) {
   if (!ex || !ex->ag || ex->npts == 0 || t < 0)
     return 0.0;
@@ -562,6 +568,44 @@ HOT_INLINE double ag_avg(const mhf_excitation *ex, double t0, double t1, double 
     sum += 0.5 * (b - a) * (ag_piece(ex, ii, a) + ag_piece(ex, ii, b));
   }
   return sum / (t1 - t0);
+}
+
+/* ag_at(ex, t1) and, in *avg, ag_avg(ex, t0, t1, a0, ag_at(ex, t1)) for a
+ * step, bit for bit, with t0's position from the step before (*c, updated
+ * for the next step): one division a step instead of three */
+HOT_INLINE double ag_step(const mhf_excitation *ex, double t0, double t1, double a0,
+                          double *avg, ag_cursor *c) {
+  if (!ex || !ex->ag || ex->npts == 0) {
+    *avg = 0.0;
+    return 0.0;
+  }
+  size_t npts = ex->npts;
+  double s0 = c->s0, i0f = c->i0f, s1 = t1 / ex->dt; /* t1 > 0 */
+  double last = (double)(npts - 1), kf = floor(s1 + 1e-9), a1;
+  c->s0 = s1;
+  c->i0f = kf;
+  if (s1 > last + 1e-9) {
+    a1 = 0.0;
+  } else if (s1 >= last) {
+    a1 = ex->ag[npts - 1];
+  } else {
+    size_t k = (size_t)kf;
+    if (k >= npts - 1) {
+      a1 = ex->ag[npts - 1];
+    } else {
+      double fr = s1 - kf;
+      if (fr < 0)
+        fr = 0;
+      a1 = ex->ag[k] + (ex->ag[k + 1] - ex->ag[k]) * fr;
+    }
+  }
+  if (s0 >= last - 1e-9)
+    *avg = 0.0;
+  else if (ceil(s1 - 1e-9) - 1 <= i0f) /* one piece: trapezoid is exact */
+    *avg = 0.5 * (a0 + a1);
+  else
+    *avg = ag_avg(ex, t0, t1, a0, a1);
+  return a1;
 }
 
 /* ------------------------------------------------------------------ */
@@ -1170,6 +1214,7 @@ HOT_INLINE double group_bounds(mhf_stepper *s, size_t j, int split, double theta
 
 typedef struct energy_acc {
   double in, inherent, vcv_prev, ag_prev, mrv_prev; /* ag(t0), (M r)^T v(t0) */
+  ag_cursor agc;
 } energy_acc;
 
 /* The body of a step, for n DOFs, nu units, ng groups. The arrays are read
@@ -1194,7 +1239,7 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
   const size_t *const rstart = s->rstart, *const rmem = s->rmem, *const rmul = s->rmul;
   size_t *const vidx = s->vidx, *const stk = s->stk;
   const mhf__stepper_observer obs = s->obs;
-  double ag1 = ag_at(ex, t1), aavg = ag_avg(ex, t0, t1, en->ag_prev, ag1);
+  double aavg, ag1 = ag_step(ex, t0, t1, en->ag_prev, &aavg, &en->agc);
 
   free_motion(n, s->B1, s->v, s->B2, s->y, s->q, aavg, vf);
   {
@@ -1785,6 +1830,8 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
   }
   energy_acc en = {0};
   en.ag_prev = ag_at(ex, 0.0);
+  en.agc.s0 = 0.0; /* t0 = 0 */
+  en.agc.i0f = floor(0.0 + 1e-9);
   en.vcv_prev = quad_sym(n, m->C, s->v);
   en.mrv_prev = dot(n, s->Mr, s->v);
 
