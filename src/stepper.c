@@ -1406,13 +1406,14 @@ commit:;
   double *const Ft = s->Ft; /* the units' average forces over the step */
   double *const gF = s->gF;
   int steady = s->quick_ok;
-  for (size_t j = 0; j < nu; j++) {
-    int fr = mode[j] != MODE_FIXED;
-    Ft[j] = fr && bnd[j] > 0.0 ? F0[j] + x[j] : F0[j];
-    steady &= !fr;
-  }
-  if (!quick) /* (a quick step's Ft is the step before's) */
+  if (!quick) { /* (a quick step's Ft = F0 and G Ft are the step before's) */
+    for (size_t j = 0; j < nu; j++) {
+      int fr = mode[j] != MODE_FIXED;
+      Ft[j] = fr && bnd[j] > 0.0 ? F0[j] + x[j] : F0[j];
+      steady &= !fr;
+    }
     gemv_set(n, nu, s->G, Ft, gF, !one);
+  }
   for (size_t i = 0; i < n; i++)
     v1[i] = vf[i] - gF[i];
   for (size_t i = 0; i < n; i++)
