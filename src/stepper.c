@@ -200,6 +200,8 @@ HOT_INLINE double quad_sym(size_t n, const double *A, const double *x) {
 HOT_INLINE void free_motion(size_t n, const double *restrict B1, const double *restrict v,
                             const double *restrict B2, const double *restrict w,
                             const double *restrict q, double a, double *restrict y) {
+  B1 = __builtin_assume_aligned(B1, 16); /* calloc's (see sal) */
+  B2 = __builtin_assume_aligned(B2, 16);
   for (size_t i = 0; i < n; i++)
     y[i] = q[i] * a;
   for (size_t j = 0; j < n; j++) {
@@ -215,6 +217,7 @@ HOT_INLINE void free_motion(size_t n, const double *restrict B1, const double *r
  * same bits (from +0, adding a zero never changes a sum nor makes a -0) */
 HOT_INLINE void gemv_set(size_t m, size_t c, const double *restrict A, const double *restrict x,
                          double *restrict y, const int skip) {
+  A = __builtin_assume_aligned(A, 16); /* calloc's (see sal) */
   for (size_t i = 0; i < m; i++)
     y[i] = 0.0;
   for (size_t j = 0; j < c; j++) {
