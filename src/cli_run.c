@@ -4,6 +4,7 @@
 #include <pthread.h>
 #include <signal.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -115,6 +116,24 @@ static void json_peaks(FILE *fp, const peaks *p, const colsel *s) {
   fputs("}", fp);
 }
 
+/* The text of x at p, or a copy of the text at prev (len bytes) when x has
+ * the bits of the number printed there (*bits): dampers in parallel (the
+ * frame's pairs) give equal columns, and formatting is most of a CSV's
+ * cost. prev's text ends at least two bytes before p, so copying whole
+ * 8-byte words forward reads no byte of it that the copy has overwritten
+ * (the bytes past len are written over next). Returns the length at p. */
+static size_t csv_num(char *p, double x, const char *prev, size_t len, uint64_t *bits) {
+  uint64_t b;
+  memcpy(&b, &x, sizeof b);
+  if (prev && b == *bits) {
+    for (size_t i = 0; i < len; i += 8)
+      memmove(p + i, prev + i, 8); /* (the 8 bytes may overlap) */
+    return len;
+  }
+  *bits = b;
+  return mhf__dtoa(x, p);
+}
+
 /* One row of the history CSV at p; returns the end. */
 static char *csv_row(char *p, const mhf_history *h, const colsel *s, size_t k) {
   size_t n = h->n, nd = h->nd;
@@ -127,11 +146,19 @@ static char *csv_row(char *p, const mhf_history *h, const colsel *s, size_t k) {
     *p++ = ',';
     p += mhf__dtoa(h->a[k * n + s->dof[c]], p);
   }
+  /* each damper's d and f against the damper's before it */
+  const char *pd = NULL, *pf = NULL;
+  size_t ld = 0, lf = 0;
+  uint64_t bd = 0, bf = 0;
   for (size_t c = 0; c < s->nds; c++) {
     *p++ = ',';
-    p += mhf__dtoa(h->d[k * nd + s->dmp[c]], p);
+    ld = csv_num(p, h->d[k * nd + s->dmp[c]], pd, ld, &bd);
+    pd = p;
+    p += ld;
     *p++ = ',';
-    p += mhf__dtoa(h->f[k * nd + s->dmp[c]], p);
+    lf = csv_num(p, h->f[k * nd + s->dmp[c]], pf, lf, &bf);
+    pf = p;
+    p += lf;
   }
   *p++ = '\n';
   return p;
