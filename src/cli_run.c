@@ -212,12 +212,13 @@ static int write_csv(FILE *fp, const mhf_history *h, const mhf_case *cs, const c
     fprintf(fp, ",d_%s,f_%s", cs->model->dampers[s->dmp[c]].name,
             cs->model->dampers[s->dmp[c]].name);
   fputc('\n', fp);
-  size_t rowmax = (1 + 2 * s->ny + 2 * s->nds) * (MHF__DTOA_SIZE + 1) + 1;
+  /* a row's text, and past a chunk's end the scratch of its last number */
+  size_t rowmax = (1 + 2 * s->ny + 2 * s->nds) * (MHF__DTOA_LEN + 1) + 1;
   size_t rows = CSV_BLOCK_BYTES / rowmax > 0 ? CSV_BLOCK_BYTES / rowmax : 1;
   if (rows > h->nt)
     rows = h->nt > 0 ? h->nt : 1;
   size_t chunk_rows = (rows + CSV_CHUNKS - 1) / CSV_CHUNKS;
-  size_t cap = chunk_rows * rowmax, len[CSV_CHUNKS];
+  size_t cap = chunk_rows * rowmax + MHF__DTOA_SIZE, len[CSV_CHUNKS];
   char *buf = malloc(CSV_CHUNKS * cap);
   if (!buf)
     return -1;
@@ -353,8 +354,16 @@ static int check_finite(const mhf_history *h, const char *which, const mhf_case 
                         const colsel *s, mhf_error *err) {
   size_t n = h->n, nd = h->nd;
   /* the columns written only (analysis.outputs: the others are not
-   * computed), in the CSV's order: y, a, d, f */
-  for (size_t k = 0; k < h->nt; k++)
+   * computed), in the CSV's order: y, a, d, f; x * 0 is 0 for a finite x
+   * and NaN otherwise, so a row's sum of them finds a bad row quickly */
+  for (size_t k = 0; k < h->nt; k++) {
+    double z = 0.0;
+    for (size_t c = 0; c < s->ny; c++)
+      z += h->y[k * n + s->dof[c]] * 0.0 + h->a[k * n + s->dof[c]] * 0.0;
+    for (size_t c = 0; c < s->nds; c++)
+      z += h->d[k * nd + s->dmp[c]] * 0.0 + h->f[k * nd + s->dmp[c]] * 0.0;
+    if (z == 0.0)
+      continue;
     for (size_t c = 0; c < 2 * s->ny + 2 * s->nds; c++) {
       int kind = c < s->ny ? 0 : c < 2 * s->ny ? 1 : c < 2 * s->ny + s->nds ? 2 : 3;
       size_t q = kind == 0   ? s->dof[c]
@@ -377,6 +386,7 @@ static int check_finite(const mhf_history *h, const char *which, const mhf_case 
                            "or the initial state is too large for double precision)",
                            which, name, v, (double)k * h->dt, cs->unit_time);
     }
+  }
   return MHF_OK;
 }
 

@@ -538,6 +538,39 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
     outsel_free(&os);
     return rc;
   }
+  /* twins: a requested damper with the L row and the coefficients of the
+   * requested damper before it has the same deformation and force (the
+   * frame's pairs); the ground channels are those of the first of each run
+   * (os.dmp is left with those), the twins' columns copied at the end
+   * (twin[2 t] from twin[2 t + 1]); tmul[c]: how many dampers channel c
+   * stands for */
+  size_t *twin = NULL, *tmul = NULL, ntwin = 0;
+  if (ground && os.nds > 1) {
+    twin = malloc(2 * os.nds * sizeof(size_t));
+    tmul = malloc(os.nds * sizeof(size_t));
+    if (!twin || !tmul) {
+      free(twin);
+      free(tmul);
+      outsel_free(&os);
+      return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
+    }
+    size_t kept = 0;
+    for (size_t c = 0; c < os.nds; c++) {
+      size_t j = os.dmp[c], jp = c ? os.dmp[c - 1] : 0;
+      if (c && L->k_damper[j] == L->k_damper[jp] && L->s_damper[j] == L->s_damper[jp] &&
+          L->c_damper[j] == L->c_damper[jp] &&
+          memcmp(m->dampers[j].L, m->dampers[jp].L, n * sizeof(double)) == 0) {
+        twin[2 * ntwin] = j;
+        twin[2 * ntwin + 1] = os.dmp[kept - 1];
+        ntwin++;
+        tmul[kept - 1]++;
+        continue;
+      }
+      tmul[kept] = 1;
+      os.dmp[kept++] = j; /* (c >= kept: os.dmp[c] is read before) */
+    }
+    os.nds = kept;
+  }
   size_t ny = os.ny, nds = os.nds;
   size_t nch = ground ? 2 * ny + 2 * nds : 2 * n;
 
@@ -576,7 +609,7 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
   mhf__dgemv(n, n, Minv, tv, qS);
   double dw = 2 * M_PI / ((double)N * dt), ws = 2 * M_PI / dt;
   /* columns nobody asked for are NaN: not computed, and visibly so */
-  if (ny < n || nds < nd) {
+  if (ny < n || nds + ntwin < nd) {
     char *want = calloc(n + nd + 1, 1);
     if (!want)
       goto nomem;
@@ -584,6 +617,8 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
       want[os.dof[c]] = 1;
     for (size_t c = 0; c < nds; c++)
       want[n + os.dmp[c]] = 1;
+    for (size_t t = 0; t < ntwin; t++)
+      want[n + twin[2 * t]] = 1;
     for (size_t t = 0; t < nout; t++) {
       for (size_t i = 0; i < n; i++)
         if (!want[i])
@@ -827,11 +862,12 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
       double *dst;
       size_t stride, off;
       if ((ny > 0 && c < ny) || (ny == 0 && c < nds)) {
+        long double wt = ny > 0 || !tmul ? 1 : (long double)tmul[c]; /* (twins) */
         for (size_t t = 0; t < N; t++) {
           long double v = (long double)fft.x[t] * inv;
-          eall += v * v;
+          eall += wt * v * v;
           if (t >= nout)
-            ein += v * v;
+            ein += wt * v * v;
         }
       }
       if (c < ny)
@@ -845,6 +881,11 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
       for (size_t t = 0; t < nout; t++)
         dst[t * stride + off] = fft.x[t] * inv;
     }
+    for (size_t t = 0; t < ntwin; t++) /* the twins' columns */
+      for (size_t k = 0; k < nout; k++) {
+        h->d[k * nd + twin[2 * t]] = h->d[k * nd + twin[2 * t + 1]];
+        h->f[k * nd + twin[2 * t]] = h->f[k * nd + twin[2 * t + 1]];
+      }
     if (info) {
       info->duration = D;
       info->pad_s = (double)(N - nsig) * dt;
@@ -865,6 +906,8 @@ done:
   mhf__fft_free(&fft);
   mhf_freq_modal_destroy(plan);
   outsel_free(&os);
+  free(twin);
+  free(tmul);
   free(spec);
   free(Yv);
   free(qK);

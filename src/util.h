@@ -20,6 +20,7 @@ int mhf__parse_double(const char *s, double *out, size_t *used);
  * anything up to MHF__DTOA_SIZE bytes (fixed-size copies are faster).
  * About 6x faster than printf (src/dtoa.c says how). */
 #define MHF__DTOA_SIZE 48
+#define MHF__DTOA_LEN 24 /* the longest text */
 size_t mhf__dtoa(double x, char *out);
 /* mhf__dtoa to a stream. */
 void mhf__put_double(FILE *fp, double x);

@@ -789,6 +789,116 @@ static void test_variants(void) {
   mhf_model_destroy(m);
 }
 
+/* Twins: each run of requested dampers with the same L row and
+ * coefficients (the frame's pairs) is computed once and its columns copied.
+ * The answer must be that of the same dampers listed so that no two
+ * neighbours are alike (s1a, s2a, ..., s6a, s1b, ..., s6b: no runs), for
+ * every column, for a selection of dampers only (no DOFs: the padding
+ * energy then weighs each deformation channel by its run), and with a run
+ * of three and a damper between runs. */
+static void twin_case(const char *what, mhf_model *m, const size_t *perm, const size_t *dsel,
+                      size_t nsel, int nodofs) {
+  size_t n = m->n, nd = m->nd;
+  mhf_error err;
+  mhf_model *mp = mhf_model_copy(m, &err);
+  mhf_damper own[64]; /* mp's dampers, back before its destroy */
+  for (size_t j = 0; j < nd; j++)
+    own[j] = mp->dampers[j];
+  for (size_t j = 0; j < nd; j++) /* (with m's L arrays) */
+    mp->dampers[j] = m->dampers[perm[j]];
+  mhf_linear *La = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
+  mhf_linear *Lb = mhf_linear_create(mp, MHF_LINEARIZATION_HYSTERETIC, &err);
+  size_t npts = 600;
+  double *ag = motion(npts, 0.02);
+  mhf_record rec;
+  memset(&rec, 0, sizeof rec);
+  rec.npts = npts;
+  rec.dt = 0.02;
+  rec.a = ag;
+  size_t inv[64], selb[64];
+  for (size_t j = 0; j < nd; j++)
+    inv[perm[j]] = j;
+  for (size_t c = 0; c < nsel; c++)
+    selb[c] = inv[dsel[c]];
+  for (size_t c = 1; c < nsel; c++) /* increasing, as a request wants them */
+    for (size_t e = c; e > 0 && selb[e - 1] > selb[e]; e--) {
+      size_t t = selb[e];
+      selb[e] = selb[e - 1];
+      selb[e - 1] = t;
+    }
+  for (int solver = 0; solver < 2; solver++) {
+    mhf_solver sv = solver ? MHF_SOLVER_MODAL : MHF_SOLVER_DIRECT;
+    size_t none[1] = {0}; /* (a list of no DOFs: none of them) */
+    const size_t *dofs = nodofs ? none : NULL;
+    mhf_response_request qa = {sv, dofs, 0, dsel, nsel}, qb = {sv, dofs, 0, selb, nsel};
+    mhf_history *ha = NULL, *hb = NULL;
+    mhf_response_info ia, ib;
+    int rc = mhf_linear_response_request(La, &rec, NULL, NULL, NULL, &qa, &ha, &ia, NULL, &err);
+    rc |= mhf_linear_response_request(Lb, &rec, NULL, NULL, NULL, &qb, &hb, &ib, NULL, &err);
+    char w[200];
+    snprintf(w, sizeof w, "%s, %s: both run", what, solver ? "modal" : "direct");
+    if (check_true(w, rc == 0)) {
+      double e = 0, pk = 0;
+      int nan_ok = 1;
+      for (size_t k = 0; k < ha->nt; k++)
+        for (size_t j = 0; j < nd; j++) {
+          double a[2] = {ha->d[k * nd + j], ha->f[k * nd + j]};
+          double b[2] = {hb->d[k * nd + inv[j]], hb->f[k * nd + inv[j]]};
+          for (int q = 0; q < 2; q++) {
+            if (isnan(a[q]) != isnan(b[q]))
+              nan_ok = 0;
+            if (!isnan(a[q])) {
+              e = fmax(e, fabs(a[q] - b[q]));
+              pk = fmax(pk, fabs(b[q]));
+            }
+          }
+        }
+      snprintf(w, sizeof w, "%s, %s: the same columns computed", what,
+               solver ? "modal" : "direct");
+      check_true(w, nan_ok && pk > 0);
+      snprintf(w, sizeof w, "%s, %s: deformations and forces = those without runs", what,
+               solver ? "modal" : "direct");
+      check_le(w, e / pk, 1e-13);
+      snprintf(w, sizeof w, "%s, %s: the same padding energy fraction", what,
+               solver ? "modal" : "direct");
+      check_rel(w, ia.padding_energy_fraction, ib.padding_energy_fraction, 1e-12);
+    }
+    mhf_history_destroy(ha);
+    mhf_history_destroy(hb);
+  }
+  (void)n;
+  free(ag);
+  mhf_linear_destroy(La);
+  mhf_linear_destroy(Lb);
+  for (size_t j = 0; j < nd; j++)
+    mp->dampers[j] = own[j];
+  mhf_model_destroy(mp);
+}
+
+static void test_twins(void) {
+  mhf_model *m = frame6(490.5);
+  size_t all[12], perm[12];
+  for (size_t j = 0; j < 12; j++) {
+    all[j] = j;
+    perm[j] = j < 6 ? 2 * j : 2 * (j - 6) + 1; /* s1a s2a .. s6a s1b .. s6b */
+  }
+  twin_case("twins: the frame's pairs", m, perm, all, 12, 0);
+  size_t some[5] = {0, 1, 4, 5, 11};
+  twin_case("twins: five dampers requested", m, perm, some, 5, 0);
+  twin_case("twins: five dampers requested, no DOFs", m, perm, some, 5, 1);
+  /* storey 1: s1a, s1b and s2a moved there (a run of three); s2b unlike
+   * them (mu 0.1) between them and storey 3's pair */
+  for (size_t k = 2; k < 4; k++) {
+    m->dampers[k].L[0] = m->dampers[0].L[0];
+    m->dampers[k].L[1] = 0.0;
+  }
+  m->dampers[3].mu = 0.1;
+  size_t perm2[12] = {0, 4, 6, 8, 10, 1, 3, 2, 5, 7, 9, 11};
+  twin_case("twins: a run of three and one unlike them", m, perm2, all, 12, 0);
+  twin_case("twins: a run of three and one unlike them, no DOFs", m, perm2, all, 12, 1);
+  mhf_model_destroy(m);
+}
+
 int main(void) {
   test_shear_buildings();
   test_variants();
@@ -796,5 +906,6 @@ int main(void) {
   test_time_responses();
   test_response_fallback();
   test_case_outputs();
+  test_twins();
   return mhf_test_summary();
 }
