@@ -72,6 +72,24 @@ void mhf__fft_inverse(mhf__fft *f) {
     f->x[i] = creal(f->z[i]);
 }
 
+void mhf__fft_inverse_pair(mhf__fft *f, const double complex *X1, const double complex *X2,
+                           double *x1, double *x2) {
+  size_t n = f->n, h = n / 2; /* n even */
+  double complex *z = f->z;
+  z[0] = CMPLX(creal(X1[0]), creal(X2[0]));
+  for (size_t k = 1; k < h; k++) {
+    double ar = creal(X1[k]), ai = cimag(X1[k]), br = creal(X2[k]), bi = cimag(X2[k]);
+    z[k] = CMPLX(ar - bi, ai + br);         /* X1 + j X2 */
+    z[n - k] = CMPLX(ar + bi, br - ai);     /* conj(X1) + j conj(X2) */
+  }
+  z[h] = CMPLX(creal(X1[h]), creal(X2[h]));
+  fftw_execute(f->inv);
+  for (size_t i = 0; i < n; i++) {
+    x1[i] = creal(z[i]);
+    x2[i] = cimag(z[i]);
+  }
+}
+
 size_t mhf__fft_good_size(size_t n) {
   if (n < 2)
     n = 2;

@@ -23,6 +23,14 @@ int mhf__fft_init(mhf__fft *f, size_t n);
 void mhf__fft_free(mhf__fft *f);
 void mhf__fft_forward(mhf__fft *f); /* x -> X */
 void mhf__fft_inverse(mhf__fft *f); /* X -> x, times n (unnormalised); X is kept */
+/* Two inverses in one complex transform: the real x1 and x2 (n each,
+ * unnormalised) of the spectra X1 and X2 (n/2 + 1 bins each, taken as
+ * Hermitian: the imaginary parts of bins 0 and n/2 are dropped), as the
+ * real and imaginary parts of the inverse of X1 + j X2. The same values as
+ * two mhf__fft_inverse calls to rounding (each gains rounding of the
+ * order of the other's size); f->X and f->x are left alone. */
+void mhf__fft_inverse_pair(mhf__fft *f, const double complex *X1, const double complex *X2,
+                           double *x1, double *x2);
 
 /* Smallest m >= n of the form 2^a 3^b 5^c 7^d, even. */
 size_t mhf__fft_good_size(size_t n);

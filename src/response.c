@@ -853,33 +853,48 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
   {
     long double ein = 0, eall = 0; /* see above */
     size_t nyd = ny + nds;
-    for (size_t c = 0; c < nch; c++) {
-      memcpy(fft.X, spec + c * nb, nb * sizeof(double complex));
-      fft.X[0] = creal(fft.X[0]);
-      fft.X[nb - 1] = creal(fft.X[nb - 1]);
-      mhf__fft_inverse(&fft);
-      double inv = 1.0 / (double)N;
-      double *dst;
-      size_t stride, off;
-      if ((ny > 0 && c < ny) || (ny == 0 && c < nds)) {
-        long double wt = ny > 0 || !tmul ? 1 : (long double)tmul[c]; /* (twins) */
-        for (size_t t = 0; t < N; t++) {
-          long double v = (long double)fft.x[t] * inv;
-          eall += wt * v * v;
-          if (t >= nout)
-            ein += wt * v * v;
-        }
+    /* channels two at a time in one complex transform, within a kind (y,
+     * d, a, f: numbers of one size, so that each channel's extra rounding
+     * is of its own size) */
+    double *x2 = ysamp = malloc(N * sizeof(double)); /* (freed as ysamp) */
+    if (!x2)
+      goto nomem;
+    for (size_t c = 0; c < nch;) {
+      size_t kend = c < ny ? ny : c < nyd ? nyd : c < nyd + ny ? nyd + ny : nch;
+      size_t cnt = c + 1 < kend ? 2 : 1;
+      if (cnt == 2) {
+        mhf__fft_inverse_pair(&fft, spec + c * nb, spec + (c + 1) * nb, fft.x, x2);
+      } else {
+        memcpy(fft.X, spec + c * nb, nb * sizeof(double complex));
+        fft.X[0] = creal(fft.X[0]);
+        fft.X[nb - 1] = creal(fft.X[nb - 1]);
+        mhf__fft_inverse(&fft);
       }
-      if (c < ny)
-        dst = h->y, stride = n, off = os.dof[c];
-      else if (c < nyd)
-        dst = h->d, stride = nd, off = os.dmp[c - ny];
-      else if (c < nyd + ny)
-        dst = h->a, stride = n, off = os.dof[c - nyd];
-      else
-        dst = h->f, stride = nd, off = os.dmp[c - nyd - ny];
-      for (size_t t = 0; t < nout; t++)
-        dst[t * stride + off] = fft.x[t] * inv;
+      for (size_t e = 0; e < cnt; e++, c++) {
+        const double *xc = e ? x2 : fft.x;
+        double inv = 1.0 / (double)N;
+        double *dst;
+        size_t stride, off;
+        if ((ny > 0 && c < ny) || (ny == 0 && c < nds)) {
+          long double wt = ny > 0 || !tmul ? 1 : (long double)tmul[c]; /* (twins) */
+          for (size_t t = 0; t < N; t++) {
+            long double v = (long double)xc[t] * inv;
+            eall += wt * v * v;
+            if (t >= nout)
+              ein += wt * v * v;
+          }
+        }
+        if (c < ny)
+          dst = h->y, stride = n, off = os.dof[c];
+        else if (c < nyd)
+          dst = h->d, stride = nd, off = os.dmp[c - ny];
+        else if (c < nyd + ny)
+          dst = h->a, stride = n, off = os.dof[c - nyd];
+        else
+          dst = h->f, stride = nd, off = os.dmp[c - nyd - ny];
+        for (size_t t = 0; t < nout; t++)
+          dst[t * stride + off] = xc[t] * inv;
+      }
     }
     for (size_t t = 0; t < ntwin; t++) /* the twins' columns */
       for (size_t k = 0; k < nout; k++) {
