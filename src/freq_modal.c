@@ -60,6 +60,12 @@
  * 50), so such products go in blocks of at most 2^18. */
 #define GEMM_SERIAL_MNK ((size_t)1 << 18)
 #define GEMM_THREADED_MIN ((size_t)1 << 25)
+/* up to this many outputs and modes the product is small_product's own
+ * loop: on the Zen 1 host of bench/README.md, at 8193 bins, 0.72x the
+ * DGEMM's time at 6 DOFs (the calls, packing and zeroing of Y cost as much
+ * as the arithmetic there), 0.5x at 10, 0.64x at 24 and 0.7x at 30, where
+ * a threaded ZGEMM is as fast; from 40 the ZGEMM is faster */
+#define SMALL_PRODUCT_MAX ((size_t)32)
 
 typedef struct impl {
   double *ud;   /* n: sqrt(M_ii) when M is diagonal, else NULL */
@@ -724,6 +730,88 @@ static int factors_block(FACTORS_BLOCK_ARGS) {
   return factors_block_base(p, aw, nk, gs, ld, split, sw);
 }
 
+/* The product back to the outputs for a few outputs and modes (split
+ * factors, see factors_block): Y[q nr + i] = sum_r a_ir h_rq for the bins
+ * q < nk, with a_ir = ar[r nrp + i] + j ai[r nrp + i] (nrp = nr rounded up
+ * to SP_ROWS, the rows past nr zero) and h_rq = gs[2 r ld + q] + j gs[(2 r + 1)
+ * ld + q] for q < nkv (nk rounded up to 4: the padded lanes are computed,
+ * not stored). Y is written, not added to. On x86-64 with AVX2 and FMA the
+ * sums are fused multiply-adds over four bins at a time, six outputs in
+ * registers; otherwise plain loops. The two differ in rounding only (the
+ * factors' variants, which must agree bit for bit, use the same product
+ * whatever the factors' instruction set). */
+static void small_product_base(size_t nr, size_t nm, const double *ar, const double *ai,
+                               size_t nrp, const double *gs, size_t ld, size_t nk,
+                               double complex *Y) {
+  for (size_t q = 0; q < nk; q++)
+    for (size_t i = 0; i < nr; i++) {
+      double yr = 0, yi = 0;
+      for (size_t r = 0; r < nm; r++) {
+        double a = ar[r * nrp + i], b = ai[r * nrp + i];
+        double gr = gs[2 * r * ld + q], gi = gs[(2 * r + 1) * ld + q];
+        yr += a * gr - b * gi;
+        yi += a * gi + b * gr;
+      }
+      Y[q * nr + i] = CMPLX(yr, yi);
+    }
+}
+
+#ifdef HAVE_WIDE_VARIANTS
+#include <immintrin.h>
+/* three outputs at a time, in named accumulators re<u>, im<u> (arrays of
+ * vectors were stored back to the stack at every step) */
+#define SP_ROWS 3
+#define SP_ACC(u)                                                                                \
+  {                                                                                              \
+    __m256d a = _mm256_broadcast_sd(pa + (u)), b = _mm256_broadcast_sd(pb + (u));               \
+    re##u = _mm256_fnmadd_pd(b, gi, _mm256_fmadd_pd(a, gr, re##u));                            \
+    im##u = _mm256_fmadd_pd(b, gr, _mm256_fmadd_pd(a, gi, im##u));                             \
+  }
+#define SP_STORE(u)                                                                              \
+  if ((u) < nu) { /* (re, im) of bins q, q+2 and q+1, q+3 */                                     \
+    __m256d lo = _mm256_unpacklo_pd(re##u, im##u), hi = _mm256_unpackhi_pd(re##u, im##u);       \
+    double *y = (double *)(Y + q * nr + row + (u));                                              \
+    _mm_storeu_pd(y, _mm256_castpd256_pd128(lo));                                                \
+    if (nl > 1)                                                                                  \
+      _mm_storeu_pd(y + 2 * nr, _mm256_castpd256_pd128(hi));                                     \
+    if (nl > 2)                                                                                  \
+      _mm_storeu_pd(y + 4 * nr, _mm256_extractf128_pd(lo, 1));                                   \
+    if (nl > 3)                                                                                  \
+      _mm_storeu_pd(y + 6 * nr, _mm256_extractf128_pd(hi, 1));                                   \
+  }
+__attribute__((target("avx2,fma"))) static void
+small_product_avx2(size_t nr, size_t nm, const double *ar, const double *ai, size_t nrp,
+                   const double *gs, size_t ld, size_t nk, double complex *Y) {
+  for (size_t q = 0; q < nk; q += 4) {
+    size_t nl = nk - q < 4 ? nk - q : 4; /* bins stored */
+    for (size_t row = 0; row < nr; row += SP_ROWS) {
+      __m256d re0 = _mm256_setzero_pd(), re1 = re0, re2 = re0, im0 = re0, im1 = re0, im2 = re0;
+      for (size_t r = 0; r < nm; r++) {
+        __m256d gr = _mm256_loadu_pd(gs + 2 * r * ld + q);
+        __m256d gi = _mm256_loadu_pd(gs + (2 * r + 1) * ld + q);
+        const double *pa = ar + r * nrp + row, *pb = ai + r * nrp + row;
+        SP_ACC(0) SP_ACC(1) SP_ACC(2)
+      }
+      size_t nu = nr - row < SP_ROWS ? nr - row : SP_ROWS;
+      SP_STORE(0) SP_STORE(1) SP_STORE(2)
+    }
+  }
+}
+#else
+#define SP_ROWS 1
+#endif
+
+static void small_product(size_t nr, size_t nm, const double *ar, const double *ai, size_t nrp,
+                          const double *gs, size_t ld, size_t nk, double complex *Y, int plain) {
+#ifdef HAVE_WIDE_VARIANTS
+  if (!plain && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    small_product_avx2(nr, nm, ar, ai, nrp, gs, ld, nk, Y);
+    return;
+  }
+#endif
+  small_product_base(nr, nm, ar, ai, nrp, gs, ld, nk, Y);
+}
+
 /* the first mode whose |d_r(w)| is negligible, nm when none is */
 static size_t singular_mode(const mhf_freq_modal *p, double w) {
   const double tol2 = SINGULAR_TOL * SINGULAR_TOL;
@@ -800,14 +888,23 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *
    * (G = Gr + j Gi, bins contiguous: factors_block's lanes, stored without
    * shuffles) and Y, read as 2 nr real rows, is B [Gr_0; Gi_0; Gr_1; ...]
    * with B = [a_0, j a_0, a_1, j a_1, ...] for the columns a_r of A as 2 nr
-   * reals: one DGEMM of the ZGEMM's flops, 10 % faster at a few DOFs. A
+   * reals: one DGEMM of the ZGEMM's flops, 10 % faster at a few DOFs; up to
+   * SMALL_PRODUCT_MAX outputs and modes, small_product's loop over the
+   * same split factors instead (no BLAS call at all). A
    * large one is a ZGEMM in big blocks (15 % faster than the DGEMM there),
    * by the 3M method when both sides are at least THREE_M_MIN (zgemm3m:
    * three real products instead of four, agreeing with ZGEMM to 1.5e-15
    * of the largest entry; on a Zen 1 host 20 % faster at 1000 outputs and
    * modes, 17 % at 400, but 1.7x slower at 50-250). */
   int three_m = nr >= THREE_M_MIN && nm >= THREE_M_MIN;
-  int split = mhf__modal_split >= 0 ? mhf__modal_split : 4 * nr * nm * nw <= GEMM_THREADED_MIN;
+  /* 2: small_product (3: its plain loops, a test's); 1: DGEMM; 0: ZGEMM
+   * (split: factors apart) */
+  int mode = mhf__modal_split >= 0                           ? mhf__modal_split
+             : nr <= SMALL_PRODUCT_MAX && nm <= SMALL_PRODUCT_MAX ? 2
+             : 4 * nr * nm * nw <= GEMM_THREADED_MIN             ? 1
+                                                                 : 0;
+  int split = mode >= 1;
+  size_t nrp = (nr + SP_ROWS - 1) / SP_ROWS * SP_ROWS;
   size_t nbk = BLOCK_ENTRIES / nm;
   if (nbk < BLOCK_BINS_MIN)
     nbk = BLOCK_BINS_MIN;
@@ -822,7 +919,8 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *
   size_t ldg = (nbk + FB_LANES - 1) / FB_LANES * FB_LANES; /* whole vectors of bins */
   if (ldg == 0)
     ldg = FB_LANES;
-  double *B = split ? malloc(4 * nr * nm * sizeof(double)) : NULL;
+  /* mode 1: B (see above); mode 2: a_ir apart, ar then ai (nm x nrp each) */
+  double *B = split ? calloc(mode >= 2 ? 2 * nm * nrp : 4 * nr * nm, sizeof(double)) : NULL;
   double *Gs = mhf__malloc_big(2 * nm * ldg * sizeof(double));
   double complex *P = R ? mhf__malloc_big(nm * nr * sizeof(double complex)) : NULL;
   double complex *y0 = malloc(n * sizeof(double complex));
@@ -839,6 +937,11 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *
     double *br = B + 4 * r * nr, *bj = br + 2 * nr;
     for (size_t i = 0; i < nr; i++) {
       double complex a = R ? P[r + i * nm] : p->Psi[i + r * n];
+      if (mode >= 2) {
+        B[r * nrp + i] = creal(a);
+        B[(nm + r) * nrp + i] = cimag(a);
+        continue;
+      }
       br[2 * i] = creal(a);
       br[2 * i + 1] = cimag(a);
       bj[2 * i] = -cimag(a);
@@ -879,7 +982,9 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *
           }
       }
     }
-    if (split)
+    if (mode >= 2)
+      small_product(nr, nm, B, B + nm * nrp, nrp, Gs, ldg, nk, Y + k0 * nr, mode == 3);
+    else if (split)
       mhf__dgemm('N', 'T', 2 * nr, nk, 2 * nm, 1.0, B, 2 * nr, Gs, ldg, 0.0,
                  (double *)(Y + k0 * nr), 2 * nr);
     else if (R)

@@ -182,6 +182,98 @@ static inline double zabs(double complex z) {
   return m < 1e150 && m > 1e-150 ? sqrt(a * a + b * b) : cabs(z);
 }
 
+/* Up to this order the symmetric system is solved by inline code: LU with
+ * partial pivoting of the full matrix, and the exact 1-norm of the inverse
+ * (n solves) for rcond. LAPACK's zsytrf + zsycon + zsytrs cost about 8 us
+ * at n = 6, mostly in call and query overheads, against 1 us. */
+#define ZSYM_SMALL 8
+
+/* 1 / p without overflow in the intermediate (Smith) */
+static inline double complex zrecip(double complex p) {
+  double a = creal(p), b = cimag(p);
+  if (fabs(a) >= fabs(b)) {
+    double r = b / a, d = a + b * r;
+    return CMPLX(1.0 / d, -r / d);
+  }
+  double r = a / b, d = b + a * r;
+  return CMPLX(r / d, -1.0 / d);
+}
+
+static inline double cabs1(double complex z) {
+  return fabs(creal(z)) + fabs(cimag(z));
+}
+
+/* the factor of zsym_small_factor applied to B (n x nrhs) */
+static void zsym_small_solve(const mhf__zsym *w, double complex *B, size_t nrhs) {
+  size_t n = w->n;
+  const double complex *A = w->A;
+  for (size_t c = 0; c < nrhs; c++) {
+    double complex *b = B + c * n;
+    for (size_t k = 0; k < n; k++) { /* P b (the rows of L moved with later swaps) */
+      size_t p = (size_t)w->ipiv[k];
+      double complex t = b[k];
+      b[k] = b[p];
+      b[p] = t;
+    }
+    for (size_t k = 0; k < n; k++)
+      for (size_t i = k + 1; i < n; i++)
+        b[i] -= A[i + k * n] * b[k];
+    for (size_t k = n; k-- > 0;) {
+      double complex s = b[k];
+      for (size_t j = k + 1; j < n; j++)
+        s -= A[k + j * n] * b[j];
+      b[k] = s * w->work[k]; /* the pivots' reciprocals */
+    }
+  }
+}
+
+static int zsym_small_factor(mhf__zsym *w, double anorm, double *rcond) {
+  size_t n = w->n;
+  double complex *A = w->A;
+  for (size_t j = 0; j < n; j++) /* the lower triangle from the upper */
+    for (size_t i = 0; i < j; i++)
+      A[j + i * n] = A[i + j * n];
+  for (size_t k = 0; k < n; k++) {
+    size_t p = k;
+    for (size_t i = k + 1; i < n; i++)
+      if (cabs1(A[i + k * n]) > cabs1(A[p + k * n]))
+        p = i;
+    w->ipiv[k] = (int)p;
+    if (A[p + k * n] == 0)
+      return (int)k + 1; /* exactly singular, as LAPACK's info */
+    if (p != k)
+      for (size_t j = 0; j < n; j++) {
+        double complex t = A[k + j * n];
+        A[k + j * n] = A[p + j * n];
+        A[p + j * n] = t;
+      }
+    double complex inv = zrecip(A[k + k * n]);
+    w->work[k] = inv;
+    for (size_t i = k + 1; i < n; i++)
+      A[i + k * n] *= inv;
+    for (size_t j = k + 1; j < n; j++) {
+      double complex ukj = A[k + j * n];
+      for (size_t i = k + 1; i < n; i++)
+        A[i + j * n] -= A[i + k * n] * ukj;
+    }
+  }
+  if (rcond) { /* the inverse column by column: its exact 1-norm */
+    double complex *e = w->work + n;
+    double inorm = 0;
+    for (size_t c = 0; c < n; c++) {
+      for (size_t i = 0; i < n; i++)
+        e[i] = i == c ? 1.0 : 0.0;
+      zsym_small_solve(w, e, 1);
+      double s = 0;
+      for (size_t i = 0; i < n; i++)
+        s += zabs(e[i]);
+      inorm = s > inorm ? s : inorm;
+    }
+    *rcond = anorm > 0 && inorm > 0 && isfinite(inorm) ? 1.0 / anorm / inorm : 0.0;
+  }
+  return 0;
+}
+
 int mhf__zsym_factor(mhf__zsym *w, double *rcond) {
   f_int ln = (f_int)w->n, lw = (f_int)w->lwork, info = 0;
   double anorm = 0.0;
@@ -207,6 +299,8 @@ int mhf__zsym_factor(mhf__zsym *w, double *rcond) {
       if (cs[j] > anorm)
         anorm = cs[j];
   }
+  if (w->n <= ZSYM_SMALL)
+    return zsym_small_factor(w, anorm, rcond);
   zsytrf_("U", &ln, w->A, &ln, w->ipiv, w->work, &lw, &info, 1);
   if (info != 0)
     return (int)info;
@@ -219,6 +313,10 @@ int mhf__zsym_factor(mhf__zsym *w, double *rcond) {
 }
 
 int mhf__zsym_solve(mhf__zsym *w, double complex *B, size_t nrhs) {
+  if (w->n <= ZSYM_SMALL) {
+    zsym_small_solve(w, B, nrhs);
+    return 0;
+  }
   f_int ln = (f_int)w->n, lr = (f_int)nrhs, info = 0;
   zsytrs_("U", &ln, &lr, w->A, &ln, w->ipiv, B, &ln, &info, 1);
   return (int)info;

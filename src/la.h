@@ -38,8 +38,11 @@ typedef struct mhf__zsym {
 int mhf__zsym_init(mhf__zsym *w, size_t n);
 void mhf__zsym_free(mhf__zsym *w);
 /* Factor w->A in place (upper triangle used). Returns LAPACK info (> 0:
- * exactly singular). anorm receives the 1-norm of A before factoring, rcond
- * the reciprocal condition estimate (pass NULL to skip the estimate). */
+ * exactly singular). rcond receives the reciprocal condition number in the
+ * 1-norm: LAPACK's estimate (zsycon), or up to order 8, where inline code
+ * does the work (LU with partial pivoting), the exact value (pass NULL to
+ * skip it). The factor lives in w (A, ipiv and, at order <= 8, work) until
+ * the next factor. */
 int mhf__zsym_factor(mhf__zsym *w, double *rcond);
 /* Solve with the factor; B is n x nrhs column-major, overwritten. */
 int mhf__zsym_solve(mhf__zsym *w, double complex *B, size_t nrhs);

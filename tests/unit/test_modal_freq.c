@@ -644,6 +644,9 @@ static void test_case_outputs(void) {
 /* ---- the variants of mhf_freq_modal_ground ---- */
 
 static const char *isa_name[] = {"SSE2", "AVX2", "AVX-512"};
+/* the products back to the outputs (mhf__modal_split) */
+static const char *product_name[] = {"ZGEMM", "DGEMM", "small product",
+                                     "small product, plain loops"};
 
 /* Y (all DOFs) and D (damper deformations) of every available variant for
  * one plan: bit-equal across instruction sets, right against direct */
@@ -663,7 +666,7 @@ static void check_variants(const char *what, mhf_model *m, const double *wv, siz
     for (size_t l = 0; l < n; l++)
       R[j + l * nd] = m->dampers[j].L[l];
   double complex *Y[3], *D[3], *yd = malloc(n * sizeof(double complex));
-  for (int split = 0; split <= 1; split++) {
+  for (int split = 0; split <= 3; split++) {
     mhf__modal_split = split;
     int have = -1;
     for (int isa = MHF__ISA_BASE; isa <= MHF__ISA_AVX512; isa++) {
@@ -676,7 +679,7 @@ static void check_variants(const char *what, mhf_model *m, const double *wv, siz
       int rc = mhf_freq_modal_ground(p, L, NULL, n, wv, nw, Y[isa], &err);
       rc = rc ? rc : mhf_freq_modal_ground(p, L, R, nd, wv, nw, D[isa], &err);
       snprintf(w, sizeof w, "%s, %s, %s: responses computed", what, isa_name[isa],
-               split ? "DGEMM" : "ZGEMM");
+               product_name[split]);
       if (!check_true(w, rc == MHF_OK)) {
         printf("  %s\n", err.message);
         continue;
@@ -684,7 +687,7 @@ static void check_variants(const char *what, mhf_model *m, const double *wv, siz
       if (have < 0) { /* the first: against the direct solve */
         have = isa;
         snprintf(w, sizeof w, "%s, %s: modal vs direct at %zu bins", what,
-                 split ? "DGEMM" : "ZGEMM", nw);
+                 product_name[split], nw);
         check_le(w, worst_vs_direct(L, wv, nw, Y[isa]), TOL_AGREE);
         double worst = 0;
         for (size_t k = 0; k < nw; k++) {
@@ -700,10 +703,10 @@ static void check_variants(const char *what, mhf_model *m, const double *wv, siz
           worst = fmax(worst, dm / dx);
         }
         snprintf(w, sizeof w, "%s, %s: damper deformations vs direct", what,
-                 split ? "DGEMM" : "ZGEMM");
+                 product_name[split]);
         check_le(w, worst, TOL_AGREE);
       } else {
-        snprintf(w, sizeof w, "%s, %s: %s gives the bits of %s", what, split ? "DGEMM" : "ZGEMM",
+        snprintf(w, sizeof w, "%s, %s: %s gives the bits of %s", what, product_name[split],
                  isa_name[isa], isa_name[have]);
         check_true(w, memcmp(Y[isa], Y[have], n * nw * sizeof(double complex)) == 0 &&
                           memcmp(D[isa], D[have], nd * nw * sizeof(double complex)) == 0);
@@ -766,7 +769,7 @@ static void test_variants(void) {
       wv[k] = 0.0437 * wmax_of(L) * ((double)k + 0.31); /* off the resonances */
     wv[23] = L->modes->omega[1]; /* the second natural frequency (ascending) */
     double complex *Y = malloc(5 * 40 * sizeof(double complex));
-    for (int split = 0; split <= 1; split++)
+    for (int split = 0; split <= 3; split++)
       for (int isa = MHF__ISA_BASE; isa <= MHF__ISA_AVX512; isa++) {
         if (!mhf__modal_isa_available(isa))
           continue;
@@ -776,7 +779,7 @@ static void test_variants(void) {
         int rc = mhf_freq_modal_ground(p, L, NULL, 5, wv, 40, Y, &err);
         char w[256];
         snprintf(w, sizeof w, "undamped, bin on mode 2, %s, %s: MHF_ESINGULAR naming mode 2",
-                 isa_name[isa], split ? "DGEMM" : "ZGEMM");
+                 isa_name[isa], product_name[split]);
         if (!check_true(w, rc == MHF_ESINGULAR && strstr(err.message, "undamped mode 2 ") != NULL))
           printf("  %s\n", err.message);
       }
