@@ -18,8 +18,8 @@
  *
  * Usage: bench_nonlinear [--quick] --case FILE --records DIR [--dump FILE]
  *        [--only-frame6 | --no-n200]
- * --only-frame6 prints only the frame's time line (for a second run with
- * other BLAS threads); --no-n200 skips sections 2 and 3.
+ * --only-frame6 prints only the frame's time lines, CPU and wall (for a
+ * second run with other BLAS threads); --no-n200 skips sections 2 and 3.
  * --dump writes the frame histories (mhf at dt/10 and at dt) for the SciPy
  * peer (bench/peer_scipy.py). Exit status 1 if a self-check failed.
  */
@@ -167,6 +167,7 @@ static void bench_frame6(const char *case_path, const char *records, const char 
   check(r.st.steps == 60000, "frame6: %g steps, want %g", steps, 60000.0);
   if (only) {
     line("nonlinear_frame6_60s_ms", 1e3 * cpu, "ms");
+    line("nonlinear_frame6_60s_wall_ms", 1e3 * wall, "ms");
     mhf_history_destroy(r.h);
     mhf_case_destroy(cs);
     return;

@@ -14,9 +14,11 @@
 #    dt / 10.
 # Every figure is the median of >= 5 runs after a warm-up, with
 # OPENBLAS_NUM_THREADS=1 (one core); `nonlinear_frame6_60s_ms_blas_env`
-# repeats the frame's time with OpenBLAS threads as the environment has
-# them. OPENBLAS_CORETYPE is left alone. A failed self-check prints
-# SELF-CHECK FAILED and makes the exit status 1.
+# (and `_wall_ms_blas_env`) repeat the frame's time with OpenBLAS threads
+# as the environment has them: the process CPU time then includes the
+# worker threads' spinning for ~0.1 s after OpenBLAS starts, which the
+# wall time does not. OPENBLAS_CORETYPE is left alone. A failed
+# self-check prints SELF-CHECK FAILED and makes the exit status 1.
 # --quick: n = 200 over 1 s instead of 20 s, fewer frame repeats (7, not
 # 15), the SciPy repeats one process per core at a time; on the 2 GHz
 # 2-core VM of bench/README.md about 80 s wall, 65 s of it the SciPy peer
@@ -27,7 +29,7 @@ for a in "$@"; do
   case "$a" in
   --quick) quick=--quick ;;
   -h | --help)
-    sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'
     exit 0
     ;;
   *)
@@ -66,7 +68,8 @@ case3="$root/cases/frame6/case3.yaml"
 OPENBLAS_NUM_THREADS=1 "$bld/bench_nonlinear" $quick --case "$case3" --records "$records" \
   --dump "$dump" || fail=1
 "$bld/bench_nonlinear" $quick --only-frame6 --case "$case3" --records "$records" |
-  sed 's/^nonlinear_frame6_60s_ms,/nonlinear_frame6_60s_ms_blas_env,/' || fail=1
+  sed -e 's/^nonlinear_frame6_60s_ms,/nonlinear_frame6_60s_ms_blas_env,/' \
+    -e 's/^nonlinear_frame6_60s_wall_ms,/nonlinear_frame6_60s_wall_ms_blas_env,/' || fail=1
 if [ -s "$dump" ]; then
   OPENBLAS_NUM_THREADS=1 "$py" "$root/bench/peer_scipy.py" $quick --records "$records" \
     --mhf "$dump" || fail=1
