@@ -760,19 +760,15 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
   } while (0)
   AL(s->Lu, U * n, double);
   AL(s->kbt, U, double);
-  AL(s->ubr, U, size_t);
   AL(s->unit_of, U, long);
   AL(s->beta, U, double);
   AL(s->gstart, U + 1, size_t);
-  AL(s->gmem, U, size_t);
   AL(s->rstart, U + 1, size_t);
-  AL(s->rmem, U, size_t);
-  AL(s->rmul, U, size_t);
-  AL(s->twin, U, size_t);
-  AL(s->twin_of, U, size_t);
-  AL(s->wF, U, double);
+  size_t **svec[] = {&s->ubr,  &s->gmem, &s->rmem, &s->rmul, &s->twin, &s->twin_of,
+                     &s->vis,  &s->stk,  &s->lulo, &s->luhi, &s->vidx, &s->qiw};
+  for (size_t i = 0; i < sizeof svec / sizeof svec[0]; i++)
+    AL(*svec[i], U, size_t);
   AL(s->gF, n, double);
-  AL(s->vis, U, size_t);
   AL(s->Ce, nn, double);
   AL(s->MinvCe, nn, double);
   AL(s->MinvK, nn, double);
@@ -792,28 +788,18 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
     AL(*nvec[i], n, double);
   double **uvec[] = {&s->vb,  &s->dl,  &s->dr, &s->dl1, &s->F0, &s->bnd, &s->x,    &s->uu,
                      &s->Dg,  &s->ext, &s->th, &s->pk,  &s->Ft, &s->Fin, &s->epre, &s->zt,
-                     &s->cin, &s->cg,  &s->uq, &s->bq,  &s->xq, &s->rq};
+                     &s->cin, &s->cg,  &s->uq, &s->bq,  &s->xq, &s->rq,  &s->wF};
   for (size_t i = 0; i < sizeof uvec / sizeof uvec[0]; i++)
     AL(*uvec[i], U, double);
   signed char **cvec[] = {&s->mode, &s->dir, &s->st, &s->ev, &s->sq};
   for (size_t i = 0; i < sizeof cvec / sizeof cvec[0]; i++)
     AL(*cvec[i], U, signed char);
-  double **dvec[] = {&s->P, &s->N, &s->Nn, &s->z, &s->f, &s->cw, &s->edis, &s->vr};
+  double **dvec[] = {&s->P,  &s->N,  &s->Nn, &s->z,      &s->f,      &s->cw,    &s->edis,
+                     &s->vr, &s->la, &s->lg, &s->lc, &s->o_rate, &s->o_favg, &s->o_cap};
   for (size_t i = 0; i < sizeof dvec / sizeof dvec[0]; i++)
     AL(*dvec[i], U, double);
-  AL(s->stk, U, size_t);
-  AL(s->lulo, U, size_t);
   AL(s->gfast, U, signed char);
-  AL(s->la, U, double);
-  AL(s->lg, U, double);
-  AL(s->lc, U, double);
-  AL(s->luhi, U, size_t);
-  AL(s->o_rate, U, double);
-  AL(s->o_favg, U, double);
-  AL(s->o_cap, U, double);
   AL(s->o_stuck, U, signed char);
-  AL(s->vidx, U, size_t);
-  AL(s->qiw, U, size_t);
   AL(s->Hq, U * U, double);
   AL(s->qwork, U * U + U, double);
   AL(s->tmpn, s->nfull, double);

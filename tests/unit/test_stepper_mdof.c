@@ -405,6 +405,20 @@ static void specialised_case(const char *name, mhf_model *m, const mhf_excitatio
   mhf_model_destroy(m);
 }
 
+/* the frame with pairs, Reid dampers and lagged MHF ones alternating by
+ * storey (each pair twins) or within each pair */
+static mhf_model *reid_and_lag(int by_storey) {
+  mhf_model *m = frame_model(490.5, 1, 0.005);
+  for (size_t k = 0; k < m->nd; k++)
+    if ((by_storey ? k / 2 : k) % 2) {
+      m->dampers[k].law = MHF_LAW_REID;
+      m->dampers[k].gain = 2000.0;
+    } else {
+      m->dampers[k].tau = 0.03;
+    }
+  return m;
+}
+
 static void test_specialised(void) {
   size_t npts = 500;
   double *ag = synthetic_motion(npts, 0.02, 400.0);
@@ -412,16 +426,8 @@ static void test_specialised(void) {
   specialised_case("frame, pairs", frame_model(490.5, 1, 0.005), &ex, NULL);
   specialised_case("frame, one a storey", frame_model(98.1, 0, 0.005), &ex, NULL);
   /* the laws alternate by storey: each storey's pair are twins */
+  specialised_case("frame, Reid and lag by storey", reid_and_lag(1), &ex, NULL);
   mhf_model *m = frame_model(490.5, 1, 0.005);
-  for (size_t k = 0; k < m->nd; k++)
-    if (k / 2 % 2) {
-      m->dampers[k].law = MHF_LAW_REID;
-      m->dampers[k].gain = 2000.0;
-    } else {
-      m->dampers[k].tau = 0.03;
-    }
-  specialised_case("frame, Reid and lag by storey", m, &ex, NULL);
-  m = frame_model(490.5, 1, 0.005);
   for (size_t k = 0; k < m->nd; k++) {
     m->dampers[k].law = k / 2 % 2 ? MHF_LAW_COULOMB : MHF_LAW_MHF;
     m->dampers[k].gain = k / 2 % 2 ? 100.0 : 490.5;
@@ -429,15 +435,7 @@ static void test_specialised(void) {
   }
   specialised_case("frame, Coulomb and n_min by storey", m, &ex, NULL);
   /* the laws alternate in each pair: no twins (generic either way) */
-  m = frame_model(490.5, 1, 0.005);
-  for (size_t k = 0; k < m->nd; k++)
-    if (k % 2) {
-      m->dampers[k].law = MHF_LAW_REID;
-      m->dampers[k].gain = 2000.0;
-    } else {
-      m->dampers[k].tau = 0.03;
-    }
-  specialised_case("frame, Reid and lag in each pair", m, &ex, NULL);
+  specialised_case("frame, Reid and lag in each pair", reid_and_lag(0), &ex, NULL);
   /* storey 1: a damper, another unlike it, then two twins of the first
    * (a run of two that is not next to its like); storey 2 without dampers */
   m = frame_model(490.5, 1, 0.005);
