@@ -11,6 +11,8 @@
 #include <pthread.h>
 #include <string.h>
 
+#include "cmplx.h"
+
 /* FFTW's planner is not thread-safe (only fftw_execute is): plans are made
  * and destroyed under this lock, so that responses may run in parallel
  * threads. */

@@ -31,6 +31,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cmplx.h"
 #include "freq_modal_impl.h"
 #include "la.h"
 #include "util.h"

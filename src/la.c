@@ -14,6 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cmplx.h"
+
 typedef int f_int; /* LAPACK's INTEGER: OpenBLAS without 64-bit integers */
 
 /* Elements of slack after every LAPACK workspace and factored matrix:

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cmplx.h"
 #include "fft.h"
 #include "harness.h"
 

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cmplx.h"
 #include "harness.h"
 #include "la.h"
 
