@@ -1674,7 +1674,7 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
   return MHF_OK;
 }
 
-/* An output sample, compiled for the sizes of step_once's copies too. */
+/* An output sample, compiled for the sizes of run_core's copies too. */
 static int output_sample(mhf_stepper *s, const mhf_excitation *ex, double t, mhf_history *hs,
                          size_t idx, mhf_error *err) {
 #define OUTPUT_COPY(c) return output_core(s, ex, t, hs, idx, err, c, c, c)
