@@ -522,16 +522,13 @@ typedef struct ag_cursor {
   double s0, i0f;
 } ag_cursor;
 
-HOT_INLINE double ag_at(const mhf_excitation *ex, double t) {
-  if (!ex || !ex->ag || ex->npts == 0 || t < 0)
-    return 0.0;
-  double s = t / ex->dt;
+/* a_g at the record position s = t / dt >= 0 (kf = floor(s + 1e-9)) */
+HOT_INLINE double ag_sample(const mhf_excitation *ex, double s, double kf) {
   double last = (double)(ex->npts - 1);
   if (s > last + 1e-9)
     return 0.0;
   if (s >= last)
     return ex->ag[ex->npts - 1];
-  double kf = floor(s + 1e-9);
   size_t k = (size_t)kf;
   if (k >= ex->npts - 1)
     return ex->ag[ex->npts - 1];
@@ -539,6 +536,13 @@ HOT_INLINE double ag_at(const mhf_excitation *ex, double t) {
   if (fr < 0)
     fr = 0;
   return ex->ag[k] + (ex->ag[k + 1] - ex->ag[k]) * fr;
+}
+
+HOT_INLINE double ag_at(const mhf_excitation *ex, double t) {
+  if (!ex || !ex->ag || ex->npts == 0 || t < 0)
+    return 0.0;
+  double s = t / ex->dt;
+  return ag_sample(ex, s, floor(s + 1e-9));
 }
 
 /* value of the piece of interval i at time t (i dt <= t <= (i+1) dt) */
@@ -582,26 +586,11 @@ HOT_INLINE double ag_step(const mhf_excitation *ex, double t0, double t1, double
     *avg = 0.0;
     return 0.0;
   }
-  size_t npts = ex->npts;
   double s0 = c->s0, i0f = c->i0f, s1 = t1 / ex->dt; /* t1 > 0 */
-  double last = (double)(npts - 1), kf = floor(s1 + 1e-9), a1;
+  double last = (double)(ex->npts - 1), kf = floor(s1 + 1e-9);
+  double a1 = ag_sample(ex, s1, kf);
   c->s0 = s1;
   c->i0f = kf;
-  if (s1 > last + 1e-9) {
-    a1 = 0.0;
-  } else if (s1 >= last) {
-    a1 = ex->ag[npts - 1];
-  } else {
-    size_t k = (size_t)kf;
-    if (k >= npts - 1) {
-      a1 = ex->ag[npts - 1];
-    } else {
-      double fr = s1 - kf;
-      if (fr < 0)
-        fr = 0;
-      a1 = ex->ag[k] + (ex->ag[k + 1] - ex->ag[k]) * fr;
-    }
-  }
   if (s0 >= last - 1e-9)
     *avg = 0.0;
   else if (ceil(s1 - 1e-9) - 1 <= i0f) /* one piece: trapezoid is exact */
@@ -1201,6 +1190,23 @@ HOT_INLINE double group_bounds(mhf_stepper *s, size_t j, int split, double theta
   return C;
 }
 
+/* A group's work over the step shared among its distinct members
+ * rmem[a0 .. a1) in proportion to their capacities cw (wsum: the group's),
+ * equally among its nmem members without capacity (the work is zero
+ * then anyway) */
+HOT_INLINE void share_work(double *edis, const double *cw, const size_t *rmem, size_t a0,
+                           size_t a1, double work, double wsum, size_t nmem) {
+  if (wsum > 0) {
+    double wshare = work / wsum;
+    for (size_t a = a0; a < a1; a++)
+      edis[rmem[a]] += wshare * cw[rmem[a]];
+  } else {
+    double wequal = work / (double)nmem;
+    for (size_t a = a0; a < a1; a++)
+      edis[rmem[a]] += wequal;
+  }
+}
+
 typedef struct energy_acc {
   double in, inherent, vcv_prev, ag_prev, mrv_prev; /* ag(t0), (M r)^T v(t0) */
   ag_cursor agc;
@@ -1430,17 +1436,8 @@ commit:;
    * deformation move, as in the loop below for MODE_FIXED */
   for (size_t j = 0; steady && !obs && j < ng; j++) {
     double dd = 0.5 * h * (dr[j] + dl1[j]);
-    double work = Ft[j] * dd, wsum = cg[j];
     size_t a0 = one ? j : rstart[j], a1 = one ? j + 1 : rstart[j + 1];
-    if (wsum > 0) {
-      double wshare = work / wsum;
-      for (size_t a = a0; a < a1; a++)
-        edis[rmem[a]] += wshare * cw[rmem[a]];
-    } else {
-      double wequal = work / (double)(gstart[j + 1] - gstart[j]);
-      for (size_t a = a0; a < a1; a++)
-        edis[rmem[a]] += wequal;
-    }
+    share_work(edis, cw, rmem, a0, a1, Ft[j] * dd, cg[j], gstart[j + 1] - gstart[j]);
     dl[j] += dd;
     dr[j] = dl1[j];
   }
@@ -1459,17 +1456,13 @@ commit:;
           wsum += cw[rmem[a]];
     else /* the same sum in the same order (group_bounds) */
       wsum = cg[j];
-    /* the group's work is shared in proportion to the capacities (equally
-     * without capacity: then the work is zero anyway); while stuck P =
-     * delta (E4), after a peak P is the peak */
+    /* while stuck P = delta (E4), after a peak P is the peak */
     size_t nmem = gstart[j + 1] - gstart[j];
-    double wshare = wsum > 0 ? work / wsum : 0.0;
-    double wequal = wsum > 0 ? 0.0 : work / (double)nmem;
+    share_work(edis, cw, rmem, a0, a1, work, wsum, nmem);
     int setp = stuck || md == MODE_SPLIT;
     double pu = stuck ? dnew : pk[j];
     for (size_t a = a0; a < a1; a++) {
       size_t k = rmem[a];
-      edis[k] += wsum > 0 ? wshare * cw[k] : wequal;
       if (setp)
         P[k] = beta[k] * pu;
       stk[k] += (size_t)stuck;
