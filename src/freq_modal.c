@@ -737,7 +737,7 @@ static int factors_block(FACTORS_BLOCK_ARGS) {
  * to SP_ROWS, the rows past nr zero) and h_rq = gs[2 r ld + q] + j gs[(2 r + 1)
  * ld + q] for q < nkv (nk rounded up to 4: the padded lanes are computed,
  * not stored). Y is written, not added to. On x86-64 with AVX2 and FMA the
- * sums are fused multiply-adds over four bins at a time, six outputs in
+ * sums are fused multiply-adds over four bins at a time, SP_ROWS outputs in
  * registers; otherwise plain loops. The two differ in rounding only (the
  * factors' variants, which must agree bit for bit, use the same product
  * whatever the factors' instruction set). */
@@ -936,17 +936,18 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *
     mhf_freq_modal_project(p, R, nr, P); /* A = P^T */
   for (size_t r = 0; split && r < nm; r++) {
     double *br = B + 4 * r * nr, *bj = br + 2 * nr;
+    double *ar = B + r * nrp, *ai = B + (nm + r) * nrp; /* mode >= 2 */
     for (size_t i = 0; i < nr; i++) {
       double complex a = R ? P[r + i * nm] : p->Psi[i + r * n];
       if (mode >= 2) {
-        B[r * nrp + i] = creal(a);
-        B[(nm + r) * nrp + i] = cimag(a);
-        continue;
+        ar[i] = creal(a);
+        ai[i] = cimag(a);
+      } else {
+        br[2 * i] = creal(a);
+        br[2 * i + 1] = cimag(a);
+        bj[2 * i] = -cimag(a);
+        bj[2 * i + 1] = creal(a);
       }
-      br[2 * i] = creal(a);
-      br[2 * i + 1] = cimag(a);
-      bj[2 * i] = -cimag(a);
-      bj[2 * i + 1] = creal(a);
     }
   }
   for (size_t k0 = 0; k0 < nw; k0 += nbk) {

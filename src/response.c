@@ -158,6 +158,9 @@ static size_t bin_terms(double w, double ws, double dt, int mex, int nyq, double
 typedef struct outsel {
   size_t ny, nds;
   size_t *dof, *dmp; /* owned */
+  /* after outsel_twins: twin[2 t] has the columns of twin[2 t + 1] (not in
+   * dmp), tmul[c] is how many requested dampers dmp[c] stands for */
+  size_t *twin, *tmul, ntwin;
 } outsel;
 
 static int outsel_make(outsel *o, const mhf_response_request *req, size_t n, size_t nd,
@@ -197,6 +200,39 @@ static int outsel_make(outsel *o, const mhf_response_request *req, size_t n, siz
 static void outsel_free(outsel *o) {
   free(o->dof);
   free(o->dmp);
+  free(o->twin);
+  free(o->tmul);
+}
+
+/* Twins: a requested damper with the L row and the coefficients of the
+ * requested damper before it has the same deformation and force (the
+ * frame's pairs); dmp keeps the first of each run, whose channels the
+ * ground path computes, and the twins' columns are copied at the end */
+static int outsel_twins(outsel *o, const mhf_linear *L, const mhf_model *m, size_t n,
+                        mhf_error *err) {
+  if (o->nds < 2)
+    return MHF_OK;
+  o->twin = malloc(2 * o->nds * sizeof(size_t));
+  o->tmul = malloc(o->nds * sizeof(size_t));
+  if (!o->twin || !o->tmul)
+    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
+  size_t kept = 0;
+  for (size_t c = 0; c < o->nds; c++) {
+    size_t j = o->dmp[c], jp = c ? o->dmp[c - 1] : 0; /* (c >= kept: dmp[c - 1] unchanged) */
+    if (c && L->k_damper[j] == L->k_damper[jp] && L->s_damper[j] == L->s_damper[jp] &&
+        L->c_damper[j] == L->c_damper[jp] &&
+        memcmp(m->dampers[j].L, m->dampers[jp].L, n * sizeof(double)) == 0) {
+      o->twin[2 * o->ntwin] = j;
+      o->twin[2 * o->ntwin + 1] = o->dmp[kept - 1];
+      o->ntwin++;
+      o->tmul[kept - 1]++;
+      continue;
+    }
+    o->tmul[kept] = 1;
+    o->dmp[kept++] = j;
+  }
+  o->nds = kept;
+  return MHF_OK;
 }
 
 /* What the ground spectra need. Channels, each nb bins: Y of the DOFs
@@ -538,46 +574,18 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
     outsel_free(&os);
     return rc;
   }
-  /* twins: a requested damper with the L row and the coefficients of the
-   * requested damper before it has the same deformation and force (the
-   * frame's pairs); the ground channels are those of the first of each run
-   * (os.dmp is left with those), the twins' columns copied at the end
-   * (twin[2 t] from twin[2 t + 1]); tmul[c]: how many dampers channel c
-   * stands for */
-  size_t *twin = NULL, *tmul = NULL, ntwin = 0;
-  if (ground && os.nds > 1) {
-    twin = malloc(2 * os.nds * sizeof(size_t));
-    tmul = malloc(os.nds * sizeof(size_t));
-    if (!twin || !tmul) {
-      free(twin);
-      free(tmul);
-      outsel_free(&os);
-      return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
-    }
-    size_t kept = 0;
-    for (size_t c = 0; c < os.nds; c++) {
-      size_t j = os.dmp[c], jp = c ? os.dmp[c - 1] : 0;
-      if (c && L->k_damper[j] == L->k_damper[jp] && L->s_damper[j] == L->s_damper[jp] &&
-          L->c_damper[j] == L->c_damper[jp] &&
-          memcmp(m->dampers[j].L, m->dampers[jp].L, n * sizeof(double)) == 0) {
-        twin[2 * ntwin] = j;
-        twin[2 * ntwin + 1] = os.dmp[kept - 1];
-        ntwin++;
-        tmul[kept - 1]++;
-        continue;
-      }
-      tmul[kept] = 1;
-      os.dmp[kept++] = j; /* (c >= kept: os.dmp[c] is read before) */
-    }
-    os.nds = kept;
+  if (ground && (rc = outsel_twins(&os, L, m, n, err))) {
+    outsel_free(&os);
+    return rc;
   }
+  const size_t *twin = os.twin, *tmul = os.tmul, ntwin = os.ntwin;
   size_t ny = os.ny, nds = os.nds;
   size_t nch = ground ? 2 * ny + 2 * nds : 2 * n;
 
   mhf__fft fft;
   memset(&fft, 0, sizeof fft);
   double complex *spec = NULL, *Yv = NULL;
-  double *qK = NULL, *Minv = NULL, *ysamp = NULL, *fv = NULL;
+  double *qK = NULL, *Minv = NULL, *ysamp = NULL, *fv = NULL, *x2 = NULL;
   mhf_history *h = NULL;
   mhf_freq_modal *plan = NULL;
   if (mhf__fft_init(&fft, N) != 0)
@@ -856,7 +864,7 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
     /* channels two at a time in one complex transform, within a kind (y,
      * d, a, f: numbers of one size, so that each channel's extra rounding
      * is of its own size) */
-    double *x2 = ysamp = malloc(N * sizeof(double)); /* (freed as ysamp) */
+    x2 = malloc(N * sizeof(double));
     if (!x2)
       goto nomem;
     for (size_t c = 0; c < nch;) {
@@ -921,13 +929,12 @@ done:
   mhf__fft_free(&fft);
   mhf_freq_modal_destroy(plan);
   outsel_free(&os);
-  free(twin);
-  free(tmul);
   free(spec);
   free(Yv);
   free(qK);
   free(Minv);
   free(ysamp);
+  free(x2);
   free(fv);
   mhf_history_destroy(h);
   return rc;
