@@ -801,7 +801,7 @@ static void test_variants(void) {
  * of three and a damper between runs. */
 static void twin_case(const char *what, mhf_model *m, const size_t *perm, const size_t *dsel,
                       size_t nsel, int nodofs) {
-  size_t n = m->n, nd = m->nd;
+  size_t nd = m->nd;
   mhf_error err;
   mhf_model *mp = mhf_model_copy(m, &err);
   mhf_damper own[64]; /* mp's dampers, back before its destroy */
@@ -869,7 +869,6 @@ static void twin_case(const char *what, mhf_model *m, const size_t *perm, const 
     mhf_history_destroy(ha);
     mhf_history_destroy(hb);
   }
-  (void)n;
   free(ag);
   mhf_linear_destroy(La);
   mhf_linear_destroy(Lb);

@@ -21,10 +21,6 @@ static double rnd(void) {
   return (double)(rs >> 11) / 9007199254740992.0 - 0.5;
 }
 
-static double zabs1(double complex z) {
-  return cabs(z);
-}
-
 /* exact rcond (1-norm) of the full symmetric A from its inverse by zgesv */
 static double rcond_exact(const double complex *A, size_t n) {
   double complex *Ac = malloc(n * n * sizeof *Ac), *X = calloc(n * n, sizeof *X);
@@ -37,8 +33,8 @@ static double rcond_exact(const double complex *A, size_t n) {
   for (size_t j = 0; j < n; j++) {
     double sa = 0, sx = 0;
     for (size_t i = 0; i < n; i++) {
-      sa += zabs1(A[i + j * n]);
-      sx += zabs1(X[i + j * n]);
+      sa += cabs(A[i + j * n]);
+      sx += cabs(X[i + j * n]);
     }
     an = fmax(an, sa);
     xn = fmax(xn, sx);
