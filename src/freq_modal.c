@@ -585,7 +585,7 @@ static int factors(const mhf_freq_modal *p, double w, const double complex *beta
   return bad;
 }
 
-/* one block of modal factors h_rq = beta_r / d_r(aw[q]) for the nm modes
+/* one block of modal factors h_rq = 1 / d_r(aw[q]) for the nm modes
  * and the nk bins of aw (|w|; nk a multiple of FB_LANES, ld >= nk), lanes
  * over bins, bins contiguous: split, real and imaginary parts apart
  * (h_rq = gs[2r ld + q] + j gs[(2r + 1) ld + q]); else complex
@@ -593,8 +593,11 @@ static int factors(const mhf_freq_modal *p, double w, const double complex *beta
  * What depends on the bin alone is computed once for all modes. Returns 1
  * when some |d_r(aw[q])| is negligible.
  *
- * The operations are factors()'s in the same order, without FMA, so every
- * variant gives the same bits as the scalar path: one body, compiled for
+ * The loads beta_r are the caller's (in the product's other side: two
+ * multiplies and an add fewer here per factor, which is most of the
+ * cost at a few modes). The operations are factors()'s (beta NULL) in
+ * the same order, without FMA, so every variant gives the same bits as
+ * the scalar path: one body, compiled for
  * the baseline (SSE2: vectors of 4 split in two) and, on x86-64, for AVX2
  * (4 lanes) and AVX-512 (8 lanes), chosen at run time. At a few modes the
  * factors cost as much as the product back to the outputs; AVX-512 halves
@@ -626,12 +629,40 @@ static int factors(const mhf_freq_modal *p, double w, const double complex *beta
     memcpy(gz + 2 * q + (LANES), &z1, sizeof z1);                                                \
   }
 
+/* one pass over the bins for mode r: DR and ND (-Im d_r) give d_r, A2 its
+ * |d_r|^2; CHECK: whether the singularity test is made */
+#define FACTORS_LOOP(V, VL, LANES, DR, ND, A2, CHECK)                                            \
+  for (size_t q = 0; q < nk; q += LANES) {                                                       \
+    V w, w2, lq;                                                                                 \
+    memcpy(&w, aw + q, sizeof w);                                                                \
+    memcpy(&w2, u + q, sizeof w2);                                                               \
+    (void)w;                                                                                     \
+    (void)w2;                                                                                    \
+    V dr = DR, nd = ND;                                                                          \
+    V a2 = A2;                                                                                   \
+    if (CHECK) {                                                                                 \
+      memcpy(&lq, lim + q, sizeof lq);                                                           \
+      good &= (a2 > lq) & (a2 > th);                                                             \
+    }                                                                                            \
+    V inv = 1.0 / a2;                                                                            \
+    V orr = dr * inv, oi = nd * inv;                                                             \
+    FACTORS_STORE(V, VL, LANES)                                                                  \
+  }
+
+/* A mode with C = 0 in the classical form (the common case: c_r = 0)
+ * takes d_r = (lambda_r - W^2) + j Im lambda_r without the zero terms (the
+ * same bits). The singularity test of a mode is made only where it can
+ * fail: |d_r|^2 >= (Im d_r)^2 or (Re d_r)^2 when that part is constant
+ * (classical with c_r = 0; state space), so a mode whose constant part
+ * passes the test at the block's largest frequency passes at every bin. */
 #define FACTORS_BLOCK_BODY(V, VL, LANES)                                                         \
   const double *pl = (const double *)p->pole, *c = (const double *)p->c,                         \
-               *bt = (const double *)p->beta, *absp = ((const impl *)p->impl)->absp;             \
+               *absp = ((const impl *)p->impl)->absp;                                            \
   const double tol2 = SINGULAR_TOL * SINGULAR_TOL;                                               \
   const int cl = p->form == MHF_MODAL_CLASSICAL;                                                 \
   double *u = sw, *lim = sw + nk; /* u = W^2 (classical) or W; lim = tol2 u^2 */                 \
+  V umax = {0};                                                                                  \
+  VL fin = ~(VL){0};                                                                             \
   for (size_t q = 0; q < nk; q += LANES) {                                                       \
     V w, uq, lq;                                                                                 \
     memcpy(&w, aw + q, sizeof w);                                                                \
@@ -639,44 +670,42 @@ static int factors(const mhf_freq_modal *p, double w, const double complex *beta
     lq = tol2 * uq * uq;                                                                         \
     memcpy(u + q, &uq, sizeof uq);                                                               \
     memcpy(lim + q, &lq, sizeof lq);                                                             \
+    VL gt = uq > umax;                                                                           \
+    umax = (V)(((VL)uq & gt) | ((VL)umax & ~gt));                                                \
+    fin &= uq - uq == 0; /* no NaN or infinity */                                                \
   }                                                                                              \
-  VL bad = {0};                                                                                  \
+  double um = 0;                                                                                 \
+  long long fall = -1;                                                                           \
+  for (int j = 0; j < (LANES); j++) {                                                            \
+    um = umax[j] > um ? umax[j] : um;                                                            \
+    fall &= fin[j];                                                                              \
+  }                                                                                              \
+  const double lmax = fall == -1 ? tol2 * um * um : INFINITY;                                    \
+  VL good = ~(VL){0};                                                                            \
   for (size_t r = 0; r < p->nm; r++) {                                                           \
-    const double pr = pl[2 * r], pi = pl[2 * r + 1], cr = c[2 * r], ci = c[2 * r + 1];           \
-    const double br = bt[2 * r], bi = bt[2 * r + 1], th = tol2 * absp[r] * absp[r];              \
+    const double pr = pl[2 * r], pi = pl[2 * r + 1], npi = -pi, cr = c[2 * r], ci = c[2 * r + 1]; \
+    const double th = tol2 * absp[r] * absp[r];                                                  \
     double *gre = gs + 2 * r * ld, *gim = gre + ld, *gz = gre;                                   \
-    if (cl) {                                                                                    \
-      for (size_t q = 0; q < nk; q += LANES) {                                                   \
-        V w, w2, lq;                                                                             \
-        memcpy(&w, aw + q, sizeof w);                                                            \
-        memcpy(&w2, u + q, sizeof w2);                                                           \
-        memcpy(&lq, lim + q, sizeof lq);                                                         \
-        V dr = pr - w2 - w * ci, di = pi + w * cr;                                               \
-        V a2 = dr * dr + di * di;                                                                \
-        bad |= ~((a2 > th) & (a2 > lq));                                                         \
-        V inv = 1.0 / a2;                                                                        \
-        V orr = (br * dr + bi * di) * inv, oi = (bi * dr - br * di) * inv;                       \
-        FACTORS_STORE(V, VL, LANES)                                                              \
-      }                                                                                          \
+    if (cl && cr == 0 && ci == 0) {                                                              \
+      const double n2 = npi * npi;                                                               \
+      if (n2 > th && n2 > lmax)                                                                  \
+        FACTORS_LOOP(V, VL, LANES, pr - w2, npi - (V){0}, dr * dr + n2, 0)                        \
+      else                                                                                       \
+        FACTORS_LOOP(V, VL, LANES, pr - w2, npi - (V){0}, dr * dr + n2, 1)                        \
+    } else if (cl) {                                                                             \
+      FACTORS_LOOP(V, VL, LANES, pr - w2 - w * ci, npi - w * cr, dr * dr + nd * nd, 1)           \
     } else { /* d_r = -Re s_r + j (W - Im s_r): its real part is the mode's */                   \
-      const double dr = -pr, d2 = dr * dr, brd = br * dr, bid = bi * dr;                         \
-      for (size_t q = 0; q < nk; q += LANES) {                                                   \
-        V w, lq;                                                                                 \
-        memcpy(&w, aw + q, sizeof w);                                                            \
-        memcpy(&lq, lim + q, sizeof lq);                                                         \
-        V di = w - pi;                                                                           \
-        V a2 = d2 + di * di;                                                                     \
-        bad |= ~((a2 > th) & (a2 > lq));                                                         \
-        V inv = 1.0 / a2;                                                                        \
-        V orr = (brd + bi * di) * inv, oi = (bid - br * di) * inv;                               \
-        FACTORS_STORE(V, VL, LANES)                                                              \
-      }                                                                                          \
+      const double dr0 = -pr, d2 = dr0 * dr0;                                                    \
+      if (d2 > th && d2 > lmax)                                                                  \
+        FACTORS_LOOP(V, VL, LANES, dr0 - (V){0}, pi - w, d2 + nd * nd, 0)                        \
+      else                                                                                       \
+        FACTORS_LOOP(V, VL, LANES, dr0 - (V){0}, pi - w, d2 + nd * nd, 1)                        \
     }                                                                                            \
   }                                                                                              \
-  long long any = 0;                                                                             \
+  long long all = -1;                                                                            \
   for (int j = 0; j < (LANES); j++)                                                              \
-    any |= bad[j];                                                                               \
-  return any != 0;
+    all &= good[j];                                                                              \
+  return all != -1;
 
 #define FACTORS_BLOCK_ARGS                                                                       \
   const mhf_freq_modal *p, const double *aw, size_t nk, double *gs, size_t ld, int split,        \
@@ -923,22 +952,28 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *
   /* mode 1: B (see above); mode 2: a_ir apart, ar then ai (nm x nrp each) */
   double *B = split ? calloc(mode >= 2 ? 2 * nm * nrp : 4 * nr * nm, sizeof(double)) : NULL;
   double *Gs = mhf__malloc_big(2 * nm * ldg * sizeof(double));
-  double complex *P = R ? mhf__malloc_big(nm * nr * sizeof(double complex)) : NULL;
+  /* the loads beta_r go to this side of the product (A diag(beta)): in
+   * P, or for every DOF and the ZGEMM in a copy of Psi */
+  double complex *P = R || !split ? mhf__malloc_big(nm * nr * sizeof(double complex)) : NULL;
   double complex *y0 = malloc(n * sizeof(double complex));
   double *aw = malloc(3 * ldg * sizeof(double)); /* |w| and factors_block's workspace */
   int rc = MHF_OK, have0 = 0;
-  if ((split && !B) || !Gs || (R && !P) || !y0 || !aw) {
+  if ((split && !B) || !Gs || ((R || !split) && !P) || !y0 || !aw) {
     rc = mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
                        "out of memory for the modal responses (%zu modes, %zu outputs)", nm, nr);
     goto done;
   }
   if (R)
     mhf_freq_modal_project(p, R, nr, P); /* A = P^T */
+  if (!split) /* P[r + i nm] = a_ir beta_r */
+    for (size_t i = 0; i < nr; i++)
+      for (size_t r = 0; r < nm; r++)
+        P[r + i * nm] = (R ? P[r + i * nm] : p->Psi[i + r * n]) * p->beta[r];
   for (size_t r = 0; split && r < nm; r++) {
     double *br = B + 4 * r * nr, *bj = br + 2 * nr;
     double *ar = B + r * nrp, *ai = B + (nm + r) * nrp; /* mode >= 2 */
     for (size_t i = 0; i < nr; i++) {
-      double complex a = R ? P[r + i * nm] : p->Psi[i + r * n];
+      double complex a = (R ? P[r + i * nm] : p->Psi[i + r * n]) * p->beta[r];
       if (mode >= 2) {
         ar[i] = creal(a);
         ai[i] = cimag(a);
@@ -989,11 +1024,8 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *
     else if (split)
       mhf__dgemm('N', 'T', 2 * nr, nk, 2 * nm, 1.0, B, 2 * nr, Gs, ldg, 0.0,
                  (double *)(Y + k0 * nr), 2 * nr);
-    else if (R)
-      mhf__zgemm_alg(three_m, 'T', 'T', nr, nk, nm, 1.0, P, nm, (double complex *)Gs, ldg, 0.0,
-                     Y + k0 * nr, nr);
     else
-      mhf__zgemm_alg(three_m, 'N', 'T', n, nk, nm, 1.0, p->Psi, n, (double complex *)Gs, ldg, 0.0,
+      mhf__zgemm_alg(three_m, 'T', 'T', nr, nk, nm, 1.0, P, nm, (double complex *)Gs, ldg, 0.0,
                      Y + k0 * nr, nr);
     for (size_t q = lo; q < hi; q++) {
       double wk = w[k0 + q];

@@ -650,7 +650,8 @@ static const char *product_name[] = {"ZGEMM", "DGEMM", "small product",
 
 /* Y (all DOFs) and D (damper deformations) of every available variant for
  * one plan: bit-equal across instruction sets, right against direct */
-static void check_variants(const char *what, mhf_model *m, const double *wv, size_t nw) {
+static void check_variants(const char *what, int form, mhf_model *m, const double *wv,
+                           size_t nw) {
   mhf_error err;
   mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
   mhf_freq_modal *p = L ? mhf_freq_modal_create(L, NULL, NULL, &err) : NULL;
@@ -660,6 +661,12 @@ static void check_variants(const char *what, mhf_model *m, const double *wv, siz
     mhf_linear_destroy(L);
     return;
   }
+  int cnz = 0; /* some c_r != 0 */
+  for (size_t r = 0; r < p->nm; r++)
+    cnz |= p->c[r] != 0;
+  snprintf(w, sizeof w, "%s: the intended form", what);
+  check_true(w, form == 1 ? p->form == MHF_MODAL_STATE_SPACE
+                          : p->form == MHF_MODAL_CLASSICAL && cnz == (form == 2));
   size_t n = m->n, nd = m->nd;
   double *R = malloc(nd * n * sizeof(double));
   for (size_t j = 0; j < nd; j++)
@@ -732,9 +739,13 @@ static void test_variants(void) {
              isa_name[isa]);
   /* bins: 0 first and amid, negatives, the resonances, unsorted, and a
    * count that is no multiple of any lane width (617) */
-  for (int form = 0; form < 2; form++) {
-    size_t n = form ? 7 : 9;
-    mhf_model *m = shear(n, form ? C_RAYLEIGH : C_NONE, 0);
+  /* 0: classical, C = 0 (c_r = 0: the factors' shorter loop); 1: state
+   * space; 2: classical with Rayleigh C and S proportional to K (c_r != 0) */
+  static const char *form_name[] = {"variants, classical (n=9)", "variants, state space (n=7)",
+                                    "variants, classical with C (n=8)"};
+  for (int form = 0; form < 3; form++) {
+    size_t n = form == 0 ? 9 : form == 1 ? 7 : 8;
+    mhf_model *m = shear(n, form ? C_RAYLEIGH : C_NONE, form == 2);
     mhf_error err;
     mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
     size_t nw = 617;
@@ -750,7 +761,7 @@ static void test_variants(void) {
       wv[k + 1] = t;
     }
     mhf_linear_destroy(L);
-    check_variants(form ? "variants, state space (n=7)" : "variants, classical (n=9)", m, wv, nw);
+    check_variants(form_name[form], form, m, wv, nw);
     free(wv);
     mhf_model_destroy(m);
   }
