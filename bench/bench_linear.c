@@ -115,6 +115,50 @@ static void print_line(const char *name, double v, const char *unit) {
   fflush(stdout);
 }
 
+/* the modal runs of bench_freq: about this long in all, at most this
+ * many, in this many rounds */
+#define MODAL_BUDGET_S 0.25
+#define MODAL_REPS_MAX 201
+#define MODAL_CHUNKS 5
+
+/* the modal solver's essential work alone: its eigensolve (zgeev of the
+ * same matrix) and the ZGEMM of its product's shape, timed (te, tz; NULL:
+ * a warm-up) */
+typedef struct essential_work {
+  size_t n, nm, nb;
+  const double complex *Z;
+  double complex *Zc, *V, *ev;
+  const double complex *P, *G;
+  double complex *Ym;
+} essential_work;
+
+static void essential_once(const essential_work *l, double *te, double *tz) {
+  size_t n = l->n, nm = l->nm, nb = l->nb;
+  memcpy(l->Zc, l->Z, nm * nm * sizeof(double complex));
+  double t0 = now();
+  if (mhf__zgeev(nm, l->Zc, l->ev, l->V) != 0)
+    die("zgeev", NULL);
+  double t1 = now();
+  mhf__zgemm('T', 'N', n, nb, nm, 1.0, l->P, nm, l->G, nm, 0.0, l->Ym, n);
+  double t2 = now();
+  /* and in blocks that OpenBLAS runs on one thread (ZGEMM: m n k <= 2^15,
+   * found by timing), which is faster for small models: the essential
+   * product at its best, whatever the thread count */
+  size_t bk = ((size_t)1 << 15) / (n * nm);
+  bk = bk < 1 ? 1 : bk;
+  for (size_t k0 = 0; k0 < nb; k0 += bk)
+    mhf__zgemm('T', 'N', n, nb - k0 < bk ? nb - k0 : bk, nm, 1.0, l->P, nm, l->G + k0 * nm, nm,
+               0.0, l->Ym + k0 * n, n);
+  double t3 = now();
+  /* and by the 3M method (the modal solver's product for large models) */
+  mhf__zgemm_alg(1, 'T', 'N', n, nb, nm, 1.0, l->P, nm, l->G, nm, 0.0, l->Ym, n);
+  double t4 = now();
+  if (te) {
+    *te = t1 - t0;
+    *tz = fmin(fmin(t2 - t1, t3 - t2), t4 - t3);
+  }
+}
+
 static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleigh, int alone) {
   mhf_error err;
   mhf_model *m = shear(n, rayleigh);
@@ -203,39 +247,38 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
     G[k] = 1.0 / (1.0 + (double)(k % 7));
   for (size_t k = 0; k < nm * n; k++)
     P[k] = p->Psi[k % (n * nm)];
-  for (int rep = -1; rep < reps && alone; rep++) {
-    memcpy(Zc, Z, nm * nm * sizeof(double complex));
-    double t0 = now();
-    if (mhf__zgeev(nm, Zc, ev, V) != 0)
-      die("zgeev", NULL);
-    double t1 = now();
-    mhf__zgemm('T', 'N', n, nb, nm, 1.0, P, nm, G, nm, 0.0, Ym, n);
-    double t2 = now();
-    /* and in blocks that OpenBLAS runs on one thread (ZGEMM: m n k <= 2^15,
-     * found by timing), which is faster for small models: the essential
-     * product at its best, whatever the thread count */
-    size_t bk = ((size_t)1 << 15) / (n * nm);
-    bk = bk < 1 ? 1 : bk;
-    for (size_t k0 = 0; k0 < nb; k0 += bk)
-      mhf__zgemm('T', 'N', n, nb - k0 < bk ? nb - k0 : bk, nm, 1.0, P, nm, G + k0 * nm, nm, 0.0,
-                 Ym + k0 * n, n);
-    double t3 = now();
-    /* and by the 3M method (the modal solver's product for large models) */
-    mhf__zgemm_alg(1, 'T', 'N', n, nb, nm, 1.0, P, nm, G, nm, 0.0, Ym, n);
-    double t4 = now();
-    if (rep >= 0) {
-      te[rep] = t1 - t0;
-      tz[rep] = fmin(fmin(t2 - t1, t3 - t2), t4 - t3);
-    }
-  }
-  /* modal: plan + verification + all bins, as a caller gets it */
+  /* modal: plan + verification + all bins, as a caller gets it; and its
+   * essential work alone. A cheap run is repeated more (about a quarter of
+   * a second in all, at most MODAL_REPS_MAX; the warm-up's time decides):
+   * the median of five is at the mercy of one slow moment. Each is timed
+   * in runs of its own (a run right after the other's finds the caches
+   * and the OpenBLAS threads as that one left them), alternating in
+   * MODAL_CHUNKS rounds so that a drift of the machine's speed meets both */
   mhf_solver_report rp;
-  for (int rep = -1; rep < reps; rep++) {
-    double t0 = now();
-    if (mhf_freq_response(L, MHF_SOLVER_MODAL, w, nb, Ym, &rp, &err) != 0)
-      die("modal", &err);
-    if (rep >= 0)
-      tm[rep] = now() - t0;
+  double t0 = now();
+  if (mhf_freq_response(L, MHF_SOLVER_MODAL, w, nb, Ym, &rp, &err) != 0)
+    die("modal", &err);
+  double twarm = now() - t0, want = MODAL_BUDGET_S / (twarm > 1e-9 ? twarm : 1e-9);
+  int mreps = want > MODAL_REPS_MAX ? MODAL_REPS_MAX : want > reps ? (int)want | 1 : reps;
+  tm = realloc(tm, (size_t)mreps * sizeof(double));
+  te = realloc(te, (size_t)mreps * sizeof(double));
+  tz = realloc(tz, (size_t)mreps * sizeof(double));
+  if (!tm || !te || !tz)
+    die("out of memory", NULL);
+  essential_work l = {n, nm, nb, Z, Zc, V, ev, P, G, Ym};
+  if (alone)
+    essential_once(&l, NULL, NULL); /* its warm-up */
+  int chunk = (mreps + MODAL_CHUNKS - 1) / MODAL_CHUNKS;
+  for (int done = 0; done < mreps; done += chunk) {
+    int k = mreps - done < chunk ? mreps - done : chunk;
+    for (int j = 0; j < k && alone; j++)
+      essential_once(&l, te + done + j, tz + done + j);
+    for (int j = 0; j < k; j++) {
+      t0 = now();
+      if (mhf_freq_response(L, MHF_SOLVER_MODAL, w, nb, Ym, &rp, &err) != 0)
+        die("modal", &err);
+      tm[done + j] = now() - t0;
+    }
   }
   /* self-check: the last modal run against zsysv (and zgesv) at the
    * directly solved bins */
@@ -252,8 +295,8 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
     egs = fmax(egs, dg / ym);
   }
   double Ts = median(ts, (size_t)reps), Tg = median(tg, (size_t)reps),
-         Tm = median(tm, (size_t)reps), Te = alone ? median(te, (size_t)reps) : NAN,
-         Tz = alone ? median(tz, (size_t)reps) : NAN;
+         Tm = median(tm, (size_t)mreps), Te = alone ? median(te, (size_t)mreps) : NAN,
+         Tz = alone ? median(tz, (size_t)mreps) : NAN;
   char nm_[96], unit[96];
   const char *scaled = ndirect < nb ? "s_scaled_from_sample" : "s";
   snprintf(unit, sizeof unit, "%s", scaled);
@@ -265,6 +308,8 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
   print_line(nm_, (double)ndirect, "bins");
   snprintf(nm_, sizeof nm_, "freq_n%zu%s_modal", n, tag);
   print_line(nm_, Tm, "s");
+  snprintf(nm_, sizeof nm_, "freq_n%zu%s_modal_runs", n, tag);
+  print_line(nm_, (double)mreps, "runs");
   snprintf(nm_, sizeof nm_, "freq_n%zu%s_modal_form", n, tag);
   print_line(nm_, (double)rp.form, rp.form == MHF_MODAL_CLASSICAL ? "classical" : "state_space");
   if (alone) {
