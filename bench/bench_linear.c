@@ -19,7 +19,9 @@
  *       CMD as a whole process (fork/exec, output to /dev/null): median
  *       wall time.
  *
- * Monotonic clock, a warm-up, the median of REPEATS (>= 5) runs; every
+ * Monotonic clock, a warm-up, the median of REPEATS (>= 5) runs (freq:
+ * in REPEATS rounds of direct, essential work and modal, a cheap modal
+ * run and its essential work repeated up to 201 times); every
  * result is checked (modal against direct) so that a fast wrong answer
  * cannot look good. Prints `name,value,unit` lines.
  */
@@ -115,11 +117,47 @@ static void print_line(const char *name, double v, const char *unit) {
   fflush(stdout);
 }
 
-/* the modal runs of bench_freq: about this long in all, at most this
- * many, in this many rounds */
+/* the modal runs of bench_freq: about this long in all, at most this many */
 #define MODAL_BUDGET_S 0.25
 #define MODAL_REPS_MAX 201
-#define MODAL_CHUNKS 5
+
+/* per-frequency direct solves, zsysv and zgesv, at the bins kd of w,
+ * timed and scaled to all nb bins (ts, tg; NULL: a warm-up) */
+typedef struct direct_work {
+  const mhf_linear *L;
+  size_t n, nb, ndirect;
+  const size_t *kd;
+  const double *w, *b;
+  double complex *A, *Ys, *Yg;
+  int *ipiv;
+} direct_work;
+
+static void direct_once(const direct_work *d, double *ts, double *tg) {
+  size_t n = d->n;
+  double t0 = now();
+  for (size_t q = 0; q < d->ndirect; q++) {
+    assemble(d->L, d->w[d->kd[q]], d->A);
+    double complex *y = d->Ys + q * n;
+    for (size_t i = 0; i < n; i++)
+      y[i] = d->b[i];
+    if (mhf__zsysv(n, d->A, y, 1, d->ipiv) != 0)
+      die("zsysv", NULL);
+  }
+  double t1 = now();
+  for (size_t q = 0; q < d->ndirect; q++) {
+    assemble(d->L, d->w[d->kd[q]], d->A);
+    double complex *y = d->Yg + q * n;
+    for (size_t i = 0; i < n; i++)
+      y[i] = d->b[i];
+    if (mhf__zgesv(n, d->A, y, 1, d->ipiv) != 0)
+      die("zgesv", NULL);
+  }
+  double t2 = now();
+  if (ts) {
+    *ts = (t1 - t0) * (double)d->nb / (double)d->ndirect;
+    *tg = (t2 - t1) * (double)d->nb / (double)d->ndirect;
+  }
+}
 
 /* the modal solver's essential work alone: its eigensolve (zgeev of the
  * same matrix) and the ZGEMM of its product's shape, timed (te, tz; NULL:
@@ -193,32 +231,6 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
     b[i] = -s;
   }
   const char *tag = rayleigh ? "_rayleigh" : "";
-  /* direct: zsysv and zgesv per bin (warm-up = repeat -1) */
-  for (int rep = -1; rep < reps; rep++) {
-    double t0 = now();
-    for (size_t q = 0; q < ndirect; q++) {
-      assemble(L, w[kd[q]], A);
-      double complex *y = Ys + q * n;
-      for (size_t i = 0; i < n; i++)
-        y[i] = b[i];
-      if (mhf__zsysv(n, A, y, 1, ipiv) != 0)
-        die("zsysv", NULL);
-    }
-    double t1 = now();
-    for (size_t q = 0; q < ndirect; q++) {
-      assemble(L, w[kd[q]], A);
-      double complex *y = Yg + q * n;
-      for (size_t i = 0; i < n; i++)
-        y[i] = b[i];
-      if (mhf__zgesv(n, A, y, 1, ipiv) != 0)
-        die("zgesv", NULL);
-    }
-    double t2 = now();
-    if (rep >= 0) {
-      ts[rep] = (t1 - t0) * (double)nb / (double)ndirect;
-      tg[rep] = (t2 - t1) * (double)nb / (double)ndirect;
-    }
-  }
   /* its essential work alone: the eigensolve and the ZGEMM of that shape */
   mhf_freq_modal *p = mhf_freq_modal_create(L, NULL, NULL, &err);
   if (!p)
@@ -247,13 +259,17 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
     G[k] = 1.0 / (1.0 + (double)(k % 7));
   for (size_t k = 0; k < nm * n; k++)
     P[k] = p->Psi[k % (n * nm)];
-  /* modal: plan + verification + all bins, as a caller gets it; and its
-   * essential work alone. A cheap run is repeated more (about a quarter of
-   * a second in all, at most MODAL_REPS_MAX; the warm-up's time decides):
-   * the median of five is at the mercy of one slow moment. Each is timed
-   * in runs of its own (a run right after the other's finds the caches
-   * and the OpenBLAS threads as that one left them), alternating in
-   * MODAL_CHUNKS rounds so that a drift of the machine's speed meets both */
+  /* direct (zsysv and zgesv at the ndirect bins), the modal path (plan +
+   * verification + all bins, as a caller gets it) and its essential work
+   * alone, each warmed up, then timed in `reps` rounds of the three, so
+   * that a drift of this shared machine's speed meets all of them. A cheap
+   * modal run is repeated more (about a quarter of a second in all, at
+   * most MODAL_REPS_MAX; the warm-up's time decides): the median of five
+   * is at the mercy of one slow moment. Each is timed in runs of its own:
+   * pairing each modal run with the reference just before it found the
+   * caches and OpenBLAS's threads as that one left them (+10 %) */
+  direct_work dw = {L, n, nb, ndirect, kd, w, b, A, Ys, Yg, ipiv};
+  direct_once(&dw, NULL, NULL);
   mhf_solver_report rp;
   double t0 = now();
   if (mhf_freq_response(L, MHF_SOLVER_MODAL, w, nb, Ym, &rp, &err) != 0)
@@ -267,10 +283,11 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
     die("out of memory", NULL);
   essential_work l = {n, nm, nb, Z, Zc, V, ev, P, G, Ym};
   if (alone)
-    essential_once(&l, NULL, NULL); /* its warm-up */
-  int chunk = (mreps + MODAL_CHUNKS - 1) / MODAL_CHUNKS;
-  for (int done = 0; done < mreps; done += chunk) {
-    int k = mreps - done < chunk ? mreps - done : chunk;
+    essential_once(&l, NULL, NULL);
+  int chunk = (mreps + reps - 1) / reps;
+  for (int round = 0, done = 0; round < reps; round++, done += chunk) {
+    direct_once(&dw, ts + round, tg + round);
+    int k = done >= mreps ? 0 : mreps - done < chunk ? mreps - done : chunk;
     for (int j = 0; j < k && alone; j++)
       essential_once(&l, te + done + j, tz + done + j);
     for (int j = 0; j < k; j++) {
