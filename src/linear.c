@@ -359,16 +359,21 @@ int mhf_linear_assemble(mhf_linear *L, mhf_error *err) {
       return err ? err->code : MHF_ENUMERIC;
     me = meq;
   }
-  mhf_modes_ratios(L->modes, L->C, L->zeta_inherent);
+  /* and phi_r^T S phi_r of both bases (one when no brace adds stiffness) */
+  int rq = mhf_modes_ratios(L->modes, L->C, L->zeta_inherent, err);
+  rq = rq ? rq : mhf_modes_quads(L->S_full, L->modes->Phi, n, L->alpha_modal, err);
+  if (!rq && me != L->modes)
+    rq = mhf_modes_quads(L->S_full, me->Phi, n, L->zeta_equivalent, err);
+  else if (!rq)
+    memcpy(L->zeta_equivalent, L->alpha_modal, n * sizeof(double));
+  if (rq) {
+    mhf_modes_destroy(meq);
+    return rq;
+  }
   for (size_t r = 0; r < n; r++) {
-    const double *p = L->modes->Phi + r * n;
-    double w2 = L->modes->omega2[r];
-    double q = mhf_quad(L->S_full, p, p, n);
-    L->alpha_modal[r] = w2 > 0 ? (M_PI / 4.0) * q / w2 : 0.0;
-    const double *pe = me->Phi + r * n;
-    double w2e = me->omega2[r];
-    double qe = mhf_quad(L->S_full, pe, pe, n);
-    L->zeta_equivalent[r] = w2e > 0 ? qe / (2.0 * w2e) : 0.0;
+    double w2 = L->modes->omega2[r], w2e = me->omega2[r];
+    L->zeta_equivalent[r] = w2e > 0 ? L->zeta_equivalent[r] / (2.0 * w2e) : 0.0;
+    L->alpha_modal[r] = w2 > 0 ? (M_PI / 4.0) * L->alpha_modal[r] / w2 : 0.0;
   }
   int rc = MHF_OK;
   if (L->kind == MHF_LINEARIZATION_VISCOUS) {

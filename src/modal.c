@@ -91,11 +91,41 @@ double mhf_quad(const double *A, const double *x, const double *y, size_t n) {
   return s;
 }
 
-void mhf_modes_ratios(const mhf_modes *modes, const double *C, double *out) {
-  size_t n = modes->n;
-  for (size_t r = 0; r < n; r++) {
-    const double *p = modes->Phi + r * n;
-    double w = modes->omega[r];
-    out[r] = w > 0 ? mhf_quad(C, p, p, n) / (2.0 * w) : 0.0;
+/* columns of Phi per DGEMM in mhf_modes_quads (n x QUAD_BLOCK doubles of
+ * workspace) */
+#define QUAD_BLOCK ((size_t)64)
+
+int mhf_modes_quads(const double *A, const double *Phi, size_t n, double *out, mhf_error *err) {
+  if (n == 0)
+    return MHF_OK;
+  size_t nb = n < QUAD_BLOCK ? n : QUAD_BLOCK;
+  double *W = malloc(n * nb * sizeof(double));
+  if (!W)
+    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
+                         "out of memory for the modal ratios (%zu DOFs)", n);
+  for (size_t j0 = 0; j0 < n; j0 += nb) {
+    size_t k = n - j0 < nb ? n - j0 : nb;
+    mhf__dgemm('N', 'N', n, k, n, 1.0, A, n, Phi + j0 * n, n, 0.0, W, n);
+    for (size_t c = 0; c < k; c++) {
+      const double *p = Phi + (j0 + c) * n, *wc = W + c * n;
+      double s = 0.0;
+      for (size_t i = 0; i < n; i++)
+        s += p[i] * wc[i];
+      out[j0 + c] = s;
+    }
   }
+  free(W);
+  return MHF_OK;
+}
+
+int mhf_modes_ratios(const mhf_modes *modes, const double *C, double *out, mhf_error *err) {
+  size_t n = modes->n;
+  int rc = mhf_modes_quads(C, modes->Phi, n, out, err);
+  if (rc)
+    return rc;
+  for (size_t r = 0; r < n; r++) {
+    double w = modes->omega[r];
+    out[r] = w > 0 ? out[r] / (2.0 * w) : 0.0;
+  }
+  return MHF_OK;
 }

@@ -150,7 +150,9 @@ void mhf_linear_destroy(mhf_linear *L);
  *   K = K_model + sum k_i L_i^T L_i,  S = sum s_i L_i^T L_i,
  *   C = C_model + sum c_i L_i^T L_i (+ the modal strain energy equivalent of S
  *   for the viscous linearization, S then being zero).
- * zeta_equivalent and alpha_modal are updated. Cost O(nd n^2). */
+ * zeta_equivalent and alpha_modal are updated. Cost O(nd n^2) plus O(n^3)
+ * at BLAS-3 speed (the modal ratios, two or three n x n x n DGEMMs; and
+ * the modes of the stiffened structure when braces add stiffness). */
 int mhf_linear_assemble(mhf_linear *L, mhf_error *err);
 
 /* Solve A(W) X = B for nrhs right-hand sides (B n x nrhs column-major,
