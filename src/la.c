@@ -30,6 +30,9 @@ void dpotrf_(const char *uplo, const f_int *n, double *a, const f_int *lda, f_in
 void dsygvd_(const f_int *itype, const char *jobz, const char *uplo, const f_int *n, double *a,
              const f_int *lda, double *b, const f_int *ldb, double *w, double *work,
              const f_int *lwork, f_int *iwork, const f_int *liwork, f_int *info, f_len, f_len);
+void dsyevd_(const char *jobz, const char *uplo, const f_int *n, double *a, const f_int *lda,
+             double *w, double *work, const f_int *lwork, f_int *iwork, const f_int *liwork,
+             f_int *info, f_len, f_len);
 void dposv_(const char *uplo, const f_int *n, const f_int *nrhs, double *a, const f_int *lda,
             double *b, const f_int *ldb, f_int *info, f_len);
 void dsygst_(const f_int *itype, const char *uplo, const f_int *n, double *a, const f_int *lda,
@@ -98,26 +101,64 @@ int mhf__is_positive_definite(const double *A, size_t n) {
   return info == 0;
 }
 
+/* M diagonal with a positive diagonal: its square roots (d), else 0 */
+static int diagonal_spd(const double *M, size_t n, double *d) {
+  for (size_t j = 0; j < n; j++)
+    for (size_t i = 0; i < n; i++)
+      if (i != j && M[i + j * n] != 0.0)
+        return 0;
+  for (size_t i = 0; i < n; i++) {
+    if (!(M[i + i * n] > 0))
+      return 0;
+    d[i] = sqrt(M[i + i * n]);
+  }
+  return 1;
+}
+
+/* With a diagonal M (lumped masses: the usual case) the pencil is scaled
+ * to D^-1 K D^-1 (D = M^1/2) and solved by dsyevd, then Phi = D^-1 V: no
+ * Cholesky factor, reduction or back-substitution (dsygvd's O(n^3) steps
+ * beyond dsyevd's). */
 int mhf__eig_sym(const double *K, const double *M, size_t n, double *w2, double *Phi) {
   if (has_nan(K, n * n) || has_nan(M, n * n))
     return -1;
   f_int ln = (f_int)n, one = 1, info = 0, lwq = -1, liwq = -1, iwq = 0;
   double wq = 0;
-  dsygvd_(&one, "V", "U", &ln, Phi, &ln, NULL, &ln, w2, &wq, &lwq, &iwq, &liwq, &info, 1, 1);
+  double *d = malloc((n ? n : 1) * sizeof(double));
+  if (!d)
+    return -1;
+  int diag = diagonal_spd(M, n, d);
+  if (diag)
+    dsyevd_("V", "U", &ln, Phi, &ln, w2, &wq, &lwq, &iwq, &liwq, &info, 1, 1);
+  else
+    dsygvd_(&one, "V", "U", &ln, Phi, &ln, NULL, &ln, w2, &wq, &lwq, &iwq, &liwq, &info, 1, 1);
   f_int lw = info == 0 ? (f_int)wq : 1 + 6 * ln + 2 * ln * ln;
   f_int liw = info == 0 ? iwq : 3 + 5 * ln;
-  double *B = malloc(n * n * sizeof(double) + ((size_t)lw + WORK_SLACK(n)) * sizeof(double));
+  size_t nb = diag ? 0 : n * n; /* dsygvd's copy of M */
+  double *B = malloc((nb + (size_t)lw + WORK_SLACK(n)) * sizeof(double));
   f_int *iw = malloc((size_t)liw * sizeof(f_int));
   if (!B || !iw) {
     free(B);
     free(iw);
+    free(d);
     return -1;
   }
-  memcpy(B, M, n * n * sizeof(double));
-  memcpy(Phi, K, n * n * sizeof(double));
-  dsygvd_(&one, "V", "U", &ln, Phi, &ln, B, &ln, w2, B + n * n, &lw, iw, &liw, &info, 1, 1);
+  if (diag) {
+    for (size_t j = 0; j < n; j++)
+      for (size_t i = 0; i < n; i++)
+        Phi[i + j * n] = K[i + j * n] / (d[i] * d[j]);
+    dsyevd_("V", "U", &ln, Phi, &ln, w2, B, &lw, iw, &liw, &info, 1, 1);
+    for (size_t j = 0; info == 0 && j < n; j++)
+      for (size_t i = 0; i < n; i++)
+        Phi[i + j * n] /= d[i];
+  } else {
+    memcpy(B, M, n * n * sizeof(double));
+    memcpy(Phi, K, n * n * sizeof(double));
+    dsygvd_(&one, "V", "U", &ln, Phi, &ln, B, &ln, w2, B + n * n, &lw, iw, &liw, &info, 1, 1);
+  }
   free(B);
   free(iw);
+  free(d);
   if (info != 0)
     return info < 0 ? -1 : (int)info;
   for (size_t j = 0; j < n; j++) {

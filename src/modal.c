@@ -91,14 +91,24 @@ double mhf_quad(const double *A, const double *x, const double *y, size_t n) {
   return s;
 }
 
-/* columns of Phi per DGEMM in mhf_modes_quads (n x QUAD_BLOCK doubles of
- * workspace) */
-#define QUAD_BLOCK ((size_t)64)
+/* mhf_modes_quads' workspace: at most this many doubles (16 MB), but at
+ * least QUAD_BLOCK_MIN columns. A block is one DGEMM that packs all of A
+ * again: at n = 1000 blocks of 64 columns took 1.5x one block of 1000 */
+#define QUAD_WORK ((size_t)1 << 21)
+#define QUAD_BLOCK_MIN ((size_t)64)
 
 int mhf_modes_quads(const double *A, const double *Phi, size_t n, double *out, mhf_error *err) {
-  if (n == 0)
+  size_t nz = 0; /* A = 0 (no inherent damping, say): out = 0 */
+  while (nz < n * n && A[nz] == 0.0)
+    nz++;
+  if (nz == n * n) {
+    for (size_t r = 0; r < n; r++)
+      out[r] = 0.0;
     return MHF_OK;
-  size_t nb = n < QUAD_BLOCK ? n : QUAD_BLOCK;
+  }
+  size_t nb = QUAD_WORK / n;
+  nb = nb < QUAD_BLOCK_MIN ? QUAD_BLOCK_MIN : nb;
+  nb = nb > n ? n : nb;
   double *W = malloc(n * nb * sizeof(double));
   if (!W)
     return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,

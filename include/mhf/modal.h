@@ -41,7 +41,7 @@ int mhf_modes_ratios(const mhf_modes *modes, const double *C, double *out, mhf_e
 /* out_r = phi_r^T A phi_r for the n columns of Phi (n x n) and an n x n
  * column-major A: blocks of A Phi by DGEMM (O(n^3) at BLAS-3 speed; n
  * quadratic forms one by one ran at a twentieth of it: 3.7 s at n = 1000).
- * MHF_ENOMEM when its workspace (n x 64 doubles) cannot be had. */
+ * MHF_ENOMEM when its workspace (up to 16 MB) cannot be had. */
 int mhf_modes_quads(const double *A, const double *Phi, size_t n, double *out, mhf_error *err);
 
 /* x^T A y for n-vectors and an n x n column-major matrix. */

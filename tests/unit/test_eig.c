@@ -1,4 +1,6 @@
-/* test_eig.c - mhf__zgeev (src/la.c) on complex symmetric tridiagonal
+/* test_eig.c - mhf__eig_sym (src/la.c: the lumped-mass path by dsyevd and
+ * the general one by dsygvd, see check_sym), and mhf__zgeev on complex
+ * symmetric tridiagonal
  * matrices, where it skips zgeev's Hessenberg reduction (zhseqr from
  * Z = I, ztrevc3, the scaling undone), against zgeev proper on the same
  * matrix permuted (P A P^T has the same eigenvalues and not the form):
@@ -132,7 +134,115 @@ static void shear(double complex *A, size_t n, double grade, size_t cut) {
   }
 }
 
+/* mhf__eig_sym: K phi = omega^2 M phi by dsyevd on the scaled pencil (M
+ * diagonal) or by dsygvd (any other M): residuals ||K phi - w2 M phi|| <=
+ * 1e-12 ||K|| ||phi|| n, Phi^T M Phi = I to 1e-12, ascending w2, each
+ * vector's largest entry positive (w2out: the eigenvalues, or NULL) */
+static void check_sym(const char *what, const double *K, const double *M, size_t n,
+                      double *w2out) {
+  double *w2 = malloc(n * sizeof(double)), *Phi = malloc(n * n * sizeof(double));
+  char w[200];
+  snprintf(w, sizeof w, "%s (n=%zu): mhf__eig_sym succeeds", what, n);
+  if (!check_true(w, mhf__eig_sym(K, M, n, w2, Phi) == 0)) {
+    free(w2);
+    free(Phi);
+    return;
+  }
+  double kn = 0, res = 0, orth = 0;
+  int sign_ok = 1, asc = 1;
+  for (size_t k = 0; k < n * n; k++)
+    kn = fmax(kn, fabs(K[k]));
+  for (size_t r = 0; r < n; r++) {
+    const double *p = Phi + r * n;
+    double pn = 0, big = 0;
+    for (size_t i = 0; i < n; i++) {
+      double kp = 0, mp = 0;
+      for (size_t j = 0; j < n; j++) {
+        kp += K[i + j * n] * p[j];
+        mp += M[i + j * n] * p[j];
+      }
+      res = fmax(res, fabs(kp - w2[r] * mp));
+      pn = fmax(pn, fabs(p[i]));
+      if (fabs(p[i]) > fabs(big) * (1 + 1e-9))
+        big = p[i];
+    }
+    res /= kn * pn * (double)n;
+    sign_ok &= big > 0;
+    asc &= r == 0 || w2[r] >= w2[r - 1];
+    for (size_t s = 0; s < n; s++) {
+      const double *q = Phi + s * n;
+      double g = 0;
+      for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < n; j++)
+          g += p[i] * M[i + j * n] * q[j];
+      orth = fmax(orth, fabs(g - (r == s ? 1.0 : 0.0)));
+    }
+  }
+  snprintf(w, sizeof w, "%s (n=%zu): residuals K phi - w2 M phi", what, n);
+  check_le(w, res, 1e-12);
+  snprintf(w, sizeof w, "%s (n=%zu): Phi^T M Phi = I", what, n);
+  check_le(w, orth, 1e-12);
+  snprintf(w, sizeof w, "%s (n=%zu): ascending, largest entry of each vector positive", what, n);
+  check_true(w, asc && sign_ok);
+  if (w2out)
+    memcpy(w2out, w2, n * sizeof(double));
+  free(w2);
+  free(Phi);
+}
+
+static void test_sym(size_t n) {
+  double *K = calloc(n * n, sizeof(double)), *M = calloc(n * n, sizeof(double)),
+         *Mc = calloc(n * n, sizeof(double)), *a = malloc(n * sizeof(double)),
+         *b = malloc(n * sizeof(double));
+  for (size_t i = 0; i < n; i++) { /* a shear building, masses 0.5-2.5 */
+    double k = 1000.0 * (1.0 + rnd());
+    K[i + i * n] += k;
+    if (i > 0) {
+      K[(i - 1) + (i - 1) * n] += k;
+      K[(i - 1) + i * n] -= k;
+      K[i + (i - 1) * n] -= k;
+    }
+    M[i + i * n] = 0.5 + 2.0 * rnd();
+  }
+  check_sym("lumped M (dsyevd of the scaled pencil)", K, M, n, a);
+  /* a consistent M (tridiagonal, diagonally dominant): dsygvd */
+  for (size_t i = 0; i < n; i++) {
+    Mc[i + i * n] = M[i + i * n];
+    if (i > 0)
+      Mc[(i - 1) + i * n] = Mc[i + (i - 1) * n] = 0.2 * fmin(M[i + i * n], M[(i - 1) + (i - 1) * n]);
+  }
+  check_sym("consistent M (dsygvd)", K, Mc, n, NULL);
+  /* the lumped path against the general one: the scaled pencil by hand
+   * (K' = D^-1 K D^-1, M = I) with one off-diagonal 1e-300 in M, which
+   * sends it to dsygvd with the same pencil to rounding */
+  double *Ks = malloc(n * n * sizeof(double)), *Me = calloc(n * n, sizeof(double));
+  for (size_t j = 0; j < n; j++)
+    for (size_t i = 0; i < n; i++)
+      Ks[i + j * n] = K[i + j * n] / sqrt(M[i + i * n] * M[j + j * n]);
+  for (size_t i = 0; i < n; i++)
+    Me[i + i * n] = 1.0;
+  if (n > 1)
+    Me[1] = Me[n] = 1e-300; /* not diagonal: dsygvd, with the same pencil to rounding */
+  check_sym("scaled pencil, near-identity M (dsygvd)", Ks, Me, n, b);
+  double d = 0;
+  for (size_t r = 0; r < n; r++)
+    d = fmax(d, fabs(a[r] - b[r]));
+  char w[200];
+  snprintf(w, sizeof w, "lumped M (n=%zu): dsyevd's eigenvalues = dsygvd's of the scaled pencil", n);
+  check_le(w, d / fabs(b[n - 1]), 1e-13);
+  free(K);
+  free(M);
+  free(Mc);
+  free(Ks);
+  free(Me);
+  free(a);
+  free(b);
+}
+
 int main(void) {
+  test_sym(1);
+  test_sym(9);
+  test_sym(120);
   const size_t ns[] = {3, 7, 60, 300};
   for (size_t q = 0; q < 4; q++) {
     size_t n = ns[q], nn = n * n;
