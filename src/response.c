@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cmplx.h"
 #include "fft.h"
 #include "la.h"
 #include "util.h"
@@ -328,7 +329,7 @@ static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mhf_error 
   size_t ncolmax = nyd > nds ? nyd : nds;
   /* rows: [DOFs; deformations] (nyd x n), s_j L_j and c_j L_j (nds x n) */
   double *R = calloc((nyd + 2 * nds) * n + 4 * (nyd + 2 * nds), sizeof(double));
-  double complex *Pm = malloc(nm * (nyd + 2 * nds) * sizeof(double complex));
+  double complex *Pm = malloc(nm * (nyd + nds) * sizeof(double complex));
   double complex *G = mhf__malloc_big(6 * nm * nbk * sizeof(double complex));
   double complex *T = malloc(nbk * (ncolmax ? ncolmax : 1) * sizeof(double complex));
   double complex *h = malloc((nm + n) * sizeof(double complex));
@@ -351,9 +352,8 @@ static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mhf_error 
       R2[c + l * nds] = L->c_damper[j] * Lj[l];
     }
   }
-  double complex *Pyd = Pm, *P1 = Pm + nm * nyd, *P2 = P1 + nm * nds;
+  double complex *Pyd = Pm, *P2 = Pm + nm * nyd; /* R1's rows need no projection */
   mhf_freq_modal_project(p, R, nyd, Pyd);
-  mhf_freq_modal_project(p, R1, nds, P1);
   if (visc)
     mhf_freq_modal_project(p, R2, nds, P2);
   /* the high-frequency vectors r, qK, qC, qS through every row set */
@@ -435,9 +435,19 @@ static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mhf_error 
       }
     }
     /* back to the outputs: spectra rows k0 .. k0 + nk of each channel */
+    /* the hysteretic forces' rows are s_j times the deformations' (R1 =
+     * diag(s) R_d): j s_j times their product, not a product of their own
+     * (a quarter of the flops with a damper per DOF); the viscous rows
+     * (c_j L_j, weighted by x) need theirs */
     mhf__zgemm('T', 'N', nk, nyd, nm, 1.0, Gp0, nm, Pyd, nm, 0.0, SY + k0, nb);
     mhf__zgemm('T', 'N', nk, ny, nm, -1.0, Gp3, nm, Pyd, nm, 0.0, SA + k0, nb);
-    mhf__zgemm('T', 'N', nk, nds, nm, I, Gp0, nm, P1, nm, 0.0, SF + k0, nb);
+    for (size_t c = 0; c < nds; c++) {
+      double sj = L->s_damper[g->o->dmp[c]];
+      const double complex *sd = SY + (ny + c) * nb + k0;
+      double complex *sf = SF + c * nb + k0;
+      for (size_t q = 0; q < nk; q++)
+        sf[q] = CMPLX(-sj * cimag(sd[q]), sj * creal(sd[q]));
+    }
     if (visc)
       mhf__zgemm('T', 'N', nk, nds, nm, I, Gp2, nm, P2, nm, 1.0, SF + k0, nb);
     if (qb > qa) {
@@ -446,17 +456,24 @@ static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mhf_error 
       for (size_t c = 0; c < nyd; c++)
         for (size_t q = 0; q < cnt; q++)
           SY[c * nb + k0 + qa + q] += conj(T[q + c * cnt]);
+      /* sgn(x) = -1 here: j conj(-s_j T_d) = j (-s_j) conj(T_d) */
+      for (size_t c = 0; c < nds; c++) {
+        double sj = L->s_damper[g->o->dmp[c]];
+        const double complex *td = T + (ny + c) * cnt;
+        double complex *sf = SF + c * nb + k0 + qa;
+        for (size_t q = 0; q < cnt; q++)
+          sf[q] += CMPLX(-sj * cimag(td[q]), -sj * creal(td[q]));
+      }
       mhf__zgemm('T', 'N', cnt, ny, nm, 1.0, Gn3 + qa * nm, nm, Pyd, nm, 0.0, T, cnt);
       for (size_t c = 0; c < ny; c++)
         for (size_t q = 0; q < cnt; q++)
           SA[c * nb + k0 + qa + q] -= conj(T[q + c * cnt]);
-      /* sgn(x) = -1 here */
-      mhf__zgemm('T', 'N', cnt, nds, nm, -1.0, Gn0 + qa * nm, nm, P1, nm, 0.0, T, cnt);
-      if (visc)
-        mhf__zgemm('T', 'N', cnt, nds, nm, 1.0, Gn2 + qa * nm, nm, P2, nm, 1.0, T, cnt);
-      for (size_t c = 0; c < nds; c++)
-        for (size_t q = 0; q < cnt; q++)
-          SF[c * nb + k0 + qa + q] += I * conj(T[q + c * cnt]);
+      if (visc) {
+        mhf__zgemm('T', 'N', cnt, nds, nm, 1.0, Gn2 + qa * nm, nm, P2, nm, 0.0, T, cnt);
+        for (size_t c = 0; c < nds; c++)
+          for (size_t q = 0; q < cnt; q++)
+            SF[c * nb + k0 + qa + q] += I * conj(T[q + c * cnt]);
+      }
     }
     /* the scalar parts: r s2 of the accelerations and the high-frequency
      * expansion, as in ground_direct */
