@@ -132,30 +132,27 @@ typedef struct direct_work {
   int *ipiv;
 } direct_work;
 
-static void direct_once(const direct_work *d, double *ts, double *tg) {
+/* one solver (zgesv when ge, else zsysv) at every bin of d into Y:
+ * seconds, scaled to all nb bins */
+static double direct_pass(const direct_work *d, int ge, double complex *Y) {
   size_t n = d->n;
   double t0 = now();
   for (size_t q = 0; q < d->ndirect; q++) {
     assemble(d->L, d->w[d->kd[q]], d->A);
-    double complex *y = d->Ys + q * n;
+    double complex *y = Y + q * n;
     for (size_t i = 0; i < n; i++)
       y[i] = d->b[i];
-    if (mhf__zsysv(n, d->A, y, 1, d->ipiv) != 0)
-      die("zsysv", NULL);
+    if ((ge ? mhf__zgesv : mhf__zsysv)(n, d->A, y, 1, d->ipiv) != 0)
+      die(ge ? "zgesv" : "zsysv", NULL);
   }
-  double t1 = now();
-  for (size_t q = 0; q < d->ndirect; q++) {
-    assemble(d->L, d->w[d->kd[q]], d->A);
-    double complex *y = d->Yg + q * n;
-    for (size_t i = 0; i < n; i++)
-      y[i] = d->b[i];
-    if (mhf__zgesv(n, d->A, y, 1, d->ipiv) != 0)
-      die("zgesv", NULL);
-  }
-  double t2 = now();
+  return (now() - t0) * (double)d->nb / (double)d->ndirect;
+}
+
+static void direct_once(const direct_work *d, double *ts, double *tg) {
+  double s = direct_pass(d, 0, d->Ys), g = direct_pass(d, 1, d->Yg);
   if (ts) {
-    *ts = (t1 - t0) * (double)d->nb / (double)d->ndirect;
-    *tg = (t2 - t1) * (double)d->nb / (double)d->ndirect;
+    *ts = s;
+    *tg = g;
   }
 }
 
