@@ -593,9 +593,9 @@ static int factors(const mhf_freq_modal *p, double w, const double complex *beta
  * What depends on the bin alone is computed once for all modes. Returns 1
  * when some |d_r(aw[q])| is negligible.
  *
- * The loads beta_r are the caller's (in the product's other side: two
- * multiplies and an add fewer here per factor, which is most of the
- * cost at a few modes). The operations are factors()'s (beta NULL) in
+ * The loads beta_r are the caller's (in the product's other side, formed
+ * once: four multiplies and two adds fewer here per factor, a third of
+ * this loop's arithmetic). The operations are factors()'s (beta NULL) in
  * the same order, without FMA, so every variant gives the same bits as
  * the scalar path: one body, compiled for
  * the baseline (SSE2: vectors of 4 split in two) and, on x86-64, for AVX2
