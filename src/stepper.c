@@ -1548,7 +1548,14 @@ static size_t copy_size(const mhf_stepper *s) {
   return !s->generic && s->gone && s->nu == s->n && s->ng == s->n && s->n <= COPY_N_MAX ? s->n : 0;
 }
 
-/* CALL(c) for the constant c = copy_size(s), when there is a copy */
+/* CALL(c) for the constant c = copy_size(s), when there is a copy. With
+ * MHF_NO_STEP_COPIES (the fuzz build, CMakeLists.txt: instrumented for
+ * libFuzzer, ASan and UBSan, the eight copies took 3.5 of its 6 minutes of
+ * compiling on the Zen 1 host) the generic body only, which the copies
+ * match bit for bit (tests/unit/test_stepper_mdof.c, test_specialised). */
+#ifdef MHF_NO_STEP_COPIES
+#define WITH_COPY_SIZE(s, CALL) (void)copy_size(s);
+#else
 // clang-format off
 #define WITH_COPY_SIZE(s, CALL)                                                                    \
   switch (copy_size(s)) {                                                                          \
@@ -1557,6 +1564,7 @@ static size_t copy_size(const mhf_stepper *s) {
   default: break;                                                                                  \
   }
 // clang-format on
+#endif
 
 /* ------------------------------------------------------------------ */
 /* outputs                                                              */
