@@ -253,24 +253,13 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
   p->n = n;
   double *St = Kt + nn, *Ct = Kt + 2 * nn;
 
-  int diag = 1;
-  for (size_t j = 0; j < n && diag; j++)
-    for (size_t i = 0; i < n; i++)
-      if (i != j && M[i + j * n] != 0.0) {
-        diag = 0;
-        break;
-      }
-  if (diag) {
-    if (!(im->ud = malloc(n * sizeof(double))))
-      goto nomem;
-    for (size_t i = 0; i < n; i++) {
-      if (!(M[i + i * n] > 0)) {
-        rc = mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "the mass matrix is not positive definite");
-        goto fail;
-      }
-      im->ud[i] = sqrt(M[i + i * n]);
-    }
-  } else {
+  /* a lumped mass: U = diag(sqrt m_i); otherwise (a non-positive
+   * diagonal too, which the Cholesky factor then refuses) its factor */
+  if (!(im->ud = malloc(n * sizeof(double))))
+    goto nomem;
+  if (!mhf__diag_sqrt(M, n, im->ud)) {
+    free(im->ud);
+    im->ud = NULL;
     if (!(im->U = malloc(nn * sizeof(double))))
       goto nomem;
     if (mhf__chol_upper(M, n, im->U) != 0) {

@@ -101,8 +101,7 @@ int mhf__is_positive_definite(const double *A, size_t n) {
   return info == 0;
 }
 
-/* M diagonal with a positive diagonal: its square roots (d), else 0 */
-static int diagonal_spd(const double *M, size_t n, double *d) {
+int mhf__diag_sqrt(const double *M, size_t n, double *d) {
   for (size_t j = 0; j < n; j++)
     for (size_t i = 0; i < n; i++)
       if (i != j && M[i + j * n] != 0.0)
@@ -127,7 +126,7 @@ int mhf__eig_sym(const double *K, const double *M, size_t n, double *w2, double 
   double *d = malloc((n ? n : 1) * sizeof(double));
   if (!d)
     return -1;
-  int diag = diagonal_spd(M, n, d);
+  int diag = mhf__diag_sqrt(M, n, d);
   if (diag)
     dsyevd_("V", "U", &ln, Phi, &ln, w2, &wq, &lwq, &iwq, &liwq, &info, 1, 1);
   else

@@ -70,6 +70,10 @@ int mhf__blas_threads(int nthreads);
  * unit 2-norm) of a general complex A (zgeev; A is destroyed). */
 int mhf__zgeev(size_t n, double complex *A, double complex *w, double complex *V);
 
+/* 1 when M (n x n) is diagonal with a positive diagonal, d then holding
+ * its square roots (M = D^2, a lumped mass); else 0 (d unspecified). */
+int mhf__diag_sqrt(const double *M, size_t n, double *d);
+
 /* Cholesky factor of symmetric positive definite M: M = U^T U, U upper
  * triangular (n x n, zeros below the diagonal). */
 int mhf__chol_upper(const double *M, size_t n, double *U);
