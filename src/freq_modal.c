@@ -551,13 +551,11 @@ static inline void denominator(const mhf_freq_modal *p, size_t r, double w, doub
   }
 }
 
-/* h_r = beta_r / d_r(w) (beta NULL: 1 / d_r) as beta conj(d) / |d|^2
- * without the C99 division's special cases (d is finite and, checked
- * here, not negligible). Branch-free over the modes; returns 1 when some
- * |d_r| is negligible, which the caller then names. */
-static int factors(const mhf_freq_modal *p, double w, const double complex *beta,
-                   double complex *h) {
-  const double *bt = (const double *)beta;
+/* h_r = 1 / d_r(w) as conj(d) / |d|^2 without the C99 division's special
+ * cases (d is finite and, checked here, not negligible); the loads are
+ * the caller's. Branch-free over the modes; returns 1 when some |d_r| is
+ * negligible, which the caller then names. */
+static int factors(const mhf_freq_modal *p, double w, double complex *h) {
   double *ho = (double *)h;
   const double tol2 = SINGULAR_TOL * SINGULAR_TOL;
   int bad = 0;
@@ -567,9 +565,8 @@ static int factors(const mhf_freq_modal *p, double w, const double complex *beta
     double a2 = dr * dr + di * di;
     bad |= !(a2 > tol2 * sc * sc);
     double inv = 1.0 / a2;
-    double br = beta ? bt[2 * r] : 1.0, bi = beta ? bt[2 * r + 1] : 0.0;
-    ho[2 * r] = (br * dr + bi * di) * inv;
-    ho[2 * r + 1] = (bi * dr - br * di) * inv;
+    ho[2 * r] = dr * inv;
+    ho[2 * r + 1] = -di * inv;
   }
   return bad;
 }
@@ -584,7 +581,7 @@ static int factors(const mhf_freq_modal *p, double w, const double complex *beta
  *
  * The loads beta_r are the caller's (in the product's other side, formed
  * once: four multiplies and two adds fewer here per factor, a third of
- * this loop's arithmetic). The operations are factors()'s (beta NULL) in
+ * this loop's arithmetic). The operations are factors()'s in
  * the same order, without FMA, so every variant gives the same bits as
  * the scalar path: one body, compiled for
  * the baseline (SSE2: vectors of 4 split in two) and, on x86-64, for AVX2
@@ -865,7 +862,7 @@ static int singular_at(const mhf_freq_modal *p, double w, mhf_error *err) {
 }
 
 int mhf_freq_modal_inverse(const mhf_freq_modal *p, double w, double complex *h, mhf_error *err) {
-  return factors(p, w, NULL, h) ? singular_at(p, w, err) : MHF_OK;
+  return factors(p, w, h) ? singular_at(p, w, err) : MHF_OK;
 }
 
 void mhf_freq_modal_load(const mhf_freq_modal *p, const double *b, double complex *beta) {
@@ -941,28 +938,26 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *
   /* mode 1: B (see above); mode 2: a_ir apart, ar then ai (nm x nrp each) */
   double *B = split ? calloc(mode >= 2 ? 2 * nm * nrp : 4 * nr * nm, sizeof(double)) : NULL;
   double *Gs = mhf__malloc_big(2 * nm * ldg * sizeof(double));
-  /* the loads beta_r go to this side of the product (A diag(beta)): in
-   * P, or for every DOF and the ZGEMM in a copy of Psi */
-  double complex *P = R || !split ? mhf__malloc_big(nm * nr * sizeof(double complex)) : NULL;
+  /* P^T = A diag(beta): the loads beta_r go to this side of the product */
+  double complex *P = mhf__malloc_big(nm * nr * sizeof(double complex));
   double complex *y0 = malloc(n * sizeof(double complex));
   double *aw = malloc(3 * ldg * sizeof(double)); /* |w| and factors_block's workspace */
   int rc = MHF_OK, have0 = 0;
-  if ((split && !B) || !Gs || ((R || !split) && !P) || !y0 || !aw) {
+  if ((split && !B) || !Gs || !P || !y0 || !aw) {
     rc = mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
                        "out of memory for the modal responses (%zu modes, %zu outputs)", nm, nr);
     goto done;
   }
   if (R)
     mhf_freq_modal_project(p, R, nr, P); /* A = P^T */
-  if (!split) /* P[r + i nm] = a_ir beta_r */
-    for (size_t i = 0; i < nr; i++)
-      for (size_t r = 0; r < nm; r++)
-        P[r + i * nm] = (R ? P[r + i * nm] : p->Psi[i + r * n]) * p->beta[r];
+  for (size_t i = 0; i < nr; i++) /* P[r + i nm] = a_ir beta_r */
+    for (size_t r = 0; r < nm; r++)
+      P[r + i * nm] = (R ? P[r + i * nm] : p->Psi[i + r * n]) * p->beta[r];
   for (size_t r = 0; split && r < nm; r++) {
     double *br = B + 4 * r * nr, *bj = br + 2 * nr;
     double *ar = B + r * nrp, *ai = B + (nm + r) * nrp; /* mode >= 2 */
     for (size_t i = 0; i < nr; i++) {
-      double complex a = (R ? P[r + i * nm] : p->Psi[i + r * n]) * p->beta[r];
+      double complex a = P[r + i * nm];
       if (mode >= 2) {
         ar[i] = creal(a);
         ai[i] = cimag(a);
