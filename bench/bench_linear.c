@@ -218,9 +218,7 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
   double complex *Ym = malloc(n * nb * sizeof(double complex));
   int *ipiv = malloc(n * sizeof(int));
   double *b = malloc(n * sizeof(double));
-  double *ts = malloc((size_t)reps * sizeof(double)), *tg = malloc((size_t)reps * sizeof(double)),
-         *tm = malloc((size_t)reps * sizeof(double)), *te = malloc((size_t)reps * sizeof(double)),
-         *tz = malloc((size_t)reps * sizeof(double));
+  double *ts = malloc((size_t)reps * sizeof(double)), *tg = malloc((size_t)reps * sizeof(double));
   for (size_t i = 0; i < n; i++) {
     double s = 0;
     for (size_t j = 0; j < n; j++)
@@ -273,10 +271,9 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
     die("modal", &err);
   double twarm = now() - t0, want = MODAL_BUDGET_S / (twarm > 1e-9 ? twarm : 1e-9);
   int mreps = want > MODAL_REPS_MAX ? MODAL_REPS_MAX : want > reps ? (int)want | 1 : reps;
-  tm = realloc(tm, (size_t)mreps * sizeof(double));
-  te = realloc(te, (size_t)mreps * sizeof(double));
-  tz = realloc(tz, (size_t)mreps * sizeof(double));
-  if (!tm || !te || !tz)
+  double *tm = malloc((size_t)mreps * sizeof(double)), *te = malloc((size_t)mreps * sizeof(double)),
+         *tz = malloc((size_t)mreps * sizeof(double));
+  if (!ts || !tg || !tm || !te || !tz)
     die("out of memory", NULL);
   essential_work l = {n, nm, nb, Z, Zc, V, ev, P, G, Ym};
   if (alone)
