@@ -161,8 +161,9 @@ if(MHF_FUZZ)
     message(FATAL_ERROR "MHF_FUZZ needs MHF_SANITIZE=ON (the fuzzers find bugs through the sanitizers)")
   endif()
   target_compile_options(mhf PRIVATE -fsanitize=fuzzer-no-link)
-  # the stepper's generic body only (src/stepper.c, WITH_COPY_SIZE): its
-  # per-size copies are most of this build's compile time
+  # the stepper's generic body only (src/stepper.c, WITH_COPY_SIZE; the
+  # files src/stepper_copies_*.c are then empty): its per-size copies are
+  # most of this build's compile time
   target_compile_definitions(mhf PRIVATE MHF_NO_STEP_COPIES)
   enable_testing()
   set(MHF_FUZZ_TARGETS case run record_auto record_at2 record_single record_two_column record_csv)

@@ -40,6 +40,7 @@
 #include "stepper_impl.h"
 #include "stepper_law.h"
 #include "stepper_reduce.h"
+#include "stepper_step.h"
 
 /* Automatic step: at least this many steps per period of the highest mode
  * (trapezoidal period error (2 pi / 100)^2 / 12 = 3e-4 there, far less in
@@ -56,120 +57,8 @@
  * takes 1e5 for a minute of response) */
 #define MHF__MAX_STEPS 1e10
 
-/* The small helpers of a step are inlined into every copy of step_core
- * (see copy_size), so that their loops see constant bounds. */
-#define HOT_INLINE static inline __attribute__((always_inline))
-
 /* up to this many DOFs the step matrix is factored inline (see setup_h) */
 #define MHF__SMALL_N 64
-
-enum { MODE_FIXED = 0, MODE_VAR = 1, MODE_SPLIT = 2 };
-
-struct mhf_stepper {
-  const mhf_model *m;
-  mhf_stepper_options opt;
-  size_t n, nd, ng, nb, nu, nvis;
-  double omega_max, hmax;
-
-  /* units: groups of rigid friction dampers (0 .. ng-1), then braces */
-  double *Lu;     /* nu x n, row j contiguous */
-  double *kbt;    /* nu: total brace stiffness count * k_b (0 for groups) */
-  size_t *ubr;    /* nu: damper index of a brace unit */
-  long *unit_of;  /* nd: unit of a damper, -1 for viscous / off */
-  double *beta;   /* nd: delta_k = beta_k * delta_unit */
-  size_t *gstart; /* ng + 1: members of group j are gmem[gstart[j] .. gstart[j+1]) */
-  size_t *gmem;
-  /* the hot loops see each run of identical members of a group (twins: the
-   * same law, parameters and L, so always the same state) once: group j's
-   * distinct members are rmem[rstart[j] .. rstart[j+1]), rmem[a] standing
-   * for rmul[a] members in a row; a twin's state is copied from the member
-   * it repeats (twin_of) by sync_twins before anything reads it */
-  size_t *rstart, *rmem, *rmul;
-  size_t *twin, *twin_of, ntwin;
-  int gone; /* every group has one distinct member (rstart[j] = j) */
-  /* the quick step (step_core): while every group slides on, a step with
-   * no reversal keeps the bounds and forces of the step before, so it
-   * reuses their products wF = W F0 (nu) and gF = G Ft (n) */
-  int quick_ok; /* every group's N is the peak form (gfast), no braces */
-  int steady;   /* the latest step had every group sliding throughout */
-  double *wF, *gF;
-  size_t *vis; /* viscous damper indices */
-
-  /* independent of h */
-  double *Ce; /* C + viscous dampers */
-  double *MinvCe, *MinvK, *MinvLu, *W0, *Mr;
-
-  /* depends on h */
-  double h;
-  double *B1, *B2, *q, *G, *W;
-  double *A, *RHS, *lawork;
-
-  /* run state */
-  double *y, *v, *y1, *v1, *vf, *acc;
-  double *vb;           /* nu: Lu vf, the rates of the motion without damper forces */
-  size_t *lulo, *luhi;  /* nu: row j of Lu is zero outside [lulo[j], luhi[j]) */
-  signed char *gfast;   /* ng: every member's N is max(lg |P|, lc) (mhf__law_peak_form) */
-  double *la, *lg, *lc; /* nd: |beta| count mu, and g, c of that form */
-  double *dl, *dr, *dl1, *F0, *bnd, *x, *uu, *Dg, *ext, *th, *pk, *Ft, *Fin, *epre, *zt;
-  signed char *mode, *dir, *st, *ev;
-  double *P, *N, *Nn, *z, *f, *cw, *edis, *vr;
-  size_t *stk;
-
-  /* relay workspace */
-  size_t *vidx, *qiw;
-  double *Hq, *uq, *bq, *xq, *rq, *qwork;
-  signed char *sq;
-
-  double *cin; /* nu: instantaneous capacity of a group (outputs) */
-  double *cg;  /* nu: capacity of a group over the step (the sum of its cw) */
-
-  /* reduced option: m above is rz.red (n = rz.m coordinates q, y = Psi q) */
-  mhf__ritz rz; /* rz.red == NULL for the full model */
-  size_t nfull; /* DOFs of the user's model (= n for the full model) */
-  const mhf_model *mfull;
-  double *tmpn; /* nfull: M y0 for the projection of the initial state */
-  double *rres; /* nfull: r - Psi r_r, the part of r outside the basis */
-
-  /* the public handle of a reduced stepper is a shell: it keeps the modes
-   * of the full model and the stepper on the reduced model for the basis
-   * of the latest run (rebuilt when an excitation needs another basis) */
-  int shell;
-  mhf__modal *modal;
-  mhf_stepper *inner;
-  size_t inner_p;
-
-  mhf__stepper_observer obs; /* test hook (stepper_impl.h) */
-  void *obs_ctx;
-  size_t relay_maxit, relay_maxsweep; /* test caps (stepper_impl.h); 0 = none */
-  int generic; /* test hook (stepper_impl.h): never the per-size copies of the step */
-  double *o_rate, *o_favg, *o_cap;
-  signed char *o_stuck;
-
-  void *allocs[96]; /* every array above; freed by destroy */
-  size_t nalloc;
-};
-
-/* ------------------------------------------------------------------ */
-/* small dense helpers                                                 */
-
-HOT_INLINE void gemv_acc(size_t n, const double *A, const double *x, double alpha, double *y) {
-  /* y += alpha A x, A n x n column-major */
-  for (size_t j = 0; j < n; j++) {
-    double xj = alpha * x[j];
-    if (xj == 0.0)
-      continue;
-    const double *c = A + j * n;
-    for (size_t i = 0; i < n; i++)
-      y[i] += c[i] * xj;
-  }
-}
-
-HOT_INLINE double dot(size_t n, const double *a, const double *b) {
-  double s = 0.0;
-  for (size_t i = 0; i < n; i++)
-    s += a[i] * b[i];
-  return s;
-}
 
 static double quad(size_t n, const double *A, const double *x) {
   double s = 0.0;
@@ -181,66 +70,6 @@ static double quad(size_t n, const double *A, const double *x) {
     s += t * x[j];
   }
   return s;
-}
-
-/* x^T A x for symmetric A from its upper triangle (half the work of quad) */
-HOT_INLINE double quad_sym(size_t n, const double *A, const double *x) {
-  double s = 0.0;
-  for (size_t j = 0; j < n; j++) {
-    const double *c = A + j * n;
-    double t = 0.0;
-    for (size_t i = 0; i < j; i++)
-      t += c[i] * x[i];
-    s += (2.0 * t + c[j] * x[j]) * x[j];
-  }
-  return s;
-}
-
-/* y = B1 v - B2 w + q a (n x n column-major B1, B2): the free motion of a step */
-HOT_INLINE void free_motion(size_t n, const double *restrict B1, const double *restrict v,
-                            const double *restrict B2, const double *restrict w,
-                            const double *restrict q, double a, double *restrict y) {
-  B1 = __builtin_assume_aligned(B1, 16); /* calloc's (see sal) */
-  B2 = __builtin_assume_aligned(B2, 16);
-  for (size_t i = 0; i < n; i++)
-    y[i] = q[i] * a;
-  for (size_t j = 0; j < n; j++) {
-    const double *c1 = B1 + j * n, *c2 = B2 + j * n;
-    double vj = v[j], wj = w[j];
-    for (size_t i = 0; i < n; i++)
-      y[i] += c1[i] * vj - c2[i] * wj;
-  }
-}
-
-/* y = A x (m x c column-major A), summed from +0 column by column; with
- * skip, the columns of the zero entries of x are left out, which gives the
- * same bits (from +0, adding a zero never changes a sum nor makes a -0) */
-HOT_INLINE void gemv_set(size_t m, size_t c, const double *restrict A, const double *restrict x,
-                         double *restrict y, const int skip) {
-  A = __builtin_assume_aligned(A, 16); /* calloc's (see sal) */
-  for (size_t i = 0; i < m; i++)
-    y[i] = 0.0;
-  for (size_t j = 0; j < c; j++) {
-    double xj = x[j];
-    if (skip && xj == 0.0)
-      continue;
-    for (size_t i = 0; i < m; i++)
-      y[i] += A[i + j * m] * xj;
-  }
-}
-
-/* Dot product of a row that is nonzero only in [lo, hi) with x. */
-HOT_INLINE double dot_band(const double *a, const double *x, size_t lo, size_t hi) {
-  double s = 0.0;
-  if (hi - lo == 2) /* a storey damper: the same sum without a loop */
-    return (s + a[lo] * x[lo]) + a[lo + 1] * x[lo + 1];
-  for (size_t i = lo; i < hi; i++)
-    s += a[i] * x[i];
-  return s;
-}
-
-static double sgn(double x) {
-  return x > 0 ? 1.0 : x < 0 ? -1.0 : 0.0;
 }
 
 /* In-place Cholesky of an m x m column-major SPD matrix (lower factor).
@@ -347,7 +176,6 @@ static double largest_eig_small(size_t n, const double *K, const double *M, doub
       w2 = B[i + i * n];
   return w2;
 }
-
 /* ------------------------------------------------------------------ */
 /* the relay (box-constrained QP)                                      */
 
@@ -362,8 +190,8 @@ static double largest_eig_small(size_t n, const double *K, const double *M, doub
  * Returns 0, or 1 if not converged (*worst = the unknown with the largest
  * residual). work: m*m + m doubles, iw: m. maxit_cap, sweep_cap: 0, or
  * limits lowered by a test (1 + active-set iterations, sweeps). */
-static int relay_solve(size_t m, const double *H, const double *u, const double *b, double *x,
-                       double *r, signed char *st, double *work, size_t *iw, size_t *worst,
+int mhf__relay_solve(size_t m, const double *H, const double *u, const double *b, double *x,
+                      double *r, signed char *st, double *work, size_t *iw, size_t *worst,
                        size_t maxit_cap, size_t sweep_cap) {
   double *L = work, *rf = work + m * m;
   size_t maxit = 4 * m + 10;
@@ -512,94 +340,6 @@ pgs:
     return 0;
   }
 }
-
-/* ------------------------------------------------------------------ */
-/* ground acceleration: piecewise linear, zero after the last sample     */
-
-/* t0 / dt and floor(t0 / dt + 1e-9) of a step: its t1's from the step
- * before (see ag_step) */
-typedef struct ag_cursor {
-  double s0, i0f;
-} ag_cursor;
-
-/* a_g at the record position s = t / dt >= 0 (kf = floor(s + 1e-9)) */
-HOT_INLINE double ag_sample(const mhf_excitation *ex, double s, double kf) {
-  double last = (double)(ex->npts - 1);
-  if (s > last + 1e-9)
-    return 0.0;
-  if (s >= last)
-    return ex->ag[ex->npts - 1];
-  size_t k = (size_t)kf;
-  if (k >= ex->npts - 1)
-    return ex->ag[ex->npts - 1];
-  double fr = s - kf;
-  if (fr < 0)
-    fr = 0;
-  return ex->ag[k] + (ex->ag[k + 1] - ex->ag[k]) * fr;
-}
-
-HOT_INLINE double ag_at(const mhf_excitation *ex, double t) {
-  if (!ex || !ex->ag || ex->npts == 0 || t < 0)
-    return 0.0;
-  double s = t / ex->dt;
-  return ag_sample(ex, s, floor(s + 1e-9));
-}
-
-/* value of the piece of interval i at time t (i dt <= t <= (i+1) dt) */
-static double ag_piece(const mhf_excitation *ex, size_t i, double t) {
-  if (i + 1 >= ex->npts)
-    return 0.0;
-  double fr = t / ex->dt - (double)i;
-  return ex->ag[i] + (ex->ag[i + 1] - ex->ag[i]) * fr;
-}
-
-/* exact average of the piecewise-linear a_g over [t0, t1]; a0, a1 are
- * ag_at(ex, t0) and ag_at(ex, t1) (the caller has them) */
-HOT_INLINE double ag_avg(const mhf_excitation *ex, double t0, double t1, double a0, double a1) {
-  if (!ex || !ex->ag || ex->npts == 0)
-    return 0.0;
-  double dt = ex->dt;
-  double s0 = t0 / dt, s1 = t1 / dt;
-  double last = (double)(ex->npts - 1);
-  if (s0 >= last - 1e-9)
-    return 0.0;
-  double i0f = floor(s0 + 1e-9), i1f = ceil(s1 - 1e-9) - 1;
-  if (i1f <= i0f) /* one piece: trapezoid is exact */
-    return 0.5 * (a0 + a1);
-  double sum = 0.0;
-  for (double i = i0f; i <= i1f; i += 1.0) {
-    double a = fmax(t0, i * dt), b = fmin(t1, (i + 1) * dt);
-    if (b <= a)
-      continue;
-    size_t ii = (size_t)i;
-    sum += 0.5 * (b - a) * (ag_piece(ex, ii, a) + ag_piece(ex, ii, b));
-  }
-  return sum / (t1 - t0);
-}
-
-/* ag_at(ex, t1) and, in *avg, ag_avg(ex, t0, t1, a0, ag_at(ex, t1)) for a
- * step, bit for bit, with t0's position from the step before (*c, updated
- * for the next step): one division a step instead of three */
-HOT_INLINE double ag_step(const mhf_excitation *ex, double t0, double t1, double a0,
-                          double *avg, ag_cursor *c) {
-  if (!ex || !ex->ag || ex->npts == 0) {
-    *avg = 0.0;
-    return 0.0;
-  }
-  double s0 = c->s0, i0f = c->i0f, s1 = t1 / ex->dt; /* t1 > 0 */
-  double last = (double)(ex->npts - 1), kf = floor(s1 + 1e-9);
-  double a1 = ag_sample(ex, s1, kf);
-  c->s0 = s1;
-  c->i0f = kf;
-  if (s0 >= last - 1e-9)
-    *avg = 0.0;
-  else if (ceil(s1 - 1e-9) - 1 <= i0f) /* one piece: trapezoid is exact */
-    *avg = 0.5 * (a0 + a1);
-  else
-    *avg = ag_avg(ex, t0, t1, a0, a1);
-  return a1;
-}
-
 /* ------------------------------------------------------------------ */
 /* create / destroy                                                     */
 
@@ -648,7 +388,7 @@ static int twins(const mhf_damper *a, const mhf_damper *b, size_t n) {
 }
 
 /* the state of each twin from the member it repeats (see rstart) */
-static void sync_twins(mhf_stepper *s) {
+void mhf__sync_twins(mhf_stepper *s) {
   for (size_t t = 0; t < s->ntwin; t++) {
     size_t k = s->twin[t], r = s->twin_of[t];
     s->P[k] = s->P[r];
@@ -1130,422 +870,19 @@ static int setup_h(mhf_stepper *s, double h, mhf_error *err) {
 }
 
 /* ------------------------------------------------------------------ */
-/* one step                                                             */
-
-/* Capacity (bound on the average force) of group j over the step and the
- * members' end contact forces Nn. Without a split: the whole step at the
- * current P. With a split at theta (peak value pkv of the unit): *c1 gets
- * the capacity before the peak, the return value the one after it. dend is
- * the expected end deformation of the unit (for the Reid law). */
-HOT_INLINE double group_bounds(mhf_stepper *s, size_t j, int split, double theta, double pkv,
-                               double dend, double *c1, const int one) {
-  const mhf_model *m = s->m;
-  const size_t *const rmem = s->rmem, *const rmul = s->rmul;
-  /* one: every group has one distinct member (s->gone), rmem[j] */
-  const size_t a0 = one ? j : s->rstart[j], a1 = one ? j + 1 : s->rstart[j + 1];
-  double *const Nn = s->Nn, *const cw = s->cw;
-  const double *const P = s->P;
-  double h = s->h, C = 0.0, C1 = 0.0;
-  /* a run of twins adds its capacity once per member, in the order of the
-   * members (the same sum as over every member) */
-  if (!split && s->gfast[j]) { /* N = max(g |P|, c) for every member: no lag, no Reid */
-    const double *const lg = s->lg, *const lc = s->lc, *const la = s->la;
-    for (size_t a = a0; a < a1; a++) {
-      size_t k = rmem[a];
-      double u = lg[k] * fabs(P[k]);
-      u = u > lc[k] ? u : lc[k];
-      Nn[k] = u;
-      double c = la[k] * u;
-      cw[k] = c;
-      C += c;
-      for (size_t r = 1; r < rmul[a]; r++)
-        C += c;
-    }
-    *c1 = 0.0;
-    return C;
-  }
-  for (size_t a = a0; a < a1; a++) {
-    size_t k = rmem[a];
-    const mhf_damper *d = &m->dampers[k];
-    double bt = s->beta[k], ab = fabs(bt), cm = d->count * d->mu;
-    double d0 = bt * s->dl[j], d1 = bt * dend;
-    if (!split) {
-      double na;
-      Nn[k] = mhf__law_interval(d, P[k], s->N[k], d0, d1, h, &na);
-      cw[k] = ab * cm * na;
-      for (size_t r = 0; r < rmul[a]; r++)
-        C += cw[k];
-    } else {
-      double na1, na2, dp = bt * pkv;
-      double Nt = mhf__law_interval(d, P[k], s->N[k], d0, dp, theta * h, &na1);
-      Nn[k] = mhf__law_interval(d, dp, Nt, dp, d1, (1 - theta) * h, &na2);
-      for (size_t r = 0; r < rmul[a]; r++) {
-        C1 += ab * cm * na1;
-        C += ab * cm * na2;
-      }
-      cw[k] = ab * cm * (theta * na1 + (1 - theta) * na2);
-    }
-  }
-  *c1 = C1;
-  return C;
-}
-
-/* A group's work over the step shared among its distinct members
- * rmem[a0 .. a1) in proportion to their capacities cw (wsum: the group's),
- * equally among its nmem members without capacity (the work is zero
- * then anyway) */
-HOT_INLINE void share_work(double *edis, const double *cw, const size_t *rmem, size_t a0,
-                           size_t a1, double work, double wsum, size_t nmem) {
-  if (wsum > 0) {
-    double wshare = work / wsum;
-    for (size_t a = a0; a < a1; a++)
-      edis[rmem[a]] += wshare * cw[rmem[a]];
-  } else {
-    double wequal = work / (double)nmem;
-    for (size_t a = a0; a < a1; a++)
-      edis[rmem[a]] += wequal;
-  }
-}
-
-typedef struct energy_acc {
-  double in, inherent, vcv_prev, ag_prev, mrv_prev; /* ag(t0), (M r)^T v(t0) */
-  ag_cursor agc;
-} energy_acc;
-
-/* The body of a step, for n DOFs, nu units, ng groups. The arrays are read
- * into locals first: a store through one of the signed char arrays (mode,
- * dir, st, ev) may alias any object, so a field read through s would be
- * loaded again after every such store. */
-HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep, energy_acc *en,
-                         mhf_error *err, const size_t n, const size_t nu, const size_t ng,
-                         const int one) {
-  const mhf_model *m = s->m;
-  const mhf_damper *const dam = m->dampers;
-  const double h = s->h, t0 = (double)istep * h, t1 = (double)(istep + 1) * h;
-  double *const x = s->x, *const F0 = s->F0, *const bnd = s->bnd, *const Dg = s->Dg;
-  double *const ext = s->ext, *const uu = s->uu, *const vb = s->vb, *const vf = s->vf;
-  double *const dl = s->dl, *const dr = s->dr, *const dl1 = s->dl1;
-  double *const th = s->th, *const pk = s->pk, *const zt = s->zt, *const epre = s->epre;
-  double *const P = s->P, *const N = s->N, *const Nn = s->Nn, *const z = s->z, *const f = s->f;
-  double *const cw = s->cw, *const edis = s->edis, *const cg = s->cg;
-  const double *const W = s->W, *const beta = s->beta, *const kbt = s->kbt;
-  signed char *const mode = s->mode, *const dir = s->dir, *const st = s->st, *const ev = s->ev;
-  const size_t *const gstart = s->gstart, *const gmem = s->gmem, *const ubr = s->ubr;
-  const size_t *const rstart = s->rstart, *const rmem = s->rmem, *const rmul = s->rmul;
-  size_t *const vidx = s->vidx, *const stk = s->stk;
-  const mhf__stepper_observer obs = s->obs;
-  double aavg, ag1 = ag_step(ex, t0, t1, en->ag_prev, &aavg, &en->agc);
-
-  free_motion(n, s->B1, s->v, s->B2, s->y, s->q, aavg, vf);
-  {
-    const double *const Lu = s->Lu;
-    const size_t *const lulo = s->lulo, *const luhi = s->luhi;
-    for (size_t j = 0; j < nu; j++) /* rates of the free motion, Lu vf */
-      vb[j] = dot_band(Lu + j * n, vf, lulo[j], luhi[j]);
-  }
-
-  /* The quick step: after a step in which every group slid throughout
-   * (steady), the bounds, F0 and W F0 are those of that step (P did not
-   * change, and N is the peak form of P); if no group's rate reverses,
-   * the step is the full one's with nothing to recompute. */
-  int quick = s->steady;
-  if (quick) {
-    const double *const wF = s->wF;
-    for (size_t j = 0; j < nu; j++)
-      dl1[j] = vb[j] - wF[j];
-    for (size_t j = 0; j < ng; j++)
-      quick &= dir[j] > 0 ? dl1[j] > 0.0 : dl1[j] < 0.0;
-  }
-  if (quick)
-    goto commit;
-
-  for (size_t j = 0; j < ng; j++) {
-    /* (Dg and ext of a group stay 0, ev is for braces only) */
-    double c1, C = group_bounds(s, j, 0, 0.0, 0.0, dl[j] + h * dr[j], &c1, one);
-    cg[j] = C;
-    x[j] = 0.0;
-    if (dir[j]) {
-      mode[j] = MODE_FIXED;
-      F0[j] = dir[j] * C;
-      bnd[j] = 0.0;
-    } else {
-      mode[j] = MODE_VAR;
-      F0[j] = 0.0;
-      bnd[j] = C;
-      st[j] = 0;
-    }
-  }
-  for (size_t j = ng; j < nu; j++) {
-    size_t k = ubr[j];
-    const mhf_damper *d = &dam[k];
-    double na;
-    Nn[k] = mhf__law_interval(d, P[k], N[k], dl[j], dl[j] + h * dr[j], h, &na);
-    ev[j] = 0;
-    mode[j] = MODE_VAR;
-    zt[j] = z[k];
-    epre[j] = 0.0;
-    F0[j] = 0.5 * f[k];
-    bnd[j] = 0.5 * d->count * d->mu * Nn[k];
-    Dg[j] = 4.0 / (h * kbt[j]);
-    ext[j] = 2.0 / h * (dl[j] - zt[j]) + dr[j];
-    x[j] = 0.0;
-  }
-
-  size_t nv = 0;
-  for (size_t pass = 0; pass <= nu + 1; pass++) {
-    /* rates with the known forces F0: Lu (vf - G F0) = Lu vf - W F0
-     * (small and dense: no branches) */
-    gemv_set(nu, nu, W, F0, s->wF, !one);
-    for (size_t j = 0; j < nu; j++)
-      uu[j] = vb[j] - s->wF[j];
-    nv = 0;
-    for (size_t j = 0; j < nu; j++) {
-      if (mode[j] == MODE_FIXED)
-        continue;
-      if (bnd[j] > 0.0)
-        vidx[nv++] = j;
-      else {
-        x[j] = 0.0;
-        st[j] = 0;
-      }
-    }
-    if (nv) {
-      double *const Hq = s->Hq, *const uq = s->uq, *const bq = s->bq, *const xq = s->xq;
-      signed char *const sq = s->sq;
-      for (size_t a = 0; a < nv; a++) {
-        size_t ja = vidx[a];
-        for (size_t b = 0; b < nv; b++)
-          Hq[a + b * nv] = W[ja + vidx[b] * nu];
-        Hq[a + a * nv] += Dg[ja];
-        uq[a] = uu[ja] + ext[ja];
-        bq[a] = bnd[ja];
-        xq[a] = x[ja];
-        sq[a] = st[ja];
-      }
-      size_t worst;
-      if (relay_solve(nv, Hq, uq, bq, xq, s->rq, sq, s->qwork, s->qiw, &worst, s->relay_maxit,
-                      s->relay_maxsweep)) {
-        size_t ju = vidx[worst];
-        size_t kd = ju < ng ? gmem[gstart[ju]] : ubr[ju];
-        return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
-                             "friction solve did not converge at t = %.9g s (damper %s, %zu "
-                             "dampers in the relay problem)",
-                             t1, dam[kd].name, nv);
-      }
-      for (size_t a = 0; a < nv; a++) {
-        x[vidx[a]] = xq[a];
-        st[vidx[a]] = sq[a];
-      }
-      for (size_t j = 0; j < nu; j++) {
-        double r = uu[j];
-        for (size_t a = 0; a < nv; a++)
-          r -= W[j + vidx[a] * nu] * x[vidx[a]];
-        dl1[j] = r;
-      }
-    } else {
-      memcpy(dl1, uu, nu * sizeof(double));
-    }
-    /* events: a sliding group whose rate changed sign inside the step */
-    size_t newev = 0;
-    for (size_t j = 0; j < ng; j++) {
-      if (mode[j] != MODE_FIXED || (dir[j] > 0 ? dl1[j] > 0.0 : dl1[j] < 0.0))
-        continue; /* (a fixed group slides: dir is +1 or -1) */
-      double p1 = dl[j] + 0.5 * h * (dr[j] + dl1[j]), tj, pv;
-      if (!mhf__hermite_peak(dl[j], h * dr[j], p1, h * dl1[j], dir[j], &tj, &pv)) {
-        tj = 1.0;
-        pv = p1;
-      }
-      th[j] = tj;
-      pk[j] = pv;
-      double c1, C = group_bounds(s, j, 1, tj, pv, p1, &c1, one);
-      F0[j] = tj * c1 * dir[j];
-      bnd[j] = (1 - tj) * C;
-      mode[j] = MODE_SPLIT;
-      st[j] = 0;
-      x[j] = 0.0;
-      newev++;
-    }
-    for (size_t j = ng; j < nu; j++) {
-      if (ev[j] || dir[j] == 0 || dir[j] * dl1[j] > 0.0)
-        continue;
-      size_t k = ubr[j];
-      const mhf_damper *d = &dam[k];
-      double p1 = dl[j] + 0.5 * h * (dr[j] + dl1[j]), tj, pv, na, e1, e2;
-      if (!mhf__hermite_peak(dl[j], h * dr[j], p1, h * dl1[j], dir[j], &tj, &pv)) {
-        tj = 1.0;
-        pv = p1;
-      }
-      double cm = d->count * d->mu;
-      double Nt = mhf__law_interval(d, P[k], N[k], dl[j], pv, tj * h, &na);
-      double zz = z[k];
-      mhf__brace_return(kbt[j], cm * Nt, pv, &zz, &e1);
-      double Nplus = d->tau > 0 ? Nt : mhf__law_command(d, pv, pv);
-      mhf__brace_clip(kbt[j], cm * Nplus, pv, &zz, &e2);
-      Nn[k] = mhf__law_interval(d, pv, Nplus, pv, p1, (1 - tj) * h, &na);
-      zt[j] = zz;
-      epre[j] = e1 + e2;
-      ext[j] = 2.0 / h * (dl[j] - zz) + dr[j];
-      bnd[j] = 0.5 * cm * Nn[k];
-      th[j] = tj;
-      pk[j] = pv;
-      ev[j] = 1;
-      newev++;
-    }
-    if (!newev)
-      break;
-  }
-
-  /* commit the step */
-commit:;
-  double *const y = s->y, *const v = s->v, *const y1 = s->y1, *const v1 = s->v1;
-  double *const Ft = s->Ft; /* the units' average forces over the step */
-  double *const gF = s->gF;
-  int steady = s->quick_ok;
-  if (!quick) { /* (a quick step's Ft = F0 and G Ft are the step before's) */
-    for (size_t j = 0; j < nu; j++) {
-      int fr = mode[j] != MODE_FIXED;
-      Ft[j] = fr && bnd[j] > 0.0 ? F0[j] + x[j] : F0[j];
-      steady &= !fr;
-    }
-    gemv_set(n, nu, s->G, Ft, gF, !one);
-  }
-  for (size_t i = 0; i < n; i++)
-    v1[i] = vf[i] - gF[i];
-  for (size_t i = 0; i < n; i++)
-    y1[i] = y[i] + 0.5 * h * (v[i] + v1[i]);
-
-  /* energy: trapezoidal quadrature of the instantaneous powers */
-  double mrv1 = dot(n, s->Mr, v1);
-  en->in -= 0.5 * h * (en->ag_prev * en->mrv_prev + ag1 * mrv1);
-  en->ag_prev = ag1;
-  en->mrv_prev = mrv1;
-  double vcv = quad_sym(n, m->C, v1);
-  en->inherent += 0.5 * h * (en->vcv_prev + vcv);
-  en->vcv_prev = vcv;
-  for (size_t a = 0; a < s->nvis; a++) {
-    size_t k = s->vis[a];
-    const mhf_damper *d = &dam[k];
-    double r1 = dot(n, d->L, v1);
-    edis[k] += 0.5 * h * d->count * d->gain * (s->vr[k] * s->vr[k] + r1 * r1);
-    s->vr[k] = r1;
-  }
-
-  if (obs) /* its loop below reads the twins' cw */
-    sync_twins(s);
-  /* every group slid (a fixed force) throughout: only the work and the
-   * deformation move, as in the loop below for MODE_FIXED */
-  for (size_t j = 0; steady && !obs && j < ng; j++) {
-    double dd = 0.5 * h * (dr[j] + dl1[j]);
-    size_t a0 = one ? j : rstart[j], a1 = one ? j + 1 : rstart[j + 1];
-    share_work(edis, cw, rmem, a0, a1, Ft[j] * dd, cg[j], gstart[j + 1] - gstart[j]);
-    dl[j] += dd;
-    dr[j] = dl1[j];
-  }
-  for (size_t j = 0; !(steady && !obs) && j < ng; j++) {
-    const int md = mode[j];
-    double dd = 0.5 * h * (dr[j] + dl1[j]), dnew = dl[j] + dd;
-    double F = Ft[j]; /* F0 + x: x is 0 where the bound is not positive */
-    double work = F * dd, wsum = 0.0;
-    /* stuck: the relay left the force inside its bound, or the rate is
-     * exactly zero (force at the bound, e.g. capacity = load) */
-    int stuck = md != MODE_FIXED && ((bnd[j] > 0.0 && st[j] == 0) || dl1[j] == 0.0);
-    size_t a0 = one ? j : rstart[j], a1 = one ? j + 1 : rstart[j + 1];
-    if (md == MODE_SPLIT) /* the split recomputed cw */
-      for (size_t a = a0; a < a1; a++)
-        for (size_t r = 0; r < rmul[a]; r++)
-          wsum += cw[rmem[a]];
-    else /* the same sum in the same order (group_bounds) */
-      wsum = cg[j];
-    /* while stuck P = delta (E4), after a peak P is the peak */
-    size_t nmem = gstart[j + 1] - gstart[j];
-    share_work(edis, cw, rmem, a0, a1, work, wsum, nmem);
-    int setp = stuck || md == MODE_SPLIT;
-    double pu = stuck ? dnew : pk[j];
-    for (size_t a = a0; a < a1; a++) {
-      size_t k = rmem[a];
-      if (setp)
-        P[k] = beta[k] * pu;
-      stk[k] += (size_t)stuck;
-    }
-    if (obs) {
-      for (size_t a = gstart[j]; a < gstart[j + 1]; a++) {
-        size_t k = gmem[a];
-        double sh = wsum > 0 ? cw[k] / wsum : 1.0 / (double)nmem;
-        s->o_rate[k] = beta[k] * dl1[j];
-        s->o_favg[k] = (beta[k] < 0 ? -1 : 1) * F * sh;
-        s->o_cap[k] = cw[k] / fabs(beta[k]);
-        s->o_stuck[k] = (signed char)stuck;
-      }
-    }
-    if (md != MODE_FIXED)
-      dir[j] = stuck ? 0 : (signed char)sgn(dl1[j]);
-    dl[j] = dnew;
-    dr[j] = dl1[j];
-  }
-  for (size_t j = ng; j < nu; j++) {
-    size_t k = ubr[j];
-    double dd = 0.5 * h * (dr[j] + dl1[j]), dnew = dl[j] + dd;
-    double fend = 2.0 * x[j], diss = 0.0;
-    if (bnd[j] <= 0.0) {
-      fend = 0.0;
-      z[k] = dnew;
-    } else if (st[j] == 0) {
-      z[k] = zt[j]; /* elastic: the device did not slip */
-    } else {
-      double zn = dnew - fend / kbt[j];
-      diss = fabs(fend) * fabs(zn - zt[j]);
-      z[k] = zn;
-    }
-    edis[k] += epre[j] + diss;
-    if (st[j] == 0 && epre[j] == 0.0 && bnd[j] > 0.0)
-      stk[k]++;
-    if (obs) {
-      s->o_rate[k] = dl1[j];
-      s->o_favg[k] = 0.5 * (f[k] + fend);
-      s->o_cap[k] = 2.0 * bnd[j];
-      s->o_stuck[k] = (signed char)(st[j] == 0 && epre[j] == 0.0);
-    }
-    f[k] = fend;
-    if (ev[j])
-      P[k] = pk[j];
-    dir[j] = (signed char)sgn(dl1[j]);
-    dl[j] = dnew;
-    dr[j] = dl1[j];
-  }
-  if (obs) {
-    for (size_t a = 0; a < s->nvis; a++) {
-      size_t k = s->vis[a];
-      s->o_rate[k] = s->vr[k];
-      s->o_favg[k] = dam[k].count * dam[k].gain * s->vr[k];
-      s->o_cap[k] = INFINITY;
-      s->o_stuck[k] = 0;
-    }
-    obs(s->obs_ctx, t1, s->o_rate, s->o_favg, s->o_cap, s->o_stuck);
-  }
-  s->y = y1;
-  s->y1 = y;
-  s->v = v1;
-  s->v1 = v;
-  /* N = Nn: every friction damper's Nn was written in this step (the
-   * others keep 0 in both arrays); a quick step wrote none, N holds */
-  if (!quick) {
-    s->N = Nn;
-    s->Nn = N;
-  }
-  s->steady = steady;
-  return MHF_OK;
-}
+/* the step, by its copy for the model's size (stepper_step.h)          */
 
 /* The size n of the copies of step_core and output_core compiled with
- * n = nu = ng constant, for the small models whose friction dampers are
+ * n = nu = ng constant (stepper_copies_lo.c, stepper_copies_hi.c), for the small models whose friction dampers are
  * rigid, one group per DOF, each group one damper or a run of twins (a
  * damper, or an identical pair, in every storey: the frame); 0 for the
  * generic body. Constant trip counts let the compiler
  * unroll and vectorise their loops (a quarter less time per step for the
  * frame). */
-#define COPY_N_MAX 8
 static size_t copy_size(const mhf_stepper *s) {
-  return !s->generic && s->gone && s->nu == s->n && s->ng == s->n && s->n <= COPY_N_MAX ? s->n : 0;
+  return !s->generic && s->gone && s->nu == s->n && s->ng == s->n && s->n <= MHF__COPY_N_MAX
+             ? s->n
+             : 0;
 }
 
 /* CALL(c) for the constant c = copy_size(s), when there is a copy. With
@@ -1566,152 +903,28 @@ static size_t copy_size(const mhf_stepper *s) {
 // clang-format on
 #endif
 
-/* ------------------------------------------------------------------ */
-/* outputs                                                              */
-
-/* Instantaneous forces and absolute acceleration at the current state
- * (time t), written to sample idx of the history. Stuck groups carry the
- * reaction that keeps their acceleration zero (E1 at acceleration level,
- * the same relay problem with the matrix Lu M^{-1} Lu^T). */
-HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, mhf_history *hs,
-                           size_t idx, mhf_error *err, const size_t n, const size_t nu,
-                           const size_t ng) {
-  const mhf_model *m = s->m;
-  size_t nd = s->nd;
-  double ag = ag_at(ex, t);
-  sync_twins(s);
-  for (size_t i = 0; i < n; i++)
-    s->acc[i] = 0.0;
-  gemv_acc(n, s->MinvCe, s->v, -1.0, s->acc);
-  gemv_acc(n, s->MinvK, s->y, -1.0, s->acc);
-  size_t ns = 0;
-  for (size_t j = 0; j < ng; j++) {
-    double C = 0.0;
-    for (size_t a = s->gstart[j]; a < s->gstart[j + 1]; a++) {
-      size_t k = s->gmem[a];
-      const mhf_damper *d = &m->dampers[k];
-      C += fabs(s->beta[k]) * d->count * d->mu * s->N[k];
-    }
-    s->cin[j] = C;
-    if (s->dir[j] != 0)
-      s->Fin[j] = s->dir[j] * C;
-    else if (C > 0)
-      s->vidx[ns++] = j;
-    else
-      s->Fin[j] = 0.0;
-  }
-  for (size_t j = ng; j < nu; j++)
-    s->Fin[j] = s->f[s->ubr[j]];
-  for (size_t j = 0; j < nu; j++) {
-    if (s->dir[j] == 0 && j < ng && s->cin[j] > 0)
-      continue;
-    double F = s->Fin[j];
-    if (F != 0.0)
-      for (size_t i = 0; i < n; i++)
-        s->acc[i] -= s->MinvLu[j * n + i] * F;
-  }
-  if (ns) {
-    for (size_t a = 0; a < ns; a++) {
-      size_t ja = s->vidx[a];
-      for (size_t b = 0; b < ns; b++)
-        s->Hq[a + b * ns] = s->W0[ja + s->vidx[b] * nu];
-      s->uq[a] = dot(n, s->Lu + ja * n, s->acc) - ag * dot(n, s->Lu + ja * n, m->r);
-      s->bq[a] = s->cin[ja];
-      s->xq[a] = 0.0;
-      s->sq[a] = 0;
-    }
-    size_t worst;
-    if (relay_solve(ns, s->Hq, s->uq, s->bq, s->xq, s->rq, s->sq, s->qwork, s->qiw, &worst,
-                    s->relay_maxit, s->relay_maxsweep)) {
-      size_t kd = s->gmem[s->gstart[s->vidx[worst]]];
-      return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
-                           "friction reaction solve did not converge at t = %.9g s (damper %s)", t,
-                           m->dampers[kd].name);
-    }
-    for (size_t a = 0; a < ns; a++) {
-      size_t j = s->vidx[a];
-      s->Fin[j] = s->xq[a];
-      for (size_t i = 0; i < n; i++)
-        s->acc[i] -= s->MinvLu[j * n + i] * s->xq[a];
-    }
-  }
-  /* acc is now M^{-1}(-C y' - K y - sum L^T f) = y'' + r a_g (absolute) */
-  if (s->rz.red) { /* back to the full coordinates: y = Psi q, a = Psi acc_r + (r - Psi r_r) a_g */
-    size_t nf = s->nfull;
-    double *yo = hs->y + idx * nf, *ao = hs->a + idx * nf;
-    for (size_t i = 0; i < nf; i++) {
-      yo[i] = 0.0;
-      ao[i] = s->rres[i] * ag;
-    }
-    for (size_t a = 0; a < n; a++) {
-      const double *psi = s->rz.Psi + a * nf;
-      double qa = s->y[a], aa = s->acc[a];
-      for (size_t i = 0; i < nf; i++) {
-        yo[i] += psi[i] * qa;
-        ao[i] += psi[i] * aa;
-      }
-    }
-  } else {
-    memcpy(hs->y + idx * n, s->y, n * sizeof(double));
-    memcpy(hs->a + idx * n, s->acc, n * sizeof(double));
-  }
-  for (size_t k = 0; k < nd; k++) {
-    const mhf_damper *d = &m->dampers[k];
-    double *row = hs->d + idx * nd;
-    row[k] = dot(n, d->L, s->y);
-    double fk = 0.0;
-    long j = s->unit_of[k];
-    if (d->law == MHF_LAW_VISCOUS)
-      fk = d->count * d->gain * dot(n, d->L, s->v);
-    else if (j >= 0 && (size_t)j < ng) {
-      double C = s->cin[j];
-      fk = C > 0 ? sgn(s->beta[k]) * d->count * d->mu * s->N[k] * s->Fin[j] / C : 0.0;
-    } else if (j >= 0)
-      fk = s->f[k];
-    hs->f[idx * nd + k] = fk;
-    hs->N[idx * nd + k] = s->N[k];
-    hs->P[idx * nd + k] = s->P[k];
-  }
-  return MHF_OK;
-}
-
-/* An output sample, compiled for the sizes of run_core's copies too. */
-static int output_sample(mhf_stepper *s, const mhf_excitation *ex, double t, mhf_history *hs,
-                         size_t idx, mhf_error *err) {
-#define OUTPUT_COPY(c) return output_core(s, ex, t, hs, idx, err, c, c, c)
-  WITH_COPY_SIZE(s, OUTPUT_COPY)
-#undef OUTPUT_COPY
+/* An output sample, by output_core's copy for the model's size when it
+ * has one (stepper_copies_*.c). */
+static int output_generic(mhf_stepper *s, const mhf_excitation *ex, double t, mhf_history *hs,
+                          size_t idx, mhf_error *err) {
   return output_core(s, ex, t, hs, idx, err, s->n, s->nu, s->ng);
 }
 
-/* The steps 0 .. nsteps-1 with an output sample after every msub of them,
- * for n DOFs, nu units, ng groups: the loop is compiled with each copy of
- * step_core, so that the per-size choice is made once a run. */
-HOT_INLINE int run_core(mhf_stepper *s, const mhf_excitation *ex, size_t nsteps, size_t msub,
-                        mhf_history *hs, energy_acc *en, mhf_error *err, const size_t n,
-                        const size_t nu, const size_t ng, const int one) {
-  const double h = s->h;
-  int rc = 0;
-  for (size_t it = 0, next = msub; !rc && it < nsteps; it++) {
-    if (s->opt.progress && (it & 4095) == 0)
-      s->opt.progress(s->opt.progress_user, (double)it / (double)nsteps);
-    rc = step_core(s, ex, it, en, err, n, nu, ng, one);
-    if (!rc && it + 1 == next) {
-      rc = output_sample(s, ex, (double)(it + 1) * h, hs, (it + 1) / msub, err);
-      next += msub;
-    }
-  }
-  return rc;
+static int output_sample(mhf_stepper *s, const mhf_excitation *ex, double t, mhf_history *hs,
+                         size_t idx, mhf_error *err) {
+#define OUTPUT_COPY(c) return mhf__stepper_output_c##c(s, ex, t, hs, idx, err)
+  WITH_COPY_SIZE(s, OUTPUT_COPY)
+#undef OUTPUT_COPY
+  return output_generic(s, ex, t, hs, idx, err);
 }
 
 static int run_steps(mhf_stepper *s, const mhf_excitation *ex, size_t nsteps, size_t msub,
                      mhf_history *hs, energy_acc *en, mhf_error *err) {
-#define RUN_COPY(c) return run_core(s, ex, nsteps, msub, hs, en, err, c, c, c, 1)
+#define RUN_COPY(c) return mhf__stepper_run_c##c(s, ex, nsteps, msub, hs, en, err)
   WITH_COPY_SIZE(s, RUN_COPY)
 #undef RUN_COPY
-  return run_core(s, ex, nsteps, msub, hs, en, err, s->n, s->nu, s->ng, 0);
+  return run_core(s, ex, nsteps, msub, hs, en, err, s->n, s->nu, s->ng, 0, output_generic);
 }
-
 /* ------------------------------------------------------------------ */
 /* run                                                                  */
 
@@ -1834,7 +1047,7 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
     mhf_history_destroy(hs);
     return rc;
   }
-  sync_twins(s);
+  mhf__sync_twins(s);
   if (stats) {
     stats->dt_step = h;
     stats->steps = nsteps;
