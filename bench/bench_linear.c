@@ -226,18 +226,28 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
     b[i] = -s;
   }
   const char *tag = rayleigh ? "_rayleigh" : "";
-  /* its essential work alone: the eigensolve and the ZGEMM of that shape */
-  mhf_freq_modal *p = mhf_freq_modal_create(L, NULL, NULL, &err);
-  if (!p)
-    die("modal plan", &err);
-  size_t nm = p->nm;
-  double complex *Z = malloc(nm * nm * sizeof(double complex)),
-                 *Zc = malloc(nm * nm * sizeof(double complex)),
-                 *V = malloc(nm * nm * sizeof(double complex)), *ev = malloc(nm * sizeof(double complex));
-  double complex *G = malloc(nm * nb * sizeof(double complex)),
-                 *P = malloc(nm * n * sizeof(double complex));
-  memset(Z, 0, nm * nm * sizeof(double complex));
-  for (size_t j = 0; j < n; j++)
+  /* its essential work alone: the eigensolve and the ZGEMM of that shape
+   * (the plan only for its size and modes; none with `noalone`, where at
+   * n = 1000 it was an unused eigensolve of seconds) */
+  mhf_freq_modal *p = NULL;
+  size_t nm = 0;
+  double complex *Z = NULL, *Zc = NULL, *V = NULL, *ev = NULL, *G = NULL, *P = NULL;
+  if (alone) {
+    p = mhf_freq_modal_create(L, NULL, NULL, &err);
+    if (!p)
+      die("modal plan", &err);
+    nm = p->nm;
+    Z = malloc(nm * nm * sizeof(double complex));
+    Zc = malloc(nm * nm * sizeof(double complex));
+    V = malloc(nm * nm * sizeof(double complex));
+    ev = malloc(nm * sizeof(double complex));
+    G = malloc(nm * nb * sizeof(double complex));
+    P = malloc(nm * n * sizeof(double complex));
+    if (!Z || !Zc || !V || !ev || !G || !P)
+      die("out of memory", NULL);
+    memset(Z, 0, nm * nm * sizeof(double complex));
+  }
+  for (size_t j = 0; alone && j < n; j++)
     for (size_t i = 0; i < n; i++) {
       double sij = sqrt(m->M[i + i * n] * m->M[j + j * n]);
       double complex a = (L->K[i + j * n] + I * L->S[i + j * n]) / sij;
@@ -250,7 +260,7 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
           Z[j + (n + j) * nm] = -1.0;
       }
     }
-  for (size_t k = 0; k < nm * nb; k++)
+  for (size_t k = 0; k < nm * nb; k++) /* (nm = 0 with noalone) */
     G[k] = 1.0 / (1.0 + (double)(k % 7));
   for (size_t k = 0; k < nm * n; k++)
     P[k] = p->Psi[k % (n * nm)];
