@@ -20,9 +20,9 @@
 # wall time does not. OPENBLAS_CORETYPE is left alone. A failed
 # self-check prints SELF-CHECK FAILED and makes the exit status 1.
 # --quick: n = 200 over 1 s instead of 20 s, fewer frame repeats (7, not
-# 15), the SciPy repeats one process per core at a time; on the 2 GHz
-# 2-core VM of bench/README.md about 80 s wall, 65 s of it the SciPy peer
-# (each of its runs takes 21 s there).
+# 15), the five SciPy repeats in processes side by side, one more than the
+# cores; on the 2 GHz 2-core VM of bench/README.md 60-95 s wall, 55-88 s of
+# it the SciPy peer (2.5 times one of its runs, 21-32 s there).
 set -u
 quick=""
 for a in "$@"; do

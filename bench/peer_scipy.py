@@ -30,11 +30,14 @@ The result is compared with mhf's histories written by bench_nonlinear
 dt = 1e-3 run whose time is the one of the line nonlinear_frame6_60s_ms.
 
 Timing: the CPU time of each repeat (time.process_time), median of at least
-5 after a 2 s warm-up. With --quick the repeats run one process per core at
-a time (forked after the warm-up), so that bench/run --quick stays within
-its 3 minutes; on the 2-core VM of bench/README.md a run took 21.6 and
-21.0 s of CPU in such a pair and 21.7 s alone, so the pairs do not slow
-each other down. The full run keeps them one at a time.
+5 after a 2 s warm-up. With --quick the repeats run in processes of their
+own (forked after the warm-up), one more than the cores, so that bench/run
+--quick stays within its 3 minutes (on 2 cores: 3 processes for the 5
+repeats, 2.5 run times of wall time); on the 2-core VM of bench/README.md
+a run took 21.6 and 21.0 s of CPU in a pair and 21.7 s alone, so processes
+side by side do not slow each other down, and sharing a core costs each
+only the refills of its caches after the switches. The full run keeps them
+one at a time.
 
 Prints name,value,unit lines. Self-check (so that a wrong peer cannot look
 slow or inaccurate for the wrong reason): over the first 0.6 s, before the
@@ -188,7 +191,7 @@ def main():
     ap.add_argument("--reps", type=int, default=0)
     ap.add_argument("--jobs", type=int, default=0,
                     help="repeats run this many at a time, one process each (default: 1; "
-                         "with --quick, one per core)")
+                         "with --quick, one more than the cores)")
     ap.add_argument("--stops", action="store_true",
                     help="also update P where |delta'| falls below 3 eps (see solve)")
     a = ap.parse_args()
@@ -203,10 +206,13 @@ def main():
     mhf_ms = float(head.split("cpu_ms=")[1])
     T = 60.0
 
-    jobs = a.jobs or (len(os.sched_getaffinity(0)) if a.quick else 1)
-    jobs = max(1, jobs)
     reps = a.reps or 5
-    reps = -(-reps // jobs) * jobs  # whole rounds: as many repeats per process
+    # --quick: one process more than the cores (5 repeats on 2 cores: 2.5
+    # run times of wall time instead of 3 in rounds of two; each process
+    # still times its own CPU)
+    ncpu = len(os.sched_getaffinity(0))
+    jobs = a.jobs or (min(reps, ncpu + 1) if a.quick else 1)
+    jobs = max(1, jobs)
     solve(rec_t, rec, 2.0, a.eps, a.rtol, a.atol, a.method, t_out[t_out <= 2.0],
           stops=a.stops)  # warm-up (imports, caches)
     job = functools.partial(timed_solve, rec_t, rec, T, a, t_out)
