@@ -60,18 +60,6 @@
 /* up to this many DOFs the step matrix is factored inline (see setup_h) */
 #define MHF__SMALL_N 64
 
-static double quad(size_t n, const double *A, const double *x) {
-  double s = 0.0;
-  for (size_t j = 0; j < n; j++) {
-    const double *c = A + j * n;
-    double t = 0.0;
-    for (size_t i = 0; i < n; i++)
-      t += c[i] * x[i];
-    s += t * x[j];
-  }
-  return s;
-}
-
 /* In-place Cholesky of an m x m column-major SPD matrix (lower factor).
  * Returns 0, or 1 if a pivot is not safely positive (singular block). */
 static int chol(size_t m, double *H) {
@@ -1012,7 +1000,7 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
     s->dir[j] = (signed char)sgn(s->dr[j]);
     s->st[j] = 0;
   }
-  double e0 = 0.5 * quad(n, m->M, s->v) + 0.5 * quad(n, m->K, s->y);
+  double e0 = 0.5 * quad_sym(n, m->M, s->v) + 0.5 * quad_sym(n, m->K, s->y);
   for (size_t k = 0; k < nd; k++) {
     const mhf_damper *d = &m->dampers[k];
     double dk = dot(n, d->L, s->y), rk = dot(n, d->L, s->v);
@@ -1059,13 +1047,13 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
       if (stats->stick_fraction)
         stats->stick_fraction[k] = nsteps ? (double)s->stk[k] / (double)nsteps : 0.0;
     }
-    double es = 0.5 * quad(n, m->K, s->y);
+    double es = 0.5 * quad_sym(n, m->K, s->y);
     for (size_t j = ng; j < nu; j++) {
       double fk = s->f[s->ubr[j]];
       es += 0.5 * fk * fk / s->kbt[j];
     }
     stats->energy_input = en.in + e0;
-    stats->energy_kinetic = 0.5 * quad(n, m->M, s->v);
+    stats->energy_kinetic = 0.5 * quad_sym(n, m->M, s->v);
     stats->energy_strain = es;
     stats->energy_inherent = en.inherent;
     stats->energy_dampers = ed;

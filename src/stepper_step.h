@@ -130,7 +130,8 @@ HOT_INLINE double dot(size_t n, const double *a, const double *b) {
   return s;
 }
 
-/* x^T A x for symmetric A from its upper triangle (half the work of quad) */
+/* x^T A x for symmetric A (M, K, C: mhf_model_validate) from its upper
+ * triangle */
 HOT_INLINE double quad_sym(size_t n, const double *A, const double *x) {
   double s = 0.0;
   for (size_t j = 0; j < n; j++) {
