@@ -19,7 +19,7 @@ static const char *frf_help =
     "Frequency response of the equivalent linear system (E10) to ground\n"
     "acceleration along the case's influence vector: DIR/frf.csv with columns\n"
     "f_hz, abs_y<k>, arg_y<k> for each DOF (relative displacement per unit ground\n"
-    "acceleration, phase in radians), abs_d_<name> per damper.\n"
+    "acceleration, phase in radians in (-pi, pi]), abs_d_<name> per damper.\n"
     "\n"
     "  -o, --output DIR  output folder (default out/<case file stem>)\n"
     "  --fmin HZ         lowest frequency (default 0, or f1/20 with --log)\n"
@@ -41,6 +41,13 @@ static const char *frf_help =
     "  --plot            also draw frf.png / frf.svg\n";
 
 /* ",x" with the shortest round-trip digits */
+/* arg y in (-pi, pi], a zero part counted as +0: the response of an
+ * undamped model is real, and which solver found it (or the sign its
+ * rounding left on a zero imaginary part) must not turn pi into -pi */
+static double phase(double complex y) {
+  return atan2(cimag(y) + 0.0, creal(y) + 0.0);
+}
+
 static void put_num(FILE *fp, double x) {
   fputc(',', fp);
   mhf__put_double(fp, x);
@@ -280,7 +287,7 @@ int cmd_frf(int argc, char **argv) {
     mhf__put_double(f.fp, fr);
     for (size_t i = 0; i < n; i++) {
       if (L)
-        put_num(f.fp, cabs(Y[i])), put_num(f.fp, carg(Y[i]));
+        put_num(f.fp, cabs(Y[i])), put_num(f.fp, phase(Y[i]));
       else
         fputs(",,", f.fp);
     }
