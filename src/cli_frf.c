@@ -143,8 +143,13 @@ int cmd_frf(int argc, char **argv) {
   } else if (!L) {
     if (err.code == MHF_EUNSUPPORTED) {
       char msg[MHF_ERROR_MESSAGE_MAX];
+      int coulomb = 0;
+      for (size_t j = 0; j < nd; j++)
+        coulomb |= m->dampers[j].law == MHF_LAW_COULOMB;
       snprintf(msg, sizeof msg, "%s", err.message);
-      mhf_error_set(&err, MHF_EUNSUPPORTED, cs->path, cs->line_dampers, 1, "%s", msg);
+      /* a coulomb damper's curve depends on the amplitude: the stepper's */
+      mhf_error_set(&err, MHF_EUNSUPPORTED, cs->path, cs->line_dampers, 1, "%s%s", msg,
+                    coulomb ? "; its steady state per amplitude: --nonlinear [--amplitude A]" : "");
     }
     code = cli_fail(&err);
     goto done;

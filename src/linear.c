@@ -118,7 +118,7 @@ mhf_linear *mhf_linear_create_ex(const mhf_model *m, const mhf_linear_options *o
       mhf_error_set(err, MHF_EUNSUPPORTED, NULL, 0, 0,
                     "damper %s is a coulomb (passive friction) damper: its equivalent depends on "
                     "the amplitude and is not linearized by this plan (mhf_linear_create_ex with "
-                    "amplitude_dependent and mhf_linear_iterate do); use --method nonlinear",
+                    "amplitude_dependent and mhf_linear_iterate do)",
                     d->name);
       return NULL;
     }
