@@ -164,6 +164,7 @@ static double largest_eig_small(size_t n, const double *K, const double *M, doub
       w2 = B[i + i * n];
   return w2;
 }
+
 /* ------------------------------------------------------------------ */
 /* the relay (box-constrained QP)                                      */
 
@@ -328,6 +329,7 @@ pgs:
     return 0;
   }
 }
+
 /* ------------------------------------------------------------------ */
 /* create / destroy                                                     */
 
@@ -913,6 +915,7 @@ static int run_steps(mhf_stepper *s, const mhf_excitation *ex, size_t nsteps, si
 #undef RUN_COPY
   return run_core(s, ex, nsteps, msub, hs, en, err, s->n, s->nu, s->ng, 0, output_generic);
 }
+
 /* ------------------------------------------------------------------ */
 /* run                                                                  */
 

@@ -186,9 +186,11 @@ HOT_INLINE double dot_band(const double *a, const double *x, size_t lo, size_t h
     s += a[i] * x[i];
   return s;
 }
+
 static inline double sgn(double x) {
   return x > 0 ? 1.0 : x < 0 ? -1.0 : 0.0;
 }
+
 /* the relay problem of a step (stepper.c) */
 int mhf__relay_solve(size_t m, const double *H, const double *u, const double *b, double *x,
                      double *r, signed char *st, double *work, size_t *iw, size_t *worst,
@@ -283,6 +285,7 @@ HOT_INLINE double ag_step(const mhf_excitation *ex, double t0, double t1, double
     *avg = ag_avg(ex, t0, t1, a0, a1);
   return a1;
 }
+
 /* ------------------------------------------------------------------ */
 /* one step                                                             */
 
@@ -689,6 +692,7 @@ commit:;
   s->steady = steady;
   return MHF_OK;
 }
+
 /* ------------------------------------------------------------------ */
 /* outputs                                                              */
 
@@ -797,6 +801,7 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
   }
   return MHF_OK;
 }
+
 /* An output sample (output_core for some sizes). */
 typedef int (*mhf__output_fn)(mhf_stepper *s, const mhf_excitation *ex, double t, mhf_history *hs,
                               size_t idx, mhf_error *err);
@@ -822,6 +827,7 @@ HOT_INLINE int run_core(mhf_stepper *s, const mhf_excitation *ex, size_t nsteps,
   }
   return rc;
 }
+
 /* The copies of output_core and run_core for n = nu = ng = c, one = 1
  * (see copy_size in stepper.c): declared for c = 1 .. MHF__COPY_N_MAX,
  * defined by MHF__STEP_COPY(c) in stepper_copies_lo.c (1-4) and
