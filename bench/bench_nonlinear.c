@@ -316,18 +316,18 @@ static void bench_n200(const char *tag, const size_t *storeys, size_t nd, const 
           tag, nd, dur, dt, rr.bi.modes, rr.bi.statics, rr.bi.size, rf.bi.omega_max,
           rr.bi.omega_max, rf.st.energy_balance_error, rr.st.energy_balance_error);
   /* self-checks: both runs balance their energy (1e-3: the CLI's warning
-   * level); a basis that spans everything reproduces the full run to
-   * rounding: damper peaks 3e-10, roof history 1e-11 over 5 s - but over
-   * 20 s 2.5e-4, rounding differences having flipped a stick decision late
-   * in the record (a damper in every storey makes this model very
-   * sensitive: g x 1.001 changes its peaks by 3 %), hence 1e-3 there */
+   * level); a basis that spans everything runs the full model's stepper
+   * (docs/stepper.md section 8: in the reduced coordinates it was 0.54-0.83
+   * times as fast here, and its rounding-level differences had flipped a
+   * stick decision late in the 20-s record, 2.5e-4 of the roof), so its
+   * result is the full run's, bit for bit */
   check(rf.st.energy_balance_error <= 1e-3, "n200 full energy balance %g > %g",
         rf.st.energy_balance_error, 1e-3);
   check(rr.st.energy_balance_error <= 1e-3, "n200 reduced energy balance %g > %g",
         rr.st.energy_balance_error, 1e-3);
   if (rr.bi.size == n) {
-    check(epk <= 1e-8, "n200 spanning basis: damper peak error %g > %g", epk, 1e-8);
-    check(eroof <= 1e-3, "n200 spanning basis: roof error %g > %g", eroof, 1e-3);
+    check(epk == 0, "n200 spanning basis: damper peak error %g, want %g", epk, 0.0);
+    check(eroof == 0, "n200 spanning basis: roof error %g, want %g", eroof, 0.0);
   } else
     /* the bound the unit test states for the default criterion */
     check(eroof <= 3e-2, "n200 reduced roof error %g > %g", eroof, 3e-2);

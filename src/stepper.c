@@ -686,14 +686,33 @@ static size_t shell_modes(const mhf_stepper *s, const mhf_excitation *ex) {
   return s->modal->n;
 }
 
-/* A stepper on the reduced model with p modes (NULL on failure). */
-static mhf_stepper *shell_inner(const mhf_stepper *s, size_t p, mhf_error *err) {
+/* A stepper on the reduced model with p modes (NULL on failure); when
+ * the basis spans the whole model (*spans, and bi describes the basis),
+ * the full model's stepper: the same equations in the original
+ * coordinates, where the damper rows are sparse (a damper in every storey
+ * of a 200-storey building: 0.54-0.83 times the full model's speed in
+ * the reduced coordinates, for rounding-level differences). */
+static mhf_stepper *shell_inner(const mhf_stepper *s, size_t p, int *spans,
+                                mhf_stepper_basis_info *bi, mhf_error *err) {
   mhf__ritz rz;
   if (mhf__ritz_build(s->mfull, s->modal, p, s->opt.modes_only, &rz, err))
     return NULL;
-  mhf_stepper *in = core_create(rz.red, &s->opt, &rz, s->mfull, err);
-  mhf__ritz_free(&rz); /* empty unless core_create failed before taking it */
-  if (in) {            /* the test hooks of stepper_impl.h follow the shell */
+  mhf_stepper *in;
+  *spans = rz.m == s->nfull && !s->keep_reduced;
+  if (*spans) {
+    memset(bi, 0, sizeof *bi);
+    bi->n = bi->size = s->nfull;
+    bi->modes = rz.modes;
+    bi->statics = rz.statics;
+    bi->omega_mode = rz.omega_mode;
+    bi->mass_fraction = rz.mass_fraction;
+    mhf__ritz_free(&rz);
+    in = core_create(s->mfull, &s->opt, NULL, s->mfull, err);
+  } else {
+    in = core_create(rz.red, &s->opt, &rz, s->mfull, err);
+    mhf__ritz_free(&rz); /* empty unless core_create failed before taking it */
+  }
+  if (in) { /* the test hooks of stepper_impl.h follow the shell */
     in->obs = s->obs;
     in->obs_ctx = s->obs_ctx;
     in->relay_maxit = s->relay_maxit;
@@ -709,12 +728,17 @@ static int shell_ensure(mhf_stepper *s, const mhf_excitation *ex, mhf_error *err
   size_t p = shell_modes(s, ex);
   if (s->inner && s->inner_p == p)
     return MHF_OK;
-  mhf_stepper *in = shell_inner(s, p, err);
+  int spans;
+  mhf_stepper_basis_info bi;
+  mhf_stepper *in = shell_inner(s, p, &spans, &bi, err);
   if (!in)
     return err && err->code ? err->code : MHF_ENOMEM;
   mhf_stepper_destroy(s->inner);
   s->inner = in;
   s->inner_p = p;
+  s->spans = spans;
+  if (spans)
+    s->span_info = bi;
   return MHF_OK;
 }
 
@@ -800,7 +824,9 @@ double mhf_stepper_step(const mhf_stepper *s, const mhf_excitation *ex) {
     if (s->inner && s->inner_p == p)
       return mhf_stepper_step(s->inner, ex);
     mhf_error e;
-    mhf_stepper *in = shell_inner(s, p, &e); /* a query: planned and dropped */
+    int spans;
+    mhf_stepper_basis_info bi;
+    mhf_stepper *in = shell_inner(s, p, &spans, &bi, &e); /* a query: planned and dropped */
     double h = in ? mhf_stepper_step(in, ex) : 0.0;
     mhf_stepper_destroy(in);
     return h;
@@ -1077,6 +1103,11 @@ int mhf_stepper_basis(mhf_stepper *s, const mhf_excitation *ex, mhf_stepper_basi
     int rc = shell_ensure(s, ex, err);
     if (rc)
       return rc;
+    if (s->spans) {
+      *info = s->span_info;
+      info->omega_max = s->inner->omega_max;
+      return MHF_OK;
+    }
     s = s->inner;
   }
   info->n = s->nfull;
@@ -1111,6 +1142,16 @@ void mhf__stepper_set_generic(mhf_stepper *s, int generic) {
   }
   if (s->inner)
     mhf__stepper_set_generic(s->inner, generic);
+}
+
+void mhf__stepper_set_keep_reduced(mhf_stepper *s, int keep) {
+  if (!s || !s->shell)
+    return;
+  s->keep_reduced = keep != 0;
+  mhf_stepper_destroy(s->inner); /* planned again by the next run or query */
+  s->inner = NULL;
+  s->inner_p = 0;
+  s->spans = 0;
 }
 
 void mhf__stepper_set_relay_limits(mhf_stepper *s, size_t max_iterations, size_t max_sweeps) {

@@ -29,4 +29,10 @@ void mhf__stepper_set_relay_limits(mhf_stepper *s, size_t max_iterations, size_t
  * check the two give the same bits. */
 void mhf__stepper_set_generic(mhf_stepper *s, int generic);
 
+/* A reduced stepper whose basis spans the whole model runs the full
+ * model's stepper (the same answer); keep != 0 runs the reduced
+ * coordinates even then, so that a test can check they give the full
+ * model's answer. No effect on a full-model stepper. */
+void mhf__stepper_set_keep_reduced(mhf_stepper *s, int keep);
+
 #endif

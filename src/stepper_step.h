@@ -97,6 +97,13 @@ struct mhf_stepper {
   mhf__modal *modal;
   mhf_stepper *inner;
   size_t inner_p;
+  /* a basis that spans the whole model (p modes plus static vectors, n in
+   * all) gives the full model's answer: inner is then the full model's
+   * stepper, without the reduced coordinates' dense matrices (spans), and
+   * span_info the basis as planned, for mhf_stepper_basis */
+  int spans;
+  mhf_stepper_basis_info span_info;
+  int keep_reduced; /* test hook (stepper_impl.h): the reduced stepper even then */
 
   mhf__stepper_observer obs; /* test hook (stepper_impl.h) */
   void *obs_ctx;

@@ -77,14 +77,18 @@ typedef struct run_out {
   double hstep; /* mhf_stepper_step before the run */
 } run_out;
 
-static run_out run(const mhf_model *m, mhf_stepper_options o, const mhf_excitation *ex,
-                   double dur) {
+/* keep: the reduced coordinates even for a basis that spans the model
+ * (mhf__stepper_set_keep_reduced), which otherwise runs the full model */
+static run_out run_k(const mhf_model *m, mhf_stepper_options o, const mhf_excitation *ex,
+                     double dur, int keep) {
   run_out r;
   memset(&r, 0, sizeof r);
   mhf_error e;
   mhf_stepper *s = mhf_stepper_create(m, &o, &e);
   if (!s)
     die_err("create", &e);
+  if (keep)
+    mhf__stepper_set_keep_reduced(s, 1);
   r.hstep = mhf_stepper_step(s, ex);
   if (mhf_stepper_run(s, ex, NULL, NULL, dur, &r.h, &r.st, &e))
     die_err("run", &e);
@@ -92,6 +96,21 @@ static run_out run(const mhf_model *m, mhf_stepper_options o, const mhf_excitati
     die_err("basis", &e);
   mhf_stepper_destroy(s);
   return r;
+}
+
+static run_out run(const mhf_model *m, mhf_stepper_options o, const mhf_excitation *ex,
+                   double dur) {
+  return run_k(m, o, ex, dur, 0);
+}
+
+/* a and b the same histories and dissipated energy, bit for bit */
+static int same_bits(const run_out *a, const run_out *b) {
+  const mhf_history *ha = a->h, *hb = b->h;
+  return ha->nt == hb->nt && ha->n == hb->n && ha->nd == hb->nd &&
+         !memcmp(ha->y, hb->y, ha->nt * ha->n * sizeof(double)) &&
+         !memcmp(ha->d, hb->d, ha->nt * ha->nd * sizeof(double)) &&
+         !memcmp(ha->f, hb->f, ha->nt * ha->nd * sizeof(double)) &&
+         a->st.energy_dampers == b->st.energy_dampers;
 }
 
 /* errors of a against the reference b */
@@ -240,7 +259,7 @@ static void test_nonlinear(void) {
   mhf_stepper_options od = {.dt = DT, .reduced = 1};
   mhf_stepper_options on = {.dt = DT, .reduced = 1, .modes = N};
   run_out r1 = run(m, o1, &g_ex, DUR), r3 = run(m, o3, &g_ex, DUR);
-  run_out rd = run(m, od, &g_ex, DUR), rn = run(m, on, &g_ex, DUR);
+  run_out rd = run(m, od, &g_ex, DUR), rn = run_k(m, on, &g_ex, DUR, 1);
   errs e1 = compare(&r1, &full), e3 = compare(&r3, &full);
   errs ed = compare(&rd, &full), en = compare(&rn, &full);
   print_errs("modes = 1", &r1, &e1);
@@ -294,12 +313,24 @@ static void test_nonlinear(void) {
 
   /* modes + static vectors that complete the span: exact again */
   mhf_stepper_options oc = {.dt = DT, .reduced = 1, .modes = N - 7};
-  run_out rc = run(m, oc, &g_ex, DUR);
+  run_out rc = run_k(m, oc, &g_ex, DUR, 1);
   errs ec = compare(&rc, &full);
   print_errs("53 modes + 7 static = everything", &rc, &ec);
   check_true("53 modes + static vectors span all 60 DOFs", rc.bi.size == N && rc.bi.statics == 7);
   check_le("modes + static vectors spanning everything: roof history = full", ec.roof, 1e-10);
   check_le("modes + static vectors spanning everything: damper peaks = full", ec.defo, 1e-10);
+
+  /* ... so without the test hook a spanning basis runs the full model
+   * itself: its answer bit for bit, the basis still described as planned */
+  run_out rcf = run(m, oc, &g_ex, DUR), rnf = run(m, on, &g_ex, DUR);
+  check_true("spanning basis (53 modes + 7 static): the full model's bits", same_bits(&rcf, &full));
+  check_true("spanning basis (all modes): the full model's bits", same_bits(&rnf, &full));
+  check_true("spanning basis: described as planned (60 = 53 modes + 7 static, 60 = 60 + 0)",
+             rcf.bi.size == N && rcf.bi.modes == N - 7 && rcf.bi.statics == 7 &&
+                 rnf.bi.size == N && rnf.bi.modes == N && rnf.bi.statics == 0 &&
+                 rcf.bi.omega_mode == rc.bi.omega_mode && rcf.bi.omega_max == full.bi.omega_max);
+  mhf_history_destroy(rcf.h);
+  mhf_history_destroy(rnf.h);
 
   /* the automatic step: the reduced model's highest frequency sets it */
   mhf_stepper_options oa = {.reduced = 1}, ofa = {0};
@@ -338,12 +369,17 @@ static void test_every_storey(void) {
   mhf_model *m = shear(N, st, N, 0.5, 0.1);
   double dur = 10.0;
   mhf_stepper_options of = {.dt = DT}, od = {.dt = DT, .reduced = 1};
-  run_out full = run(m, of, &g_ex, dur), rd = run(m, od, &g_ex, dur);
+  run_out full = run(m, of, &g_ex, dur), rd = run_k(m, od, &g_ex, dur, 1);
   errs e = compare(&rd, &full);
   print_errs("damper in every storey, default", &rd, &e);
   check_true("damper in every storey: the basis is all 60 DOFs", rd.bi.size == N);
   check_le("damper in every storey: roof history = full", e.roof, 1e-10);
   check_le("damper in every storey: damper peaks = full", e.defo, 1e-10);
+  run_out rf = run(m, od, &g_ex, dur); /* without the hook: the full model itself */
+  check_true("damper in every storey: the full model's bits, the basis as planned",
+             same_bits(&rf, &full) && rf.bi.size == N && rf.bi.statics == rd.bi.statics &&
+                 rf.bi.modes == rd.bi.modes);
+  mhf_history_destroy(rf.h);
   mhf_history_destroy(rd.h);
   mhf_history_destroy(full.h);
   mhf_model_destroy(m);
