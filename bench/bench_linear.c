@@ -15,9 +15,9 @@
  *       auto, direct and modal, compute alone (case read and plan outside);
  *       CSV: also write the auto run's displacement histories (t, y1..yn)
  *       for the peer's self-check.
- *   bench_linear proc REPEATS -- CMD ARGS...
+ *   bench_linear proc REPEATS -- CMD ARGS... [-- CMD2 ARGS...]
  *       CMD as a whole process (fork/exec, output to /dev/null): median
- *       wall time.
+ *       wall time (ms); with CMD2 the two in turn, printed as "ms1,ms2".
  *
  * Monotonic clock, a warm-up, the median of REPEATS (>= 5) runs (freq:
  * in REPEATS rounds of direct, essential work and modal, a cheap modal
@@ -463,33 +463,53 @@ static int bench_case(const char *path, const char *recdir, int reps, const char
   return bad;
 }
 
-static int bench_proc(int reps, char **argv) {
-  double *t = malloc((size_t)reps * sizeof(double));
-  for (int rep = -1; rep < reps; rep++) {
-    double t0 = now();
-    pid_t pid = fork();
-    if (pid < 0)
-      return 1;
-    if (pid == 0) {
-      int fd = open("/dev/null", O_WRONLY);
-      if (fd >= 0) {
-        dup2(fd, 1);
-        dup2(fd, 2);
-      }
-      execvp(argv[0], argv);
-      _exit(127);
+/* one run of argv as a whole process, output to /dev/null: seconds, or
+ * a negative value if it failed */
+static double proc_once(char **argv) {
+  double t0 = now();
+  pid_t pid = fork();
+  if (pid < 0)
+    return -1;
+  if (pid == 0) {
+    int fd = open("/dev/null", O_WRONLY);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
     }
-    int st = 0;
-    waitpid(pid, &st, 0);
-    double dt = now() - t0;
-    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
-      fprintf(stderr, "bench_linear: %s failed (status %d)\n", argv[0], st);
-      return 1;
-    }
-    if (rep >= 0)
-      t[rep] = dt;
+    execvp(argv[0], argv);
+    _exit(127);
   }
-  printf("%.6g\n", 1e3 * median(t, (size_t)reps));
+  int st = 0;
+  waitpid(pid, &st, 0);
+  double dt = now() - t0;
+  if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+    fprintf(stderr, "bench_linear: %s failed (status %d)\n", argv[0], st);
+    return -1;
+  }
+  return dt;
+}
+
+/* median ms of reps runs of a (after a warm-up); with b, the two taken
+ * in turn (a, b, a, b, ...), so that a drift of the host's speed meets
+ * both, printed as "a,b" */
+static int bench_proc(int reps, char **a, char **b) {
+  double *t = malloc(2 * (size_t)reps * sizeof(double));
+  if (!t)
+    return 1;
+  for (int rep = -1; rep < reps; rep++)
+    for (int c = 0; c < (b ? 2 : 1); c++) {
+      double dt = proc_once(c ? b : a);
+      if (dt < 0) {
+        free(t);
+        return 1;
+      }
+      if (rep >= 0)
+        t[c * reps + rep] = dt;
+    }
+  if (b)
+    printf("%.6g,%.6g\n", 1e3 * median(t, (size_t)reps), 1e3 * median(t + reps, (size_t)reps));
+  else
+    printf("%.6g\n", 1e3 * median(t, (size_t)reps));
   free(t);
   return 0;
 }
@@ -510,10 +530,22 @@ int main(int argc, char **argv) {
   if (argc >= 5 && strcmp(argv[1], "frame6") == 0)
     return bench_case(argv[2], argv[3], atoi(argv[4]) > 0 ? atoi(argv[4]) : 5,
                       argc > 5 ? argv[5] : NULL);
-  if (argc >= 5 && strcmp(argv[1], "proc") == 0 && strcmp(argv[3], "--") == 0)
-    return bench_proc(atoi(argv[2]) > 0 ? atoi(argv[2]) : 5, argv + 4);
+  if (argc >= 5 && strcmp(argv[1], "proc") == 0 && strcmp(argv[3], "--") == 0) {
+    char **a = argv + 4, **b = NULL; /* a second command after another "--" */
+    for (int i = 4; i < argc; i++)
+      if (strcmp(argv[i], "--") == 0) {
+        argv[i] = NULL;
+        b = argv + i + 1;
+        break;
+      }
+    if (a[0] == NULL || (b && b[0] == NULL)) {
+      fprintf(stderr, "bench_linear proc: an empty command\n");
+      return 2;
+    }
+    return bench_proc(atoi(argv[2]) > 0 ? atoi(argv[2]) : 5, a, b);
+  }
   fprintf(stderr, "usage: bench_linear freq N NBINS REPEATS DIRECT_BINS [rayleigh] [noalone]\n"
                   "       bench_linear frame6 CASE RECORDS_DIR REPEATS [CSV]\n"
-                  "       bench_linear proc REPEATS -- CMD ARGS...\n");
+                  "       bench_linear proc REPEATS -- CMD ARGS... [-- CMD2 ARGS...]\n");
   return 2;
 }
