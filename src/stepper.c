@@ -687,25 +687,26 @@ static size_t shell_modes(const mhf_stepper *s, const mhf_excitation *ex) {
 }
 
 /* A stepper on the reduced model with p modes (NULL on failure); when
- * the basis spans the whole model (*spans, and bi describes the basis),
- * the full model's stepper: the same equations in the original
+ * the basis spans the whole model, the full model's stepper (its rz.red
+ * NULL; bi, unless NULL, then describes the basis): the same equations in the original
  * coordinates, where the damper rows are sparse (a damper in every storey
  * of a 200-storey building: 0.54-0.83 times the full model's speed in
  * the reduced coordinates, for rounding-level differences). */
-static mhf_stepper *shell_inner(const mhf_stepper *s, size_t p, int *spans,
-                                mhf_stepper_basis_info *bi, mhf_error *err) {
+static mhf_stepper *shell_inner(const mhf_stepper *s, size_t p, mhf_stepper_basis_info *bi,
+                                mhf_error *err) {
   mhf__ritz rz;
   if (mhf__ritz_build(s->mfull, s->modal, p, s->opt.modes_only, &rz, err))
     return NULL;
   mhf_stepper *in;
-  *spans = rz.m == s->nfull && !s->keep_reduced;
-  if (*spans) {
-    memset(bi, 0, sizeof *bi);
-    bi->n = bi->size = s->nfull;
-    bi->modes = rz.modes;
-    bi->statics = rz.statics;
-    bi->omega_mode = rz.omega_mode;
-    bi->mass_fraction = rz.mass_fraction;
+  if (rz.m == s->nfull && !s->keep_reduced) {
+    if (bi) {
+      memset(bi, 0, sizeof *bi);
+      bi->n = bi->size = s->nfull;
+      bi->modes = rz.modes;
+      bi->statics = rz.statics;
+      bi->omega_mode = rz.omega_mode;
+      bi->mass_fraction = rz.mass_fraction;
+    }
     mhf__ritz_free(&rz);
     in = core_create(s->mfull, &s->opt, NULL, s->mfull, err);
   } else {
@@ -728,16 +729,14 @@ static int shell_ensure(mhf_stepper *s, const mhf_excitation *ex, mhf_error *err
   size_t p = shell_modes(s, ex);
   if (s->inner && s->inner_p == p)
     return MHF_OK;
-  int spans;
   mhf_stepper_basis_info bi;
-  mhf_stepper *in = shell_inner(s, p, &spans, &bi, err);
+  mhf_stepper *in = shell_inner(s, p, &bi, err);
   if (!in)
     return err && err->code ? err->code : MHF_ENOMEM;
   mhf_stepper_destroy(s->inner);
   s->inner = in;
   s->inner_p = p;
-  s->spans = spans;
-  if (spans)
+  if (!in->rz.red)
     s->span_info = bi;
   return MHF_OK;
 }
@@ -824,9 +823,7 @@ double mhf_stepper_step(const mhf_stepper *s, const mhf_excitation *ex) {
     if (s->inner && s->inner_p == p)
       return mhf_stepper_step(s->inner, ex);
     mhf_error e;
-    int spans;
-    mhf_stepper_basis_info bi;
-    mhf_stepper *in = shell_inner(s, p, &spans, &bi, &e); /* a query: planned and dropped */
+    mhf_stepper *in = shell_inner(s, p, NULL, &e); /* a query: planned and dropped */
     double h = in ? mhf_stepper_step(in, ex) : 0.0;
     mhf_stepper_destroy(in);
     return h;
@@ -889,12 +886,12 @@ static int setup_h(mhf_stepper *s, double h, mhf_error *err) {
 /* the step, by its copy for the model's size (stepper_step.h)          */
 
 /* The size n of the copies of step_core and output_core compiled with
- * n = nu = ng constant (stepper_copies_lo.c, stepper_copies_hi.c), for the small models whose friction dampers are
- * rigid, one group per DOF, each group one damper or a run of twins (a
- * damper, or an identical pair, in every storey: the frame); 0 for the
- * generic body. Constant trip counts let the compiler
- * unroll and vectorise their loops (a quarter less time per step for the
- * frame). */
+ * n = nu = ng constant (stepper_copies_lo.c, stepper_copies_hi.c), for
+ * the small models whose friction dampers are rigid, one group per DOF,
+ * each group one damper or a run of twins (a damper, or an identical
+ * pair, in every storey: the frame); 0 for the generic body. Constant trip
+ * counts let the compiler unroll and vectorise their loops (a quarter less
+ * time per step for the frame). */
 static size_t copy_size(const mhf_stepper *s) {
   return !s->generic && s->gone && s->nu == s->n && s->ng == s->n && s->n <= MHF__COPY_N_MAX
              ? s->n
@@ -1103,7 +1100,7 @@ int mhf_stepper_basis(mhf_stepper *s, const mhf_excitation *ex, mhf_stepper_basi
     int rc = shell_ensure(s, ex, err);
     if (rc)
       return rc;
-    if (s->spans) {
+    if (!s->inner->rz.red) { /* the basis spans: the full model runs */
       *info = s->span_info;
       info->omega_max = s->inner->omega_max;
       return MHF_OK;
@@ -1151,7 +1148,6 @@ void mhf__stepper_set_keep_reduced(mhf_stepper *s, int keep) {
   mhf_stepper_destroy(s->inner); /* planned again by the next run or query */
   s->inner = NULL;
   s->inner_p = 0;
-  s->spans = 0;
 }
 
 void mhf__stepper_set_relay_limits(mhf_stepper *s, size_t max_iterations, size_t max_sweeps) {

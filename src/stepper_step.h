@@ -99,9 +99,8 @@ struct mhf_stepper {
   size_t inner_p;
   /* a basis that spans the whole model (p modes plus static vectors, n in
    * all) gives the full model's answer: inner is then the full model's
-   * stepper, without the reduced coordinates' dense matrices (spans), and
-   * span_info the basis as planned, for mhf_stepper_basis */
-  int spans;
+   * stepper (inner->rz.red NULL), without the reduced coordinates' dense
+   * matrices, and span_info the basis as planned, for mhf_stepper_basis */
   mhf_stepper_basis_info span_info;
   int keep_reduced; /* test hook (stepper_impl.h): the reduced stepper even then */
 
@@ -487,8 +486,8 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
         sq[a] = st[ja];
       }
       size_t worst;
-      if (mhf__relay_solve(nv, Hq, uq, bq, xq, s->rq, sq, s->qwork, s->qiw, &worst, s->relay_maxit,
-                      s->relay_maxsweep)) {
+      if (mhf__relay_solve(nv, Hq, uq, bq, xq, s->rq, sq, s->qwork, s->qiw, &worst,
+                           s->relay_maxit, s->relay_maxsweep)) {
         size_t ju = vidx[worst];
         size_t kd = ju < ng ? gmem[gstart[ju]] : ubr[ju];
         return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
@@ -755,8 +754,8 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
       s->sq[a] = 0;
     }
     size_t worst;
-    if (mhf__relay_solve(ns, s->Hq, s->uq, s->bq, s->xq, s->rq, s->sq, s->qwork, s->qiw, &worst,
-                    s->relay_maxit, s->relay_maxsweep)) {
+    if (mhf__relay_solve(ns, s->Hq, s->uq, s->bq, s->xq, s->rq, s->sq, s->qwork, s->qiw,
+                         &worst, s->relay_maxit, s->relay_maxsweep)) {
       size_t kd = s->gmem[s->gstart[s->vidx[worst]]];
       return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
                            "friction reaction solve did not converge at t = %.9g s (damper %s)", t,
