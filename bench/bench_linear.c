@@ -246,24 +246,24 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
     if (!Z || !Zc || !V || !ev || !G || !P)
       die("out of memory", NULL);
     memset(Z, 0, nm * nm * sizeof(double complex));
-  }
-  for (size_t j = 0; alone && j < n; j++)
-    for (size_t i = 0; i < n; i++) {
-      double sij = sqrt(m->M[i + i * n] * m->M[j + j * n]);
-      double complex a = (L->K[i + j * n] + I * L->S[i + j * n]) / sij;
-      if (nm == n)
-        Z[i + j * nm] = a;
-      else {
-        Z[(n + i) + j * nm] = a;
-        Z[(n + i) + (n + j) * nm] = L->C[i + j * n] / sij;
-        if (i == j)
-          Z[j + (n + j) * nm] = -1.0;
+    for (size_t j = 0; j < n; j++)
+      for (size_t i = 0; i < n; i++) {
+        double sij = sqrt(m->M[i + i * n] * m->M[j + j * n]);
+        double complex a = (L->K[i + j * n] + I * L->S[i + j * n]) / sij;
+        if (nm == n)
+          Z[i + j * nm] = a;
+        else {
+          Z[(n + i) + j * nm] = a;
+          Z[(n + i) + (n + j) * nm] = L->C[i + j * n] / sij;
+          if (i == j)
+            Z[j + (n + j) * nm] = -1.0;
+        }
       }
-    }
-  for (size_t k = 0; k < nm * nb; k++) /* (nm = 0 with noalone) */
-    G[k] = 1.0 / (1.0 + (double)(k % 7));
-  for (size_t k = 0; k < nm * n; k++)
-    P[k] = p->Psi[k % (n * nm)];
+    for (size_t k = 0; k < nm * nb; k++)
+      G[k] = 1.0 / (1.0 + (double)(k % 7));
+    for (size_t k = 0; k < nm * n; k++)
+      P[k] = p->Psi[k % (n * nm)];
+  }
   /* direct (zsysv and zgesv at the ndirect bins), the modal path (plan +
    * verification + all bins, as a caller gets it) and its essential work
    * alone, each warmed up, then timed in `reps` rounds of the three, so
