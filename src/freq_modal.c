@@ -10,13 +10,16 @@
  *   a defect d of X^T B X = I costs a relative error of about d (times the
  *   spread of the modal loads), so 1e-10 leaves two orders below the 1e-8
  *   agreement asked of the solver. Separated eigenvalues give ~ n eps
- *   (1e-13 at n = 1000); near-repeated ones give eps / gap, and exactly
- *   repeated eigenvalues O(1) until their clusters are re-orthonormalised
- *   (orthonormalise_clusters below).
+ *   (1e-13 - 1e-11 at n = 1000); near-repeated ones give eps / gap, and
+ *   exactly repeated eigenvalues O(1), until such pairs are made orthogonal
+ *   (orthonormalise_near below, whose error estimate near_error has the
+ *   same limit).
  * - MHF_MODAL_CONDITION_MAX 1e6: eigenvalue errors are eps times the
  *   condition number; near a resonance they are divided by the half-power
  *   bandwidth, so beyond 1e6 the 1e-8 agreement cannot be expected. A
- *   defective pencil has an infinite condition (x^T B x = 0).
+ *   defective pencil has an infinite condition (x^T B x = 0). A nearly
+ *   defective pair costs the modal sum more, about kappa^2 eps (COND_VERIFY
+ *   below), which the verification against the direct solve catches.
  * - MHF_MODAL_CLASSICAL_TOL 1e-10: the off-diagonal c_rs that the classical
  *   form drops changes the response by about c_rs^2 / (c_r c_s) at the
  *   resonance of the pair, so the pairwise ratio 1e-10 is far below 1e-8.
@@ -45,6 +48,13 @@
 #define SAMPLE_MAX 6
 #define SAMPLE_LARGE_N 300
 #define SAMPLE_LARGE 3
+/* and near the worst-conditioned mode, when its condition is above this:
+ * a nearly defective pair of condition kappa costs the modal sum about
+ * kappa^2 eps relative (1.4e-10 at kappa = 707, 3e-7 at 2.2e4, measured).
+ * In the cases tried that error showed at every sampled frequency, the
+ * pair's resonance among them or not; checking there too is a precaution
+ * (one factorisation) */
+#define COND_VERIFY 1e2
 #define EXTRA_MAX 4
 /* complex entries of one block of modal factors: bounds the workspace of
  * mhf_freq_modal_ground to 4 MB whatever the number of frequencies, or to
@@ -72,6 +82,8 @@ typedef struct impl {
   double *ud;   /* n: sqrt(M_ii) when M is diagonal, else NULL */
   double *U;    /* n x n Cholesky factor when M is not diagonal, else NULL */
   double *absp; /* nm: |pole_r|, the scale of the singularity test */
+  double wnear; /* the frequency of the mode of near_error (0: none), verified */
+  double wcond; /* that of the worst-conditioned mode when above COND_VERIFY (else 0) */
 } impl;
 
 void mhf_freq_modal_destroy(mhf_freq_modal *p) {
@@ -162,68 +174,139 @@ static double max_of(const double *v, size_t len) {
   return m;
 }
 
-/* Exactly repeated eigenvalues (symmetric plans, identical substructures)
- * leave zgeev free to return any basis of their eigenspace, which is not
- * orthogonal in the unconjugated product: the vectors of each cluster of
- * equal eigenvalues (|lam_r - lam_s| <= CLUSTER_TOL max(|lam_r|, |lam_s|))
- * are made orthonormal in x^T B x by modified Gram-Schmidt (B X kept in
- * BX; BX NULL: B = I), and the cluster's eigenvalues set to their mean.
- * Eigenvalues that are close but not equal within this tolerance are left
- * alone: the defect test then rejects the basis, as it should (mixing
- * their vectors would be wrong by the gap). Returns the number of vectors
- * re-orthonormalised, -1 when out of memory. */
-#define CLUSTER_TOL 1e-11
-static long orthonormalise_clusters(double complex *X, double complex *BX, size_t len,
-                                    size_t ncol, double complex *lam) {
-  size_t *id = malloc(ncol * sizeof(size_t)), *mem = malloc(ncol * sizeof(size_t)), done = 0;
-  if (!id || !mem) {
-    free(id);
+/* Repeated and near-repeated eigenvalues. zgeev returns any basis of the
+ * eigenspace of an exactly repeated eigenvalue (symmetric plans, identical
+ * substructures), and for eigenvalues a gap g apart vectors mixed by about
+ * eps ||A|| / g: harmless in themselves (a mixture of two modes of nearly
+ * one eigenvalue is nearly a mode), but then not orthogonal in the
+ * unconjugated product (x_r^T B x_s = O(1) for a repeated eigenvalue, ~1e-7
+ * for two identical frames detuned by 1e-8), and the modal sum, which
+ * takes X^T B for X^-1, would be wrong by as much. So the pairs that are
+ * near (|lam_r - lam_s| within the smaller of the two modes' half-power
+ * bandwidths bw) and not orthogonal (|G_rs| > NEAR_TOL, G = X^T B X of
+ * normalised vectors, its upper triangle) are made orthogonal by modified
+ * Gram-Schmidt, group by group in index order, their eigenvalues kept.
+ * Taking c x_s out of x_r turns a mixture of the two modes into a
+ * rotation of the pair, whose first-order error in the response cancels
+ * but for the eigenvalue difference: about |c| |lam_r - lam_s| / bw
+ * relative near the mode (less than the |c| that the pair would otherwise
+ * cost). The largest such estimate is returned (its mode in *worst, -1 when
+ * none changed): tiny where the mixing was rounding (c ~ eps / g, times g),
+ * large where the vectors are truly not orthogonal (a nearly defective
+ * pencil), which the plan then refuses. Pairs further apart are left: their
+ * |c| is rounding (~1e-11 at n = 1000) and counts in the defect. -1 when
+ * out of memory. */
+#define NEAR_TOL 1e-11
+static size_t find_root(size_t *up, size_t r) {
+  while (up[r] != r)
+    r = up[r] = up[up[r]];
+  return r;
+}
+
+static int near_pair(const double complex *lam, const double *bw, size_t r, size_t s) {
+  return cabs(lam[r] - lam[s]) <= fmin(bw[r], bw[s]);
+}
+
+static double orthonormalise_near(double complex *X, double complex *BX, size_t len,
+                                  size_t ncol, const double complex *G,
+                                  const double complex *lam, const double *bw, long *worst) {
+  size_t *up = malloc(ncol * sizeof(size_t)), *mem = malloc(ncol * sizeof(size_t));
+  double *shift = calloc(ncol, sizeof(double));
+  *worst = -1;
+  if (!up || !mem || !shift) {
+    free(up);
     free(mem);
+    free(shift);
     return -1;
   }
   for (size_t r = 0; r < ncol; r++)
-    id[r] = (size_t)-1;
+    up[r] = r;
+  for (size_t s = 0; s < ncol; s++)
+    for (size_t r = 0; r < s; r++)
+      if (!(cabs(G[r + s * ncol]) <= NEAR_TOL) && near_pair(lam, bw, r, s)) {
+        size_t a = find_root(up, r), b = find_root(up, s);
+        if (a != b)
+          up[a > b ? a : b] = a < b ? a : b; /* the root is the group's first member */
+      }
+  double err = 0;
   for (size_t r = 0; r < ncol; r++) {
-    if (id[r] != (size_t)-1)
+    if (find_root(up, r) != r)
       continue;
     size_t k = 0;
-    mem[k++] = r;
-    id[r] = r;
-    for (size_t q = r + 1; q < ncol; q++) {
-      double sc = fmax(cabs(lam[r]), cabs(lam[q]));
-      if (id[q] == (size_t)-1 && cabs(lam[q] - lam[r]) <= CLUSTER_TOL * sc) {
-        id[q] = r;
+    for (size_t q = r; q < ncol; q++)
+      if (find_root(up, q) == r)
         mem[k++] = q;
-      }
-    }
-    if (k < 2)
-      continue;
-    double complex mean = 0;
-    for (size_t a = 0; a < k; a++)
-      mean += lam[mem[a]];
-    mean /= (double)k;
-    for (size_t a = 0; a < k; a++) {
+    for (size_t a = 1; a < k; a++) {
       double complex *xa = X + mem[a] * len, *ba = BX ? BX + mem[a] * len : xa;
+      int changed = 0;
       for (size_t b = 0; b < a; b++) {
+        if (!near_pair(lam, bw, mem[a], mem[b]))
+          continue;
         const double complex *xb = X + mem[b] * len, *bb = BX ? BX + mem[b] * len : xb;
         double complex pr = 0;
         for (size_t i = 0; i < len; i++)
           pr += bb[i] * xa[i];
+        if (cabs(pr) <= NEAR_TOL)
+          continue;
         for (size_t i = 0; i < len; i++)
           xa[i] -= pr * xb[i];
         if (BX)
           for (size_t i = 0; i < len; i++)
             ba[i] -= pr * bb[i];
+        shift[mem[a]] += cabs(pr) * cabs(lam[mem[a]] - lam[mem[b]]);
+        changed = 1;
       }
+      if (!changed)
+        continue;
       double kap; /* the caller measures the conditions afterwards */
       normalise(xa, BX ? ba : NULL, len, 1, &kap);
-      lam[mem[a]] = mean;
+      double q = shift[mem[a]] / bw[mem[a]];
+      if (*worst < 0 || !(q <= err)) {
+        err = q;
+        *worst = (long)mem[a];
+      }
     }
-    done += k;
   }
-  free(id);
+  free(up);
   free(mem);
-  return (long)done;
+  free(shift);
+  return err;
+}
+
+/* The half-power bandwidths of orthonormalise_near, the least |d_r(w)|
+ * (mhf_freq_modal_inverse): classical |Im lambda_r + w_r Re c_r| at
+ * w_r^2 = Re lambda_r, c_r = x_r^T Ct x_r (Ct NULL: 0); state space
+ * |Re mu_r|; at least CLUSTER_TOL |lam_r|, so that an exactly repeated
+ * undamped mode is still near its twin. */
+#define CLUSTER_TOL 1e-11
+static void bandwidths(const double complex *lam, const double complex *X, const double *Ct,
+                       size_t n, size_t ncol, int classical, double *bw) {
+  for (size_t r = 0; r < ncol; r++) {
+    double b;
+    if (classical) {
+      double cr = 0;
+      if (Ct) {
+        const double complex *x = X + r * n;
+        double complex s = 0;
+        for (size_t j = 0; j < n; j++) {
+          double complex t = 0;
+          for (size_t i = 0; i < n; i++)
+            t += Ct[i + j * n] * x[i];
+          s += t * x[j];
+        }
+        cr = creal(s);
+      }
+      b = fabs(cimag(lam[r]) + sqrt(fmax(creal(lam[r]), 0.0)) * cr);
+    } else {
+      b = fabs(creal(lam[r]));
+    }
+    bw[r] = fmax(b, CLUSTER_TOL * cabs(lam[r]));
+  }
+}
+
+/* the frequency of mode r (lam: classical lambda_r, else mu_r) */
+static double mode_frequency(const double complex *lam, size_t r, int classical) {
+  return classical ? sqrt(fmax(creal(lam[r]), 0.0)) : fabs(cimag(lam[r]));
 }
 
 mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, double *condition,
@@ -239,7 +322,8 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
   double *Kt = mhf__malloc_big(3 * nn * sizeof(double));
   double complex *V = NULL, *A = NULL, *W = NULL, *T = NULL, *lam = NULL;
   double complex *Xd = NULL; /* displacement halves of the vectors, mass-normalised, n x nm */
-  double *kappa = NULL, *aux = NULL;
+  double *kappa = NULL, *aux = NULL, *bw = NULL;
+  double near_err = 0, near_w = 0;
   int rc = MHF_OK;
   if (!p || !im || !Kt) {
     free(p);
@@ -323,13 +407,31 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
   }
   normalise(V, NULL, n, n, kappa);
   double cond_cl = max_of(kappa, n);
-  long oc = hasS ? orthonormalise_clusters(V, NULL, n, n, lam) : 0;
-  if (oc < 0)
+  /* the defect of V^T V = I, near-repeated groups made orthogonal first
+   * (S = 0: dsygvd's vectors are orthonormal) */
+  bw = malloc(2 * n * sizeof(double));
+  T = mhf__malloc_big(nn * sizeof(double complex));
+  if (!bw || !T)
     goto nomem;
-  if (oc > 0) {
-    normalise(V, NULL, n, n, kappa); /* the conditions of the new vectors */
-    cond_cl = max_of(kappa, n);
+  mhf__zsyrk_t(n, n, V, n, T, n);
+  double defect_cl = defect_of(T, n);
+  double near_cl = 0, near_wcl = 0;
+  if (hasS && !(defect_cl <= NEAR_TOL)) {
+    bandwidths(lam, V, hasC ? Ct : NULL, n, n, 1, bw);
+    long worst;
+    near_cl = orthonormalise_near(V, NULL, n, n, T, lam, bw, &worst);
+    if (near_cl < 0)
+      goto nomem;
+    if (worst >= 0) {
+      near_wcl = mode_frequency(lam, (size_t)worst, 1);
+      normalise(V, NULL, n, n, kappa);
+      cond_cl = max_of(kappa, n);
+      mhf__zsyrk_t(n, n, V, n, T, n);
+      defect_cl = defect_of(T, n);
+    }
   }
+  free(T);
+  T = NULL;
   int classical = 1;
   double complex *cm = NULL;
   if (hasC) {
@@ -371,14 +473,10 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
     p->c = cm ? cm : calloc(n, sizeof(double complex));
     if (!p->c)
       goto nomem;
-    T = mhf__malloc_big(nn * sizeof(double complex));
-    if (!T)
-      goto nomem;
-    mhf__zsyrk_t(n, n, V, n, T, n);
-    p->basis_defect = defect_of(T, n);
-    free(T);
-    T = NULL;
+    p->basis_defect = defect_cl;
     p->condition = cond_cl;
+    near_err = near_cl;
+    near_w = near_wcl;
     Xd = V;
     V = NULL;
   } else {
@@ -429,17 +527,25 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
       }
     /* normalise x^T B x = 1 (scaling B x alike), condition ||x|| ||Bx|| / |x^T B x| */
     normalise(W, A, m2, m2, kappa);
-    long oc2 = orthonormalise_clusters(W, A, m2, m2, lam);
-    if (oc2 < 0)
-      goto nomem;
-    if (oc2 > 0)
-      normalise(W, A, m2, m2, kappa); /* the conditions of the new vectors */
     /* Gamma = X^T (B X) */
     T = mhf__malloc_big(mm * sizeof(double complex));
     if (!T)
       goto nomem;
     mhf__zgemm('T', 'N', m2, m2, m2, 1.0, W, m2, A, m2, 0.0, T, m2);
     p->basis_defect = defect_of(T, m2);
+    if (!(p->basis_defect <= NEAR_TOL)) {
+      bandwidths(lam, NULL, NULL, 0, m2, 0, bw);
+      long worst;
+      near_err = orthonormalise_near(W, A, m2, m2, T, lam, bw, &worst);
+      if (near_err < 0)
+        goto nomem;
+      if (worst >= 0) {
+        near_w = mode_frequency(lam, (size_t)worst, 0);
+        normalise(W, A, m2, m2, kappa);
+        mhf__zgemm('T', 'N', m2, m2, m2, 1.0, W, m2, A, m2, 0.0, T, m2);
+        p->basis_defect = defect_of(T, m2);
+      }
+    }
     free(T);
     T = NULL;
     p->condition = max_of(kappa, m2);
@@ -461,6 +567,23 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
     free(W);
     W = NULL;
   }
+  /* the worst-conditioned mode, verified when its condition is high: in
+   * the state-space form over the (1 + |s|^2) / 2|s| that even a
+   * well-determined mode of that normalisation has (x = [u; -s u]) */
+  double kx = 0;
+  size_t kw = 0;
+  for (size_t r = 0; r < p->nm; r++) {
+    double as = cabs(p->pole[r]), k0 = 1.0;
+    if (p->form == MHF_MODAL_STATE_SPACE && as > 0)
+      k0 = fmax(1.0, (1.0 + as * as) / (2.0 * as));
+    double q = kappa[r] / k0;
+    if (!(q <= kx)) {
+      kx = q;
+      kw = r;
+    }
+  }
+  if (!(kx <= COND_VERIFY))
+    im->wcond = mode_frequency(p->pole, kw, p->form == MHF_MODAL_CLASSICAL);
   free(kappa);
   kappa = NULL;
   free(Kt);
@@ -499,18 +622,24 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
     goto nomem;
   for (size_t r = 0; r < nm; r++)
     im->absp[r] = cabs(p->pole[r]);
+  p->near_error = near_err;
+  im->wnear = near_w;
+  free(bw);
+  bw = NULL;
   if (defect)
     *defect = p->basis_defect;
   if (condition)
     *condition = p->condition;
-  if (!(p->basis_defect <= MHF_MODAL_DEFECT_MAX) || !(p->condition <= MHF_MODAL_CONDITION_MAX)) {
+  if (!(p->basis_defect <= MHF_MODAL_DEFECT_MAX) || !(p->condition <= MHF_MODAL_CONDITION_MAX) ||
+      !(p->near_error <= MHF_MODAL_DEFECT_MAX)) {
     rc = mhf_error_set(
         err, MHF_ESINGULAR, NULL, 0, 0,
         "the modal basis (%s form) is ill-conditioned: eigenvalue condition %.3g (limit %.0e), "
-        "orthogonality defect %.3g (limit %.0e); the pencil has near-repeated or defective "
-        "eigenvalues",
+        "orthogonality defect %.3g (limit %.0e), error of the near-repeated modes made orthogonal "
+        "%.3g (limit %.0e); the pencil has near-repeated or defective eigenvalues",
         p->form == MHF_MODAL_CLASSICAL ? "classical" : "state-space", p->condition,
-        MHF_MODAL_CONDITION_MAX, p->basis_defect, MHF_MODAL_DEFECT_MAX);
+        MHF_MODAL_CONDITION_MAX, p->basis_defect, MHF_MODAL_DEFECT_MAX, p->near_error,
+        MHF_MODAL_DEFECT_MAX);
     goto fail;
   }
   return p;
@@ -528,6 +657,7 @@ fail:
   free(lam);
   free(kappa);
   free(aux);
+  free(bw);
   free(Xd);
   mhf_freq_modal_destroy(p);
   return NULL;
@@ -1138,12 +1268,13 @@ static int ascending(const double *w, size_t nw) {
   return up;
 }
 
-/* the sample of mhf_freq_modal_sample around the frequencies lo1, lo2, hi */
-static size_t sample_near(double lo1, double lo2, double hi, const double *w, double dw,
-                          size_t nw, double *out, size_t max) {
+/* the sample of mhf_freq_modal_sample around the frequencies wn and wc
+ * (when positive: first), lo1, lo2, hi */
+static size_t sample_near(double wn, double wc, double lo1, double lo2, double hi,
+                          const double *w, double dw, size_t nw, double *out, size_t max) {
   if (max == 0 || nw == 0)
     return 0;
-  double target[6];
+  double target[8];
   size_t nt = 0;
   double wmin, wmax;
   int sorted = w && ascending(w, nw); /* the usual case: bisection below */
@@ -1170,6 +1301,10 @@ static size_t sample_near(double lo1, double lo2, double hi, const double *w, do
     wmin = dw;
     wmax = (double)(nw - 1) * dw;
   }
+  if (wn > 0)
+    target[nt++] = wn;
+  if (wc > 0)
+    target[nt++] = wc;
   if (isfinite(lo1))
     target[nt++] = lo1;
   if (isfinite(lo2))
@@ -1180,7 +1315,7 @@ static size_t sample_near(double lo1, double lo2, double hi, const double *w, do
   target[nt++] = wmin + 2 * (wmax - wmin) / 3;
   target[nt++] = wmax;
   /* the nearest frequency of the set to each target (one pass) */
-  double best[6], bd[6];
+  double best[8], bd[8];
   for (size_t t = 0; t < nt; t++) {
     target[t] = target[t] < wmin ? wmin : target[t] > wmax ? wmax : target[t];
     best[t] = NAN;
@@ -1252,7 +1387,12 @@ size_t mhf_freq_modal_sample(const mhf_freq_modal *p, const double *w, double dw
       lo2 = f;
     hi = fmax(hi, f);
   }
-  return sample_near(lo1, lo2, hi, w, dw, nw, out, max);
+  /* and first, one more than max each: the near-repeated mode made
+   * orthogonal with the largest estimated error, and the worst-conditioned
+   * mode when its condition is above COND_VERIFY */
+  const impl *im = p->impl;
+  return sample_near(im->wnear, im->wcond, lo1, lo2, hi, w, dw, nw, out,
+                     max + (im->wnear > 0) + (im->wcond > 0));
 }
 
 int mhf_freq_modal_preferred(size_t n, size_t nsolve) {
@@ -1312,7 +1452,7 @@ int mhf_freq_solver_setup(mhf_linear *L, mhf_solver solver, size_t nsolve, const
   }
   rr.form = p->form;
   rr.coupling = p->coupling;
-  double wv[SAMPLE_MAX + EXTRA_MAX];
+  double wv[SAMPLE_MAX + 2 + EXTRA_MAX];
   size_t nv = mhf_freq_modal_sample(p, w, dw, nw, wv,
                                      p->n >= SAMPLE_LARGE_N ? SAMPLE_LARGE : SAMPLE_MAX);
   for (size_t k = 0; k < nextra && k < EXTRA_MAX; k++)

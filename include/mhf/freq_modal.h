@@ -18,10 +18,12 @@
  * The eigenvectors of a complex symmetric matrix are orthogonal in the
  * unconjugated product only when they are well determined. Exactly
  * repeated eigenvalues (symmetric plans) are handled: each cluster's
- * vectors are re-orthonormalised in that product. Near-repeated (not
- * equal) or defective eigenvalues make the basis ill-conditioned, which the
- * plan measures (the defect of Psi^T B Psi = I and the eigenvalue condition
- * numbers) and refuses. A plan never gives a silently wrong answer: callers
+ * vectors are re-orthonormalised in that product. So are near-repeated
+ * ones (vectors mixed by rounding, eps / gap), each such mode's estimated
+ * error (near_error) kept below 1e-10. Defective or nearly defective
+ * eigenvalues make the basis ill-conditioned, which the plan measures (the
+ * defect of Psi^T B Psi = I, the eigenvalue condition numbers and
+ * near_error) and refuses. A plan never gives a silently wrong answer: callers
  * also verify it at sample frequencies against the direct solve
  * (mhf_freq_modal_verify; mhf_freq_solver_setup does both).
  *
@@ -71,6 +73,8 @@ typedef struct mhf_freq_modal {
   double basis_defect;   /* max |(X^T B X - I)_rs| in mass-normalised coordinates */
   double condition;      /* max_r of the eigenvalue condition number ||x|| ||B x|| / |x^T B x| */
   double coupling;       /* classical test: max_{r != s} |c_rs| / sqrt|c_r c_s| (0 when C = 0) */
+  double near_error;     /* estimated relative error of near-repeated modes re-orthogonalised
+                            (0 when none was; limit MHF_MODAL_DEFECT_MAX) */
   void *impl;
 } mhf_freq_modal;
 
@@ -119,7 +123,10 @@ int mhf_freq_modal_verify(const mhf_freq_modal *p, mhf_linear *L, const double *
                           double *worst, mhf_error *err);
 
 /* Up to max frequencies of a set to verify at: those nearest the two
- * lowest and the highest modal frequencies, plus spread ones. The set is
+ * lowest and the highest modal frequencies, plus spread ones; when the
+ * plan re-orthogonalised near-repeated modes (near_error > 0), first the
+ * one nearest the mode of near_error, and up to max + 1 (out must hold
+ * them). The set is
  * w[0..nw) or, when w is NULL, the grid k dw, k = 1..nw-1. Writes the
  * chosen frequencies to out and returns how many. */
 size_t mhf_freq_modal_sample(const mhf_freq_modal *p, const double *w, double dw, size_t nw,
@@ -146,8 +153,9 @@ int mhf_freq_modal_preferred(size_t n, size_t nsolve);
  * MODAL, or AUTO when preferred -> a plan, verified against the direct
  * solve (for the load b0 + jW b1, as mhf_freq_modal_verify) at up to six
  * frequencies of the set (w, dw, nw) chosen by mhf_freq_modal_sample (three
- * from 300 DOFs: those nearest the two lowest and the highest mode), plus
- * up to four `extra` ones (aliases, say).
+ * from 300 DOFs: those nearest the two lowest and the highest mode; one
+ * more near a re-orthogonalised near-repeated mode), plus up to four
+ * `extra` ones (aliases, say).
  * With MHF_SOLVER_MODAL an ill-conditioned basis is MHF_ESINGULAR and a
  * failed check MHF_ENUMERIC, each saying why (an error, not a wrong
  * answer); so is a linearization without a fixed pencil

@@ -3,9 +3,11 @@
 # checks): two identical uncoupled 3-storey frames have every frequency
 # twice. --solver modal must give the direct solver's histories (1e-9 of
 # each column's peak), with classical damping (state-space form) and
-# without (classical form), and say it used the modal solver; the same
-# frames detuned by 1e-8 (near-repeated) must make --solver modal an error
-# and --solver auto fall back to direct with a warning.
+# without (classical form), and say it used the modal solver; so must it
+# for the same frames detuned by 1e-8 and 1e-12 (near-repeated: vectors
+# mixed by rounding, made orthogonal pair by pair). A defective pencil (a
+# double eigenvalue with one eigenvector) must make --solver modal an error
+# that writes nothing, and --solver auto fall back to direct with a warning.
 set -eu
 : "${MHF:?}" "${SCRATCH:?}"
 rm -rf "$SCRATCH"; mkdir -p "$SCRATCH"
@@ -71,20 +73,53 @@ for variant in "modal-damping:  damping: {modal: 0.02}" "no-inherent-damping:"; 
   fi
 done
 
-write_case "$SCRATCH/near.yaml" "  damping: {modal: 0.02}" 1.00000001
-if "$MHF" run "$SCRATCH/near.yaml" --method linear --solver modal -o "$SCRATCH/near-modal" \
-    >/dev/null 2>"$SCRATCH/near-modal.err"; then
-  bad "detuned by 1e-8: --solver modal gave an answer"
-elif grep -q "ill-conditioned" "$SCRATCH/near-modal.err" && [ ! -e "$SCRATCH/near-modal/linear.csv" ]; then
-  ok "detuned by 1e-8: --solver modal is an error saying why, nothing written"
+for s in 1.00000001 1.000000000001; do
+  write_case "$SCRATCH/near.yaml" "  damping: {modal: 0.02}" $s
+  "$MHF" run "$SCRATCH/near.yaml" --method linear --solver direct -o "$SCRATCH/near-direct-$s" >/dev/null
+  if "$MHF" run "$SCRATCH/near.yaml" --method linear --solver modal -o "$SCRATCH/near-modal-$s" \
+      >"$SCRATCH/near-modal.log" 2>&1 && grep -q "modal solver" "$SCRATCH/near-modal.log"; then
+    d=$(csv_diff "$SCRATCH/near-direct-$s/linear.csv" "$SCRATCH/near-modal-$s/linear.csv")
+    if python3 -c "import sys; sys.exit(0 if float('$d') <= 1e-9 else 1)"; then
+      ok "frames detuned by a factor $s: --solver modal = direct to $d of the peaks"
+    else
+      bad "frames detuned by a factor $s: modal differs from direct by $d"
+    fi
+  else
+    bad "frames detuned by a factor $s: --solver modal failed: $(head -c 300 "$SCRATCH/near-modal.log")"
+  fi
+done
+
+# K + jS = [[k0 + j 2k, -k], [-k, k0]]: a double eigenvalue k0 + jk with one
+# eigenvector x, x^T x = 0 (the damper's S = 4 mu g / pi = 2k)
+cat >"$SCRATCH/defective.yaml" <<YAML
+name: defective
+units: {force: kN, length: cm, time: s}
+structure:
+  mass: [1, 1]
+  stiffness:
+    - [1000, -300]
+    - [-300, 1000]
+dampers:
+  - {name: d1, law: mhf, mu: 0.2, gain: $(python3 -c 'import math; print(repr(600 * math.pi / 0.8))'), L: {1: 1}}
+excitation:
+  synthetic: {pga: 100, duration: 10, dt: 0.01}
+YAML
+if "$MHF" run "$SCRATCH/defective.yaml" --method linear --solver modal -o "$SCRATCH/def-modal" \
+    >/dev/null 2>"$SCRATCH/def-modal.err"; then
+  bad "defective pencil: --solver modal gave an answer"
+elif grep -q "ill-conditioned" "$SCRATCH/def-modal.err" && [ ! -e "$SCRATCH/def-modal/linear.csv" ] &&
+    [ "$(wc -l <"$SCRATCH/def-modal.err")" -eq 1 ]; then
+  ok "defective pencil: --solver modal is a one-line error saying why, nothing written"
 else
-  bad "detuned by 1e-8: unexpected failure: $(cat "$SCRATCH/near-modal.err")"
+  bad "defective pencil: unexpected failure: $(cat "$SCRATCH/def-modal.err")"
 fi
-"$MHF" run "$SCRATCH/near.yaml" --method linear --solver auto -o "$SCRATCH/near-auto" \
-  >"$SCRATCH/near-auto.out" 2>"$SCRATCH/near-auto.err"
-if grep -q "modal solver not used" "$SCRATCH/near-auto.err" && grep -q "direct solver" "$SCRATCH/near-auto.out"; then
-  ok "detuned by 1e-8: auto falls back to direct and says so"
+"$MHF" run "$SCRATCH/defective.yaml" --method linear --solver auto -o "$SCRATCH/def-auto" \
+  >"$SCRATCH/def-auto.out" 2>"$SCRATCH/def-auto.err"
+"$MHF" run "$SCRATCH/defective.yaml" --method linear --solver direct -o "$SCRATCH/def-direct" >/dev/null
+if grep -q "modal solver not used" "$SCRATCH/def-auto.err" && grep -q "direct solver" "$SCRATCH/def-auto.out" &&
+    cmp -s "$SCRATCH/def-auto/linear.csv" "$SCRATCH/def-direct/linear.csv"; then
+  ok "defective pencil: auto falls back to direct, says so, and gives direct's answer"
 else
-  bad "detuned by 1e-8: auto did not fall back with a warning"
+  bad "defective pencil: auto did not fall back with a warning"
 fi
 [ $fails -eq 0 ]

@@ -219,8 +219,14 @@ static void test_shear_buildings(void) {
   }
 }
 
-/* auto and forced modal on a model whose basis is ill-conditioned */
-static void check_fallback(const char *what, mhf_model *m, int expect_rejected) {
+/* auto and forced modal on a model whose basis may be ill-conditioned:
+ * expect REFUSED (the plan refuses the basis), VERIFY_FAILS (the plan is
+ * made, the check against the direct solve refuses it) or ACCEPTED; near >
+ * 0: the plan must have made near-repeated modes orthogonal (near_error
+ * > 0), 0: must not have, -1: either */
+enum { ACCEPTED, REFUSED, VERIFY_FAILS };
+static void check_fallback_near(const char *what, mhf_model *m, int expect, int near) {
+  int expect_rejected = expect == REFUSED;
   mhf_error err;
   mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
   if (!check_true(what, L != NULL))
@@ -236,7 +242,14 @@ static void check_fallback(const char *what, mhf_model *m, int expect_rejected) 
     snprintf(w, sizeof w, "%s: rejection is MHF_ESINGULAR saying why", what);
     check_true(w, err.code == MHF_ESINGULAR && strstr(err.message, "ill-conditioned") != NULL);
   }
+  if (p && near >= 0) {
+    snprintf(w, sizeof w, "%s: near-repeated modes made orthogonal: %s (near_error %.3g)", what,
+             near ? "yes" : "no", p->near_error);
+    check_true(w, near ? p->near_error > 0 : p->near_error == 0);
+  }
   mhf_freq_modal_destroy(p);
+  if (expect == VERIFY_FAILS)
+    rejected = 1; /* what auto and forced modal do */
   size_t n = m->n;
   double wv[300];
   size_t nw = freq_set(L, wv, 300);
@@ -268,7 +281,8 @@ static void check_fallback(const char *what, mhf_model *m, int expect_rejected) 
   rc = mhf_freq_response(L, MHF_SOLVER_MODAL, wv, nw, Y, &rep, &err);
   if (rejected) {
     snprintf(w, sizeof w, "%s: forced modal is an error, not an answer", what);
-    check_true(w, rc == MHF_ESINGULAR && strstr(err.message, "solver modal") != NULL);
+    check_true(w, rc == (expect == REFUSED ? MHF_ESINGULAR : MHF_ENUMERIC) &&
+                      strstr(err.message, "solver modal") != NULL);
   } else {
     snprintf(w, sizeof w, "%s: forced modal vs direct", what);
     check_le(w, rc ? INFINITY : worst_vs_direct(L, wv, nw, Y), TOL_AGREE);
@@ -277,6 +291,10 @@ static void check_fallback(const char *what, mhf_model *m, int expect_rejected) 
   free(wb);
   free(Yb);
   mhf_linear_destroy(L);
+}
+
+static void check_fallback(const char *what, mhf_model *m, int expect_rejected) {
+  check_fallback_near(what, m, expect_rejected ? REFUSED : ACCEPTED, -1);
 }
 
 /* two identical 3-storey sub-structures side by side, not connected */
@@ -393,18 +411,27 @@ static void test_ill_conditioned(void) {
   m = ring(9, C_RAYLEIGH);
   check_fallback("ring of 9 (symmetric plan, double modes), Rayleigh C", m, 0);
   mhf_model_destroy(m);
-  /* near-repeated, not equal: ill-determined vectors (eps / gap) are not
-   * mixed, so the basis is refused - except where the blocks are uncoupled
-   * (C = 0): zgeev keeps them apart and the basis is a good one */
+  /* near-repeated, not equal: vectors mixed by rounding (eps / gap), not
+   * orthogonal by as much, are made orthogonal pair by pair
+   * (orthonormalise_near in freq_modal.c) and the answer is right; where
+   * the blocks are uncoupled and C = 0, zgeev keeps them apart and there is
+   * nothing to do */
   m = twin_detuned(C_NONE, 1e-8);
   check_fallback("twin detuned by 1e-8 (near-repeated, uncoupled blocks), C = 0", m, 0);
   mhf_model_destroy(m);
-  m = twin_detuned(C_RAYLEIGH, 1e-8);
-  check_fallback("twin detuned by 1e-8 (near-repeated), Rayleigh C", m, 1);
-  mhf_model_destroy(m);
-  /* far enough apart: accepted and right */
+  {
+    const double es[] = {1e-6, 1e-8, 1e-10, 1e-12};
+    for (size_t k = 0; k < sizeof es / sizeof es[0]; k++) {
+      char w[160];
+      snprintf(w, sizeof w, "twin detuned by %.0e (near-repeated), Rayleigh C", es[k]);
+      m = twin_detuned(C_RAYLEIGH, es[k]);
+      check_fallback_near(w, m, ACCEPTED, 1);
+      mhf_model_destroy(m);
+    }
+  }
+  /* far enough apart: accepted and right, nothing to do */
   m = twin_detuned(C_RAYLEIGH, 1e-3);
-  check_fallback("twin detuned by 1e-3, Rayleigh C", m, 0);
+  check_fallback_near("twin detuned by 1e-3, Rayleigh C", m, ACCEPTED, 0);
   mhf_model_destroy(m);
   m = defective(0.0);
   check_fallback("defective pencil", m, 1);
@@ -412,6 +439,11 @@ static void test_ill_conditioned(void) {
   /* near-defective: eigenvalue condition ~ 1/sqrt(1e-6), accepted, right */
   m = defective(1e-6);
   check_fallback("near-defective pencil (1e-6 away)", m, 0);
+  mhf_model_destroy(m);
+  /* nearer: condition 2e4 (below the plan's limit), the modal sum wrong by
+   * ~ kappa^2 eps = 3e-7; the check against the direct solve refuses it */
+  m = defective(1e-9);
+  check_fallback_near("near-defective pencil (1e-9 away)", m, VERIFY_FAILS, -1);
   mhf_model_destroy(m);
 }
 
