@@ -65,6 +65,15 @@ void ztrevc3_(const char *side, const char *howmny, const f_int *select, const f
               double complex *work, const f_int *lwork, double *rwork, const f_int *lrwork,
               f_int *info, f_len, f_len);
 
+void zgttrf_(const f_int *n, double complex *dl, double complex *d, double complex *du,
+             double complex *du2, f_int *ipiv, f_int *info);
+void zgtcon_(const char *norm, const f_int *n, const double complex *dl, const double complex *d,
+             const double complex *du, const double complex *du2, const f_int *ipiv,
+             const double *anorm, double *rcond, double complex *work, f_int *info, f_len);
+void zgttrs_(const char *trans, const f_int *n, const f_int *nrhs, const double complex *dl,
+             const double complex *d, const double complex *du, const double complex *du2,
+             const f_int *ipiv, double complex *b, const f_int *ldb, f_int *info, f_len);
+
 /* 1 if any of the len doubles is NaN */
 static int has_nan(const double *a, size_t len) {
   for (size_t k = 0; k < len; k++)
@@ -198,8 +207,8 @@ int mhf__zsym_init(mhf__zsym *w, size_t n) {
   f_int ln = (f_int)n, lwq = -1, info = 0;
   zsytrf_("U", &ln, w->A, &ln, w->ipiv, &q, &lwq, &info, 1);
   size_t lw = info == 0 ? (size_t)creal(q) : 64 * n;
-  if (lw < 2 * n)
-    lw = 2 * n; /* zsycon needs 2n */
+  if (lw < 6 * n)
+    lw = 6 * n; /* zsycon needs 2n; a tridiagonal factor 4n, and zgtcon 2n */
   w->lwork = lw;
   w->work = malloc((lw + WORK_SLACK(n)) * sizeof(double complex));
   if (!w->work) {
@@ -316,9 +325,53 @@ static int zsym_small_factor(mhf__zsym *w, double anorm, double *rcond) {
   return 0;
 }
 
+/* 1 when the upper triangle of A (n x n) is bidiagonal: A is tridiagonal */
+static int upper_bidiagonal(const double complex *A, size_t n) {
+  for (size_t j = 2; j < n; j++)
+    for (size_t i = 0; i + 1 < j; i++)
+      if (A[i + j * n] != 0)
+        return 0;
+  return 1;
+}
+
+/* A tridiagonal A (a chain model: lumped mass, springs between neighbours)
+ * by LU with partial pivoting of its three diagonals (zgttrf, zgtcon's
+ * 1-norm estimate), O(n) instead of O(n^3): a 1000-DOF shear building's
+ * solve takes 0.1 ms instead of 80. The factor lives in w->work
+ * (dl, d, du, du2) and w->ipiv. */
+static int zsym_tri_factor(mhf__zsym *w, double *rcond) {
+  size_t n = w->n;
+  f_int ln = (f_int)n, info = 0;
+  double complex *dl = w->work, *d = dl + n, *du = d + n, *du2 = du + n, *wk = du2 + n;
+  const double complex *A = w->A;
+  for (size_t i = 0; i < n; i++) {
+    d[i] = A[i + i * n];
+    if (i + 1 < n)
+      dl[i] = du[i] = A[i + (i + 1) * n];
+  }
+  double anorm = 0;
+  if (rcond)
+    for (size_t j = 0; j < n; j++) {
+      double s = zabs(d[j]) + (j > 0 ? zabs(du[j - 1]) : 0) + (j + 1 < n ? zabs(dl[j]) : 0);
+      anorm = s > anorm ? s : anorm;
+    }
+  zgttrf_(&ln, dl, d, du, du2, w->ipiv, &info);
+  if (info != 0)
+    return (int)info;
+  if (rcond) {
+    double rc = 0;
+    zgtcon_("1", &ln, dl, d, du, du2, w->ipiv, &anorm, &rc, wk, &info, 1);
+    *rcond = info == 0 ? rc : 0.0;
+  }
+  return 0;
+}
+
 int mhf__zsym_factor(mhf__zsym *w, double *rcond) {
   f_int ln = (f_int)w->n, lw = (f_int)w->lwork, info = 0;
   double anorm = 0.0;
+  w->tri = w->n > ZSYM_SMALL && upper_bidiagonal(w->A, w->n);
+  if (w->tri)
+    return zsym_tri_factor(w, rcond);
   if (rcond) {
     /* 1-norm of the symmetric matrix from its upper triangle, read once
      * and down its columns: entry (i, j) counts in columns j and i (the
@@ -360,6 +413,12 @@ int mhf__zsym_solve(mhf__zsym *w, double complex *B, size_t nrhs) {
     return 0;
   }
   f_int ln = (f_int)w->n, lr = (f_int)nrhs, info = 0;
+  if (w->tri) {
+    size_t n = w->n;
+    const double complex *dl = w->work, *d = dl + n, *du = d + n, *du2 = du + n;
+    zgttrs_("N", &ln, &lr, dl, d, du, du2, w->ipiv, B, &ln, &info, 1);
+    return (int)info;
+  }
   zsytrs_("U", &ln, &lr, w->A, &ln, w->ipiv, B, &ln, &info, 1);
   return (int)info;
 }
@@ -397,6 +456,256 @@ static int is_sym_tridiagonal(const double complex *A, size_t n) {
   return 1;
 }
 
+/* ---- complex symmetric tridiagonal: QL, then inverse iteration ---- */
+
+/* sqrt(a^2 + b^2), unconjugated (the "length" of complex orthogonal
+ * rotations); the caller keeps |a|, |b| below 1e100 */
+static double complex csym_hyp(double complex a, double complex b) {
+  return csqrt(a * a + b * b);
+}
+
+/* |Re z| + |Im z|: within sqrt 2 of |z|, for the tests (cabs's hypot was a
+ * third of the O(n^2) path) */
+static inline double abs1(double complex z) {
+  return fabs(creal(z)) + fabs(cimag(z));
+}
+
+/* The eigenvalues of the complex symmetric tridiagonal matrix (d[0..m),
+ * e[i] coupling i and i + 1, e[m - 1] scratch) in d, by the implicit QL
+ * algorithm with Wilkinson's shift (EISPACK's tql1; in complex arithmetic
+ * Cullum and Willoughby's CMTQL1): the rotations are complex orthogonal
+ * (c^2 + s^2 = 1) and keep the matrix complex symmetric and tridiagonal,
+ * so an iteration costs O(m) and the whole O(m^2). Unlike unitary ones they
+ * are not bounded: a rotation with |c|, |s| above 1e8 (f^2 + g^2 ~ 0 for
+ * f, g not small) or no convergence in 60 iterations is a failure (1), and
+ * the caller checks every result by its residual anyway. e is destroyed. */
+static int csym_tql(double complex *d, double complex *e, size_t m) {
+  const double eps = 0x1p-52;
+  e[m - 1] = 0;
+  for (size_t l = 0; l < m; l++) {
+    for (int iter = 0;; iter++) {
+      size_t k = l;
+      for (; k + 1 < m; k++)
+        if (abs1(e[k]) <= eps * (abs1(d[k]) + abs1(d[k + 1])))
+          break;
+      if (k == l)
+        break;
+      if (iter == 60)
+        return 1;
+      double complex g = (d[l + 1] - d[l]) / (2.0 * e[l]);
+      double complex r = csym_hyp(g, 1.0);
+      if (creal(conj(g) * r) < 0) /* the root of g + r without cancellation */
+        r = -r;
+      g = d[k] - d[l] + e[l] / (g + r);
+      double complex s = 1, c = 1, p = 0;
+      int under = 0;
+      for (size_t i = k; i-- > l;) {
+        double complex f = s * e[i], b = c * e[i];
+        r = csym_hyp(f, g);
+        e[i + 1] = r;
+        if (f == 0 && g == 0) { /* underflow: as tql1, deflate here */
+          d[i + 1] -= p;
+          e[k] = 0;
+          under = 1;
+          break;
+        }
+        if (!(abs1(r) >= 1e-8 * (abs1(f) + abs1(g))))
+          return 1;
+        double complex ir = 1.0 / r;
+        s = f * ir;
+        c = g * ir;
+        g = d[i + 1] - p;
+        r = (d[i] - g) * s + 2.0 * c * b;
+        p = s * r;
+        d[i + 1] = g + p;
+        g = c * r - b;
+      }
+      if (under)
+        continue;
+      d[l] -= p;
+      e[l] = g;
+      e[k] = 0;
+    }
+  }
+  for (size_t i = 0; i < m; i++)
+    if (!isfinite(creal(d[i])) || !isfinite(cimag(d[i])))
+      return 1;
+  return 0;
+}
+
+/* The eigenvector of lam of the irreducible block (d, e, m) by inverse
+ * iteration (two solves with (T - lam I) factored by zgttrf, from a fixed
+ * start), unit 2-norm in x; lam replaced by the Rayleigh quotient
+ * x^T T x / x^T x when that has the smaller residual. Returns the residual
+ * max_i |T x - lam x|_1 (abs1), or INFINITY when the factorisation
+ * failed. w: 6 m complex + m f_int of scratch. */
+static double csym_vector(const double complex *d, const double complex *e, size_t m,
+                          double complex *lam, double tnorm, double complex *x,
+                          double complex *w, f_int *ipiv) {
+  if (m == 1) {
+    x[0] = 1;
+    *lam = d[0];
+    return 0;
+  }
+  double complex *dl = w, *dd = w + m, *du = w + 2 * m, *du2 = w + 3 * m, *tx = w + 4 * m;
+  f_int lm = (f_int)m, one = 1, info = 0;
+  double complex shift = *lam;
+  for (int attempt = 0; attempt < 2; attempt++) {
+    for (size_t i = 0; i < m; i++) {
+      dd[i] = d[i] - shift;
+      if (i + 1 < m)
+        dl[i] = du[i] = e[i];
+    }
+    zgttrf_(&lm, dl, dd, du, du2, ipiv, &info);
+    if (info == 0) {
+      /* a singular U to rounding gives a huge solve, which is the point of
+       * inverse iteration; an exact zero pivot cannot be divided by */
+      int zero = 0;
+      for (size_t i = 0; i < m; i++)
+        zero |= dd[i] == 0;
+      if (!zero)
+        break;
+    }
+    if (info < 0)
+      return INFINITY;
+    info = 1;
+    shift += 0x1p-52 * tnorm; /* off an exact eigenvalue */
+  }
+  if (info != 0)
+    return INFINITY;
+  unsigned long long st = 0x9e3779b97f4a7c15ULL;
+  for (size_t i = 0; i < m; i++) {
+    st = st * 6364136223846793005ULL + 1442695040888963407ULL;
+    x[i] = 0.5 + (double)(st >> 11) / 9007199254740992.0; /* in [0.5, 1.5) */
+  }
+  for (int it = 0; it < 2; it++) {
+    zgttrs_("N", &lm, &one, dl, dd, du, du2, ipiv, x, &lm, &info, 1);
+    double mx = 0;
+    for (size_t i = 0; i < m; i++)
+      mx = fmax(mx, abs1(x[i]));
+    if (!(mx > 0) || !isfinite(mx))
+      return INFINITY;
+    for (size_t i = 0; i < m; i++)
+      x[i] /= mx;
+  }
+  double nx = 0;
+  for (size_t i = 0; i < m; i++)
+    nx += creal(x[i]) * creal(x[i]) + cimag(x[i]) * cimag(x[i]);
+  nx = 1.0 / sqrt(nx);
+  double complex xtx = 0, xtax = 0;
+  for (size_t i = 0; i < m; i++) {
+    x[i] *= nx;
+    xtx += x[i] * x[i];
+  }
+  for (size_t i = 0; i < m; i++) {
+    double complex t = d[i] * x[i];
+    if (i > 0)
+      t += e[i - 1] * x[i - 1];
+    if (i + 1 < m)
+      t += e[i] * x[i + 1];
+    tx[i] = t;
+    xtax += x[i] * t;
+  }
+  double complex cand[2] = {*lam, cabs(xtx) > 0.5 ? xtax / xtx : *lam};
+  double best = INFINITY;
+  for (int c = 0; c < 2; c++) {
+    double res = 0;
+    for (size_t i = 0; i < m; i++)
+      res = fmax(res, abs1(tx[i] - cand[c] * x[i]));
+    if (res < best) {
+      best = res;
+      *lam = cand[c];
+    }
+  }
+  return best;
+}
+
+/* All eigenpairs of a complex symmetric tridiagonal A (n x n, its norm in
+ * range): the matrix split where an off-diagonal is negligible, each block
+ * by csym_tql and csym_vector, vectors of unit 2-norm (zero outside their
+ * block, so blocks with equal eigenvalues - identical decoupled chains -
+ * have independent vectors). O(n^2) instead of the O(n^3) of the QR
+ * iteration and its vectors (3.7 s at n = 1000 on the machine of
+ * bench/README.md). Returns 1, and writes nothing certain, when it cannot
+ * vouch for the result: a QL failure, a residual above 1e3 eps ||A||, or
+ * two eigenvalues of one block closer than 1e-9 ||A|| (inverse iteration
+ * would find one vector for both); the caller then takes the QR path. -1:
+ * out of memory. */
+static int csym_tridiagonal_eig(size_t n, const double complex *A, double tnorm,
+                                double complex *w, double complex *V) {
+  if (n == 0)
+    return 0;
+  double complex *d = malloc(n * sizeof(double complex)), *e = malloc(n * sizeof(double complex));
+  double complex *d0 = malloc(n * sizeof(double complex)), *e0 = malloc(n * sizeof(double complex));
+  double complex *ws = malloc(6 * n * sizeof(double complex));
+  f_int *ipiv = malloc(n * sizeof(f_int));
+  int rc = 0;
+  if (!d || !e || !d0 || !e0 || !ws || !ipiv) {
+    rc = -1;
+    goto done;
+  }
+  for (size_t i = 0; i < n; i++) {
+    d0[i] = A[i + i * n];
+    e0[i] = i + 1 < n ? A[(i + 1) + i * n] : 0;
+  }
+  memset(V, 0, n * n * sizeof(double complex));
+  const double eps = 0x1p-52, gap2 = 1e-18 * tnorm * tnorm;
+  for (size_t lo = 0; lo < n && rc == 0;) {
+    size_t hi = lo + 1; /* the block [lo, hi) */
+    while (hi < n && !(abs1(e0[hi - 1]) <= eps * (abs1(d0[hi - 1]) + abs1(d0[hi]))))
+      hi++;
+    size_t m = hi - lo;
+    memcpy(d + lo, d0 + lo, m * sizeof(double complex));
+    memcpy(e + lo, e0 + lo, m * sizeof(double complex));
+    if (m > 1 && csym_tql(d + lo, e + lo, m)) {
+      rc = 1;
+      break;
+    }
+    for (size_t a = lo; a < hi && rc == 0; a++)
+      for (size_t b = lo; b < a; b++) {
+        double complex z = d[a] - d[b];
+        if (creal(z) * creal(z) + cimag(z) * cimag(z) < gap2) {
+          rc = 1;
+          break;
+        }
+      }
+    for (size_t r = lo; r < hi && rc == 0; r++) {
+      w[r] = d[r];
+      double res = csym_vector(d0 + lo, e0 + lo, m, &w[r], tnorm, V + r * n + lo, ws, ipiv);
+      if (!(res <= 1e3 * eps * tnorm))
+        rc = 1;
+    }
+    lo = hi;
+  }
+done:
+  free(d);
+  free(e);
+  free(d0);
+  free(e0);
+  free(ws);
+  free(ipiv);
+  return rc;
+}
+
+/* the largest |a_ij| of a tridiagonal A (the rest is zero) */
+static double tridiagonal_max(const double complex *A, size_t n) {
+  double amax = 0;
+  for (size_t i = 0; i < n; i++)
+    for (size_t j = i > 0 ? i - 1 : 0; j <= i + 1 && j < n; j++) {
+      double a = cabs(A[i + j * n]);
+      amax = a > amax ? a : amax;
+    }
+  return amax;
+}
+
+int mhf__zeig_csym_tridiagonal(size_t n, const double complex *A, double complex *w,
+                               double complex *V) {
+  double amax = tridiagonal_max(A, n);
+  if (!(amax > 1e-100 && amax < 1e100))
+    return 1;
+  return csym_tridiagonal_eig(n, A, amax, w, V);
+}
+
 /* zgeev's steps without the Hessenberg reduction, for a complex symmetric
  * tridiagonal A (a chain-like model: a shear building's mass-normalised
  * K + jS), which has the form already: the Schur form from Z = I, the
@@ -409,13 +718,14 @@ static int is_sym_tridiagonal(const double complex *A, size_t n) {
  * would scale it first: the caller then takes zgeev. */
 static int zgeev_tridiagonal(size_t n, double complex *A, double complex *w, double complex *V,
                             int *info_out) {
-  double amax = 0;
-  for (size_t k = 0; k < n * n; k++) {
-    double a = cabs(A[k]);
-    amax = a > amax ? a : amax;
-  }
+  double amax = tridiagonal_max(A, n);
   if (!(amax > 1e-100 && amax < 1e100))
     return 1;
+  int fast = csym_tridiagonal_eig(n, A, amax, w, V);
+  if (fast <= 0) {
+    *info_out = fast;
+    return 0;
+  }
   f_int ln = (f_int)n, ilo = 1, ihi = ln, info = 0, m = 0, lwq = -1;
   double complex q1 = 0, q2 = 0;
   double rq = 0;

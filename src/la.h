@@ -33,16 +33,18 @@ typedef struct mhf__zsym {
   double complex *work;
   size_t lwork;
   double *rwork; /* 2n for zsycon */
+  int tri;       /* the last factor was of a tridiagonal A (zgttrf, in work) */
 } mhf__zsym;
 
 int mhf__zsym_init(mhf__zsym *w, size_t n);
 void mhf__zsym_free(mhf__zsym *w);
 /* Factor w->A in place (upper triangle used). Returns LAPACK info (> 0:
  * exactly singular). rcond receives the reciprocal condition number in the
- * 1-norm: LAPACK's estimate (zsycon), or up to order 8, where inline code
- * does the work (LU with partial pivoting), the exact value (pass NULL to
- * skip it). The factor lives in w (A, ipiv and, at order <= 8, work) until
- * the next factor. */
+ * 1-norm: LAPACK's estimate (zsycon; zgtcon for a tridiagonal A, factored
+ * by zgttrf in O(n)), or up to order 8, where inline code does the work
+ * (LU with partial pivoting), the exact value (pass NULL to skip it). The
+ * factor lives in w (A, ipiv and, at order <= 8 or tridiagonal, work)
+ * until the next factor. */
 int mhf__zsym_factor(mhf__zsym *w, double *rcond);
 /* Solve with the factor; B is n x nrhs column-major, overwritten. */
 int mhf__zsym_solve(mhf__zsym *w, double complex *B, size_t nrhs);
@@ -67,8 +69,19 @@ int mhf__blas_threads(int nthreads);
 /* ---- added for the modal frequency solver (src/freq_modal.c) and bench/ ---- */
 
 /* Eigenvalues w[n] and right eigenvectors V (n x n, column-major, each of
- * unit 2-norm) of a general complex A (zgeev; A is destroyed). */
+ * unit 2-norm) of a general complex A (zgeev; A is destroyed). A complex
+ * symmetric tridiagonal A (a chain: a shear building's mass-normalised
+ * K + jS) goes by mhf__zeig_csym_tridiagonal when that vouches for its
+ * result, else by zgeev's steps without the Hessenberg reduction. */
 int mhf__zgeev(size_t n, double complex *A, double complex *w, double complex *V);
+
+/* The O(n^2) path of mhf__zgeev for a complex symmetric tridiagonal A (not
+ * changed; its norm between 1e-100 and 1e100): QL with complex orthogonal
+ * rotations, inverse iteration. 0: done (vectors of unit 2-norm, each
+ * residual within 1e3 eps ||A||); 1: it cannot vouch for the result (w, V
+ * unspecified); -1: out of memory. (Exposed for the tests.) */
+int mhf__zeig_csym_tridiagonal(size_t n, const double complex *A, double complex *w,
+                               double complex *V);
 
 /* 1 when M (n x n) is diagonal with a positive diagonal, d then holding
  * its square roots (M = D^2, a lumped mass); else 0 (d unspecified). */

@@ -1,13 +1,17 @@
 /* test_eig.c - mhf__eig_sym (src/la.c: the lumped-mass path by dsyevd and
  * the general one by dsygvd, see check_sym), and mhf__zgeev on complex
- * symmetric tridiagonal
- * matrices, where it skips zgeev's Hessenberg reduction (zhseqr from
- * Z = I, ztrevc3, the scaling undone), against zgeev proper on the same
- * matrix permuted (P A P^T has the same eigenvalues and not the form):
- * shear buildings' K + jS, one with its stiffness graded over 6 decades,
- * two decoupled chains; and a general Hessenberg matrix (zgeev on both
- * sides). Eigenvalues within 1e-12 of the spectral scale, residuals
- * ||A v - lambda v|| <= 1e-12 ||A|| and unit 2-norms from both paths. */
+ * symmetric tridiagonal matrices, where it takes the O(n^2) path (QL with
+ * complex orthogonal rotations and inverse iteration,
+ * mhf__zeig_csym_tridiagonal, also checked on its own) or, where that
+ * declines, zgeev's steps without the Hessenberg reduction (zhseqr from
+ * Z = I, ztrevc3), against zgeev proper on the same matrix permuted
+ * (P A P^T has the same eigenvalues and not the form): shear buildings'
+ * K + jS, with the stiffness graded over 6 decades either way, two
+ * decoupled chains, two identical ones (every eigenvalue twice), a
+ * defective 2 x 2 chain (the QL path must decline it); and a general
+ * Hessenberg matrix (zgeev on both sides). Eigenvalues within 1e-12 of the
+ * spectral scale, residuals ||A v - lambda v|| <= 1e-12 ||A|| and unit
+ * 2-norms from every path. */
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>
@@ -44,7 +48,10 @@ static void residuals(const double complex *A, size_t n, const double complex *l
   }
 }
 
-static void check_case(const char *what, const double complex *A0, size_t n) {
+/* ql: 1 when mhf__zeig_csym_tridiagonal must vouch for its result on A0
+ * (then checked like the others), 0 when it must decline, -1 when A0 is
+ * not its kind */
+static void check_case(const char *what, const double complex *A0, size_t n, int ql) {
   size_t nn = n * n;
   double complex *A = malloc(nn * sizeof(double complex)), *V = malloc(nn * sizeof(double complex));
   double complex *P0 = malloc(nn * sizeof(double complex));
@@ -108,6 +115,31 @@ static void check_case(const char *what, const double complex *A0, size_t n) {
   }
   snprintf(w, sizeof w, "%s (n=%zu): both paths give the same eigenvalues", what, n);
   check_le(w, d / scale, 1e-12);
+  if (ql >= 0) {
+    /* the O(n^2) path on its own: QL and inverse iteration */
+    rc = mhf__zeig_csym_tridiagonal(n, A0, l1, V);
+    snprintf(w, sizeof w, "%s (n=%zu), QL path: %s", what, n, ql ? "vouches" : "declines");
+    check_true(w, ql ? rc == 0 : rc == 1);
+    if (rc == 0) {
+      residuals(A0, n, l1, V, &res, &unit);
+      snprintf(w, sizeof w, "%s (n=%zu), QL path: residual", what, n);
+      check_le(w, res, 1e-12);
+      snprintf(w, sizeof w, "%s (n=%zu), QL path: unit 2-norms", what, n);
+      check_le(w, unit, 1e-13);
+      d = 0;
+      for (int way = 0; way < 2; way++) {
+        const double complex *a = way ? l2 : l1, *b = way ? l1 : l2;
+        for (size_t r = 0; r < n; r++) {
+          double best = INFINITY;
+          for (size_t s2 = 0; s2 < n; s2++)
+            best = fmin(best, cabs(a[r] - b[s2]));
+          d = fmax(d, best);
+        }
+      }
+      snprintf(w, sizeof w, "%s (n=%zu): QL gives zgeev's eigenvalues", what, n);
+      check_le(w, d / scale, 1e-12);
+    }
+  }
   free(A);
   free(V);
   free(P0);
@@ -132,6 +164,38 @@ static void shear(double complex *A, size_t n, double grade, size_t cut) {
       A[i + (i - 1) * n] -= kc;
     }
   }
+}
+
+/* shear() for n / 2 storeys, twice, decoupled: identical chains */
+static void twin_chains(double complex *A, size_t n) {
+  size_t h = n / 2;
+  double complex *B = malloc(h * h * sizeof(double complex));
+  shear(B, h, 1.0, h);
+  memset(A, 0, n * n * sizeof(double complex));
+  for (size_t j = 0; j < h; j++)
+    for (size_t i = 0; i < h; i++) {
+      A[i + j * n] = B[i + j * h];
+      A[(h + i) + (h + j) * n] = B[i + j * h];
+    }
+  for (size_t i = 2 * h; i < n; i++)
+    A[i + i * n] = 3000.0 * (1.0 + 0.05 * I); /* n odd: one more, on its own */
+  free(B);
+}
+
+/* A defective chain: [[k0 + 2jk, -k], [-k, k0]] has the double eigenvalue
+ * k0 + jk with one eigenvector (x^T x = 0). The QL path must decline it;
+ * mhf__zgeev then takes the QR path and its residuals are still small. */
+static void test_defective(void) {
+  double k0 = 1000, k = 300;
+  double complex A0[4] = {k0 + 2 * I * k, -k, -k, k0}, A[4], w[2], V[4];
+  int rc = mhf__zeig_csym_tridiagonal(2, A0, w, V);
+  check_true("defective 2 x 2 chain: the QL path declines", rc == 1);
+  memcpy(A, A0, sizeof A);
+  rc = mhf__zgeev(2, A, w, V);
+  check_true("defective 2 x 2 chain: mhf__zgeev converges", rc == 0);
+  double res, unit;
+  residuals(A0, 2, w, V, &res, &unit);
+  check_le("defective 2 x 2 chain: mhf__zgeev residual", res, 1e-12);
 }
 
 /* mhf__eig_sym: K phi = omega^2 M phi by dsyevd on the scaled pencil (M
@@ -240,6 +304,7 @@ static void test_sym(size_t n) {
 }
 
 int main(void) {
+  test_defective();
   test_sym(1);
   test_sym(9);
   test_sym(120);
@@ -248,17 +313,23 @@ int main(void) {
     size_t n = ns[q], nn = n * n;
     double complex *A = calloc(nn, sizeof(double complex));
     shear(A, n, 0.0, n);
-    check_case("shear K + jS", A, n);
+    check_case("shear K + jS", A, n, 1);
     shear(A, n, 6.0, n);
-    check_case("shear K + jS, stiffness over 6 decades", A, n);
+    check_case("shear K + jS, stiffness over 6 decades", A, n, 1);
+    shear(A, n, -6.0, n);
+    check_case("shear K + jS, stiffness over 6 decades, stiffest on top", A, n, 1);
     shear(A, n, 1.0, n / 2);
-    check_case("two decoupled chains", A, n);
+    check_case("two decoupled chains", A, n, 1);
+    if (n >= 6) {
+      twin_chains(A, n);
+      check_case("two identical decoupled chains (every eigenvalue twice)", A, n, 1);
+    }
     /* not the shortcut's (no symmetry): zgeev on both sides */
     for (size_t j = 0; j < n; j++)
       for (size_t i = 0; i <= j + 1 && i < n; i++)
         A[i + j * n] = i == j ? (double)(j + 1) * (1.0 + 0.3 * I)
                               : 0.5 * ((rnd() - 0.5) + I * (rnd() - 0.5));
-    check_case("general Hessenberg", A, n);
+    check_case("general Hessenberg", A, n, -1);
     free(A);
   }
   return mhf_test_summary();

@@ -1,10 +1,12 @@
 /* test_zsym.c - the complex symmetric solver of la.c (mhf__zsym_*): inline
  * LU with partial pivoting and the exact reciprocal condition number up to
- * order 8, LAPACK's zsytrf/zsycon/zsytrs above. For orders 1 to 12:
- * residuals of the solves, rcond against the exact value from an inverse
- * made independently (zgesv on the identity), matrices that need pivoting
- * (zero diagonal), a dynamic-stiffness matrix at and near an undamped
- * resonance, and an exactly singular one. */
+ * order 8, LAPACK's zsytrf/zsycon/zsytrs above, and for a tridiagonal
+ * matrix above order 8 zgttrf/zgtcon/zgttrs. For orders 1 to 12, and 20
+ * and 60: residuals of the solves, rcond against the exact value from an
+ * inverse made independently (zgesv on the identity), matrices that need
+ * pivoting (zero diagonal), a dynamic-stiffness matrix at and near an
+ * undamped resonance, and an exactly singular one; the tridiagonal path
+ * taken exactly when the matrix is tridiagonal. */
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -47,6 +49,7 @@ static double rcond_exact(const double complex *A, size_t n) {
 
 /* factor and solve the full symmetric A (n x n) with two right-hand sides:
  * worst relative residual, and rcond */
+static int last_tri; /* zs.tri of the last solve_case */
 static int solve_case(const double complex *A, size_t n, double *resid, double *rcond) {
   mhf__zsym zs;
   if (mhf__zsym_init(&zs, n))
@@ -55,6 +58,7 @@ static int solve_case(const double complex *A, size_t n, double *resid, double *
     for (size_t i = 0; i < n; i++) /* the upper triangle, garbage below */
       zs.A[i + j * n] = i <= j ? A[i + j * n] : CMPLX(1e300, -1e300);
   int info = mhf__zsym_factor(&zs, rcond);
+  last_tri = zs.tri;
   if (info) {
     mhf__zsym_free(&zs);
     return info;
@@ -84,6 +88,15 @@ static int solve_case(const double complex *A, size_t n, double *resid, double *
   return 0;
 }
 
+/* 1 when A is tridiagonal */
+static int tridiagonal(const double complex *A, size_t n) {
+  for (size_t j = 0; j < n; j++)
+    for (size_t i = 0; i < n; i++)
+      if ((i > j + 1 || j > i + 1) && A[i + j * n] != 0)
+        return 0;
+  return 1;
+}
+
 static void check_matrix(const char *what, const double complex *A, size_t n) {
   double resid = 0, rc = 0, rex = rcond_exact(A, n);
   char w[200];
@@ -91,6 +104,9 @@ static void check_matrix(const char *what, const double complex *A, size_t n) {
   snprintf(w, sizeof w, "%s, n = %zu: factored", what, n);
   if (!check_true(w, info == 0))
     return;
+  int tri = n > 8 && tridiagonal(A, n);
+  snprintf(w, sizeof w, "%s, n = %zu: %s path", what, n, tri ? "tridiagonal" : "not the tridiagonal");
+  check_true(w, last_tri == tri);
   snprintf(w, sizeof w, "%s, n = %zu: residual / (|A| |x| n)", what, n);
   check_le(w, resid, 1e-15);
   if (n <= 8) {
@@ -118,7 +134,7 @@ static void dynamic(size_t n, double w, double zeta, double complex *A) {
 }
 
 int main(void) {
-  for (size_t n = 1; n <= 12; n++) {
+  for (size_t n = 1; n <= 60; n = n < 12 ? n + 1 : n < 20 ? 20 : 61) {
     double complex *A = malloc(n * n * sizeof *A);
     for (size_t j = 0; j < n; j++) /* random complex symmetric */
       for (size_t i = 0; i <= j; i++)
@@ -130,11 +146,22 @@ int main(void) {
       check_matrix("zero diagonal", A, n);
     dynamic(n, 12.0, 0.02, A);
     check_matrix("dynamic stiffness, damped", A, n);
+    for (size_t i = 0; i < n; i++) /* tridiagonal, zero diagonal: pivoting needed */
+      A[i + i * n] = 0;
+    if (n % 2 == 0) {
+      check_matrix("dynamic stiffness, zero diagonal", A, n);
+    } else { /* then singular: det = 0 for odd n */
+      double resid, rc = 1;
+      int info = solve_case(A, n, &resid, &rc);
+      char w[160];
+      snprintf(w, sizeof w, "dynamic stiffness, zero diagonal, n = %zu (odd): singular", n);
+      check_true(w, info > 0 || rc < 1e-13);
+    }
     free(A);
   }
   /* an undamped shear building at its first natural frequency: exactly
    * singular in exact arithmetic, ill-conditioned in floating point */
-  for (size_t n = 3; n <= 10; n += 7) {
+  for (size_t n = 3; n <= 40; n = n == 3 ? 10 : 41) {
     double complex *A = malloc(n * n * sizeof *A);
     double *K = calloc(n * n, sizeof *K), *M = calloc(n * n, sizeof *M), *w2 = malloc(n * 8),
            *Phi = malloc(n * n * 8);
