@@ -627,10 +627,11 @@ static double csym_vector(const double complex *d, const double complex *e, size
  * have independent vectors). O(n^2) instead of the O(n^3) of the QR
  * iteration and its vectors (3.7 s at n = 1000 on the machine of
  * bench/README.md). Returns 1, and writes nothing certain, when it cannot
- * vouch for the result: a QL failure, a residual above 1e3 eps ||A||, or
- * two eigenvalues of one block closer than 1e-9 ||A|| (inverse iteration
- * would find one vector for both); the caller then takes the QR path. -1:
- * out of memory. */
+ * vouch for the result: a QL failure, a residual above 1e3 eps ||A||, two
+ * eigenvalues of one block closer than 1e-9 ||A|| (inverse iteration would
+ * find one vector for both), or eigenvalues that do not sum to the trace
+ * (one lost or doubled); the caller then takes the QR path. -1: out of
+ * memory. */
 static int csym_tridiagonal_eig(size_t n, const double complex *A, double tnorm,
                                 double complex *w, double complex *V) {
   if (n == 0)
@@ -669,12 +670,17 @@ static int csym_tridiagonal_eig(size_t n, const double complex *A, double tnorm,
           break;
         }
       }
+    double complex tr = 0, sum = 0; /* the trace: no eigenvalue lost or doubled */
     for (size_t r = lo; r < hi && rc == 0; r++) {
       w[r] = d[r];
       double res = csym_vector(d0 + lo, e0 + lo, m, &w[r], tnorm, V + r * n + lo, ws, ipiv);
       if (!(res <= 1e3 * eps * tnorm))
         rc = 1;
+      tr += d0[r];
+      sum += w[r];
     }
+    if (rc == 0 && !(abs1(tr - sum) <= 1e3 * eps * tnorm * (double)m))
+      rc = 1;
     lo = hi;
   }
 done:

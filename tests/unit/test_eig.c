@@ -8,8 +8,9 @@
  * (P A P^T has the same eigenvalues and not the form): shear buildings'
  * K + jS, with the stiffness graded over 6 decades either way, two
  * decoupled chains, two identical ones (every eigenvalue twice), a
- * defective 2 x 2 chain (the QL path must decline it); and a general
- * Hessenberg matrix (zgeev on both sides). Eigenvalues within 1e-12 of the
+ * defective 2 x 2 chain (the QL path must decline it), 600 random complex
+ * symmetric tridiagonal ones; and a general Hessenberg matrix (zgeev on
+ * both sides). Eigenvalues within 1e-12 of the
  * spectral scale, residuals ||A v - lambda v|| <= 1e-12 ||A|| and unit
  * 2-norms from every path. */
 #include <complex.h>
@@ -198,6 +199,88 @@ static void test_defective(void) {
   check_le("defective 2 x 2 chain: mhf__zgeev residual", res, 1e-12);
 }
 
+/* mhf__zeig_csym_tridiagonal on 600 random complex symmetric tridiagonal
+ * matrices of orders 3-42 (entries complex, real, imaginary, graded; some
+ * off-diagonals zero): where it vouches (most of the time: at least 80 %),
+ * residuals <= 1e-12 ||A||, unit 2-norms and the eigenvalues of zgeev on
+ * the matrix permuted within 1e-11 of ||A||; where it declines, nothing
+ * to check but that mhf__zgeev still answers (the QR path) */
+static void test_random_tridiagonal(void) {
+  int vouched = 0, total = 600;
+  double worst_res = 0, worst_unit = 0, worst_eig = 0;
+  for (int t = 0; t < total; t++) {
+    size_t n = 3 + (size_t)(rnd() * 40);
+    double complex *A = calloc(n * n, sizeof *A), *V = malloc(n * n * sizeof *V);
+    double complex *P = calloc(n * n, sizeof *P), *W = malloc(n * n * sizeof *W);
+    double complex *l1 = malloc(n * sizeof *l1), *l2 = malloc(n * sizeof *l2);
+    size_t *pm = malloc(n * sizeof *pm);
+    int kind = t % 4;
+    for (size_t i = 0; i < n; i++) {
+      double a = rnd() - 0.5, b = rnd() - 0.5;
+      A[i + i * n] = kind == 0 ? a + I * b
+                   : kind == 1 ? (double)(1 + i) * (1 + 0.1 * I * b)
+                   : kind == 2 ? I * a
+                               : a;
+      if (i + 1 < n) {
+        double complex e = kind == 3 ? I * (rnd() - 0.5) : (rnd() - 0.5) + I * (rnd() - 0.5);
+        if (t % 5 == 0 && rnd() > 0.7)
+          e = 0;
+        A[i + (i + 1) * n] = A[(i + 1) + i * n] = e;
+      }
+    }
+    int rc = mhf__zeig_csym_tridiagonal(n, A, l1, V);
+    if (rc == 0) {
+      vouched++;
+      double res, unit;
+      residuals(A, n, l1, V, &res, &unit);
+      worst_res = fmax(worst_res, res);
+      worst_unit = fmax(worst_unit, unit);
+      for (size_t i = 0; i < n; i++)
+        pm[i] = i;
+      for (size_t i = n - 1; i > 0; i--) {
+        size_t j = (size_t)(rnd() * (double)(i + 1)), q = pm[i];
+        j = j > i ? i : j;
+        pm[i] = pm[j];
+        pm[j] = q;
+      }
+      for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < n; i++)
+          P[pm[i] + pm[j] * n] = A[i + j * n];
+      double amax = 0;
+      for (size_t k = 0; k < n * n; k++)
+        amax = fmax(amax, cabs(A[k]));
+      if (mhf__zgeev(n, P, l2, W) == 0)
+        for (int way = 0; way < 2; way++) {
+          const double complex *a = way ? l2 : l1, *b = way ? l1 : l2;
+          for (size_t r = 0; r < n; r++) {
+            double best = INFINITY;
+            for (size_t q = 0; q < n; q++)
+              best = fmin(best, cabs(a[r] - b[q]));
+            worst_eig = fmax(worst_eig, best / amax);
+          }
+        }
+      else
+        worst_eig = INFINITY;
+    } else {
+      memcpy(P, A, n * n * sizeof *P);
+      char w[120];
+      snprintf(w, sizeof w, "random tridiagonal %d (n=%zu), declined: mhf__zgeev answers", t, n);
+      check_true(w, mhf__zgeev(n, P, l2, W) == 0);
+    }
+    free(A);
+    free(V);
+    free(P);
+    free(W);
+    free(l1);
+    free(l2);
+    free(pm);
+  }
+  check_true("random tridiagonal: QL vouches for at least 80 %", vouched >= total * 8 / 10);
+  check_le("random tridiagonal, QL vouched: residual", worst_res, 1e-12);
+  check_le("random tridiagonal, QL vouched: unit 2-norms", worst_unit, 1e-13);
+  check_le("random tridiagonal, QL vouched: zgeev's eigenvalues", worst_eig, 1e-11);
+}
+
 /* mhf__eig_sym: K phi = omega^2 M phi by dsyevd on the scaled pencil (M
  * diagonal) or by dsygvd (any other M): residuals ||K phi - w2 M phi|| <=
  * 1e-12 ||K|| ||phi|| n, Phi^T M Phi = I to 1e-12, ascending w2, each
@@ -305,6 +388,7 @@ static void test_sym(size_t n) {
 
 int main(void) {
   test_defective();
+  test_random_tridiagonal();
   test_sym(1);
   test_sym(9);
   test_sym(120);
