@@ -28,7 +28,8 @@
  * (mhf_freq_modal_verify; mhf_freq_solver_setup does both).
  *
  * Cost: O(n^3) once (zgeev of n, or of 2n for the state-space form; dsygvd
- * when S = 0), then O(modes) per frequency for the modal factors
+ * when S = 0; O(n^2) for a chain, whose mass-normalised K + jS is
+ * tridiagonal: QL and inverse iteration, see mhf__zgeev), then O(modes) per frequency for the modal factors
  * (vectorised over frequencies) and one GEMM of (outputs x modes) x
  * (modes x frequencies) back to physical outputs (a ZGEMM, by the 3M
  * method for large models, or for small models a DGEMM of the factors'
