@@ -309,6 +309,28 @@ static double mode_frequency(const double complex *lam, size_t r, int classical)
   return classical ? sqrt(fmax(creal(lam[r]), 0.0)) : fabs(cimag(lam[r]));
 }
 
+/* orthonormalise_near on the normalised vectors X (B X in BX; NULL: B = I)
+ * whose Gram matrix G = X^T B X (len x len) is in T: when it changed a
+ * vector, the conditions of the new ones in kappa, T again and its defect
+ * in *defect, the frequency of the mode of the error in *w. Returns the
+ * error estimate, -1 when out of memory. */
+static double near_pass(double complex *X, double complex *BX, size_t len, double complex *T,
+                        const double complex *lam, const double *bw, double *kappa,
+                        double *defect, double *w) {
+  long worst;
+  double err = orthonormalise_near(X, BX, len, len, T, lam, bw, &worst);
+  if (err < 0 || worst < 0)
+    return err;
+  *w = mode_frequency(lam, (size_t)worst, BX == NULL);
+  normalise(X, BX, len, len, kappa);
+  if (BX)
+    mhf__zgemm('T', 'N', len, len, len, 1.0, X, len, BX, len, 0.0, T, len);
+  else
+    mhf__zsyrk_t(len, len, X, len, T, len);
+  *defect = defect_of(T, len);
+  return err;
+}
+
 mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, double *condition,
                                       mhf_error *err) {
   size_t n = L->n, nn = n * n;
@@ -409,7 +431,7 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
   double cond_cl = max_of(kappa, n);
   /* the defect of V^T V = I, near-repeated groups made orthogonal first
    * (S = 0: dsygvd's vectors are orthonormal) */
-  bw = malloc(2 * n * sizeof(double));
+  bw = calloc(2 * n, sizeof(double));
   T = mhf__malloc_big(nn * sizeof(double complex));
   if (!bw || !T)
     goto nomem;
@@ -418,17 +440,10 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
   double near_cl = 0, near_wcl = 0;
   if (hasS && !(defect_cl <= NEAR_TOL)) {
     bandwidths(lam, V, hasC ? Ct : NULL, n, n, 1, bw);
-    long worst;
-    near_cl = orthonormalise_near(V, NULL, n, n, T, lam, bw, &worst);
+    near_cl = near_pass(V, NULL, n, T, lam, bw, kappa, &defect_cl, &near_wcl);
     if (near_cl < 0)
       goto nomem;
-    if (worst >= 0) {
-      near_wcl = mode_frequency(lam, (size_t)worst, 1);
-      normalise(V, NULL, n, n, kappa);
-      cond_cl = max_of(kappa, n);
-      mhf__zsyrk_t(n, n, V, n, T, n);
-      defect_cl = defect_of(T, n);
-    }
+    cond_cl = max_of(kappa, n);
   }
   free(T);
   T = NULL;
@@ -535,16 +550,9 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
     p->basis_defect = defect_of(T, m2);
     if (!(p->basis_defect <= NEAR_TOL)) {
       bandwidths(lam, NULL, NULL, 0, m2, 0, bw);
-      long worst;
-      near_err = orthonormalise_near(W, A, m2, m2, T, lam, bw, &worst);
+      near_err = near_pass(W, A, m2, T, lam, bw, kappa, &p->basis_defect, &near_w);
       if (near_err < 0)
         goto nomem;
-      if (worst >= 0) {
-        near_w = mode_frequency(lam, (size_t)worst, 0);
-        normalise(W, A, m2, m2, kappa);
-        mhf__zgemm('T', 'N', m2, m2, m2, 1.0, W, m2, A, m2, 0.0, T, m2);
-        p->basis_defect = defect_of(T, m2);
-      }
     }
     free(T);
     T = NULL;

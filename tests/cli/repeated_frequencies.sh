@@ -56,9 +56,13 @@ print("%.3g" % worst)
 PY
 }
 
-for variant in "modal-damping:  damping: {modal: 0.02}" "no-inherent-damping:"; do
-  name=${variant%%:*} damp=${variant#*:}
-  write_case "$SCRATCH/$name.yaml" "$damp" 1
+# variant: name:scale-of-frame-B:damping line
+for variant in "modal-damping:1:  damping: {modal: 0.02}" "no-inherent-damping:1:" \
+    "detuned-1e-8:1.00000001:  damping: {modal: 0.02}" \
+    "detuned-1e-12:1.000000000001:  damping: {modal: 0.02}"; do
+  name=${variant%%:*} rest=${variant#*:}
+  scale=${rest%%:*} damp=${rest#*:}
+  write_case "$SCRATCH/$name.yaml" "$damp" "$scale"
   "$MHF" run "$SCRATCH/$name.yaml" --method linear --solver direct -o "$SCRATCH/$name-direct" >/dev/null
   if "$MHF" run "$SCRATCH/$name.yaml" --method linear --solver modal -o "$SCRATCH/$name-modal" \
       >"$SCRATCH/$name-modal.log" 2>&1 && grep -q "modal solver" "$SCRATCH/$name-modal.log"; then
@@ -70,22 +74,6 @@ for variant in "modal-damping:  damping: {modal: 0.02}" "no-inherent-damping:"; 
     fi
   else
     bad "twin frames ($name): --solver modal failed: $(head -c 300 "$SCRATCH/$name-modal.log")"
-  fi
-done
-
-for s in 1.00000001 1.000000000001; do
-  write_case "$SCRATCH/near.yaml" "  damping: {modal: 0.02}" $s
-  "$MHF" run "$SCRATCH/near.yaml" --method linear --solver direct -o "$SCRATCH/near-direct-$s" >/dev/null
-  if "$MHF" run "$SCRATCH/near.yaml" --method linear --solver modal -o "$SCRATCH/near-modal-$s" \
-      >"$SCRATCH/near-modal.log" 2>&1 && grep -q "modal solver" "$SCRATCH/near-modal.log"; then
-    d=$(csv_diff "$SCRATCH/near-direct-$s/linear.csv" "$SCRATCH/near-modal-$s/linear.csv")
-    if python3 -c "import sys; sys.exit(0 if float('$d') <= 1e-9 else 1)"; then
-      ok "frames detuned by a factor $s: --solver modal = direct to $d of the peaks"
-    else
-      bad "frames detuned by a factor $s: modal differs from direct by $d"
-    fi
-  else
-    bad "frames detuned by a factor $s: --solver modal failed: $(head -c 300 "$SCRATCH/near-modal.log")"
   fi
 done
 

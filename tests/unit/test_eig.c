@@ -49,6 +49,23 @@ static void residuals(const double complex *A, size_t n, const double complex *l
   }
 }
 
+/* the largest distance from an eigenvalue of either set to the nearest of
+ * the other (sorting would pair eigenvalues whose real parts tie to
+ * rounding in different orders) */
+static double spectrum_distance(const double complex *l1, const double complex *l2, size_t n) {
+  double d = 0;
+  for (int way = 0; way < 2; way++) {
+    const double complex *a = way ? l2 : l1, *b = way ? l1 : l2;
+    for (size_t r = 0; r < n; r++) {
+      double best = INFINITY;
+      for (size_t s = 0; s < n; s++)
+        best = fmin(best, cabs(a[r] - b[s]));
+      d = fmax(d, best);
+    }
+  }
+  return d;
+}
+
 /* ql: 1 when mhf__zeig_csym_tridiagonal must vouch for its result on A0
  * (then checked like the others), 0 when it must decline, -1 when A0 is
  * not its kind */
@@ -100,20 +117,11 @@ static void check_case(const char *what, const double complex *A0, size_t n, int
   snprintf(w, sizeof w, "%s (n=%zu), zgeev on P A P^T: residual", what, n);
   check_le(w, res, 1e-12);
   /* the same spectrum: each eigenvalue of one path next to one of the
-   * other, both ways (sorting would pair eigenvalues whose real parts tie
-   * to rounding in different orders) */
-  double scale = 0, d = 0;
+   * other, both ways */
+  double scale = 0;
   for (size_t r = 0; r < n; r++)
     scale = fmax(scale, cabs(l2[r]));
-  for (int way = 0; way < 2; way++) {
-    const double complex *a = way ? l2 : l1, *b = way ? l1 : l2;
-    for (size_t r = 0; r < n; r++) {
-      double best = INFINITY;
-      for (size_t s = 0; s < n; s++)
-        best = fmin(best, cabs(a[r] - b[s]));
-      d = fmax(d, best);
-    }
-  }
+  double d = spectrum_distance(l1, l2, n);
   snprintf(w, sizeof w, "%s (n=%zu): both paths give the same eigenvalues", what, n);
   check_le(w, d / scale, 1e-12);
   if (ql >= 0) {
@@ -127,16 +135,7 @@ static void check_case(const char *what, const double complex *A0, size_t n, int
       check_le(w, res, 1e-12);
       snprintf(w, sizeof w, "%s (n=%zu), QL path: unit 2-norms", what, n);
       check_le(w, unit, 1e-13);
-      d = 0;
-      for (int way = 0; way < 2; way++) {
-        const double complex *a = way ? l2 : l1, *b = way ? l1 : l2;
-        for (size_t r = 0; r < n; r++) {
-          double best = INFINITY;
-          for (size_t s2 = 0; s2 < n; s2++)
-            best = fmin(best, cabs(a[r] - b[s2]));
-          d = fmax(d, best);
-        }
-      }
+      d = spectrum_distance(l1, l2, n);
       snprintf(w, sizeof w, "%s (n=%zu): QL gives zgeev's eigenvalues", what, n);
       check_le(w, d / scale, 1e-12);
     }
@@ -249,18 +248,9 @@ static void test_random_tridiagonal(void) {
       double amax = 0;
       for (size_t k = 0; k < n * n; k++)
         amax = fmax(amax, cabs(A[k]));
-      if (mhf__zgeev(n, P, l2, W) == 0)
-        for (int way = 0; way < 2; way++) {
-          const double complex *a = way ? l2 : l1, *b = way ? l1 : l2;
-          for (size_t r = 0; r < n; r++) {
-            double best = INFINITY;
-            for (size_t q = 0; q < n; q++)
-              best = fmin(best, cabs(a[r] - b[q]));
-            worst_eig = fmax(worst_eig, best / amax);
-          }
-        }
-      else
-        worst_eig = INFINITY;
+      worst_eig = mhf__zgeev(n, P, l2, W) == 0
+                      ? fmax(worst_eig, spectrum_distance(l1, l2, n) / amax)
+                      : INFINITY;
     } else {
       memcpy(P, A, n * n * sizeof *P);
       char w[120];
