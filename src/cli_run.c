@@ -682,6 +682,13 @@ int cmd_run(int argc, char **argv) {
         cli_json_str(js, srep.form == MHF_MODAL_CLASSICAL ? "classical" : "state-space");
         fputs(", \"modal_verified_rel\": ", js);
         cli_json_num(js, srep.verify_rel);
+        fputs(", \"modal_basis\": {\"defect\": ", js);
+        cli_json_num(js, srep.basis_defect);
+        fputs(", \"condition\": ", js);
+        cli_json_num(js, srep.condition);
+        fputs(", \"near_error\": ", js);
+        cli_json_num(js, srep.near_error);
+        fputs("}", js);
       }
       fputs(",\n    \"peaks\": ", js);
       json_peaks(js, &pl, &sel);

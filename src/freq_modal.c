@@ -1460,6 +1460,7 @@ int mhf_freq_solver_setup(mhf_linear *L, mhf_solver solver, size_t nsolve, const
   }
   rr.form = p->form;
   rr.coupling = p->coupling;
+  rr.near_error = p->near_error;
   double wv[SAMPLE_MAX + 2 + EXTRA_MAX];
   size_t nv = mhf_freq_modal_sample(p, w, dw, nw, wv,
                                      p->n >= SAMPLE_LARGE_N ? SAMPLE_LARGE : SAMPLE_MAX);

@@ -141,6 +141,7 @@ typedef struct mhf_solver_report {
   mhf_modal_form form;   /* of the modal plan (NONE when direct) */
   int fell_back;         /* auto tried the modal solver and rejected it (a warning says why) */
   double basis_defect, condition, coupling; /* of the plan, when one was made (else 0) */
+  double near_error;     /* of the plan (mhf_freq_modal.near_error), when one was made */
   double verify_rel;     /* modal vs direct at the sampled frequencies (0 when not checked) */
   size_t verify_count;   /* how many frequencies were checked */
 } mhf_solver_report;

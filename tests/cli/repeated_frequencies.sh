@@ -5,9 +5,12 @@
 # each column's peak), with classical damping (state-space form) and
 # without (classical form), and say it used the modal solver; so must it
 # for the same frames detuned by 1e-8 and 1e-12 (near-repeated: vectors
-# mixed by rounding, made orthogonal pair by pair). A defective pencil (a
-# double eigenvalue with one eigenvector) must make --solver modal an error
-# that writes nothing, and --solver auto fall back to direct with a warning.
+# mixed by rounding, made orthogonal pair by pair: summary.json's
+# modal_basis.near_error above 0, within its limit, where the twins'
+# state-space poles are repeated; 0 where the chains split). A defective
+# pencil (a double eigenvalue with one eigenvector) must make --solver
+# modal an error that writes nothing, and --solver auto fall back to
+# direct with a warning.
 set -eu
 : "${MHF:?}" "${SCRATCH:?}"
 rm -rf "$SCRATCH"; mkdir -p "$SCRATCH"
@@ -71,6 +74,21 @@ for variant in "modal-damping:1:  damping: {modal: 0.02}" "no-inherent-damping:1
       ok "twin frames ($name): --solver modal = direct to $d of the peaks"
     else
       bad "twin frames ($name): modal differs from direct by $d"
+    fi
+    # with C, the state-space form: its repeated or near-repeated poles'
+    # vectors are mixed and must have been made orthogonal (near_error > 0,
+    # within its limit); C = 0: the twin chains split, nothing to do
+    ne=$(python3 -c "import json, sys
+print(json.load(open(sys.argv[1]))['linear']['modal_basis']['near_error'])" "$SCRATCH/$name-modal/summary.json")
+    if [ -n "$damp" ]; then
+      want="0 < near_error <= 1e-10"; cond="0 < $ne <= 1e-10"
+    else
+      want="near_error = 0"; cond="$ne == 0"
+    fi
+    if python3 -c "import sys; sys.exit(0 if $cond else 1)"; then
+      ok "twin frames ($name): summary.json modal_basis $want ($ne)"
+    else
+      bad "twin frames ($name): summary.json modal_basis near_error $ne, expected $want"
     fi
   else
     bad "twin frames ($name): --solver modal failed: $(head -c 300 "$SCRATCH/$name-modal.log")"
