@@ -55,6 +55,8 @@ int cli_is_input(const mhf_case *cs, const char *path);
 
 /* numbers that round-trip, JSON-safe (NaN/Inf -> null) */
 void cli_json_num(FILE *fp, double v);
+/* text (a separator and a key: ", \"name\": "), then cli_json_num(v) */
+void cli_json_field(FILE *fp, const char *text, double v);
 void cli_json_str(FILE *fp, const char *s);
 void cli_json_vec(FILE *fp, const double *v, size_t n);
 /* column-major n x n as a list of rows */

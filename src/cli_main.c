@@ -176,6 +176,11 @@ void cli_json_num(FILE *fp, double v) {
     mhf__put_double(fp, v);
 }
 
+void cli_json_field(FILE *fp, const char *text, double v) {
+  fputs(text, fp);
+  cli_json_num(fp, v);
+}
+
 void cli_json_str(FILE *fp, const char *s) {
   fputc('"', fp);
   for (; *s; s++) {

@@ -680,14 +680,10 @@ int cmd_run(int argc, char **argv) {
       if (srep.used == MHF_SOLVER_MODAL) {
         fputs(", \"modal_form\": ", js);
         cli_json_str(js, srep.form == MHF_MODAL_CLASSICAL ? "classical" : "state-space");
-        fputs(", \"modal_verified_rel\": ", js);
-        cli_json_num(js, srep.verify_rel);
-        fputs(", \"modal_basis\": {\"defect\": ", js);
-        cli_json_num(js, srep.basis_defect);
-        fputs(", \"condition\": ", js);
-        cli_json_num(js, srep.condition);
-        fputs(", \"near_error\": ", js);
-        cli_json_num(js, srep.near_error);
+        cli_json_field(js, ", \"modal_verified_rel\": ", srep.verify_rel);
+        cli_json_field(js, ", \"modal_basis\": {\"defect\": ", srep.basis_defect);
+        cli_json_field(js, ", \"condition\": ", srep.condition);
+        cli_json_field(js, ", \"near_error\": ", srep.near_error);
         fputs("}", js);
       }
       fputs(",\n    \"peaks\": ", js);
@@ -711,16 +707,11 @@ int cmd_run(int argc, char **argv) {
     cli_json_vec(js, stats.stick_fraction, nd);
     fputs(",\n    \"energy_balance_error\": ", js);
     cli_json_num(js, stats.energy_balance_error);
-    fputs(",\n    \"energy\": {\"input\": ", js);
-    cli_json_num(js, stats.energy_input);
-    fputs(", \"kinetic\": ", js);
-    cli_json_num(js, stats.energy_kinetic);
-    fputs(", \"strain\": ", js);
-    cli_json_num(js, stats.energy_strain);
-    fputs(", \"inherent_damping\": ", js);
-    cli_json_num(js, stats.energy_inherent);
-    fputs(", \"dampers\": ", js);
-    cli_json_num(js, stats.energy_dampers);
+    cli_json_field(js, ",\n    \"energy\": {\"input\": ", stats.energy_input);
+    cli_json_field(js, ", \"kinetic\": ", stats.energy_kinetic);
+    cli_json_field(js, ", \"strain\": ", stats.energy_strain);
+    cli_json_field(js, ", \"inherent_damping\": ", stats.energy_inherent);
+    cli_json_field(js, ", \"dampers\": ", stats.energy_dampers);
     fputs("}}", js);
   }
   if (method == M_BOTH) {
