@@ -211,12 +211,10 @@ static double orthonormalise_near(double complex *X, double complex *BX, size_t 
                                   size_t ncol, const double complex *G,
                                   const double complex *lam, const double *bw, long *worst) {
   size_t *up = malloc(ncol * sizeof(size_t)), *mem = malloc(ncol * sizeof(size_t));
-  double *shift = calloc(ncol, sizeof(double));
   *worst = -1;
-  if (!up || !mem || !shift) {
+  if (!up || !mem) {
     free(up);
     free(mem);
-    free(shift);
     return -1;
   }
   for (size_t r = 0; r < ncol; r++)
@@ -239,6 +237,7 @@ static double orthonormalise_near(double complex *X, double complex *BX, size_t 
     for (size_t a = 1; a < k; a++) {
       double complex *xa = X + mem[a] * len, *ba = BX ? BX + mem[a] * len : xa;
       int changed = 0;
+      double shift = 0; /* sum |c| |lam_a - lam_b| over what was taken out */
       for (size_t b = 0; b < a; b++) {
         if (!near_pair(lam, bw, mem[a], mem[b]))
           continue;
@@ -253,14 +252,14 @@ static double orthonormalise_near(double complex *X, double complex *BX, size_t 
         if (BX)
           for (size_t i = 0; i < len; i++)
             ba[i] -= pr * bb[i];
-        shift[mem[a]] += cabs(pr) * cabs(lam[mem[a]] - lam[mem[b]]);
+        shift += cabs(pr) * cabs(lam[mem[a]] - lam[mem[b]]);
         changed = 1;
       }
       if (!changed)
         continue;
       double kap; /* the caller measures the conditions afterwards */
       normalise(xa, BX ? ba : NULL, len, 1, &kap);
-      double q = shift[mem[a]] / bw[mem[a]];
+      double q = shift / bw[mem[a]];
       if (*worst < 0 || !(q <= err)) {
         err = q;
         *worst = (long)mem[a];
@@ -269,7 +268,6 @@ static double orthonormalise_near(double complex *X, double complex *BX, size_t 
   }
   free(up);
   free(mem);
-  free(shift);
   return err;
 }
 
@@ -304,7 +302,7 @@ static void bandwidths(const double complex *lam, const double complex *X, const
   }
 }
 
-/* the frequency of mode r (lam: classical lambda_r, else mu_r) */
+/* the frequency of mode r (lam: classical lambda_r, else mu_r or s_r = -mu_r) */
 static double mode_frequency(const double complex *lam, size_t r, int classical) {
   return classical ? sqrt(fmax(creal(lam[r]), 0.0)) : fabs(cimag(lam[r]));
 }
@@ -1384,8 +1382,7 @@ size_t mhf_freq_modal_sample(const mhf_freq_modal *p, const double *w, double dw
   /* the modal frequencies that matter: the two lowest and the highest */
   double lo1 = INFINITY, lo2 = INFINITY, hi = 0;
   for (size_t r = 0; r < p->nm; r++) {
-    double f = p->form == MHF_MODAL_CLASSICAL ? sqrt(fmax(creal(p->pole[r]), 0.0))
-                                              : fabs(cimag(p->pole[r]));
+    double f = mode_frequency(p->pole, r, p->form == MHF_MODAL_CLASSICAL);
     if (!(f > 0))
       continue;
     if (f < lo1) {

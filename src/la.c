@@ -464,10 +464,12 @@ static double complex csym_hyp(double complex a, double complex b) {
   return csqrt(a * a + b * b);
 }
 
-/* |Re z| + |Im z|: within sqrt 2 of |z|, for the tests (cabs's hypot was a
- * third of the O(n^2) path) */
-static inline double abs1(double complex z) {
-  return fabs(creal(z)) + fabs(cimag(z));
+/* 1 when the off-diagonal e between diagonal entries a and b is negligible
+ * (the QL iteration deflates there, the blocks are split there); cabs1, not
+ * cabs, in this test and the others of the O(n^2) path: cabs's hypot was a
+ * third of its time */
+static inline int negligible(double complex e, double complex a, double complex b) {
+  return cabs1(e) <= 0x1p-52 * (cabs1(a) + cabs1(b));
 }
 
 /* The eigenvalues of the complex symmetric tridiagonal matrix (d[0..m),
@@ -480,13 +482,12 @@ static inline double abs1(double complex z) {
  * f, g not small) or no convergence in 60 iterations is a failure (1), and
  * the caller checks every result by its residual anyway. e is destroyed. */
 static int csym_tql(double complex *d, double complex *e, size_t m) {
-  const double eps = 0x1p-52;
   e[m - 1] = 0;
   for (size_t l = 0; l < m; l++) {
     for (int iter = 0;; iter++) {
       size_t k = l;
       for (; k + 1 < m; k++)
-        if (abs1(e[k]) <= eps * (abs1(d[k]) + abs1(d[k + 1])))
+        if (negligible(e[k], d[k], d[k + 1]))
           break;
       if (k == l)
         break;
@@ -509,7 +510,7 @@ static int csym_tql(double complex *d, double complex *e, size_t m) {
           under = 1;
           break;
         }
-        if (!(abs1(r) >= 1e-8 * (abs1(f) + abs1(g))))
+        if (!(cabs1(r) >= 1e-8 * (cabs1(f) + cabs1(g))))
           return 1;
         double complex ir = 1.0 / r;
         s = f * ir;
@@ -537,8 +538,8 @@ static int csym_tql(double complex *d, double complex *e, size_t m) {
  * iteration (two solves with (T - lam I) factored by zgttrf, from a fixed
  * start), unit 2-norm in x; lam replaced by the Rayleigh quotient
  * x^T T x / x^T x when that has the smaller residual. Returns the residual
- * max_i |T x - lam x|_1 (abs1), or INFINITY when the factorisation
- * failed. w: 6 m complex + m f_int of scratch. */
+ * max_i |T x - lam x|_1 (cabs1), or INFINITY when the factorisation
+ * failed. w: 5 m complex + m f_int of scratch. */
 static double csym_vector(const double complex *d, const double complex *e, size_t m,
                           double complex *lam, double tnorm, double complex *x,
                           double complex *w, f_int *ipiv) {
@@ -582,7 +583,7 @@ static double csym_vector(const double complex *d, const double complex *e, size
     zgttrs_("N", &lm, &one, dl, dd, du, du2, ipiv, x, &lm, &info, 1);
     double mx = 0;
     for (size_t i = 0; i < m; i++)
-      mx = fmax(mx, abs1(x[i]));
+      mx = fmax(mx, cabs1(x[i]));
     if (!(mx > 0) || !isfinite(mx))
       return INFINITY;
     for (size_t i = 0; i < m; i++)
@@ -611,7 +612,7 @@ static double csym_vector(const double complex *d, const double complex *e, size
   for (int c = 0; c < 2; c++) {
     double res = 0;
     for (size_t i = 0; i < m; i++)
-      res = fmax(res, abs1(tx[i] - cand[c] * x[i]));
+      res = fmax(res, cabs1(tx[i] - cand[c] * x[i]));
     if (res < best) {
       best = res;
       *lam = cand[c];
@@ -638,7 +639,7 @@ static int csym_tridiagonal_eig(size_t n, const double complex *A, double tnorm,
     return 0;
   double complex *d = malloc(n * sizeof(double complex)), *e = malloc(n * sizeof(double complex));
   double complex *d0 = malloc(n * sizeof(double complex)), *e0 = malloc(n * sizeof(double complex));
-  double complex *ws = malloc(6 * n * sizeof(double complex));
+  double complex *ws = malloc(5 * n * sizeof(double complex));
   f_int *ipiv = malloc(n * sizeof(f_int));
   int rc = 0;
   if (!d || !e || !d0 || !e0 || !ws || !ipiv) {
@@ -653,7 +654,7 @@ static int csym_tridiagonal_eig(size_t n, const double complex *A, double tnorm,
   const double eps = 0x1p-52, gap2 = 1e-18 * tnorm * tnorm;
   for (size_t lo = 0; lo < n && rc == 0;) {
     size_t hi = lo + 1; /* the block [lo, hi) */
-    while (hi < n && !(abs1(e0[hi - 1]) <= eps * (abs1(d0[hi - 1]) + abs1(d0[hi]))))
+    while (hi < n && !negligible(e0[hi - 1], d0[hi - 1], d0[hi]))
       hi++;
     size_t m = hi - lo;
     memcpy(d + lo, d0 + lo, m * sizeof(double complex));
@@ -679,7 +680,7 @@ static int csym_tridiagonal_eig(size_t n, const double complex *A, double tnorm,
       tr += d0[r];
       sum += w[r];
     }
-    if (rc == 0 && !(abs1(tr - sum) <= 1e3 * eps * tnorm * (double)m))
+    if (rc == 0 && !(cabs1(tr - sum) <= 1e3 * eps * tnorm * (double)m))
       rc = 1;
     lo = hi;
   }
