@@ -478,6 +478,7 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
       goto nomem;                                                                                  \
   } while (0)
   AL(s->Lu, U * n, double);
+  AL(s->LuC, U * n, double);
   AL(s->kbt, U, double);
   AL(s->unit_of, U, long);
   AL(s->beta, U, double);
@@ -513,7 +514,7 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
   signed char **cvec[] = {&s->mode, &s->dir, &s->st, &s->ev, &s->sq};
   for (size_t i = 0; i < sizeof cvec / sizeof cvec[0]; i++)
     AL(*cvec[i], U, signed char);
-  double **dvec[] = {&s->P,  &s->N,  &s->Nn, &s->z,      &s->f,      &s->cw,    &s->edis,
+  double **dvec[] = {&s->P,  &s->N,  &s->Nn, &s->z,      &s->f,      &s->cw,    &s->edis, &s->wfr,
                      &s->vr, &s->la, &s->lg, &s->lc, &s->o_rate, &s->o_favg, &s->o_cap};
   for (size_t i = 0; i < sizeof dvec / sizeof dvec[0]; i++)
     AL(*dvec[i], U, double);
@@ -596,6 +597,8 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
       hi--;
     s->lulo[j] = lo;
     s->luhi[j] = hi;
+    for (size_t i = 0; i < n; i++)
+      s->LuC[j + i * nu] = row[i];
   }
 
   /* ---- h-independent matrices ---- */

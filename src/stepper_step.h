@@ -33,6 +33,7 @@ struct mhf_stepper {
 
   /* units: groups of rigid friction dampers (0 .. ng-1), then braces */
   double *Lu;     /* nu x n, row j contiguous */
+  double *LuC;    /* the same, column-major (nu x n): the dense product of small models */
   double *kbt;    /* nu: total brace stiffness count * k_b (0 for groups) */
   size_t *ubr;    /* nu: damper index of a brace unit */
   long *unit_of;  /* nd: unit of a damper, -1 for viscous / off */
@@ -80,6 +81,7 @@ struct mhf_stepper {
   double *Hq, *uq, *bq, *xq, *rq, *qwork;
   signed char *sq;
 
+  double *wfr; /* nd: a distinct member's share in its group's work (share_work) */
   double *cin; /* nu: instantaneous capacity of a group (outputs) */
   double *cg;  /* nu: capacity of a group over the step (the sum of its cw) */
 
@@ -279,13 +281,18 @@ HOT_INLINE double ag_step(const mhf_excitation *ex, double t0, double t1, double
     return 0.0;
   }
   double s0 = c->s0, i0f = c->i0f, s1 = t1 / ex->dt; /* t1 > 0 */
-  double last = (double)(ex->npts - 1), kf = floor(s1 + 1e-9);
+  /* kf = floor(s1 + 1e-9), counted up from t0's (s1 >= s0): the integers
+   * are exact, and this costs a comparison a step instead of libm's floor
+   * and ceil (a tenth of the frame's step without SSE4.1's roundsd) */
+  double last = (double)(ex->npts - 1), up = s1 + 1e-9, kf = i0f;
+  while (kf + 1.0 <= up)
+    kf += 1.0;
   double a1 = ag_sample(ex, s1, kf);
   c->s0 = s1;
   c->i0f = kf;
   if (s0 >= last - 1e-9)
     *avg = 0.0;
-  else if (ceil(s1 - 1e-9) - 1 <= i0f) /* one piece: trapezoid is exact */
+  else if (s1 - 1e-9 <= i0f + 1.0) /* one piece (ceil(s1 - 1e-9) - 1 <= i0f): trapezoid is exact */
     *avg = 0.5 * (a0 + a1);
   else
     *avg = ag_avg(ex, t0, t1, a0, a1);
@@ -353,21 +360,21 @@ HOT_INLINE double group_bounds(mhf_stepper *s, size_t j, int split, double theta
   return C;
 }
 
-/* A group's work over the step shared among its distinct members
- * rmem[a0 .. a1) in proportion to their capacities cw (wsum: the group's),
- * equally among its nmem members without capacity (the work is zero
- * then anyway) */
-HOT_INLINE void share_work(double *edis, const double *cw, const size_t *rmem, size_t a0,
-                           size_t a1, double work, double wsum, size_t nmem) {
-  if (wsum > 0) {
-    double wshare = work / wsum;
-    for (size_t a = a0; a < a1; a++)
-      edis[rmem[a]] += wshare * cw[rmem[a]];
-  } else {
-    double wequal = work / (double)nmem;
-    for (size_t a = a0; a < a1; a++)
-      edis[rmem[a]] += wequal;
-  }
+/* The shares wfr of a group's distinct members rmem[a0 .. a1) in its work:
+ * in proportion to their capacities cw (wsum: the group's), equal among
+ * its nmem members without capacity (the work is +-0 then, and +-0 / nmem
+ * = +-0 (1 / nmem), bit for bit) */
+HOT_INLINE void work_shares(double *wfr, const double *cw, const size_t *rmem, size_t a0,
+                            size_t a1, double wsum, size_t nmem) {
+  for (size_t a = a0; a < a1; a++)
+    wfr[rmem[a]] = wsum > 0 ? cw[rmem[a]] / wsum : 1.0 / (double)nmem;
+}
+
+/* A group's work over the step to its distinct members by their shares */
+HOT_INLINE void share_work(double *edis, const double *wfr, const size_t *rmem, size_t a0,
+                           size_t a1, double work) {
+  for (size_t a = a0; a < a1; a++)
+    edis[rmem[a]] += work * wfr[rmem[a]];
 }
 
 typedef struct energy_acc {
@@ -390,7 +397,7 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
   double *const dl = s->dl, *const dr = s->dr, *const dl1 = s->dl1;
   double *const th = s->th, *const pk = s->pk, *const zt = s->zt, *const epre = s->epre;
   double *const P = s->P, *const N = s->N, *const Nn = s->Nn, *const z = s->z, *const f = s->f;
-  double *const cw = s->cw, *const edis = s->edis, *const cg = s->cg;
+  double *const cw = s->cw, *const edis = s->edis, *const cg = s->cg, *const wfr = s->wfr;
   const double *const W = s->W, *const beta = s->beta, *const kbt = s->kbt;
   signed char *const mode = s->mode, *const dir = s->dir, *const st = s->st, *const ev = s->ev;
   const size_t *const gstart = s->gstart, *const gmem = s->gmem, *const ubr = s->ubr;
@@ -400,10 +407,12 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
   double aavg, ag1 = ag_step(ex, t0, t1, en->ag_prev, &aavg, &en->agc);
 
   free_motion(n, s->B1, s->v, s->B2, s->y, s->q, aavg, vf);
-  {
+  if (n * nu <= 64) { /* rates of the free motion, Lu vf: dense for small models, */
+    gemv_set(nu, n, s->LuC, vf, vb, 0); /* the same bits as by rows (see gemv_set) */
+  } else {
     const double *const Lu = s->Lu;
     const size_t *const lulo = s->lulo, *const luhi = s->luhi;
-    for (size_t j = 0; j < nu; j++) /* rates of the free motion, Lu vf */
+    for (size_t j = 0; j < nu; j++)
       vb[j] = dot_band(Lu + j * n, vf, lulo[j], luhi[j]);
   }
 
@@ -596,11 +605,14 @@ commit:;
   if (obs) /* its loop below reads the twins' cw */
     mhf__sync_twins(s);
   /* every group slid (a fixed force) throughout: only the work and the
-   * deformation move, as in the loop below for MODE_FIXED */
+   * deformation move, as in the loop below for MODE_FIXED; a quick step
+   * keeps the capacities, so the shares of the step before */
   for (size_t j = 0; steady && !obs && j < ng; j++) {
     double dd = 0.5 * h * (dr[j] + dl1[j]);
     size_t a0 = one ? j : rstart[j], a1 = one ? j + 1 : rstart[j + 1];
-    share_work(edis, cw, rmem, a0, a1, Ft[j] * dd, cg[j], gstart[j + 1] - gstart[j]);
+    if (!quick)
+      work_shares(wfr, cw, rmem, a0, a1, cg[j], gstart[j + 1] - gstart[j]);
+    share_work(edis, wfr, rmem, a0, a1, Ft[j] * dd);
     dl[j] += dd;
     dr[j] = dl1[j];
   }
@@ -621,7 +633,8 @@ commit:;
       wsum = cg[j];
     /* while stuck P = delta (E4), after a peak P is the peak */
     size_t nmem = gstart[j + 1] - gstart[j];
-    share_work(edis, cw, rmem, a0, a1, work, wsum, nmem);
+    work_shares(wfr, cw, rmem, a0, a1, wsum, nmem);
+    share_work(edis, wfr, rmem, a0, a1, work);
     int setp = stuck || md == MODE_SPLIT;
     double pu = stuck ? dnew : pk[j];
     for (size_t a = a0; a < a1; a++) {
