@@ -5,7 +5,7 @@ El Centro, 60 s, written with SciPy's solve_ivp the way a user would.
 
 What a user has to do to get there with an ODE solver:
   * smooth the set-valued friction law (E2): f = mu g |P| tanh(delta' / eps),
-    eps = 0.01 cm/s (0.03 % of the peak storey rates): solve_ivp cannot
+    eps = 0.1 cm/s (0.3 % of the peak storey rates): solve_ivp cannot
     stick, and mu g |P| / eps acts as a large viscous coefficient;
   * update the prior peak P (E4) at the zeros of delta': terminal events,
     one per damper (the two of a storey fire together), with the direction
@@ -21,8 +21,13 @@ together (t = 0.62 s here: storeys 4-6) the smoothed model can take another
 branch (4 and 5 slide, 6 creeps) than the set-valued one (4 and 5 stick, 6
 slides; an acceleration-level complementarity check on mhf's state confirms
 that branch). The error against the set-valued reference is therefore about
-the same for eps = 0.1, 0.01 and 0.001 (9, 9 and 12 % of the roof peak over
-60 s), while before that instant the two agree to 1e-6.
+the same for eps = 0.1, 0.01 and 0.001 (8, 7 and 12 % of the roof peak over
+60 s), while before that instant the two agree to 1e-4 - 1e-6. A user who
+narrows eps sees nothing gained below 0.1 and keeps it, as this peer does:
+it takes half the time of eps = 0.01 (10.4 against 21 s on the Zen 1 host
+of bench/README.md), which halves nonlinear_frame6_vs_scipy and keeps
+bench/run --quick within its 3 minutes when the host runs slow (--eps 0.01
+gives the earlier peer).
 
 The result is compared with mhf's histories written by bench_nonlinear
 (--mhf FILE): its reference at dt = 1e-4 (the set-valued model, second order:
@@ -42,7 +47,8 @@ one at a time.
 Prints name,value,unit lines. Self-check (so that a wrong peer cannot look
 slow or inaccurate for the wrong reason): over the first 0.6 s, before the
 first stop of several dampers together, the SciPy roof history agrees with
-the reference within 1e-3 of the peak there (measured 5e-5 at eps = 0.01).
+the reference within 1e-3 of the peak there (measured 1.0e-4 at eps = 0.1,
+5e-5 at 0.01).
 """
 import argparse
 import functools
@@ -184,7 +190,7 @@ def main():
     ap.add_argument("--records", default=os.path.join(os.path.dirname(__file__), "..", "..",
                                                       "shared", "data", "records"))
     ap.add_argument("--mhf", required=True, help="histories written by bench_nonlinear --dump")
-    ap.add_argument("--eps", type=float, default=0.01, help="tanh width, cm/s")
+    ap.add_argument("--eps", type=float, default=0.1, help="tanh width, cm/s")
     ap.add_argument("--method", default="RK45")
     ap.add_argument("--rtol", type=float, default=1e-6)
     ap.add_argument("--atol", type=float, default=1e-8)
@@ -243,6 +249,7 @@ def main():
     print(f"nonlinear_frame6_scipy_err_peak_drift,{ep_scipy:.6g},1")
     print(f"nonlinear_frame6_mhf_err_peak_drift,{ep_mhf:.6g},1")
     print(f"nonlinear_frame6_scipy_events,{nev},1")
+    print(f"nonlinear_frame6_scipy_eps,{a.eps:.6g},cm/s")
     sys.stderr.write(f"scipy {scipy.__version__} solve_ivp {a.method} rtol {a.rtol} atol {a.atol}"
                      f" tanh eps {a.eps} cm/s: {nev} restarts, {reps} repeats ({jobs} at a time, CPU"
                      f" time of each process), median {ms:.0f} ms"
