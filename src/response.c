@@ -36,8 +36,8 @@
 /* bins of a block of free-vibration responses */
 #define MODAL_BLOCK_ENTRIES ((size_t)1 << 18)
 
-static double sigma_min(const mhf_linear *L, double *omega1) {
-  double s = INFINITY, w1 = 0;
+static double sigma_min(const mhf_linear *L, double *omega1, double *omega_s) {
+  double s = INFINITY, w1 = 0, ws = 0;
   for (size_t r = 0; r < L->n; r++) {
     double w = L->modes->omega[r];
     if (!(w > 0))
@@ -46,10 +46,12 @@ static double sigma_min(const mhf_linear *L, double *omega1) {
       w1 = w;
     double sr = w * (L->zeta_inherent[r] + L->zeta_equivalent[r]);
     if (sr < s)
-      s = sr;
+      s = sr, ws = w;
   }
   if (omega1)
     *omega1 = w1;
+  if (omega_s) /* the least damped mode's */
+    *omega_s = ws;
   return isfinite(s) ? s : 0.0;
 }
 
@@ -62,7 +64,7 @@ static double omega_max(const mhf_linear *L) {
 
 double mhf_default_duration(const mhf_linear *L, const mhf_record *rec) {
   double w1 = 0;
-  double s = sigma_min(L, &w1);
+  double s = sigma_min(L, &w1, NULL);
   double T1 = w1 > 0 ? 2 * M_PI / w1 : 10.0;
   double t = s > 0 ? log(100.0) / s : 200 * T1;
   t = fmin(fmax(t, 5 * T1), 200 * T1);
@@ -556,21 +558,33 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
                          "duration / dt = %.3g samples is more than the %zu supported", nout_d,
                          NFFT_MAX);
   size_t nout = (size_t)nout_d;
-  double w1 = 0;
-  double sig = sigma_min(L, &w1);
+  double w1 = 0, wsig = 0;
+  double sig = sigma_min(L, &w1, &wsig);
   double T1 = w1 > 0 ? 2 * M_PI / w1 : D;
+  size_t nsig = ground ? (rec->npts > nout ? rec->npts : nout) : nout;
+  /* the longest padding the FFT allows: a mode that does not decay by 1/e
+   * over it is not padded for (the full length would cost minutes for a
+   * wrap-around error of the same order: a mode left undamped by rounding
+   * only, at the nodes of every damper, asks for 1e34 s) */
+  double pad_max = ((double)NFFT_MAX - (double)nsig) * dt;
   double pad;
   if (o.pad >= 0)
     pad = o.pad;
-  else if (sig > 0)
+  else if (sig > 0 && sig * pad_max >= 1.0)
     pad = 1.25 * log(1.0 / PAD_DECAY) / sig; /* decay after + precursor before */
   else {
     pad = fmax(10 * T1, D);
-    mhf_warnings_add(&L->warnings,
-                     "the slowest mode is undamped: zero padding cannot absorb its response; "
-                     "see padding_energy_fraction for the wrap-around error");
+    if (sig > 0)
+      mhf_warnings_add(&L->warnings,
+                       "the least damped mode (%.6g Hz, damping ratio %.3g) does not decay "
+                       "within the longest zero padding (%.6g s): not padded for; see "
+                       "padding_energy_fraction for the wrap-around error",
+                       wsig / (2 * M_PI), sig / wsig, pad_max);
+    else
+      mhf_warnings_add(&L->warnings,
+                       "the slowest mode is undamped: zero padding cannot absorb its response; "
+                       "see padding_energy_fraction for the wrap-around error");
   }
-  size_t nsig = ground ? (rec->npts > nout ? rec->npts : nout) : nout;
   double nreq = (double)nsig + ceil(pad / dt);
   if (nreq > (double)NFFT_MAX) {
     double cap = (double)NFFT_MAX - (double)nsig;

@@ -7,6 +7,11 @@
 #  3. overflow: a record scaled by 1e300 (and an initial state of 1e300)
 #     either runs with every output finite or is exit 1 naming what
 #     overflowed, with no output files; never NaN, Inf or null in a file.
+#  4. a mode left undamped but for rounding (a ring of four masses, dampers
+#     on two opposite ones, at the nodes of one of its modes): the linear
+#     run warns, naming the mode, and takes a padding of the record's
+#     length, not the longest the FFT allows (1e34 s asked: 85 s of run
+#     for a wrap-around error of the same order).
 # (A friction solve that does not converge: tests/unit/test_numerical_faults.c,
 # through the stepper's test hook.)
 set -u
@@ -129,4 +134,32 @@ YAML
 for name in scaled big_initial; do
   for method in linear nonlinear both; do check_overflow $name $method; done
 done
+# ---- 4. a mode undamped but for rounding ----
+cat > ring4.yaml <<'YAML'
+structure:
+  mass: [1.0, 1.0, 1.0, 1.0]
+  stiffness:
+    - [1050.0, -500.0, 0.0, -500.0]
+    - [-500.0, 1050.0, -500.0, 0.0]
+    - [0.0, -500.0, 1050.0, -500.0]
+    - [-500.0, 0.0, -500.0, 1050.0]
+dampers:
+  - {name: d0, law: mhf, mu: 0.2, gain: 90, L: {1: 1}}
+  - {name: d1, law: mhf, mu: 0.2, gain: 90, L: {3: 1}}
+excitation:
+  synthetic: {pga: 100, duration: 10, dt: 0.01, direction: [1.0, 0.5, 0.25, 0.125]}
+YAML
+"$MHF" run ring4.yaml --method linear -o out_ring4 >stdout 2>stderr; rc=$?
+if [ $rc -eq 0 ] && python3 - out_ring4/summary.json stderr <<'PY'; then
+import json, sys
+top = json.load(open(sys.argv[1])); s = top["linear"]; err = open(sys.argv[2]).read()
+w = [x for x in top["warnings"] if "least damped mode (5.157" in x and "not padded for" in x]
+ok = w and "mhf: warning: " + w[0] in err and s["pad_s"] < 1000 and s["nfft"] < 100000
+print("ring4: pad %g s, nfft %d, warning %s" % (s["pad_s"], s["nfft"], w))
+sys.exit(0 if ok else 1)
+PY
+  ok "a mode undamped but for rounding: warned, naming it, padding of the record's order"
+else
+  bad "a mode undamped but for rounding: exit $rc: $(head -c 300 stderr)"
+fi
 exit $fail
