@@ -253,6 +253,7 @@ int cmd_frf(int argc, char **argv) {
     goto done;
   }
   size_t nwarn = L ? L->warnings.n : 0;
+  int by_modal = 0, by_direct = 0; /* which solver the chunks took (auto may differ) */
   for (size_t k = 0; k < np; k++) {
     double t = np > 1 ? (double)k / (double)(np - 1) : 0.0;
     double fr = logsp ? flo * pow(fhi / flo, t) : flo + (fhi - flo) * t;
@@ -264,8 +265,11 @@ int cmd_frf(int argc, char **argv) {
         double tq = np > 1 ? (double)(k + q) / (double)(np - 1) : 0.0;
         wl[q] = 2 * M_PI * (logsp ? flo * pow(fhi / flo, tq) : flo + (fhi - flo) * tq);
       }
-      rc = mhf_freq_response(L, solver >= 0 ? (mhf_solver)solver : cs->solver, wl, nk, Yall, NULL,
+      mhf_solver_report rep = {0};
+      rc = mhf_freq_response(L, solver >= 0 ? (mhf_solver)solver : cs->solver, wl, nk, Yall, &rep,
                              &err);
+      by_modal |= !rc && rep.used == MHF_SOLVER_MODAL;
+      by_direct |= !rc && rep.used != MHF_SOLVER_MODAL;
       for (; nwarn < L->warnings.n; nwarn++)
         fprintf(stderr, "mhf: warning: %s\n", L->warnings.text[nwarn]);
     }
@@ -358,8 +362,13 @@ int cmd_frf(int argc, char **argv) {
     code = cli_fail(&err);
     goto done;
   }
-  printf("%s: frequency response at %zu frequencies, %.6g to %.6g Hz%s -> %s\n", cs->name, np,
-         flo, fhi, nonlin ? " (with nonlinear steady states)" : "", path);
+  printf("%s: frequency response at %zu frequencies, %.6g to %.6g Hz%s%s -> %s\n", cs->name, np,
+         flo, fhi,
+         by_modal && by_direct ? " (modal and direct solvers)"
+         : by_modal            ? " (modal solver)"
+         : by_direct           ? " (direct solver)"
+                               : "",
+         nonlin ? " (with nonlinear steady states)" : "", path);
   if (plot)
     code = cli_plot_dir(c.out_dir);
 done:

@@ -95,6 +95,92 @@ print(json.load(open(sys.argv[1]))['linear']['modal_basis']['near_error'])" "$SC
   fi
 done
 
+# Other shapes of repeated frequencies, each with modal, Rayleigh and no
+# inherent damping, through run and frf: a ring of three equal masses (a
+# double frequency) with a damper to the ground or between two masses, a
+# ring of four with dampers on two neighbours (on opposite masses they would
+# leave a mode undamped), four identical oscillators
+# with a damper each (a quadruple eigenvalue of K + jS), and a repeated pair
+# coupled only by a damper between them. --solver modal must match direct
+# to 1e-10 of the peak of each family of columns (y, a, d_, f_; abs_y,
+# abs_d_), and --solver auto must take the modal solver and say so.
+python3 - "$SCRATCH" <<'PY'
+import sys
+out = sys.argv[1]
+def case(fname, M, K, damp, dampers):
+    L = ["name: shape", "units: {force: kN, length: cm, time: s}", "structure:",
+         "  mass: [%s]" % ", ".join(repr(float(m)) for m in M), "  stiffness:"]
+    L += ["    - [%s]" % ", ".join(repr(float(v)) for v in r) for r in K]
+    if damp:
+        L.append("  damping: " + damp)
+    L.append("dampers:")
+    for i, (g, l) in enumerate(dampers):
+        L.append("  - {name: d%d, law: mhf, mu: 0.2, gain: %g, L: {%s}}"
+                 % (i, g, ", ".join("%d: %g" % (k + 1, v) for k, v in l.items())))
+    # a load along r_i = 1 / i: a symmetric one would leave the relative
+    # motions of the symmetric shapes (and their dampers) at rest
+    L.append("excitation:\n  synthetic: {pga: 100, duration: 10, dt: 0.01, direction: [%s]}"
+             % ", ".join(repr(1.0 / (i + 1)) for i in range(len(M))))
+    open("%s/%s.yaml" % (out, fname), "w").write("\n".join(L) + "\n")
+k, kg = 500.0, 50.0
+ring3 = [[2 * k + kg if i == j else -k for j in range(3)] for i in range(3)]
+ring4 = [[2 * k + kg if i == j else (-k if (i - j) % 4 in (1, 3) else 0.0) for j in range(4)]
+         for i in range(4)]
+iso4 = [[400.0 if i == j else 0.0 for j in range(4)] for i in range(4)]
+for tag, damp in (("modal", "{modal: 0.02}"), ("rayleigh", "{rayleigh: {mass: 0.1, stiffness: 0.001}}"),
+                  ("none", "")):
+    case("ring3-ground-" + tag, [2] * 3, ring3, damp, [(120, {0: 1})])
+    case("ring3-between-" + tag, [2] * 3, ring3, damp, [(120, {0: -1, 1: 1})])
+    case("ring4-" + tag, [1] * 4, ring4, damp, [(90, {0: 1}), (90, {1: 1})])
+    case("iso4-" + tag, [1] * 4, iso4, damp, [(100, {i: 1}) for i in range(4)])
+    case("pair-" + tag, [1, 1], [[300.0, 0.0], [0.0, 300.0]], damp, [(80, {0: -1, 1: 1})])
+PY
+# largest difference of two CSVs, relative to the largest peak of each
+# family of columns (a damper near a node of the motion has small columns
+# of its own)
+csv_diff_family() {
+  python3 - "$1" "$2" <<'PY'
+import csv, re, sys
+a = list(csv.reader(open(sys.argv[1])))
+b = list(csv.reader(open(sys.argv[2])))
+head, a, b = a[0], a[1:], b[1:]
+assert len(a) == len(b) and len(a) > 100 and head[0] in ("t", "f_hz")
+cols, peak = {}, {}
+for c in range(1, len(head)):
+    if head[c].startswith("arg_"):
+        continue  # phases: compared through the other columns' values
+    fam = re.sub(r"(\d+|_[^_]+)$", "", head[c])
+    x = [float(r[c]) for r in a]; y = [float(r[c]) for r in b]
+    cols[c] = (fam, x, y)
+    peak[fam] = max(peak.get(fam, 0.0), max(abs(v) for v in x))
+worst = 0.0
+for fam, x, y in cols.values():
+    worst = max(worst, max(abs(p - q) for p, q in zip(x, y)) / (peak[fam] or 1.0))
+print("%.3g" % worst)
+PY
+}
+for f in "$SCRATCH"/ring3-*.yaml "$SCRATCH"/ring4-*.yaml "$SCRATCH"/iso4-*.yaml "$SCRATCH"/pair-*.yaml; do
+  name=$(basename "$f" .yaml)
+  for cmd in run frf; do
+    if [ $cmd = run ]; then csvf=linear.csv; set -- --method linear; else csvf=frf.csv; set --; fi
+    "$MHF" $cmd "$f" "$@" --solver direct -o "$SCRATCH/$name-$cmd-direct" >/dev/null
+    if ! "$MHF" $cmd "$f" "$@" --solver modal -o "$SCRATCH/$name-$cmd-modal" >/dev/null \
+        2>"$SCRATCH/$name-$cmd-modal.err"; then
+      bad "$name, $cmd: --solver modal failed: $(head -c 300 "$SCRATCH/$name-$cmd-modal.err")"
+      continue
+    fi
+    d=$(csv_diff_family "$SCRATCH/$name-$cmd-direct/$csvf" "$SCRATCH/$name-$cmd-modal/$csvf")
+    "$MHF" $cmd "$f" "$@" --solver auto -o "$SCRATCH/$name-$cmd-auto" >"$SCRATCH/$name-$cmd-auto.out" 2>&1
+    if python3 -c "import sys; sys.exit(0 if float('$d') <= 1e-10 else 1)" &&
+        grep -q "modal solver" "$SCRATCH/$name-$cmd-auto.out"; then
+      ok "$name, $cmd: --solver modal = direct to $d of the peaks; auto took the modal solver"
+    else
+      bad "$name, $cmd: modal differs from direct by $d of the peaks, or auto did not take it:" \
+        "$(head -c 300 "$SCRATCH/$name-$cmd-auto.out")"
+    fi
+  done
+done
+
 # K + jS = [[k0 + j 2k, -k], [-k, k0]]: a double eigenvalue k0 + jk with one
 # eigenvector x, x^T x = 0 (the damper's S = 4 mu g / pi = 2k)
 cat >"$SCRATCH/defective.yaml" <<YAML
