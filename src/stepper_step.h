@@ -283,7 +283,7 @@ HOT_INLINE double ag_step(const mhf_excitation *ex, double t0, double t1, double
   double s0 = c->s0, i0f = c->i0f, s1 = t1 / ex->dt; /* t1 > 0 */
   /* kf = floor(s1 + 1e-9), counted up from t0's (s1 >= s0): the integers
    * are exact, and this costs a comparison a step instead of libm's floor
-   * and ceil (a tenth of the frame's step without SSE4.1's roundsd) */
+   * and ceil (calls on x86-64 without SSE4.1's roundsd) */
   double last = (double)(ex->npts - 1), up = s1 + 1e-9, kf = i0f;
   while (kf + 1.0 <= up)
     kf += 1.0;
