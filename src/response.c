@@ -580,10 +580,15 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
                        "within the longest zero padding (%.6g s): not padded for; see "
                        "padding_energy_fraction for the wrap-around error",
                        wsig / (2 * M_PI), sig / wsig, pad_max);
+    else if (wsig > 0)
+      mhf_warnings_add(&L->warnings,
+                       "the mode at %.6g Hz is undamped: zero padding cannot absorb its "
+                       "response; see padding_energy_fraction for the wrap-around error",
+                       wsig / (2 * M_PI));
     else
       mhf_warnings_add(&L->warnings,
-                       "the slowest mode is undamped: zero padding cannot absorb its response; "
-                       "see padding_energy_fraction for the wrap-around error");
+                       "no mode is damped: zero padding cannot absorb the response; see "
+                       "padding_energy_fraction for the wrap-around error");
   }
   double nreq = (double)nsig + ceil(pad / dt);
   if (nreq > (double)NFFT_MAX) {
