@@ -478,7 +478,6 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
       goto nomem;                                                                                  \
   } while (0)
   AL(s->Lu, U * n, double);
-  AL(s->LuC, U * n, double);
   AL(s->kbt, U, double);
   AL(s->unit_of, U, long);
   AL(s->beta, U, double);
@@ -588,6 +587,8 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
   s->nu = ng + s->nb;
   set_quick(s, 1);
   size_t nu = s->nu;
+  if (lu_dense(n, nu) && !(s->LuC = (double *)sal(s, nu * n, sizeof(double))))
+    goto nomem;
   for (size_t j = 0; j < nu; j++) { /* storey dampers touch two DOFs: skip the zeros */
     const double *row = s->Lu + j * n;
     size_t lo = 0, hi = n;
@@ -597,7 +598,7 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
       hi--;
     s->lulo[j] = lo;
     s->luhi[j] = hi;
-    for (size_t i = 0; i < n; i++)
+    for (size_t i = 0; s->LuC && i < n; i++)
       s->LuC[j + i * nu] = row[i];
   }
 

@@ -33,7 +33,7 @@ struct mhf_stepper {
 
   /* units: groups of rigid friction dampers (0 .. ng-1), then braces */
   double *Lu;     /* nu x n, row j contiguous */
-  double *LuC;    /* the same, column-major (nu x n): the dense product of small models */
+  double *LuC;    /* the same, column-major (nu x n), when lu_dense(n, nu); else NULL */
   double *kbt;    /* nu: total brace stiffness count * k_b (0 for groups) */
   size_t *ubr;    /* nu: damper index of a brace unit */
   long *unit_of;  /* nd: unit of a damper, -1 for viscous / off */
@@ -183,6 +183,11 @@ HOT_INLINE void gemv_set(size_t m, size_t c, const double *restrict A, const dou
     for (size_t i = 0; i < m; i++)
       y[i] += A[i + j * m] * xj;
   }
+}
+
+/* 1 when the rates Lu v are formed as a dense product (LuC): small models */
+HOT_INLINE int lu_dense(size_t n, size_t nu) {
+  return n * nu <= 64;
 }
 
 /* Dot product of a row that is nonzero only in [lo, hi) with x. */
@@ -407,7 +412,7 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
   double aavg, ag1 = ag_step(ex, t0, t1, en->ag_prev, &aavg, &en->agc);
 
   free_motion(n, s->B1, s->v, s->B2, s->y, s->q, aavg, vf);
-  if (n * nu <= 64) { /* rates of the free motion, Lu vf: dense for small models, */
+  if (lu_dense(n, nu)) { /* rates of the free motion, Lu vf: dense for small models, */
     gemv_set(nu, n, s->LuC, vf, vb, 0); /* the same bits as by rows (see gemv_set) */
   } else {
     const double *const Lu = s->Lu;
