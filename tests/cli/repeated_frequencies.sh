@@ -43,18 +43,28 @@ excitation:
 YAML
 }
 
-# largest difference of two CSVs, relative to each column's peak
+# largest difference of two CSVs, relative to each column's peak, or with
+# a third argument "family" to the largest peak of its family of columns
+# (y, a, d_, f_; abs_y, abs_d_: a damper near a node of the motion has small
+# columns of its own); phases (arg_) are compared through the values
 csv_diff() {
-  python3 - "$1" "$2" <<'PY'
-import csv, sys
-a = list(csv.reader(open(sys.argv[1])))[1:]
-b = list(csv.reader(open(sys.argv[2])))[1:]
-assert len(a) == len(b) and len(a) > 100
-worst = 0.0
-for c in range(1, len(a[0])):
+  python3 - "$1" "$2" "${3:-column}" <<'PY'
+import csv, re, sys
+a = list(csv.reader(open(sys.argv[1])))
+b = list(csv.reader(open(sys.argv[2])))
+head, a, b = a[0], a[1:], b[1:]
+assert len(a) == len(b) and len(a) > 100 and head[0] in ("t", "f_hz")
+cols, peak = [], {}
+for c in range(1, len(head)):
+    if head[c].startswith("arg_"):
+        continue
+    fam = re.sub(r"(\d+|_[^_]+)$", "", head[c]) if sys.argv[3] == "family" else head[c]
     x = [float(r[c]) for r in a]; y = [float(r[c]) for r in b]
-    pk = max(abs(v) for v in x) or 1.0
-    worst = max(worst, max(abs(p - q) for p, q in zip(x, y)) / pk)
+    cols.append((fam, x, y))
+    peak[fam] = max(peak.get(fam, 0.0), max(abs(v) for v in x))
+worst = 0.0
+for fam, x, y in cols:
+    worst = max(worst, max(abs(p - q) for p, q in zip(x, y)) / (peak[fam] or 1.0))
 print("%.3g" % worst)
 PY
 }
@@ -135,30 +145,6 @@ for tag, damp in (("modal", "{modal: 0.02}"), ("rayleigh", "{rayleigh: {mass: 0.
     case("iso4-" + tag, [1] * 4, iso4, damp, [(100, {i: 1}) for i in range(4)])
     case("pair-" + tag, [1, 1], [[300.0, 0.0], [0.0, 300.0]], damp, [(80, {0: -1, 1: 1})])
 PY
-# largest difference of two CSVs, relative to the largest peak of each
-# family of columns (a damper near a node of the motion has small columns
-# of its own)
-csv_diff_family() {
-  python3 - "$1" "$2" <<'PY'
-import csv, re, sys
-a = list(csv.reader(open(sys.argv[1])))
-b = list(csv.reader(open(sys.argv[2])))
-head, a, b = a[0], a[1:], b[1:]
-assert len(a) == len(b) and len(a) > 100 and head[0] in ("t", "f_hz")
-cols, peak = {}, {}
-for c in range(1, len(head)):
-    if head[c].startswith("arg_"):
-        continue  # phases: compared through the other columns' values
-    fam = re.sub(r"(\d+|_[^_]+)$", "", head[c])
-    x = [float(r[c]) for r in a]; y = [float(r[c]) for r in b]
-    cols[c] = (fam, x, y)
-    peak[fam] = max(peak.get(fam, 0.0), max(abs(v) for v in x))
-worst = 0.0
-for fam, x, y in cols.values():
-    worst = max(worst, max(abs(p - q) for p, q in zip(x, y)) / (peak[fam] or 1.0))
-print("%.3g" % worst)
-PY
-}
 for f in "$SCRATCH"/ring3-*.yaml "$SCRATCH"/ring4-*.yaml "$SCRATCH"/iso4-*.yaml "$SCRATCH"/pair-*.yaml; do
   name=$(basename "$f" .yaml)
   for cmd in run frf; do
@@ -169,7 +155,7 @@ for f in "$SCRATCH"/ring3-*.yaml "$SCRATCH"/ring4-*.yaml "$SCRATCH"/iso4-*.yaml 
       bad "$name, $cmd: --solver modal failed: $(head -c 300 "$SCRATCH/$name-$cmd-modal.err")"
       continue
     fi
-    d=$(csv_diff_family "$SCRATCH/$name-$cmd-direct/$csvf" "$SCRATCH/$name-$cmd-modal/$csvf")
+    d=$(csv_diff "$SCRATCH/$name-$cmd-direct/$csvf" "$SCRATCH/$name-$cmd-modal/$csvf" family)
     "$MHF" $cmd "$f" "$@" --solver auto -o "$SCRATCH/$name-$cmd-auto" >"$SCRATCH/$name-$cmd-auto.out" 2>&1
     if python3 -c "import sys; sys.exit(0 if float('$d') <= 1e-10 else 1)" &&
         grep -q "modal solver" "$SCRATCH/$name-$cmd-auto.out"; then
