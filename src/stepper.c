@@ -495,6 +495,7 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
   AL(s->W0, U * U, double);
   AL(s->Mr, n, double);
   AL(s->B1, nn, double);
+  AL(s->dg, 5 * n, double);
   AL(s->B2, nn, double);
   AL(s->q, n, double);
   AL(s->G, n * U, double);
@@ -701,6 +702,11 @@ static mhf_stepper *shell_inner(const mhf_stepper *s, size_t p, mhf_stepper_basi
   mhf__ritz rz;
   if (mhf__ritz_build(s->mfull, s->modal, p, s->opt.modes_only, &rz, err))
     return NULL;
+  if (s->modal_form && !mhf__ritz_diagonal_damping(&rz)) {
+    mhf__ritz_free(&rz); /* not classically damped: the caller keeps the original coordinates */
+    mhf_error_set(err, MHF_EUNSUPPORTED, NULL, 0, 0, "no modal form: C is not classical");
+    return NULL;
+  }
   mhf_stepper *in;
   if (rz.m == s->nfull && !s->keep_reduced) {
     if (bi) {
@@ -745,12 +751,10 @@ static int shell_ensure(mhf_stepper *s, const mhf_excitation *ex, mhf_error *err
   return MHF_OK;
 }
 
-mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *opt,
-                                mhf_error *err) {
-  if (check_create(m, opt, err))
-    return NULL;
-  if (!(opt && opt->reduced))
-    return core_create(m, opt, NULL, m, err);
+/* A shell for model m with options opt and the undamped modes of m; NULL
+ * on failure, err filled. */
+static mhf_stepper *shell_create(const mhf_model *m, const mhf_stepper_options *opt,
+                                 mhf_error *err) {
   mhf_stepper *s = calloc(1, sizeof *s);
   mhf__modal *md = calloc(1, sizeof *md);
   if (!s || !md) {
@@ -769,6 +773,66 @@ mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *o
     mhf_stepper_destroy(s);
     return NULL;
   }
+  return s;
+}
+
+/* The modal form of a full model (docs/stepper.md section 2): the same
+ * trapezoidal step in the coordinates of all n undamped modes, where M, K
+ * and a classical C are diagonal, so that the free motion and the
+ * inherent-damping power cost O(n) a step instead of O(n^2). Taken for
+ * the models whose damper rows are dense products anyway (lu_dense) and
+ * without viscous dampers (which would couple the modes again), when C is
+ * classical to rounding (mhf__ritz_diagonal_damping); phys is the stepper
+ * in the original coordinates, returned when the modal form is not taken.
+ * NULL (phys destroyed, err filled) when planning it failed: out of
+ * memory, or the eigenproblem. */
+static mhf_stepper *modal_form_create(mhf_stepper *phys, const mhf_model *m, mhf_error *err) {
+  size_t n = phys->n;
+  if (n < 2 || !lu_dense(n, phys->nu) || phys->nvis > 0)
+    return phys;
+  int diagonal = 1; /* M, C and K diagonal already (then the step is) */
+  for (size_t j = 0; j < n; j++)
+    for (size_t i = 0; i < n; i++)
+      if (i != j && (m->M[i + j * n] != 0.0 || phys->Ce[i + j * n] != 0.0 ||
+                     m->K[i + j * n] != 0.0))
+        diagonal = 0;
+  if (diagonal)
+    return phys;
+  mhf_stepper_options o = phys->opt;
+  o.reduced = 1;
+  o.modes = m->n;
+  o.modes_only = 1;
+  o.cutoff = 0.0;
+  o.mass_fraction = 0.0;
+  mhf_error e = {0};
+  mhf_stepper *s = shell_create(m, &o, &e);
+  if (s) {
+    s->modal_form = 1;
+    s->keep_reduced = 1;
+    if (shell_ensure(s, NULL, &e)) {
+      mhf_stepper_destroy(s);
+      s = NULL;
+    }
+  }
+  if (!s && e.code != MHF_ENOMEM) /* C is not classical (or the modes failed) */
+    return phys;
+  mhf_stepper_destroy(phys);
+  if (!s && err)
+    *err = e;
+  return s;
+}
+
+mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *opt,
+                                mhf_error *err) {
+  if (check_create(m, opt, err))
+    return NULL;
+  if (!(opt && opt->reduced)) {
+    mhf_stepper *s = core_create(m, opt, NULL, m, err);
+    return s ? modal_form_create(s, m, err) : NULL;
+  }
+  mhf_stepper *s = shell_create(m, opt, err);
+  if (!s)
+    return NULL;
   /* a stated criterion does not depend on the excitation: plan it now */
   if ((opt->cutoff > 0 || opt->mass_fraction > 0 || opt->modes > 0) && shell_ensure(s, NULL, err)) {
     mhf_stepper_destroy(s);
@@ -876,6 +940,18 @@ static int setup_h(mhf_stepper *s, double h, mhf_error *err) {
                          h, info);
   memcpy(s->B1, R, nn * sizeof(double));
   memcpy(s->B2, R + nn, nn * sizeof(double));
+  /* diagonal step matrices (the modal form): the step uses the diagonals */
+  const double *diag_of[5] = {s->B1, s->B2, m->C, s->MinvCe, s->MinvK};
+  s->diag = 1;
+  for (size_t c = 0; c < 5; c++)
+    for (size_t j = 0; j < n; j++)
+      for (size_t i = 0; i < n; i++) {
+        double e = diag_of[c][i + j * n];
+        if (i == j)
+          s->dg[c * n + i] = e;
+        else if (e != 0.0)
+          s->diag = 0;
+      }
   memcpy(s->q, R + 2 * nn, n * sizeof(double));
   memcpy(s->G, R + 2 * nn + n, n * nu * sizeof(double));
   for (size_t a = 0; a < nu; a++)
@@ -1109,6 +1185,12 @@ int mhf_stepper_basis(mhf_stepper *s, const mhf_excitation *ex, mhf_stepper_basi
       info->omega_max = s->inner->omega_max;
       return MHF_OK;
     }
+    if (s->modal_form) { /* the full model, in other coordinates */
+      info->n = info->size = info->modes = s->nfull;
+      info->omega_max = s->inner->omega_max;
+      info->mass_fraction = 1.0;
+      return MHF_OK;
+    }
     s = s->inner;
   }
   info->n = s->nfull;
@@ -1159,4 +1241,18 @@ void mhf__stepper_set_relay_limits(mhf_stepper *s, size_t max_iterations, size_t
   s->relay_maxsweep = max_sweeps;
   if (s->inner)
     mhf__stepper_set_relay_limits(s->inner, max_iterations, max_sweeps);
+}
+
+mhf_stepper *mhf__stepper_create_original(const mhf_model *m, const mhf_stepper_options *opt,
+                                          mhf_error *err) {
+  if (check_create(m, opt, err))
+    return NULL;
+  if (opt && opt->reduced)
+    return mhf_error_set(err, MHF_EUSAGE, NULL, 0, 0, "the original coordinates of a full model"),
+           NULL;
+  return core_create(m, opt, NULL, m, err);
+}
+
+int mhf__stepper_modal_form(const mhf_stepper *s) {
+  return s && s->modal_form;
 }

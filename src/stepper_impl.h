@@ -35,4 +35,11 @@ void mhf__stepper_set_generic(mhf_stepper *s, int generic);
  * model's answer. No effect on a full-model stepper. */
 void mhf__stepper_set_keep_reduced(mhf_stepper *s, int keep);
 
+/* A full model's stepper in the model's own coordinates, never the modal
+ * form (mhf_stepper_create's choice otherwise), so that a test can compare
+ * the two; and whether a stepper runs the modal form. */
+mhf_stepper *mhf__stepper_create_original(const mhf_model *m, const mhf_stepper_options *opt,
+                                          mhf_error *err);
+int mhf__stepper_modal_form(const mhf_stepper *s);
+
 #endif

@@ -325,3 +325,23 @@ done:
     mhf__ritz_free(out);
   return rc;
 }
+
+int mhf__ritz_diagonal_damping(mhf__ritz *rz) {
+  mhf_model *red = rz->red;
+  size_t m = red->n;
+  double cmax = 0.0;
+  for (size_t a = 0; a < m; a++)
+    cmax = fmax(cmax, fabs(red->C[a + a * m]));
+  for (size_t b = 0; b < m; b++)
+    for (size_t a = 0; a < m; a++) {
+      double c = fabs(red->C[a + b * m]);
+      if (a != b && !(c <= MHF__CLASSICAL_TOL * (sqrt(fabs(red->C[a + a * m] * red->C[b + b * m])) +
+                                                 MHF__CLASSICAL_FLOOR * cmax)))
+        return 0;
+    }
+  for (size_t b = 0; b < m; b++)
+    for (size_t a = 0; a < m; a++)
+      if (a != b)
+        red->C[a + b * m] = 0.0;
+  return 1;
+}

@@ -62,6 +62,15 @@ size_t mhf__ritz_modes_for(const mhf__modal *md, double cutoff, double mass_frac
 int mhf__ritz_build(const mhf_model *m, const mhf__modal *md, size_t p, int modes_only,
                     mhf__ritz *out, mhf_error *err);
 
+/* Classical damping in a basis of modes: when every off-diagonal entry of
+ * the reduced C is rounding beside the diagonal (|C_ab| <= TOL (sqrt(C_aa
+ * C_bb) + FLOOR max_c C_cc)), set them to zero and return 1; otherwise
+ * leave C as it is and return 0. Dropping entries of that size changes C
+ * by a relative 1e-12 at most (docs/stepper.md, the modal form). */
+#define MHF__CLASSICAL_TOL 1e-12
+#define MHF__CLASSICAL_FLOOR 1e-3
+int mhf__ritz_diagonal_damping(mhf__ritz *rz);
+
 /* Free what mhf__ritz_build allocated; an empty (zeroed) record is harmless. */
 void mhf__ritz_free(mhf__ritz *r);
 

@@ -63,6 +63,12 @@ struct mhf_stepper {
   /* depends on h */
   double h;
   double *B1, *B2, *q, *G, *W;
+  /* diag: M, C, Ce, K and so B1, B2 are diagonal (the modal form, or a
+   * model given so): dg holds the diagonals of B1, B2, C, M^-1 Ce, M^-1 K,
+   * n each, and the step and the outputs use them instead of the n x n
+   * products (the same bits: the products only add zeros) */
+  int diag;
+  double *dg;
   double *A, *RHS, *lawork;
 
   /* run state */
@@ -96,6 +102,10 @@ struct mhf_stepper {
    * of the full model and the stepper on the reduced model for the basis
    * of the latest run (rebuilt when an excitation needs another basis) */
   int shell;
+  /* modal_form: the shell runs a full model in its modal coordinates (all
+   * n undamped modes, no static vectors; stepper.c, modal_form_create):
+   * asked for as the full model, and described as it (mhf_stepper_basis) */
+  int modal_form;
   mhf__modal *modal;
   mhf_stepper *inner;
   size_t inner_p;
@@ -166,6 +176,23 @@ HOT_INLINE void free_motion(size_t n, const double *restrict B1, const double *r
     for (size_t i = 0; i < n; i++)
       y[i] += c1[i] * vj - c2[i] * wj;
   }
+}
+
+/* free_motion for diagonal B1, B2 (b1, b2 their diagonals): the same bits,
+ * the products' other terms being zeros */
+HOT_INLINE void free_motion_diag(size_t n, const double *restrict b1, const double *restrict v,
+                                 const double *restrict b2, const double *restrict w,
+                                 const double *restrict q, double a, double *restrict y) {
+  for (size_t i = 0; i < n; i++)
+    y[i] = q[i] * a + (b1[i] * v[i] - b2[i] * w[i]);
+}
+
+/* quad_sym for a diagonal matrix (c its diagonal): the same bits */
+HOT_INLINE double quad_diag(size_t n, const double *c, const double *x) {
+  double s = 0.0;
+  for (size_t j = 0; j < n; j++)
+    s += (c[j] * x[j]) * x[j];
+  return s;
 }
 
 /* y = A x (m x c column-major A), summed from +0 column by column; with
@@ -411,7 +438,10 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
   const mhf__stepper_observer obs = s->obs;
   double aavg, ag1 = ag_step(ex, t0, t1, en->ag_prev, &aavg, &en->agc);
 
-  free_motion(n, s->B1, s->v, s->B2, s->y, s->q, aavg, vf);
+  if (s->diag) /* the modal form: n products instead of 2 n^2 */
+    free_motion_diag(n, s->dg, s->v, s->dg + n, s->y, s->q, aavg, vf);
+  else
+    free_motion(n, s->B1, s->v, s->B2, s->y, s->q, aavg, vf);
   if (lu_dense(n, nu)) { /* rates of the free motion, Lu vf: dense for small models, */
     gemv_set(nu, n, s->LuC, vf, vb, 0); /* the same bits as by rows (see gemv_set) */
   } else {
@@ -596,7 +626,7 @@ commit:;
   en->in -= 0.5 * h * (en->ag_prev * en->mrv_prev + ag1 * mrv1);
   en->ag_prev = ag1;
   en->mrv_prev = mrv1;
-  double vcv = quad_sym(n, m->C, v1);
+  double vcv = s->diag ? quad_diag(n, s->dg + 2 * n, v1) : quad_sym(n, m->C, v1);
   en->inherent += 0.5 * h * (en->vcv_prev + vcv);
   en->vcv_prev = vcv;
   for (size_t a = 0; a < s->nvis; a++) {
@@ -731,10 +761,16 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
   size_t nd = s->nd;
   double ag = ag_at(ex, t);
   mhf__sync_twins(s);
-  for (size_t i = 0; i < n; i++)
-    s->acc[i] = 0.0;
-  gemv_acc(n, s->MinvCe, s->v, -1.0, s->acc);
-  gemv_acc(n, s->MinvK, s->y, -1.0, s->acc);
+  if (s->diag) { /* the same bits as the products below (they add zeros) */
+    const double *mc = s->dg + 3 * n, *mk = s->dg + 4 * n;
+    for (size_t i = 0; i < n; i++)
+      s->acc[i] = mc[i] * -s->v[i] + mk[i] * -s->y[i];
+  } else {
+    for (size_t i = 0; i < n; i++)
+      s->acc[i] = 0.0;
+    gemv_acc(n, s->MinvCe, s->v, -1.0, s->acc);
+    gemv_acc(n, s->MinvK, s->y, -1.0, s->acc);
+  }
   size_t ns = 0;
   for (size_t j = 0; j < ng; j++) {
     double C = 0.0;
