@@ -178,10 +178,15 @@ static double largest_eig_small(size_t n, const double *K, const double *M, doub
  * Gauss-Seidel, which still converges in H x (the total forces).
  * Returns 0, or 1 if not converged (*worst = the unknown with the largest
  * residual). work: m*m + m doubles, iw: m. maxit_cap, sweep_cap: 0, or
- * limits lowered by a test (1 + active-set iterations, sweeps). */
+ * limits lowered by a test (1 + active-set iterations, sweeps).
+ * cache (or NULL) keeps the factor of the whole of H when every unknown is
+ * free, under key (m entries naming H's rows; the same key must mean the
+ * same H): the next solve with that key and every unknown free reuses it,
+ * the same bits as factoring again. */
 int mhf__relay_solve(size_t m, const double *H, const double *u, const double *b, double *x,
-                      double *r, signed char *st, double *work, size_t *iw, size_t *worst,
-                       size_t maxit_cap, size_t sweep_cap) {
+                     double *r, signed char *st, double *work, size_t *iw, size_t *worst,
+                     size_t maxit_cap, size_t sweep_cap, mhf__relay_cache *cache,
+                     const size_t *key) {
   double *L = work, *rf = work + m * m;
   size_t maxit = 4 * m + 10;
   if (maxit_cap && maxit_cap < maxit) /* a test hook (stepper_impl.h) */
@@ -212,6 +217,8 @@ int mhf__relay_solve(size_t m, const double *H, const double *u, const double *b
       else
         x[i] = st[i] * b[i];
     }
+    /* every unknown free, and H's factor kept under this key */
+    int cached = cache && nf == m && cache->m == m && !memcmp(cache->key, key, m * sizeof *key);
     for (size_t a = 0; a < nf; a++) {
       size_t i = iw[a];
       double s = u[i];
@@ -219,21 +226,29 @@ int mhf__relay_solve(size_t m, const double *H, const double *u, const double *b
         if (st[j] != 0)
           s -= H[i + j * m] * x[j];
       rf[a] = s;
-      for (size_t c = 0; c < nf; c++)
+      for (size_t c = 0; !cached && c < nf; c++)
         L[a + c * nf] = H[i + iw[c] * m];
     }
     if (nf > 0) {
-      if (chol(nf, L))
+      if (!cached && chol(nf, L))
         goto pgs;
-      chol_solve(nf, L, rf);
+      if (cache && nf == m && !cached) {
+        memcpy(cache->L, L, m * m * sizeof *L);
+        memcpy(cache->key, key, m * sizeof *key);
+        cache->m = m;
+      }
+      chol_solve(nf, cached ? cache->L : L, rf);
       for (size_t a = 0; a < nf; a++)
         x[iw[a]] = rf[a];
     }
-    /* primal feasibility: clamp the most violating free unknown */
+    /* primal feasibility: clamp the most violating free unknown (a ratio
+     * above 1 + 1e-12 needs |x| > b: the division only then, same result) */
     size_t wi = m;
     double wv = 1.0 + 1e-12;
     for (size_t a = 0; a < nf; a++) {
       size_t i = iw[a];
+      if (!(fabs(x[i]) > b[i]))
+        continue;
       double ratio = fabs(x[i]) / b[i];
       if (ratio > wv) {
         wv = ratio;
@@ -243,6 +258,16 @@ int mhf__relay_solve(size_t m, const double *H, const double *u, const double *b
     if (wi < m) {
       st[wi] = x[wi] > 0 ? 1 : -1;
       continue;
+    }
+    if (nf == m) { /* nothing at a bound: no dual condition; r = 0 (below) */
+      for (size_t i = 0; i < m; i++) {
+        r[i] = 0.0;
+        if (x[i] > b[i])
+          x[i] = b[i];
+        if (x[i] < -b[i])
+          x[i] = -b[i];
+      }
+      return 0;
     }
     /* dual feasibility: release the most violating bound unknown */
     for (size_t i = 0; i < m; i++) {
@@ -522,6 +547,8 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
   AL(s->o_stuck, U, signed char);
   AL(s->Hq, U * U, double);
   AL(s->qwork, U * U + U, double);
+  AL(s->rcache.L, U * U, double);
+  AL(s->rcache.key, U, size_t);
   AL(s->tmpn, s->nfull, double);
   AL(s->rres, s->nfull, double);
 #undef AL
@@ -958,6 +985,7 @@ static int setup_h(mhf_stepper *s, double h, mhf_error *err) {
     for (size_t b = 0; b < nu; b++)
       s->W[a + b * nu] =
           0.5 * (dot(n, s->Lu + a * n, s->G + b * n) + dot(n, s->Lu + b * n, s->G + a * n));
+  s->rcache.m = 0; /* W changed */
   s->h = h;
   return MHF_OK;
 }

@@ -25,6 +25,16 @@
 
 enum { MODE_FIXED = 0, MODE_VAR = 1, MODE_SPLIT = 2 };
 
+/* The Cholesky factor of a step's relay matrix with every unknown free,
+ * kept for the next step with the same units in the relay problem (the
+ * matrix depends on them and on h only): a stuck set lasts many steps.
+ * m = 0: none kept (and after every change of h). */
+typedef struct mhf__relay_cache {
+  size_t m;
+  size_t *key; /* the units (vidx) */
+  double *L;   /* m x m */
+} mhf__relay_cache;
+
 struct mhf_stepper {
   const mhf_model *m;
   mhf_stepper_options opt;
@@ -85,6 +95,7 @@ struct mhf_stepper {
   /* relay workspace */
   size_t *vidx, *qiw;
   double *Hq, *uq, *bq, *xq, *rq, *qwork;
+  mhf__relay_cache rcache;
   signed char *sq;
 
   double *wfr; /* nd: a distinct member's share in its group's work (share_work) */
@@ -234,7 +245,8 @@ static inline double sgn(double x) {
 /* the relay problem of a step (stepper.c) */
 int mhf__relay_solve(size_t m, const double *H, const double *u, const double *b, double *x,
                      double *r, signed char *st, double *work, size_t *iw, size_t *worst,
-                     size_t maxit_cap, size_t sweep_cap);
+                     size_t maxit_cap, size_t sweep_cap, mhf__relay_cache *cache,
+                     const size_t *key);
 
 /* the state of each twin from the member it repeats (stepper.c) */
 void mhf__sync_twins(mhf_stepper *s);
@@ -531,7 +543,7 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
       }
       size_t worst;
       if (mhf__relay_solve(nv, Hq, uq, bq, xq, s->rq, sq, s->qwork, s->qiw, &worst,
-                           s->relay_maxit, s->relay_maxsweep)) {
+                           s->relay_maxit, s->relay_maxsweep, &s->rcache, vidx)) {
         size_t ju = vidx[worst];
         size_t kd = ju < ng ? gmem[gstart[ju]] : ubr[ju];
         return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
@@ -809,7 +821,7 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
     }
     size_t worst;
     if (mhf__relay_solve(ns, s->Hq, s->uq, s->bq, s->xq, s->rq, s->sq, s->qwork, s->qiw,
-                         &worst, s->relay_maxit, s->relay_maxsweep)) {
+                         &worst, s->relay_maxit, s->relay_maxsweep, NULL, NULL)) {
       size_t kd = s->gmem[s->gstart[s->vidx[worst]]];
       return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
                            "friction reaction solve did not converge at t = %.9g s (damper %s)", t,
