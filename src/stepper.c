@@ -100,13 +100,18 @@ static void chol_solve(size_t m, const double *L, double *b) {
   }
 }
 
-/* Largest eigenvalue of K phi = w^2 M phi for small n, without LAPACK:
- * B = L^{-1} K L^{-T} (M = L L^T), then cyclic Jacobi on B. Lw: n*n for
- * the factor, B: n*n. Returns -1 if M is not positive definite. */
-static double largest_eig_small(size_t n, const double *K, const double *M, double *Lw, double *B) {
+/* Eigenvalues of K phi = w^2 M phi for small n, without LAPACK (a threaded
+ * BLAS would wake, and then spin, its worker pool for a 6 x 6 problem):
+ * B = L^{-1} K L^{-T} (M = L L^T), then cyclic Jacobi on B, its rotations
+ * accumulated in V (n*n) unless V is NULL. Lw (the factor), B: n*n. On
+ * return B's diagonal holds the eigenvalues (unsorted) and V the
+ * eigenvectors of B. Returns 0, -1 if M is not positive definite, 1 if
+ * the sweeps did not converge. */
+static int jacobi_small(size_t n, const double *K, const double *M, double *Lw, double *B,
+                        double *V) {
   memcpy(Lw, M, n * n * sizeof(double));
   if (chol(n, Lw))
-    return -1.0;
+    return -1;
   /* B = L^{-1} K L^{-T}: solve L X = K, then L B^T = X^T */
   memcpy(B, K, n * n * sizeof(double));
   for (size_t c = 0; c < n; c++) /* columns of X */
@@ -128,6 +133,8 @@ static double largest_eig_small(size_t n, const double *K, const double *M, doub
       double a = 0.5 * (B[i + j * n] + B[j + i * n]);
       B[i + j * n] = B[j + i * n] = a;
     }
+  for (size_t i = 0; V && i < n * n; i++)
+    V[i] = i % (n + 1) == 0 ? 1.0 : 0.0;
   for (int sweep = 0; sweep < 100; sweep++) {
     double off = 0, dia = 0;
     for (size_t i = 0; i < n; i++) {
@@ -136,7 +143,7 @@ static double largest_eig_small(size_t n, const double *K, const double *M, doub
         off += B[i + j * n] * B[i + j * n];
     }
     if (off <= 1e-30 * dia)
-      break;
+      return 0;
     for (size_t p = 0; p < n; p++)
       for (size_t q = p + 1; q < n; q++) {
         double apq = B[p + q * n];
@@ -156,13 +163,61 @@ static double largest_eig_small(size_t n, const double *K, const double *M, doub
           B[p + k * n] = c * bpk - sn * bqk;
           B[q + k * n] = sn * bpk + c * bqk;
         }
+        for (size_t k = 0; V && k < n; k++) { /* V J: columns p, q as B's */
+          double vkp = V[k + p * n], vkq = V[k + q * n];
+          V[k + p * n] = c * vkp - sn * vkq;
+          V[k + q * n] = sn * vkp + c * vkq;
+        }
       }
   }
+  return 1;
+}
+
+/* Largest eigenvalue of K phi = w^2 M phi for small n (jacobi_small; the
+ * last sweep's estimate when they did not converge). Lw, B: n*n. Returns
+ * -1 if M is not positive definite. */
+static double largest_eig_small(size_t n, const double *K, const double *M, double *Lw, double *B) {
+  if (jacobi_small(n, K, M, Lw, B, NULL) < 0)
+    return -1.0;
   double w2 = -INFINITY;
   for (size_t i = 0; i < n; i++)
     if (B[i + i * n] > w2)
       w2 = B[i + i * n];
   return w2;
+}
+
+int mhf__eig_sym_small(const double *K, const double *M, size_t n, double *w2, double *Phi) {
+  double *Lw = malloc(3 * n * n * sizeof(double) + n * sizeof(size_t));
+  if (!Lw)
+    return -1;
+  double *B = Lw + n * n, *V = B + n * n;
+  size_t *ord = (size_t *)(V + n * n);
+  int rc = jacobi_small(n, K, M, Lw, B, V);
+  if (rc) {
+    free(Lw);
+    return rc < 0 ? 1 : 2;
+  }
+  for (size_t i = 0; i < n; i++) { /* ascending, by insertion (n is small) */
+    size_t a = i;
+    while (a > 0 && B[ord[a - 1] * (n + 1)] > B[i * (n + 1)]) {
+      ord[a] = ord[a - 1];
+      a--;
+    }
+    ord[a] = i;
+  }
+  for (size_t r = 0; r < n; r++) { /* phi_r = L^{-T} v: back substitution */
+    const double *v = V + ord[r] * n;
+    double *ph = Phi + r * n;
+    w2[r] = B[ord[r] * (n + 1)];
+    for (size_t i = n; i-- > 0;) {
+      double t = v[i];
+      for (size_t k = i + 1; k < n; k++)
+        t -= Lw[k + i * n] * ph[k];
+      ph[i] = t / Lw[i + i * n];
+    }
+  }
+  free(Lw);
+  return 0;
 }
 
 /* ------------------------------------------------------------------ */

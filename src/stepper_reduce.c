@@ -72,13 +72,15 @@ int mhf__modal_compute(const mhf_model *m, mhf__modal *md, mhf_error *err) {
     mhf__modal_free(md);
     return fail_nomem(err, n);
   }
-  int info = mhf__eig_sym(m->K, m->M, n, md->w2, md->Phi);
+  /* small models without LAPACK: a threaded BLAS woken for a 6 x 6
+   * eigenproblem spins its workers through the run that follows */
+  int info = n <= MHF__JACOBI_N_MAX ? mhf__eig_sym_small(m->K, m->M, n, md->w2, md->Phi)
+                                    : mhf__eig_sym(m->K, m->M, n, md->w2, md->Phi);
   if (info) {
     mhf__modal_free(md);
     return mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ENUMERIC, NULL, 0, 0,
-                         "reduced stepper: the eigenproblem K phi = w^2 M phi failed (LAPACK "
-                         "info %d)",
-                         info);
+                         "reduced stepper: the eigenproblem K phi = w^2 M phi failed (%s %d)",
+                         n <= MHF__JACOBI_N_MAX ? "Jacobi status" : "LAPACK info", info);
   }
   double total = 0.0;
   for (size_t i = 0; i < n; i++) {
@@ -217,10 +219,12 @@ int mhf__ritz_build(const mhf_model *m, const mhf__modal *md, size_t p, int mode
         Kq[a + b * ns] = Kq[b + a * ns] = t;
       }
     }
-    info = mhf__eig_sym(Kq, Iq, ns, ws, Z);
+    info = ns <= MHF__JACOBI_N_MAX ? mhf__eig_sym_small(Kq, Iq, ns, ws, Z)
+                                   : mhf__eig_sym(Kq, Iq, ns, ws, Z);
     if (info) {
       rc = mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ENUMERIC, NULL, 0, 0,
-                         "reduced stepper: the Ritz eigenproblem failed (LAPACK info %d)", info);
+                         "reduced stepper: the Ritz eigenproblem failed (%s %d)",
+                         ns <= MHF__JACOBI_N_MAX ? "Jacobi status" : "LAPACK info", info);
       goto done;
     }
     for (size_t b = 0; b < ns; b++) /* QZ = X Z, (nt x ns) */
