@@ -6,8 +6,11 @@
  * compared with the stepper in the model's own coordinates
  * (mhf__stepper_create_original), on models that take the modal form and
  * on ones that must not (non-classical C, a viscous damper, one DOF, too
- * many damper rows), which must then be the original stepper bit for bit. */
+ * many damper rows), which must then be the original stepper bit for bit.
+ * Also the Jacobi eigensolver of small models (mhf__eig_sym_small) against
+ * LAPACK's and against its own residuals, repeated eigenvalues included. */
 #include "stepper_impl.h"
+#include "stepper_reduce.h"
 #include "test_stepper_util.h"
 
 typedef struct run_out {
@@ -125,7 +128,64 @@ static void rayleigh(mhf_model *m, double a, double b) {
     m->C[k] = a * m->M[k] + b * m->K[k];
 }
 
+/* K phi = w^2 M phi by mhf__eig_sym_small: residual, M-orthonormality and
+ * (with LAPACK's eigenvalues) agreement */
+static void eig_case(const char *name, const double *K, const double *M, size_t n) {
+  double w2[16], Phi[256], w2l[16], Phil[256];
+  int rc = mhf__eig_sym_small(K, M, n, w2, Phi);
+  int rl = mhf__eig_sym(K, M, n, w2l, Phil);
+  double kn = 0.0, res = 0.0, orth = 0.0, dw = 0.0, wmax = 0.0;
+  for (size_t i = 0; i < n * n; i++)
+    kn = fmax(kn, fabs(K[i]));
+  for (size_t r = 0; r < n; r++) {
+    wmax = fmax(wmax, fabs(w2l[r]));
+    dw = fmax(dw, fabs(w2[r] - w2l[r]));
+    for (size_t i = 0; i < n; i++) {
+      double kp = 0.0, mp = 0.0;
+      for (size_t j = 0; j < n; j++) {
+        kp += K[i + j * n] * Phi[j + r * n];
+        mp += M[i + j * n] * Phi[j + r * n];
+      }
+      res = fmax(res, fabs(kp - w2[r] * mp));
+    }
+    for (size_t q = 0; q < n; q++) {
+      double t = 0.0;
+      for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < n; j++)
+          t += Phi[i + r * n] * M[i + j * n] * Phi[j + q * n];
+      orth = fmax(orth, fabs(t - (r == q)));
+    }
+  }
+  int asc = 1;
+  for (size_t r = 1; r < n; r++)
+    asc &= w2[r - 1] <= w2[r];
+  char what[200];
+  snprintf(what, sizeof what,
+           "%s: Jacobi eigenpairs (residual %.1e, Phi^T M Phi - I %.1e, vs LAPACK %.1e; "
+           "all <= 1e-13 relative)",
+           name, res / kn, orth, dw / wmax);
+  check_true(what, rc == 0 && rl == 0 && asc && res <= 1e-13 * kn && orth <= 1e-13 &&
+                       dw <= 1e-13 * wmax);
+}
+
+static void test_eig_small(void) {
+  mhf_model *m = frame_model(490.5, 0, 0.005);
+  eig_case("frame", m->K, m->M, 6);
+  /* K = 3 M with a full M: one eigenvalue, six times */
+  double M[16] = {4, 1, 0.5, 0.2, 1, 3, 0.4, 0.1, 0.5, 0.4, 2, 0.3, 0.2, 0.1, 0.3, 1}, K[16];
+  for (size_t i = 0; i < 16; i++)
+    K[i] = 3.0 * M[i];
+  eig_case("K = 3 M (a fourfold eigenvalue)", K, M, 4);
+  /* a pair: two uncoupled equal oscillators beside a third */
+  double M3[9] = {2, 0, 0, 0, 2, 0, 0, 0, 1}, K3[9] = {8, 0, 0, 0, 8, 0, 0, 0, 5};
+  eig_case("a repeated pair", K3, M3, 3);
+  double M1 = 2.0, K1 = 18.0;
+  eig_case("one DOF", &K1, &M1, 1);
+  mhf_model_destroy(m);
+}
+
 int main(void) {
+  test_eig_small();
   size_t npts = 1000;
   double *ag = synthetic_motion(npts, 0.02, 400.0);
   mhf_excitation ex = {ag, npts, 0.02};
