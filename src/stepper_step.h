@@ -189,21 +189,63 @@ HOT_INLINE void free_motion(size_t n, const double *restrict B1, const double *r
   }
 }
 
+/* Two doubles in a register (GCC and Clang vector extensions): lane by
+ * lane the same IEEE operations as the scalar code, so the same bits; gcc
+ * leaves the modal form's elementwise loops scalar without them. Loads and
+ * stores through memcpy (no alignment assumed). */
+typedef double v2d __attribute__((vector_size(16)));
+HOT_INLINE v2d ld2(const double *p) {
+  v2d r;
+  memcpy(&r, p, sizeof r);
+  return r;
+}
+HOT_INLINE void st2(double *p, v2d x) {
+  memcpy(p, &x, sizeof x);
+}
+
 /* free_motion for diagonal B1, B2 (b1, b2 their diagonals): the same bits,
  * the products' other terms being zeros */
 HOT_INLINE void free_motion_diag(size_t n, const double *restrict b1, const double *restrict v,
                                  const double *restrict b2, const double *restrict w,
                                  const double *restrict q, double a, double *restrict y) {
-  for (size_t i = 0; i < n; i++)
+  size_t i = 0;
+  const v2d av = {a, a};
+  for (; i + 2 <= n; i += 2)
+    st2(y + i, ld2(q + i) * av + (ld2(b1 + i) * ld2(v + i) - ld2(b2 + i) * ld2(w + i)));
+  for (; i < n; i++)
     y[i] = q[i] * a + (b1[i] * v[i] - b2[i] * w[i]);
 }
 
-/* quad_sym for a diagonal matrix (c its diagonal): the same bits */
-HOT_INLINE double quad_diag(size_t n, const double *c, const double *x) {
-  double s = 0.0;
-  for (size_t j = 0; j < n; j++)
-    s += (c[j] * x[j]) * x[j];
-  return s;
+/* The end of a step in the modal form: v1 = vf - gF, y1 = y + h/2 (v +
+ * v1), and (M r)^T v1, v1^T C v1 (cd: C's diagonal) summed in the order of
+ * dot and quad_sym (the same bits as those, C's other entries being zeros) */
+HOT_INLINE void end_state_diag(size_t n, const double *restrict vf, const double *restrict gF,
+                               const double *restrict y, const double *restrict v, double h,
+                               const double *restrict Mr, const double *restrict cd,
+                               double *restrict v1, double *restrict y1, double *mrv,
+                               double *vcv) {
+  double sm = 0.0, sc = 0.0;
+  const v2d hh = {0.5 * h, 0.5 * h};
+  size_t i = 0;
+  for (; i + 2 <= n; i += 2) {
+    v2d w = ld2(vf + i) - ld2(gF + i);
+    st2(v1 + i, w);
+    st2(y1 + i, ld2(y + i) + hh * (ld2(v + i) + w));
+    v2d pm = ld2(Mr + i) * w, pc = (ld2(cd + i) * w) * w;
+    sm += pm[0];
+    sm += pm[1];
+    sc += pc[0];
+    sc += pc[1];
+  }
+  for (; i < n; i++) {
+    double w = vf[i] - gF[i];
+    v1[i] = w;
+    y1[i] = y[i] + 0.5 * h * (v[i] + w);
+    sm += Mr[i] * w;
+    sc += (cd[i] * w) * w;
+  }
+  *mrv = sm;
+  *vcv = sc;
 }
 
 /* y = A x (m x c column-major A), summed from +0 column by column; with
@@ -628,17 +670,22 @@ commit:;
     }
     gemv_set(n, nu, s->G, Ft, gF, !one);
   }
-  for (size_t i = 0; i < n; i++)
-    v1[i] = vf[i] - gF[i];
-  for (size_t i = 0; i < n; i++)
-    y1[i] = y[i] + 0.5 * h * (v[i] + v1[i]);
-
-  /* energy: trapezoidal quadrature of the instantaneous powers */
-  double mrv1 = dot(n, s->Mr, v1);
+  /* the end state; energy: trapezoidal quadrature of the instantaneous
+   * powers */
+  double mrv1, vcv;
+  if (s->diag) {
+    end_state_diag(n, vf, gF, y, v, h, s->Mr, s->dg + 2 * n, v1, y1, &mrv1, &vcv);
+  } else {
+    for (size_t i = 0; i < n; i++)
+      v1[i] = vf[i] - gF[i];
+    for (size_t i = 0; i < n; i++)
+      y1[i] = y[i] + 0.5 * h * (v[i] + v1[i]);
+    mrv1 = dot(n, s->Mr, v1);
+    vcv = quad_sym(n, m->C, v1);
+  }
   en->in -= 0.5 * h * (en->ag_prev * en->mrv_prev + ag1 * mrv1);
   en->ag_prev = ag1;
   en->mrv_prev = mrv1;
-  double vcv = s->diag ? quad_diag(n, s->dg + 2 * n, v1) : quad_sym(n, m->C, v1);
   en->inherent += 0.5 * h * (en->vcv_prev + vcv);
   en->vcv_prev = vcv;
   for (size_t a = 0; a < s->nvis; a++) {
