@@ -496,6 +496,7 @@ static void build_runs(mhf_stepper *s, int merge) {
 /* quick steps allowed (allow = 0: never, the test hook's generic step)
  * when every group's N is the peak form and there are no braces */
 static void set_quick(mhf_stepper *s, int allow) {
+  s->reuse_ok = allow;
   s->quick_ok = allow && s->nb == 0;
   for (size_t j = 0; j < s->ng; j++)
     s->quick_ok &= s->gfast[j];
@@ -603,6 +604,8 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
   AL(s->Hq, U * U, double);
   AL(s->qwork, U * U + U, double);
   AL(s->rcache.L, U * U, double);
+  AL(s->pchg, U, signed char);
+  AL(s->F0w, U, double);
   AL(s->rcache.key, U, size_t);
   AL(s->tmpn, s->nfull, double);
   AL(s->rres, s->nfull, double);
@@ -1041,6 +1044,7 @@ static int setup_h(mhf_stepper *s, double h, mhf_error *err) {
       s->W[a + b * nu] =
           0.5 * (dot(n, s->Lu + a * n, s->G + b * n) + dot(n, s->Lu + b * n, s->G + a * n));
   s->rcache.m = 0; /* W changed */
+  s->wf_ok = 0;
   s->h = h;
   return MHF_OK;
 }
@@ -1217,6 +1221,8 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
   en.mrv_prev = dot(n, s->Mr, s->v);
 
   s->steady = 0; /* (the quick step needs a full one before it) */
+  memset(s->pchg, 1, ng); /* no bounds formed yet */
+  s->wf_ok = 0;
   rc = output_sample(s, ex, 0.0, hs, 0, err);
   if (!rc)
     rc = run_steps(s, ex, nsteps, msub, hs, &en, err);

@@ -64,6 +64,14 @@ struct mhf_stepper {
   int quick_ok; /* every group's N is the peak form (gfast), no braces */
   int steady;   /* the latest step had every group sliding throughout */
   double *wF, *gF;
+  /* a full step reuses what does not change (the same bits; not in the
+   * test hook's generic step, reuse_ok = 0): a gfast group whose P has not
+   * changed since its bounds were formed (pchg[j] = 0) keeps them (cg,
+   * cw, and N for Nn), and W F0 is formed again only when F0 differs, bit
+   * for bit, from F0w, the forces wF was formed with (wf_ok) */
+  int reuse_ok, wf_ok;
+  signed char *pchg;
+  double *F0w;
   size_t *vis; /* viscous damper indices */
 
   /* independent of h */
@@ -150,6 +158,18 @@ HOT_INLINE void gemv_acc(size_t n, const double *A, const double *x, double alph
     for (size_t i = 0; i < n; i++)
       y[i] += c[i] * xj;
   }
+}
+
+/* a[0 .. n) and b[0 .. n) the same bit for bit */
+HOT_INLINE int same_bits(size_t n, const double *a, const double *b) {
+  int same = 1;
+  for (size_t i = 0; i < n; i++) {
+    unsigned long long x, y;
+    memcpy(&x, a + i, sizeof x);
+    memcpy(&y, b + i, sizeof y);
+    same &= x == y;
+  }
+  return same;
 }
 
 HOT_INLINE double dot(size_t n, const double *a, const double *b) {
@@ -486,6 +506,7 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
   double *const cw = s->cw, *const edis = s->edis, *const cg = s->cg, *const wfr = s->wfr;
   const double *const W = s->W, *const beta = s->beta, *const kbt = s->kbt;
   signed char *const mode = s->mode, *const dir = s->dir, *const st = s->st, *const ev = s->ev;
+  signed char *const pchg = s->pchg;
   const size_t *const gstart = s->gstart, *const gmem = s->gmem, *const ubr = s->ubr;
   const size_t *const rstart = s->rstart, *const rmem = s->rmem, *const rmul = s->rmul;
   size_t *const vidx = s->vidx, *const stk = s->stk;
@@ -522,8 +543,17 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
 
   for (size_t j = 0; j < ng; j++) {
     /* (Dg and ext of a group stay 0, ev is for braces only) */
-    double c1, C = group_bounds(s, j, 0, 0.0, 0.0, dl[j] + h * dr[j], &c1, one);
-    cg[j] = C;
+    double C;
+    if (!pchg[j]) { /* gfast, P as when cg was formed: the same bounds */
+      C = cg[j];
+      for (size_t a = one ? j : rstart[j]; a < (one ? j + 1 : rstart[j + 1]); a++)
+        Nn[rmem[a]] = N[rmem[a]];
+    } else {
+      double c1;
+      C = group_bounds(s, j, 0, 0.0, 0.0, dl[j] + h * dr[j], &c1, one);
+      cg[j] = C;
+      pchg[j] = !(s->reuse_ok && s->gfast[j]);
+    }
     x[j] = 0.0;
     if (dir[j]) {
       mode[j] = MODE_FIXED;
@@ -556,7 +586,11 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
   for (size_t pass = 0; pass <= nu + 1; pass++) {
     /* rates with the known forces F0: Lu (vf - G F0) = Lu vf - W F0
      * (small and dense: no branches) */
-    gemv_set(nu, nu, W, F0, s->wF, !one);
+    if (!(s->wf_ok && same_bits(nu, F0, s->F0w))) {
+      gemv_set(nu, nu, W, F0, s->wF, !one);
+      memcpy(s->F0w, F0, nu * sizeof(double));
+      s->wf_ok = s->reuse_ok;
+    }
     for (size_t j = 0; j < nu; j++)
       uu[j] = vb[j] - s->wF[j];
     nv = 0;
@@ -731,6 +765,7 @@ commit:;
     share_work(edis, wfr, rmem, a0, a1, work);
     int setp = stuck || md == MODE_SPLIT;
     double pu = stuck ? dnew : pk[j];
+    pchg[j] |= (signed char)setp;
     for (size_t a = a0; a < a1; a++) {
       size_t k = rmem[a];
       if (setp)
