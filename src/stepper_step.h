@@ -214,6 +214,7 @@ HOT_INLINE void free_motion(size_t n, const double *restrict B1, const double *r
  * leaves the modal form's elementwise loops scalar without them. Loads and
  * stores through memcpy (no alignment assumed). */
 typedef double v2d __attribute__((vector_size(16)));
+typedef long long v2l __attribute__((vector_size(16))); /* a v2d comparison */
 HOT_INLINE v2d ld2(const double *p) {
   v2d r;
   memcpy(&r, p, sizeof r);
@@ -531,12 +532,23 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
    * change, and N is the peak form of P); if no group's rate reverses,
    * the step is the full one's with nothing to recompute. */
   int quick = s->steady;
-  if (quick) {
+  if (quick) { /* (steady: no braces, nu = ng) */
+    /* no reversal: each rate keeps the sign of its force F0 = dir C (a
+     * group without capacity, F0 = +-0, takes the full step: that is only
+     * stricter, and the full step gives the same bits) */
     const double *const wF = s->wF;
-    for (size_t j = 0; j < nu; j++)
+    v2l ok = {-1, -1};
+    size_t j = 0;
+    for (; j + 2 <= ng; j += 2) {
+      v2d d = ld2(vb + j) - ld2(wF + j);
+      st2(dl1 + j, d);
+      ok &= d * ld2(F0 + j) > 0.0;
+    }
+    quick = ok[0] && ok[1];
+    for (; j < ng; j++) {
       dl1[j] = vb[j] - wF[j];
-    for (size_t j = 0; j < ng; j++)
-      quick &= dir[j] > 0 ? dl1[j] > 0.0 : dl1[j] < 0.0;
+      quick &= dl1[j] * F0[j] > 0.0;
+    }
   }
   if (quick)
     goto commit;
