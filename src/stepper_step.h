@@ -879,11 +879,15 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
   }
   size_t ns = 0;
   for (size_t j = 0; j < ng; j++) {
+    /* a run of twins (the same N after sync_twins) adds its capacity once
+     * per member: the sum over the members in their order */
     double C = 0.0;
-    for (size_t a = s->gstart[j]; a < s->gstart[j + 1]; a++) {
-      size_t k = s->gmem[a];
+    for (size_t a = s->rstart[j]; a < s->rstart[j + 1]; a++) {
+      size_t k = s->rmem[a];
       const mhf_damper *d = &m->dampers[k];
-      C += fabs(s->beta[k]) * d->count * d->mu * s->N[k];
+      double c = fabs(s->beta[k]) * d->count * d->mu * s->N[k];
+      for (size_t r = 0; r < s->rmul[a]; r++)
+        C += c;
     }
     s->cin[j] = C;
     if (s->dir[j] != 0)
@@ -939,7 +943,13 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
     for (size_t a = 0; a < n; a++) {
       const double *psi = s->rz.Psi + a * nf;
       double qa = s->y[a], aa = s->acc[a];
-      for (size_t i = 0; i < nf; i++) {
+      const v2d q2 = {qa, qa}, a2 = {aa, aa};
+      size_t i = 0;
+      for (; i + 2 <= nf; i += 2) { /* (lane by lane the loop below) */
+        st2(yo + i, ld2(yo + i) + ld2(psi + i) * q2);
+        st2(ao + i, ld2(ao + i) + ld2(psi + i) * a2);
+      }
+      for (; i < nf; i++) {
         yo[i] += psi[i] * qa;
         ao[i] += psi[i] * aa;
       }
