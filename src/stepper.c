@@ -1025,9 +1025,11 @@ static int setup_h(mhf_stepper *s, double h, mhf_error *err) {
                          h, info);
   memcpy(s->B1, R, nn * sizeof(double));
   memcpy(s->B2, R + nn, nn * sizeof(double));
-  /* diagonal step matrices (the modal form): the step uses the diagonals */
+  /* diagonal step matrices (the modal form): the step uses the diagonals
+   * (not in the test hook's generic step, which checks they give the
+   * dense products' bits) */
   const double *diag_of[5] = {s->B1, s->B2, m->C, s->MinvCe, s->MinvK};
-  s->diag = 1;
+  s->diag = !s->generic;
   for (size_t c = 0; c < 5; c++)
     for (size_t j = 0; j < n; j++)
       for (size_t i = 0; i < n; i++) {
@@ -1308,6 +1310,7 @@ void mhf__stepper_set_generic(mhf_stepper *s, int generic) {
   if (!s)
     return;
   s->generic = generic;
+  s->h = 0.0; /* the step matrices again (setup_h: diag) */
   if (!s->shell) {
     build_runs(s, !generic);
     set_quick(s, !generic);

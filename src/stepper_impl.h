@@ -25,8 +25,9 @@ void mhf__stepper_set_relay_limits(mhf_stepper *s, size_t max_iterations, size_t
 
 /* Run every step through the generic body (generic != 0) instead of the
  * copies compiled per size, every member of a group on its own instead of
- * each run of twins once, and never the quick step, so that a test can
- * check the two give the same bits. */
+ * each run of twins once, never the quick step nor the reuse of a full
+ * step's bounds, and the dense products where the step matrices are
+ * diagonal, so that a test can check the two give the same bits. */
 void mhf__stepper_set_generic(mhf_stepper *s, int generic);
 
 /* A reduced stepper whose basis spans the whole model runs the full

@@ -867,10 +867,11 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
   size_t nd = s->nd;
   double ag = ag_at(ex, t);
   mhf__sync_twins(s);
-  if (s->diag) { /* the same bits as the products below (they add zeros) */
+  if (s->diag) { /* the same bits as the products below (they add zeros;
+                   from +0, as they start: at rest the sum is +0, not -0) */
     const double *mc = s->dg + 3 * n, *mk = s->dg + 4 * n;
     for (size_t i = 0; i < n; i++)
-      s->acc[i] = mc[i] * -s->v[i] + mk[i] * -s->y[i];
+      s->acc[i] = (0.0 + mc[i] * -s->v[i]) + mk[i] * -s->y[i];
   } else {
     for (size_t i = 0; i < n; i++)
       s->acc[i] = 0.0;
