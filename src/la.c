@@ -100,14 +100,39 @@ static f_int dposv_upper(double *A, size_t n, double *B, size_t nrhs) {
   return info;
 }
 
+int mhf__chol(size_t m, double *H, double rtol) {
+  double dmax = 0.0;
+  for (size_t i = 0; i < m; i++)
+    if (H[i + i * m] > dmax)
+      dmax = H[i + i * m];
+  for (size_t j = 0; j < m; j++) {
+    double d = H[j + j * m];
+    for (size_t k = 0; k < j; k++)
+      d -= H[j + k * m] * H[j + k * m];
+    if (!(d > rtol * dmax))
+      return 1;
+    d = sqrt(d);
+    H[j + j * m] = d;
+    for (size_t i = j + 1; i < m; i++) {
+      double s = H[i + j * m];
+      for (size_t k = 0; k < j; k++)
+        s -= H[i + k * m] * H[j + k * m];
+      H[i + j * m] = s / d;
+    }
+  }
+  return 0;
+}
+
 int mhf__is_positive_definite(const double *A, size_t n) {
-  double *T = malloc(n * n * sizeof(double));
+  double *T = malloc((n ? n * n : 1) * sizeof(double));
   if (!T)
     return -1;
   memcpy(T, A, n * n * sizeof(double));
-  f_int info = dpotrf_upper(T, n);
+  /* small matrices without LAPACK: a threaded OpenBLAS woken by dpotrf
+   * spins its workers through what the caller does next (a stepper run) */
+  int pd = n <= MHF__CHOL_SMALL_N ? !mhf__chol(n, T, 0.0) : dpotrf_upper(T, n) == 0;
   free(T);
-  return info == 0;
+  return pd;
 }
 
 int mhf__diag_sqrt(const double *M, size_t n, double *d) {

@@ -12,6 +12,15 @@
 /* Largest model handled (dense n x n matrices). */
 #define MHF__MAX_DOF 20000
 
+/* In-place Cholesky of an m x m column-major symmetric matrix, without
+ * LAPACK: the lower factor from the lower triangle. Returns 0, or 1 if a
+ * pivot is not above rtol times the largest diagonal entry (rtol = 0: A is
+ * not positive definite, or has a NaN). O(m^3 / 3), for small m. */
+int mhf__chol(size_t m, double *H, double rtol);
+
+/* Up to this size mhf__is_positive_definite uses mhf__chol. */
+#define MHF__CHOL_SMALL_N 64
+
 /* 1 if symmetric A (n x n) is positive definite, 0 if not, -1 no memory. */
 int mhf__is_positive_definite(const double *A, size_t n);
 

@@ -63,26 +63,7 @@
 /* In-place Cholesky of an m x m column-major SPD matrix (lower factor).
  * Returns 0, or 1 if a pivot is not safely positive (singular block). */
 static int chol(size_t m, double *H) {
-  double dmax = 0.0;
-  for (size_t i = 0; i < m; i++)
-    if (H[i + i * m] > dmax)
-      dmax = H[i + i * m];
-  for (size_t j = 0; j < m; j++) {
-    double d = H[j + j * m];
-    for (size_t k = 0; k < j; k++)
-      d -= H[j + k * m] * H[j + k * m];
-    if (!(d > 1e-11 * dmax))
-      return 1;
-    d = sqrt(d);
-    H[j + j * m] = d;
-    for (size_t i = j + 1; i < m; i++) {
-      double s = H[i + j * m];
-      for (size_t k = 0; k < j; k++)
-        s -= H[i + k * m] * H[j + k * m];
-      H[i + j * m] = s / d;
-    }
-  }
-  return 0;
+  return mhf__chol(m, H, 1e-11);
 }
 
 static void chol_solve(size_t m, const double *L, double *b) {
@@ -215,6 +196,13 @@ int mhf__eig_sym_small(const double *K, const double *M, size_t n, double *w2, d
         t -= Lw[k + i * n] * ph[k];
       ph[i] = t / Lw[i + i * n];
     }
+    size_t big = 0;
+    for (size_t i = 1; i < n; i++)
+      if (fabs(ph[i]) > fabs(ph[big]))
+        big = i;
+    if (ph[big] < 0) /* signed as mhf__eig_sym's: the largest entry positive */
+      for (size_t i = 0; i < n; i++)
+        ph[i] = -ph[i];
   }
   free(Lw);
   return 0;

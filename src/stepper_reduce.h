@@ -48,7 +48,8 @@ typedef struct mhf__modal {
 
 /* Every eigenpair of K phi = w^2 M phi (n x n, M positive definite) by
  * Jacobi, without LAPACK (stepper.c): w2 ascending, Phi M-orthonormal
- * columns. For small n (mhf__modal_compute takes it up to
+ * columns, each signed as mhf__eig_sym's (its largest-magnitude entry
+ * positive). For small n (mhf__modal_compute takes it up to
  * MHF__JACOBI_N_MAX). Returns 0, -1 out of memory, 1 if M is not positive
  * definite, 2 if the sweeps did not converge. O(n^3) a sweep. */
 #define MHF__JACOBI_N_MAX 64
