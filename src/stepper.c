@@ -235,20 +235,8 @@ int mhf__relay_solve(size_t m, const double *H, const double *u, const double *b
   if (maxit_cap && maxit_cap < maxit) /* a test hook (stepper_impl.h) */
     maxit = maxit_cap - 1;
   *worst = 0;
-  if (m == 1) { /* closed form */
-    /* same rounding allowance as the active-set test below: a demand equal
-     * to the capacity (to rounding) stays stuck */
-    double xx = u[0] / H[0];
-    if (xx > b[0] * (1 + 1e-12)) {
-      x[0] = b[0];
-      st[0] = 1;
-    } else if (xx < -b[0] * (1 + 1e-12)) {
-      x[0] = -b[0];
-      st[0] = -1;
-    } else {
-      x[0] = xx > b[0] ? b[0] : xx < -b[0] ? -b[0] : xx;
-      st[0] = 0;
-    }
+  if (m == 1) { /* closed form (relay_one, which the step also calls) */
+    x[0] = relay_one(u[0], H[0], b[0], &st[0]);
     r[0] = st[0] == 0 ? 0.0 : u[0] - H[0] * x[0];
     return 0;
   }

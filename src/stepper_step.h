@@ -305,6 +305,24 @@ static inline double sgn(double x) {
   return x > 0 ? 1.0 : x < 0 ? -1.0 : 0.0;
 }
 
+/* The relay problem of one unknown in closed form: x in [-b, b] with
+ * u - H x = 0 when |x| < b; st as mhf__relay_solve's. The same rounding
+ * allowance as its active-set test: a demand equal to the capacity (to
+ * rounding) stays stuck. */
+HOT_INLINE double relay_one(double u, double H, double b, signed char *st) {
+  double xx = u / H;
+  if (xx > b * (1 + 1e-12)) {
+    *st = 1;
+    return b;
+  }
+  if (xx < -b * (1 + 1e-12)) {
+    *st = -1;
+    return -b;
+  }
+  *st = 0;
+  return xx > b ? b : xx < -b ? -b : xx;
+}
+
 /* the relay problem of a step (stepper.c) */
 int mhf__relay_solve(size_t m, const double *H, const double *u, const double *b, double *x,
                      double *r, signed char *st, double *work, size_t *iw, size_t *worst,
@@ -616,7 +634,13 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
         st[j] = 0;
       }
     }
-    if (nv) {
+    if (nv == 1) { /* one unit: mhf__relay_solve's closed form, without the copies */
+      size_t ja = vidx[0];
+      x[ja] = relay_one(uu[ja] + ext[ja], W[ja + ja * nu] + Dg[ja], bnd[ja], &st[ja]);
+      const double xa = x[ja], *const wa = W + ja * nu;
+      for (size_t j = 0; j < nu; j++)
+        dl1[j] = uu[j] - wa[j] * xa;
+    } else if (nv) {
       double *const Hq = s->Hq, *const uq = s->uq, *const bq = s->bq, *const xq = s->xq;
       signed char *const sq = s->sq;
       for (size_t a = 0; a < nv; a++) {
