@@ -507,6 +507,108 @@ typedef struct energy_acc {
   ag_cursor agc;
 } energy_acc;
 
+/* The end of a step (every step): v1 = v_free - G Ft, y1, and the energy
+ * by the trapezoidal quadrature of the instantaneous powers. */
+HOT_INLINE void commit_end(mhf_stepper *s, energy_acc *en, double ag1, const size_t n) {
+  const double h = s->h;
+  double *const y = s->y, *const v = s->v, *const y1 = s->y1, *const v1 = s->v1;
+  const double *const vf = s->vf, *const gF = s->gF;
+  double mrv1, vcv;
+  if (s->diag) {
+    end_state_diag(n, vf, gF, y, v, h, s->Mr, s->dg + 2 * n, v1, y1, &mrv1, &vcv);
+  } else {
+    for (size_t i = 0; i < n; i++)
+      v1[i] = vf[i] - gF[i];
+    for (size_t i = 0; i < n; i++)
+      y1[i] = y[i] + 0.5 * h * (v[i] + v1[i]);
+    mrv1 = dot(n, s->Mr, v1);
+    vcv = quad_sym(n, s->m->C, v1);
+  }
+  en->in -= 0.5 * h * (en->ag_prev * en->mrv_prev + ag1 * mrv1);
+  en->ag_prev = ag1;
+  en->mrv_prev = mrv1;
+  en->inherent += 0.5 * h * (en->vcv_prev + vcv);
+  en->vcv_prev = vcv;
+  for (size_t a = 0; a < s->nvis; a++) {
+    size_t k = s->vis[a];
+    const mhf_damper *d = &s->m->dampers[k];
+    double r1 = dot(n, d->L, v1);
+    s->edis[k] += 0.5 * h * d->count * d->gain * (s->vr[k] * s->vr[k] + r1 * r1);
+    s->vr[k] = r1;
+  }
+}
+
+/* The commit of a step in which every group slid (a fixed force)
+ * throughout, without an observer: only the work and the deformation
+ * move, as in step_core's loop for MODE_FIXED; a quick step keeps the
+ * capacities, so the shares of the step before. */
+HOT_INLINE void commit_steady(mhf_stepper *s, const size_t ng, const int one, const int quick) {
+  const double h = s->h;
+  double *const dl = s->dl, *const dr = s->dr, *const edis = s->edis, *const wfr = s->wfr;
+  const double *const dl1 = s->dl1, *const Ft = s->Ft, *const cw = s->cw, *const cg = s->cg;
+  const size_t *const rstart = s->rstart, *const rmem = s->rmem, *const gstart = s->gstart;
+  for (size_t j = 0; j < ng; j++) {
+    double dd = 0.5 * h * (dr[j] + dl1[j]);
+    size_t a0 = one ? j : rstart[j], a1 = one ? j + 1 : rstart[j + 1];
+    if (!quick)
+      work_shares(wfr, cw, rmem, a0, a1, cg[j], gstart[j + 1] - gstart[j]);
+    share_work(edis, wfr, rmem, a0, a1, Ft[j] * dd);
+    dl[j] += dd;
+    dr[j] = dl1[j];
+  }
+}
+
+/* The state of the step's end becomes the current one. N = Nn: every
+ * friction damper's Nn was written in a full step (the others keep 0 in
+ * both arrays); a quick step wrote none, N holds. */
+HOT_INLINE void commit_swap(mhf_stepper *s, const int quick, const int steady) {
+  double *t = s->y;
+  s->y = s->y1;
+  s->y1 = t;
+  t = s->v;
+  s->v = s->v1;
+  s->v1 = t;
+  if (!quick) {
+    t = s->N;
+    s->N = s->Nn;
+    s->Nn = t;
+  }
+  s->steady = steady;
+}
+
+/* The quick step: after a step in which every group slid throughout
+ * (steady), the bounds, F0 and W F0 are those of that step (P did not
+ * change, and N is the peak form of P); if no group's rate vb - W F0
+ * reverses, the step is the full one's with nothing to recompute (the
+ * rates dl1 are set either way). Its force Ft = F0 and G Ft are the step
+ * before's. Returns 1 when it took the step. (Steady: no braces, nu = ng.)
+ * No reversal: each rate keeps the sign of its force F0 = dir C (a group
+ * without capacity, F0 = +-0, takes the full step: that is only stricter,
+ * and the full step gives the same bits). */
+HOT_INLINE int quick_step(mhf_stepper *s, energy_acc *en, double ag1, const size_t n,
+                          const size_t ng, const int one) {
+  const double *const vb = s->vb, *const wF = s->wF, *const F0 = s->F0;
+  double *const dl1 = s->dl1;
+  v2l ok = {-1, -1};
+  size_t j = 0;
+  for (; j + 2 <= ng; j += 2) {
+    v2d d = ld2(vb + j) - ld2(wF + j);
+    st2(dl1 + j, d);
+    ok &= d * ld2(F0 + j) > 0.0;
+  }
+  int quick = ok[0] && ok[1];
+  for (; j < ng; j++) {
+    dl1[j] = vb[j] - wF[j];
+    quick &= dl1[j] * F0[j] > 0.0;
+  }
+  if (!quick)
+    return 0;
+  commit_end(s, en, ag1, n);
+  commit_steady(s, ng, one, 1);
+  commit_swap(s, 1, s->quick_ok);
+  return 1;
+}
+
 /* The body of a step, for n DOFs, nu units, ng groups. The arrays are read
  * into locals first: a store through one of the signed char arrays (mode,
  * dir, st, ev) may alias any object, so a field read through s would be
@@ -514,23 +616,9 @@ typedef struct energy_acc {
 HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep, energy_acc *en,
                          mhf_error *err, const size_t n, const size_t nu, const size_t ng,
                          const int one) {
-  const mhf_model *m = s->m;
-  const mhf_damper *const dam = m->dampers;
   const double h = s->h, t0 = (double)istep * h, t1 = (double)(istep + 1) * h;
-  double *const x = s->x, *const F0 = s->F0, *const bnd = s->bnd, *const Dg = s->Dg;
-  double *const ext = s->ext, *const uu = s->uu, *const vb = s->vb, *const vf = s->vf;
-  double *const dl = s->dl, *const dr = s->dr, *const dl1 = s->dl1;
-  double *const th = s->th, *const pk = s->pk, *const zt = s->zt, *const epre = s->epre;
-  double *const P = s->P, *const N = s->N, *const Nn = s->Nn, *const z = s->z, *const f = s->f;
-  double *const cw = s->cw, *const edis = s->edis, *const cg = s->cg, *const wfr = s->wfr;
-  const double *const W = s->W, *const beta = s->beta, *const kbt = s->kbt;
-  signed char *const mode = s->mode, *const dir = s->dir, *const st = s->st, *const ev = s->ev;
-  signed char *const pchg = s->pchg;
-  const size_t *const gstart = s->gstart, *const gmem = s->gmem, *const ubr = s->ubr;
-  const size_t *const rstart = s->rstart, *const rmem = s->rmem, *const rmul = s->rmul;
-  size_t *const vidx = s->vidx, *const stk = s->stk;
-  const mhf__stepper_observer obs = s->obs;
   double aavg, ag1 = ag_step(ex, t0, t1, en->ag_prev, &aavg, &en->agc);
+  double *const vb = s->vb, *const vf = s->vf;
 
   if (s->diag) /* the modal form: n products instead of 2 n^2 */
     free_motion_diag(n, s->dg, s->v, s->dg + n, s->y, s->q, aavg, vf);
@@ -544,32 +632,28 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
     for (size_t j = 0; j < nu; j++)
       vb[j] = dot_band(Lu + j * n, vf, lulo[j], luhi[j]);
   }
+  /* (with an observer every step is full: the same bits, and the observer
+   * sees every group) */
+  if (s->steady && !s->obs && quick_step(s, en, ag1, n, ng, one))
+    return MHF_OK;
 
-  /* The quick step: after a step in which every group slid throughout
-   * (steady), the bounds, F0 and W F0 are those of that step (P did not
-   * change, and N is the peak form of P); if no group's rate reverses,
-   * the step is the full one's with nothing to recompute. */
-  int quick = s->steady;
-  if (quick) { /* (steady: no braces, nu = ng) */
-    /* no reversal: each rate keeps the sign of its force F0 = dir C (a
-     * group without capacity, F0 = +-0, takes the full step: that is only
-     * stricter, and the full step gives the same bits) */
-    const double *const wF = s->wF;
-    v2l ok = {-1, -1};
-    size_t j = 0;
-    for (; j + 2 <= ng; j += 2) {
-      v2d d = ld2(vb + j) - ld2(wF + j);
-      st2(dl1 + j, d);
-      ok &= d * ld2(F0 + j) > 0.0;
-    }
-    quick = ok[0] && ok[1];
-    for (; j < ng; j++) {
-      dl1[j] = vb[j] - wF[j];
-      quick &= dl1[j] * F0[j] > 0.0;
-    }
-  }
-  if (quick)
-    goto commit;
+  /* the full step; what it needs is read into locals here, not above, so
+   * that a quick step does not load (and spill) it */
+  const mhf_model *m = s->m;
+  const mhf_damper *const dam = m->dampers;
+  double *const x = s->x, *const F0 = s->F0, *const bnd = s->bnd, *const Dg = s->Dg;
+  double *const ext = s->ext, *const uu = s->uu;
+  double *const dl = s->dl, *const dr = s->dr, *const dl1 = s->dl1;
+  double *const th = s->th, *const pk = s->pk, *const zt = s->zt, *const epre = s->epre;
+  double *const P = s->P, *const N = s->N, *const Nn = s->Nn, *const z = s->z, *const f = s->f;
+  double *const cw = s->cw, *const edis = s->edis, *const cg = s->cg, *const wfr = s->wfr;
+  const double *const W = s->W, *const beta = s->beta, *const kbt = s->kbt;
+  signed char *const mode = s->mode, *const dir = s->dir, *const st = s->st, *const ev = s->ev;
+  signed char *const pchg = s->pchg;
+  const size_t *const gstart = s->gstart, *const gmem = s->gmem, *const ubr = s->ubr;
+  const size_t *const rstart = s->rstart, *const rmem = s->rmem, *const rmul = s->rmul;
+  size_t *const vidx = s->vidx, *const stk = s->stk;
+  const mhf__stepper_observer obs = s->obs;
 
   for (size_t j = 0; j < ng; j++) {
     /* (Dg and ext of a group stay 0, ev is for braces only) */
@@ -727,59 +811,20 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
   }
 
   /* commit the step */
-commit:;
-  double *const y = s->y, *const v = s->v, *const y1 = s->y1, *const v1 = s->v1;
   double *const Ft = s->Ft; /* the units' average forces over the step */
-  double *const gF = s->gF;
   int steady = s->quick_ok;
-  if (!quick) { /* (a quick step's Ft = F0 and G Ft are the step before's) */
-    for (size_t j = 0; j < nu; j++) {
-      int fr = mode[j] != MODE_FIXED;
-      Ft[j] = fr && bnd[j] > 0.0 ? F0[j] + x[j] : F0[j];
-      steady &= !fr;
-    }
-    gemv_set(n, nu, s->G, Ft, gF, !one);
+  for (size_t j = 0; j < nu; j++) {
+    int fr = mode[j] != MODE_FIXED;
+    Ft[j] = fr && bnd[j] > 0.0 ? F0[j] + x[j] : F0[j];
+    steady &= !fr;
   }
-  /* the end state; energy: trapezoidal quadrature of the instantaneous
-   * powers */
-  double mrv1, vcv;
-  if (s->diag) {
-    end_state_diag(n, vf, gF, y, v, h, s->Mr, s->dg + 2 * n, v1, y1, &mrv1, &vcv);
-  } else {
-    for (size_t i = 0; i < n; i++)
-      v1[i] = vf[i] - gF[i];
-    for (size_t i = 0; i < n; i++)
-      y1[i] = y[i] + 0.5 * h * (v[i] + v1[i]);
-    mrv1 = dot(n, s->Mr, v1);
-    vcv = quad_sym(n, m->C, v1);
-  }
-  en->in -= 0.5 * h * (en->ag_prev * en->mrv_prev + ag1 * mrv1);
-  en->ag_prev = ag1;
-  en->mrv_prev = mrv1;
-  en->inherent += 0.5 * h * (en->vcv_prev + vcv);
-  en->vcv_prev = vcv;
-  for (size_t a = 0; a < s->nvis; a++) {
-    size_t k = s->vis[a];
-    const mhf_damper *d = &dam[k];
-    double r1 = dot(n, d->L, v1);
-    edis[k] += 0.5 * h * d->count * d->gain * (s->vr[k] * s->vr[k] + r1 * r1);
-    s->vr[k] = r1;
-  }
+  gemv_set(n, nu, s->G, Ft, s->gF, !one);
+  commit_end(s, en, ag1, n);
 
   if (obs) /* its loop below reads the twins' cw */
     mhf__sync_twins(s);
-  /* every group slid (a fixed force) throughout: only the work and the
-   * deformation move, as in the loop below for MODE_FIXED; a quick step
-   * keeps the capacities, so the shares of the step before */
-  for (size_t j = 0; steady && !obs && j < ng; j++) {
-    double dd = 0.5 * h * (dr[j] + dl1[j]);
-    size_t a0 = one ? j : rstart[j], a1 = one ? j + 1 : rstart[j + 1];
-    if (!quick)
-      work_shares(wfr, cw, rmem, a0, a1, cg[j], gstart[j + 1] - gstart[j]);
-    share_work(edis, wfr, rmem, a0, a1, Ft[j] * dd);
-    dl[j] += dd;
-    dr[j] = dl1[j];
-  }
+  if (steady && !obs)
+    commit_steady(s, ng, one, 0);
   for (size_t j = 0; !(steady && !obs) && j < ng; j++) {
     const int md = mode[j];
     double dd = 0.5 * h * (dr[j] + dl1[j]), dnew = dl[j] + dd;
@@ -863,17 +908,7 @@ commit:;
     }
     obs(s->obs_ctx, t1, s->o_rate, s->o_favg, s->o_cap, s->o_stuck);
   }
-  s->y = y1;
-  s->y1 = y;
-  s->v = v1;
-  s->v1 = v;
-  /* N = Nn: every friction damper's Nn was written in this step (the
-   * others keep 0 in both arrays); a quick step wrote none, N holds */
-  if (!quick) {
-    s->N = Nn;
-    s->Nn = N;
-  }
-  s->steady = steady;
+  commit_swap(s, 0, steady);
   return MHF_OK;
 }
 
