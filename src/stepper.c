@@ -1193,8 +1193,7 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
   }
   energy_acc en = {0};
   en.ag_prev = ag_at(ex, 0.0);
-  en.agc.s0 = 0.0; /* t0 = 0 */
-  en.agc.i0f = floor(0.0 + 1e-9);
+  ag_cursor_init(&en.agc, ex);
   en.vcv_prev = quad_sym(n, m->C, s->v);
   en.mrv_prev = dot(n, s->Mr, s->v);
 

@@ -339,30 +339,50 @@ void mhf__sync_twins(mhf_stepper *s);
  * before (see ag_step) */
 typedef struct ag_cursor {
   double s0, i0f;
+  /* the record, checked once a run (ag_cursor_init): ok = it has samples */
+  int ok;
+  const double *ag;
+  size_t npts;
+  double dt, last; /* last = npts - 1 */
 } ag_cursor;
 
+/* The cursor of a run from t0 = 0. */
+static inline void ag_cursor_init(ag_cursor *c, const mhf_excitation *ex) {
+  c->s0 = 0.0;
+  c->i0f = 0.0; /* floor(0 + 1e-9) */
+  c->ok = ex && ex->ag && ex->npts > 0;
+  c->ag = c->ok ? ex->ag : NULL;
+  c->npts = c->ok ? ex->npts : 0;
+  c->dt = c->ok ? ex->dt : 1.0;
+  c->last = c->ok ? (double)(ex->npts - 1) : 0.0;
+}
+
 /* a_g at the record position s = t / dt >= 0 (kf = floor(s + 1e-9)) */
-HOT_INLINE double ag_sample(const mhf_excitation *ex, double s, double kf) {
-  double last = (double)(ex->npts - 1);
+HOT_INLINE double ag_sample(const ag_cursor *c, double s, double kf) {
+  const double last = c->last, *const ag = c->ag;
   if (s > last + 1e-9)
     return 0.0;
   if (s >= last)
-    return ex->ag[ex->npts - 1];
+    return ag[c->npts - 1];
   size_t k = (size_t)kf;
-  if (k >= ex->npts - 1)
-    return ex->ag[ex->npts - 1];
+  if (k >= c->npts - 1)
+    return ag[c->npts - 1];
   double fr = s - kf;
   if (fr < 0)
     fr = 0;
-  return ex->ag[k] + (ex->ag[k + 1] - ex->ag[k]) * fr;
+  return ag[k] + (ag[k + 1] - ag[k]) * fr;
 }
 
 HOT_INLINE double ag_at(const mhf_excitation *ex, double t) {
-  if (!ex || !ex->ag || ex->npts == 0 || t < 0)
+  ag_cursor c;
+  ag_cursor_init(&c, ex);
+  if (!c.ok || t < 0)
     return 0.0;
-  double s = t / ex->dt;
-  return ag_sample(ex, s, floor(s + 1e-9));
+  double s = t / c.dt;
+  return ag_sample(&c, s, floor(s + 1e-9));
 }
+
+
 
 /* value of the piece of interval i at time t (i dt <= t <= (i+1) dt) */
 static inline double ag_piece(const mhf_excitation *ex, size_t i, double t) {
@@ -401,18 +421,18 @@ HOT_INLINE double ag_avg(const mhf_excitation *ex, double t0, double t1, double 
  * for the next step): one division a step instead of three */
 HOT_INLINE double ag_step(const mhf_excitation *ex, double t0, double t1, double a0,
                           double *avg, ag_cursor *c) {
-  if (!ex || !ex->ag || ex->npts == 0) {
+  if (!c->ok) {
     *avg = 0.0;
     return 0.0;
   }
-  double s0 = c->s0, i0f = c->i0f, s1 = t1 / ex->dt; /* t1 > 0 */
+  double s0 = c->s0, i0f = c->i0f, s1 = t1 / c->dt; /* t1 > 0 */
   /* kf = floor(s1 + 1e-9), counted up from t0's (s1 >= s0): the integers
    * are exact, and this costs a comparison a step instead of libm's floor
    * and ceil (calls on x86-64 without SSE4.1's roundsd) */
-  double last = (double)(ex->npts - 1), up = s1 + 1e-9, kf = i0f;
+  double last = c->last, up = s1 + 1e-9, kf = i0f;
   while (kf + 1.0 <= up)
     kf += 1.0;
-  double a1 = ag_sample(ex, s1, kf);
+  double a1 = ag_sample(c, s1, kf);
   c->s0 = s1;
   c->i0f = kf;
   if (s0 >= last - 1e-9)
