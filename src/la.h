@@ -24,6 +24,24 @@ int mhf__chol(size_t m, double *H, double rtol);
 /* 1 if symmetric A (n x n) is positive definite, 0 if not, -1 no memory. */
 int mhf__is_positive_definite(const double *A, size_t n);
 
+/* Eigenvalues of K phi = w^2 M phi for small n, without LAPACK (a threaded
+ * OpenBLAS woken for a 6 x 6 problem spins its workers through what the
+ * caller does next): B = L^{-1} K L^{-T} (M = L L^T), then cyclic Jacobi
+ * on B, its rotations accumulated in V (n*n) unless V is NULL. Lw (the
+ * factor), B: n*n. On return B's diagonal holds the eigenvalues
+ * (unsorted) and V the eigenvectors of B. Returns 0, -1 if M is not
+ * positive definite, 1 if the sweeps did not converge. */
+int mhf__jacobi_small(size_t n, const double *K, const double *M, double *Lw, double *B,
+                      double *V);
+
+/* Every eigenpair of K phi = w^2 M phi (M positive definite) by
+ * mhf__jacobi_small: w2 ascending, Phi M-orthonormal columns, each signed
+ * as mhf__eig_sym's (its largest-magnitude entry positive). Returns 0, -1
+ * out of memory, 1 if M is not positive definite, 2 if the sweeps did not
+ * converge. O(n^3) a sweep: for small n. */
+int mhf__eig_sym_small(const double *K, const double *M, size_t n, double *w2, double *Phi);
+
+
 /* Generalized symmetric-definite eigenproblem K phi = w2 M phi.
  * w2[n] ascending; Phi (n x n, column-major) M-orthonormal (Phi^T M Phi = I),
  * each column signed so that its largest-magnitude entry is positive.

@@ -46,14 +46,9 @@ typedef struct mhf__modal {
   double total; /* r^T M r */
 } mhf__modal;
 
-/* Every eigenpair of K phi = w^2 M phi (n x n, M positive definite) by
- * Jacobi, without LAPACK (stepper.c): w2 ascending, Phi M-orthonormal
- * columns, each signed as mhf__eig_sym's (its largest-magnitude entry
- * positive). For small n (mhf__modal_compute takes it up to
- * MHF__JACOBI_N_MAX). Returns 0, -1 out of memory, 1 if M is not positive
- * definite, 2 if the sweeps did not converge. O(n^3) a sweep. */
+/* mhf__modal_compute and the Ritz eigenproblem take mhf__eig_sym_small
+ * (la.h: Jacobi, no LAPACK) up to this size */
 #define MHF__JACOBI_N_MAX 64
-int mhf__eig_sym_small(const double *K, const double *M, size_t n, double *w2, double *Phi);
 
 /* The undamped modes (mhf__eig_sym_small up to MHF__JACOBI_N_MAX DOFs,
  * LAPACK above). MHF_OK, or MHF_ENOMEM / MHF_ENUMERIC with err filled (md
