@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "mhf/describe.h"
+#include "mhf/response.h"
 
 void mhf_linear_iteration_from_case(const mhf_case *cs, mhf_linear_iteration *it) {
   memset(it, 0, sizeof *it);
@@ -165,12 +166,7 @@ int mhf_linear_precursor(mhf_linear *L, const mhf_record *rec, const mhf_respons
   if (!(lead >= 0) || !isfinite(lead))
     return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "precursor: the lead must be >= 0");
   if (lead == 0) {
-    double s = INFINITY;
-    for (size_t r = 0; r < L->n; r++) {
-      double w = L->modes->omega[r];
-      if (w > 0)
-        s = fmin(s, w * (L->zeta_inherent[r] + L->zeta_equivalent[r]));
-    }
+    double s = mhf_linear_decay_min(L, NULL); /* (repeated frequencies included) */
     lead = isfinite(s) && s > 0 ? fmin(log(1e5) / s, 100.0) : 100.0;
   }
   /* clamped before the conversion (a tiny dt); the record then refuses it */

@@ -36,6 +36,59 @@
 /* bins of a block of free-vibration responses */
 #define MODAL_BLOCK_ENTRIES ((size_t)1 << 18)
 
+static double sigma_min(const mhf_linear *L, double *omega1, double *omega_s);
+
+/* Numerically repeated undamped frequencies: within this relative gap the
+ * modes form one cluster (a symmetric structure's pairs differ by ~1e-15) */
+#define CLUSTER_GAP 1e-9
+
+/* The least decay rate of the combinations of the modes a0 .. a1 - 1 of a
+ * cluster: every combination of their shapes is a mode, and the ratios of
+ * the eigensolver's basis inside the cluster depend on which basis it gave
+ * (a ring with dampers at the nodes of one combination: that combination
+ * is undamped, a rotated basis damps every member). For M-normalised phi
+ * the decay rate is phi^T C phi / 2 + phi^T S phi / (2 w) (zeta_inherent and
+ * zeta_equivalent), so the least one is the smallest eigenvalue of
+ * Q = Phi_c^T (C + S / w) Phi_c / 2. INFINITY when it cannot be formed. */
+static double cluster_sigma(const mhf_linear *L, size_t a0, size_t a1, double w) {
+  size_t n = L->n, c = a1 - a0;
+  double *Q = malloc((3 * c * c + c + n) * sizeof(double));
+  if (!Q)
+    return INFINITY;
+  double *Id = Q + c * c, *Z = Id + c * c, *lam = Z + c * c, *t = lam + c;
+  const double *Phi = L->modes->Phi;
+  for (size_t b = 0; b < c; b++) {
+    const double *pb = Phi + (a0 + b) * n;
+    for (size_t i = 0; i < n; i++) { /* t = (C + S / w) phi_b */
+      double x = 0.0;
+      for (size_t k = 0; k < n; k++)
+        x += (L->C[i + k * n] + L->S_full[i + k * n] / w) * pb[k];
+      t[i] = x;
+    }
+    for (size_t a = 0; a < c; a++) {
+      double q = 0.0;
+      for (size_t i = 0; i < n; i++)
+        q += Phi[i + (a0 + a) * n] * t[i];
+      Q[a + b * c] = 0.5 * q;
+      Id[a + b * c] = a == b ? 1.0 : 0.0;
+    }
+  }
+  for (size_t b = 0; b < c; b++) /* symmetric to rounding: the mean */
+    for (size_t a = 0; a < b; a++)
+      Q[a + b * c] = Q[b + a * c] = 0.5 * (Q[a + b * c] + Q[b + a * c]);
+  double s = mhf__eig_sym_small(Q, Id, c, lam, Z) == 0 ? fmax(lam[0], 0.0) : INFINITY;
+  free(Q);
+  return s;
+}
+
+double mhf_linear_decay_min(const mhf_linear *L, double *omega_s) {
+  double ws = 0;
+  double s = L ? sigma_min(L, NULL, &ws) : 0.0;
+  if (omega_s)
+    *omega_s = ws;
+  return s;
+}
+
 static double sigma_min(const mhf_linear *L, double *omega1, double *omega_s) {
   double s = INFINITY, w1 = 0, ws = 0;
   for (size_t r = 0; r < L->n; r++) {
@@ -47,6 +100,20 @@ static double sigma_min(const mhf_linear *L, double *omega1, double *omega_s) {
     double sr = w * (L->zeta_inherent[r] + L->zeta_equivalent[r]);
     if (sr < s)
       s = sr, ws = w;
+  }
+  /* clusters of repeated frequencies: the least damped combination (never
+   * more than the members' own rates) */
+  for (size_t a0 = 0; a0 < L->n;) {
+    size_t a1 = a0 + 1;
+    double w = L->modes->omega[a0];
+    while (a1 < L->n && w > 0 && L->modes->omega[a1] - w <= CLUSTER_GAP * L->modes->omega[a1])
+      a1++;
+    if (a1 - a0 > 1) {
+      double sc = cluster_sigma(L, a0, a1, w);
+      if (sc < s)
+        s = sc, ws = w;
+    }
+    a0 = a1;
   }
   if (omega1)
     *omega1 = w1;

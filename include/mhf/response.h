@@ -45,6 +45,14 @@ typedef struct mhf_response_info {
   double dt;                      /* sample step */
 } mhf_response_info;
 
+/* The least decay rate (1/s) of the plan's undamped modes under its
+ * inherent plus equivalent damping, omega (zeta_inherent +
+ * zeta_equivalent): within a cluster of repeated frequencies that of the
+ * least damped combination of its shapes, whatever basis the eigensolver
+ * gave inside it. 0 when a mode is undamped. omega_s (or NULL): that
+ * mode's frequency, rad/s. What the automatic padding and duration use. */
+double mhf_linear_decay_min(const mhf_linear *L, double *omega_s);
+
 /* Default response duration: the record (if any) plus the time the slowest
  * mode takes to decay to 1 % (inherent plus equivalent damping), at least
  * 5 and at most 200 fundamental periods. */
