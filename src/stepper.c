@@ -176,25 +176,16 @@ int mhf__relay_solve(size_t m, const double *H, const double *u, const double *b
       st[wi] = x[wi] > 0 ? 1 : -1;
       continue;
     }
-    if (nf == m) { /* nothing at a bound: no dual condition; r = 0 (below) */
-      for (size_t i = 0; i < m; i++) {
-        r[i] = 0.0;
-        if (x[i] > b[i])
-          x[i] = b[i];
-        if (x[i] < -b[i])
-          x[i] = -b[i];
-      }
-      return 0;
-    }
-    /* dual feasibility: release the most violating bound unknown */
-    for (size_t i = 0; i < m; i++) {
+    /* dual feasibility: release the most violating bound unknown (none
+     * when every unknown is free: no residual to form then) */
+    for (size_t i = 0; nf < m && i < m; i++) {
       double s = u[i];
       for (size_t j = 0; j < m; j++)
         s -= H[i + j * m] * x[j];
       r[i] = s;
     }
     wv = 0.0;
-    for (size_t i = 0; i < m; i++) {
+    for (size_t i = 0; nf < m && i < m; i++) {
       if (st[i] == 0)
         continue;
       double viol = -st[i] * r[i];
