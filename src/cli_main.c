@@ -10,6 +10,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "la.h"
@@ -108,6 +109,23 @@ void cli_add_env_dirs(cli_common *c) {
 
 /* OpenBLAS's thread count at start-up; main runs with one BLAS thread. */
 static int blas_threads_default = 0;
+
+/* OpenBLAS (linked statically) starts its worker threads in its own
+ * constructor, before main, and main stops them again at once: a thread,
+ * its 128 MB buffer and the join, 2-4 ms of a 20-ms linear run of the
+ * frame on the 2-vCPU hosts. This constructor runs first (a priority:
+ * before the default-priority constructors of a static link) and, when
+ * the environment does not choose OpenBLAS's threads, has it start with
+ * one; the cores it would have taken are kept for the models big enough
+ * to gain (cli_read_case). */
+static int blas_cores = 0; /* 0: the environment chose */
+__attribute__((constructor(101))) static void blas_start_single(void) {
+  if (getenv("OPENBLAS_NUM_THREADS") || getenv("GOTO_NUM_THREADS") || getenv("OMP_NUM_THREADS"))
+    return;
+  long nc = sysconf(_SC_NPROCESSORS_ONLN);
+  if (setenv("OPENBLAS_NUM_THREADS", "1", 0) == 0)
+    blas_cores = nc > 0 ? (int)nc : 1;
+}
 
 int cli_read_case(cli_common *c, mhf_case **cs) {
   cli_add_env_dirs(c);
@@ -268,6 +286,8 @@ static void tune_memory(void) {
 int main(int argc, char **argv) {
   tune_memory();
   blas_threads_default = mhf__blas_threads(1);
+  if (blas_cores > 0) /* started on one thread (blas_start_single) */
+    blas_threads_default = blas_cores;
   catch_signals();
   if (argc < 2) {
     fputs(usage_text, stderr);
