@@ -105,7 +105,11 @@ typedef struct mhf_stepper_stats {
 } mhf_stepper_stats;
 
 /* Plan a stepper for model m (borrowed; must outlive the stepper and not
- * change meanwhile). opt may be NULL for defaults. Validates the model
+ * change meanwhile). opt may be NULL for defaults. A full model whose C is
+ * classical (the undamped modes diagonalise it), without viscous dampers
+ * and with few damper rows (n x units <= 64) is stepped in the coordinates
+ * of its modes: the same step, the same answer to rounding, O(n) instead
+ * of O(n^2) for the free motion (docs/stepper.md section 1). Validates the model
  * (mhf_model_validate). NULL on failure, err filled; MHF_EUNSUPPORTED for a
  * viscous damper with a connector (a Maxwell element), MHF_EINPUT for a
  * negative or non-finite criterion of the reduced option. Cost O(n^3 + nd n)
