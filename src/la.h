@@ -41,7 +41,6 @@ int mhf__jacobi_small(size_t n, const double *K, const double *M, double *Lw, do
  * converge. O(n^3) a sweep: for small n. */
 int mhf__eig_sym_small(const double *K, const double *M, size_t n, double *w2, double *Phi);
 
-
 /* Generalized symmetric-definite eigenproblem K phi = w2 M phi.
  * w2[n] ascending; Phi (n x n, column-major) M-orthonormal (Phi^T M Phi = I),
  * each column signed so that its largest-magnitude entry is positive.

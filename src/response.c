@@ -36,8 +36,6 @@
 /* bins of a block of free-vibration responses */
 #define MODAL_BLOCK_ENTRIES ((size_t)1 << 18)
 
-static double sigma_min(const mhf_linear *L, double *omega1, double *omega_s);
-
 /* Numerically repeated undamped frequencies: within this relative gap the
  * modes form one cluster (a symmetric structure's pairs differ by ~1e-15) */
 #define CLUSTER_GAP 1e-9
@@ -81,14 +79,6 @@ static double cluster_sigma(const mhf_linear *L, size_t a0, size_t a1, double w)
   return s;
 }
 
-double mhf_linear_decay_min(const mhf_linear *L, double *omega_s) {
-  double ws = 0;
-  double s = L ? sigma_min(L, NULL, &ws) : 0.0;
-  if (omega_s)
-    *omega_s = ws;
-  return s;
-}
-
 static double sigma_min(const mhf_linear *L, double *omega1, double *omega_s) {
   double s = INFINITY, w1 = 0, ws = 0;
   for (size_t r = 0; r < L->n; r++) {
@@ -120,6 +110,14 @@ static double sigma_min(const mhf_linear *L, double *omega1, double *omega_s) {
   if (omega_s) /* the least damped mode's */
     *omega_s = ws;
   return isfinite(s) ? s : 0.0;
+}
+
+double mhf_linear_decay_min(const mhf_linear *L, double *omega_s) {
+  double ws = 0;
+  double s = L ? sigma_min(L, NULL, &ws) : 0.0;
+  if (omega_s)
+    *omega_s = ws;
+  return s;
 }
 
 static double omega_max(const mhf_linear *L) {

@@ -714,7 +714,7 @@ static mhf_stepper *shell_create(const mhf_model *m, const mhf_stepper_options *
   return s;
 }
 
-/* The modal form of a full model (docs/stepper.md section 2): the same
+/* The modal form of a full model (docs/stepper.md section 1): the same
  * trapezoidal step in the coordinates of all n undamped modes, where M, K
  * and a classical C are diagonal, so that the free motion and the
  * inherent-damping power cost O(n) a step instead of O(n^2). Taken for
@@ -762,12 +762,12 @@ static mhf_stepper *modal_form_create(mhf_stepper *phys, const mhf_model *m, mhf
 
 mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *opt,
                                 mhf_error *err) {
-  if (check_create(m, opt, err))
-    return NULL;
   if (!(opt && opt->reduced)) {
-    mhf_stepper *s = core_create(m, opt, NULL, m, err);
+    mhf_stepper *s = mhf__stepper_create_original(m, opt, err);
     return s ? modal_form_create(s, m, err) : NULL;
   }
+  if (check_create(m, opt, err))
+    return NULL;
   mhf_stepper *s = shell_create(m, opt, err);
   if (!s)
     return NULL;

@@ -60,6 +60,21 @@ void mhf__modal_free(mhf__modal *md) {
   memset(md, 0, sizeof *md);
 }
 
+/* K phi = w^2 M phi for the basis: small problems without LAPACK (a
+ * threaded BLAS woken for a 6 x 6 eigenproblem spins its workers through
+ * the run that follows). MHF_OK, or MHF_ENOMEM / MHF_ENUMERIC with err
+ * filled (what: which eigenproblem, for the message). */
+static int modes_of(const double *K, const double *M, size_t n, double *w2, double *Phi,
+                    const char *what, mhf_error *err) {
+  int small = n <= MHF__JACOBI_N_MAX;
+  int info = small ? mhf__eig_sym_small(K, M, n, w2, Phi) : mhf__eig_sym(K, M, n, w2, Phi);
+  if (!info)
+    return MHF_OK;
+  return mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ENUMERIC, NULL, 0, 0,
+                       "reduced stepper: the %s failed (%s %d)", what,
+                       small ? "Jacobi status" : "LAPACK info", info);
+}
+
 int mhf__modal_compute(const mhf_model *m, mhf__modal *md, mhf_error *err) {
   memset(md, 0, sizeof *md);
   size_t n = m->n;
@@ -72,15 +87,10 @@ int mhf__modal_compute(const mhf_model *m, mhf__modal *md, mhf_error *err) {
     mhf__modal_free(md);
     return fail_nomem(err, n);
   }
-  /* small models without LAPACK: a threaded BLAS woken for a 6 x 6
-   * eigenproblem spins its workers through the run that follows */
-  int info = n <= MHF__JACOBI_N_MAX ? mhf__eig_sym_small(m->K, m->M, n, md->w2, md->Phi)
-                                    : mhf__eig_sym(m->K, m->M, n, md->w2, md->Phi);
-  if (info) {
+  int rc = modes_of(m->K, m->M, n, md->w2, md->Phi, "eigenproblem K phi = w^2 M phi", err);
+  if (rc) {
     mhf__modal_free(md);
-    return mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ENUMERIC, NULL, 0, 0,
-                         "reduced stepper: the eigenproblem K phi = w^2 M phi failed (%s %d)",
-                         n <= MHF__JACOBI_N_MAX ? "Jacobi status" : "LAPACK info", info);
+    return rc;
   }
   double total = 0.0;
   for (size_t i = 0; i < n; i++) {
@@ -131,7 +141,7 @@ int mhf__ritz_build(const mhf_model *m, const mhf__modal *md, size_t p, int mode
                     mhf__ritz *out, mhf_error *err) {
   memset(out, 0, sizeof *out);
   size_t n = m->n, nd = m->nd;
-  int rc = MHF_OK, info;
+  int rc = MHF_OK;
   const double *w2 = md->w2, *Phi = md->Phi, *Mr = md->Mr, *gam = md->gam;
   double total = md->total;
   double *X = NULL, *Kq = NULL, *Z = NULL, *ws = NULL, *QZ = NULL, *T = NULL, *Iq = NULL;
@@ -219,14 +229,8 @@ int mhf__ritz_build(const mhf_model *m, const mhf__modal *md, size_t p, int mode
         Kq[a + b * ns] = Kq[b + a * ns] = t;
       }
     }
-    info = ns <= MHF__JACOBI_N_MAX ? mhf__eig_sym_small(Kq, Iq, ns, ws, Z)
-                                   : mhf__eig_sym(Kq, Iq, ns, ws, Z);
-    if (info) {
-      rc = mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ENUMERIC, NULL, 0, 0,
-                         "reduced stepper: the Ritz eigenproblem failed (%s %d)",
-                         ns <= MHF__JACOBI_N_MAX ? "Jacobi status" : "LAPACK info", info);
+    if ((rc = modes_of(Kq, Iq, ns, ws, Z, "Ritz eigenproblem", err)))
       goto done;
-    }
     for (size_t b = 0; b < ns; b++) /* QZ = X Z, (nt x ns) */
       for (size_t a = 0; a < ns; a++) {
         double z = Z[a + b * ns];

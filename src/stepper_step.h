@@ -382,8 +382,6 @@ HOT_INLINE double ag_at(const mhf_excitation *ex, double t) {
   return ag_sample(&c, s, floor(s + 1e-9));
 }
 
-
-
 /* value of the piece of interval i at time t (i dt <= t <= (i+1) dt) */
 static inline double ag_piece(const mhf_excitation *ex, size_t i, double t) {
   if (i + 1 >= ex->npts)
