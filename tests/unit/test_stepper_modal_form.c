@@ -21,7 +21,7 @@ typedef struct run_out {
 } run_out;
 
 /* the modal form describes itself as the full model (mhf_stepper_basis) */
-static void mhf_stepper_info_check(mhf_stepper *s, size_t n, int original) {
+static void check_full_basis(mhf_stepper *s, size_t n, int original) {
   mhf_stepper_basis_info bi;
   mhf_error e;
   if (mhf_stepper_basis(s, NULL, &bi, &e))
@@ -49,7 +49,7 @@ static void run(const mhf_model *m, const mhf_excitation *ex, const double *y0, 
   r->st.stick_fraction = r->sf;
   if (mhf_stepper_run(s, ex, y0, NULL, dur, &r->h, &r->st, &e))
     die_err("run", &e);
-  mhf_stepper_info_check(s, m->n, original);
+  check_full_basis(s, m->n, original);
   mhf_stepper_destroy(s);
 }
 
