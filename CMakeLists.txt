@@ -8,7 +8,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
-option(MHF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# MHF_SANITIZE: OFF; ON or address (AddressSanitizer and
+# UndefinedBehaviorSanitizer); thread (ThreadSanitizer)
+set(MHF_SANITIZE OFF CACHE STRING "Sanitizers: OFF, ON (= address), address or thread")
 option(MHF_BUILD_TESTS "Build the tests" ON)
 
 include(GNUInstallDirs)
@@ -16,14 +18,17 @@ find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 # LAPACK (Fortran interface) and CBLAS from the one OpenBLAS library: see
-# src/la.c for why not LAPACKE
+# src/base/la.c for why not LAPACKE
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
 # the CLI draws its pictures with PLplot (cairo driver: plplot-driver-cairo)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 set(MHF_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
-if(MHF_SANITIZE)
+if(MHF_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(MHF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -31,22 +36,66 @@ endif()
 # X/Open 7: POSIX 2008 (realpath, sigaction, newlocale) and M_PI
 add_compile_definitions(_XOPEN_SOURCE=700)
 
-file(GLOB MHF_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
-list(FILTER MHF_LIB_SOURCES EXCLUDE REGEX ".*/src/cli_.*\\.c$")
-list(FILTER MHF_LIB_SOURCES EXCLUDE REGEX ".*/src/plot.*\\.c$")
+# ---- the library: src/, one folder a layer (docs/architecture.md) ----------
+# Every file is listed: a new file joins the library only when named here.
+set(MHF_LIB_SOURCES
+  # base: errors, helpers, the number printer, the LAPACK and FFTW wrappers
+  src/base/error.c src/base/util.c src/base/dtoa.c src/base/la.c src/base/fft.c
+  # leaves: ground records and synthetic motions, response histories
+  src/records/record.c src/records/synthetic.c
+  src/outputs/history.c
+  # case file -> model
+  src/case/case.c
+  src/model/model.c src/model/modal.c
+  # model -> linearization -> frequency response -> time response
+  src/linear/describe.c src/linear/linear.c src/linear/linear_iter.c
+  src/frequency/freq_modal.c
+  src/response/response.c
+  # model -> stepper (and what is built on it)
+  src/stepper/stepper.c src/stepper/stepper_law.c src/stepper/stepper_reduce.c
+  src/stepper/stepper_copies_hi.c src/stepper/stepper_copies_lo.c src/stepper/element.c
+  src/steady/steady.c)
+list(TRANSFORM MHF_LIB_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 
-add_library(mhf ${MHF_LIB_SOURCES})
-add_library(mhf::mhf ALIAS mhf)
-target_include_directories(mhf PUBLIC
+# One set of objects, compiled once with hidden visibility (only what
+# include/mhf/ marks MHF_API is exported), makes both libraries: libmhf.so
+# (SONAME libmhf.so.0; target mhf, what find_package(mhf) consumers get as
+# mhf::mhf) and libmhf.a (target mhf_static; the CLI and the tests that
+# reach internal functions link it).
+add_library(mhf_objects OBJECT ${MHF_LIB_SOURCES})
+target_include_directories(mhf_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_options(mhf PRIVATE ${MHF_WARNINGS})
-target_link_libraries(mhf PRIVATE PkgConfig::FFTW3 PkgConfig::OPENBLAS PkgConfig::FYAML m
-  Threads::Threads)
-set_target_properties(mhf PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
-  POSITION_INDEPENDENT_CODE ON)
-target_compile_definitions(mhf PRIVATE MHF_VERSION="${PROJECT_VERSION}")
+target_compile_options(mhf_objects PRIVATE ${MHF_WARNINGS})
+target_compile_definitions(mhf_objects PRIVATE MHF_VERSION="${PROJECT_VERSION}" MHF_BUILDING)
+set_target_properties(mhf_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
+  C_VISIBILITY_PRESET hidden)
+target_link_libraries(mhf_objects PRIVATE PkgConfig::FFTW3 PkgConfig::OPENBLAS PkgConfig::FYAML)
+
+set(MHF_LIB_DEPS PkgConfig::FFTW3 PkgConfig::OPENBLAS PkgConfig::FYAML m Threads::Threads)
+add_library(mhf SHARED $<TARGET_OBJECTS:mhf_objects>)
+add_library(mhf_static STATIC $<TARGET_OBJECTS:mhf_objects>)
+add_library(mhf::mhf ALIAS mhf)
+add_library(mhf::mhf_static ALIAS mhf_static)
+foreach(t mhf mhf_static)
+  target_include_directories(${t} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${t} PRIVATE ${MHF_LIB_DEPS})
+endforeach()
+set_target_properties(mhf PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+set_target_properties(mhf_static PROPERTIES OUTPUT_NAME mhf)
+# internal code (the CLI, tests of internal functions) sees src/ too
+add_library(mhf_internal INTERFACE)
+target_include_directories(mhf_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(mhf_internal INTERFACE mhf_static)
+# consumers of the public API inside this tree (the example, tests that use
+# include/ only) link the library BUILD_SHARED_LIBS chooses
+if(BUILD_SHARED_LIBS)
+  set(MHF_PUBLIC_LIB mhf)
+else()
+  set(MHF_PUBLIC_LIB mhf_static)
+endif()
 # Complex products without C's NaN recovery (a test of every result and a
 # call of __muldc3 when it is NaN, which also kept the loops from being
 # vectorised) and divisions by Smith's method: the same values for finite
@@ -57,7 +106,8 @@ target_compile_definitions(mhf PRIVATE MHF_VERSION="${PROJECT_VERSION}")
 include(CheckCCompilerFlag)
 check_c_compiler_flag(-fcx-fortran-rules MHF_HAVE_CX_FORTRAN_RULES)
 if(MHF_HAVE_CX_FORTRAN_RULES)
-  set_source_files_properties(src/response.c src/freq_modal.c PROPERTIES
+  set_source_files_properties(src/response/response.c src/frequency/freq_modal.c PROPERTIES
+    TARGET_DIRECTORY mhf_objects
     COMPILE_OPTIONS -fcx-fortran-rules)
 endif()
 
@@ -65,25 +115,30 @@ endif()
 # PLplot into the CLI made every command load and bind a dozen libraries.
 # Build tree: next to the executable; installed: ${libdir}/mhf, found
 # relative to the executable (relocatable), else at its configured path.
-add_library(mhf_plot MODULE ${CMAKE_CURRENT_SOURCE_DIR}/src/plot_plplot.c)
+add_library(mhf_plot MODULE ${CMAKE_CURRENT_SOURCE_DIR}/cli/plot_plplot.c)
 set_target_properties(mhf_plot PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_include_directories(mhf_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(mhf_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_compile_options(mhf_plot PRIVATE ${MHF_WARNINGS})
 target_link_libraries(mhf_plot PRIVATE PkgConfig::PLPLOT m)
 set(MHF_PLOT_MODULE_DIR ${CMAKE_INSTALL_LIBDIR}/mhf)
 file(RELATIVE_PATH MHF_PLOT_MODULE_REL "${CMAKE_INSTALL_FULL_BINDIR}"
   "${CMAKE_INSTALL_PREFIX}/${MHF_PLOT_MODULE_DIR}")
 
-file(GLOB MHF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli_*.c)
-add_executable(mhf_cli ${MHF_CLI_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/src/plot.c)
+# ---- the tool: cli/, a client of include/ plus src/tool/tool.h ------------
+set(MHF_CLI_SOURCES main.c common.c progress.c run.c show.c frf.c element.c gallery.c
+  plot_cmd.c plot.c)
+list(TRANSFORM MHF_CLI_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/cli/)
+add_executable(mhf_cli ${MHF_CLI_SOURCES})
 set_target_properties(mhf_cli PROPERTIES OUTPUT_NAME mhf)
-target_include_directories(mhf_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# the one internal header the tool may include: src/tool/tool.h
+target_include_directories(mhf_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/tool)
 target_compile_options(mhf_cli PRIVATE ${MHF_WARNINGS})
 target_compile_definitions(mhf_cli PRIVATE MHF_VERSION="${PROJECT_VERSION}"
   MHF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" MHF_PLOT_MODULE_NAME="mhf_plot.so"
   MHF_PLOT_MODULE_REL="${MHF_PLOT_MODULE_REL}"
   MHF_PLOT_MODULE_INSTALLED="${CMAKE_INSTALL_PREFIX}/${MHF_PLOT_MODULE_DIR}/mhf_plot.so")
-target_link_libraries(mhf_cli PRIVATE mhf m ${CMAKE_DL_LIBS} Threads::Threads)
+target_link_libraries(mhf_cli PRIVATE mhf_static m ${CMAKE_DL_LIBS} Threads::Threads)
 add_dependencies(mhf_cli mhf_plot)
 
 # The CLI takes OpenBLAS from its static archive (Debian's
@@ -119,7 +174,7 @@ if(MHF_CLI_STATIC_BLAS)
 endif()
 
 # ---- install: library, headers, binary, pkg-config, CMake package ----
-install(TARGETS mhf EXPORT mhfTargets
+install(TARGETS mhf mhf_static EXPORT mhfTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -160,11 +215,11 @@ if(MHF_FUZZ)
   if(NOT MHF_SANITIZE)
     message(FATAL_ERROR "MHF_FUZZ needs MHF_SANITIZE=ON (the fuzzers find bugs through the sanitizers)")
   endif()
-  target_compile_options(mhf PRIVATE -fsanitize=fuzzer-no-link)
-  # the stepper's generic body only (src/stepper.c, WITH_COPY_SIZE; the
-  # files src/stepper_copies_*.c are then empty): its per-size copies are
+  target_compile_options(mhf_objects PRIVATE -fsanitize=fuzzer-no-link)
+  # the stepper's generic body only (src/stepper/stepper.c, WITH_COPY_SIZE; the
+  # files src/stepper/stepper_copies_*.c are then empty): its per-size copies are
   # most of this build's compile time
-  target_compile_definitions(mhf PRIVATE MHF_NO_STEP_COPIES)
+  target_compile_definitions(mhf_objects PRIVATE MHF_NO_STEP_COPIES)
   enable_testing()
   set(MHF_FUZZ_TARGETS case run record_auto record_at2 record_single record_two_column record_csv)
   foreach(t ${MHF_FUZZ_TARGETS})
@@ -177,7 +232,7 @@ if(MHF_FUZZ)
     endif()
     target_compile_options(fuzz_${t} PRIVATE ${MHF_WARNINGS} -fsanitize=fuzzer)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
-    target_link_libraries(fuzz_${t} PRIVATE mhf m)
+    target_link_libraries(fuzz_${t} PRIVATE mhf_internal m)
     set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/corpus/${t})
     set(work ${CMAKE_CURRENT_BINARY_DIR}/fuzz/${t})
     add_test(NAME fuzz.${t}

@@ -35,7 +35,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "la.h"
+#include "base/la.h"
 #include "mhf/case.h"
 #include "mhf/freq_modal.h"
 #include "mhf/linear.h"

@@ -8,8 +8,16 @@ file(GLOB MHF_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test
 foreach(src ${MHF_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE mhf m)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
+  # a test that reaches internal functions (it includes a header of src/)
+  # links libmhf.a; one of the public API alone links the library the build
+  # chose (libmhf.so with BUILD_SHARED_LIBS=ON)
+  file(STRINGS ${src} internal_includes REGEX "^#include \"(test_stepper_util.h|(base|tool|records|outputs|case|model|linear|frequency|response|stepper|steady)/)")
+  if(internal_includes OR name STREQUAL "test_alloc")
+    target_link_libraries(${name} PRIVATE mhf_internal PkgConfig::FFTW3 m)
+  else()
+    target_link_libraries(${name} PRIVATE ${MHF_PUBLIC_LIB} m)
+  endif()
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE MHF_TEST_RECORDS_DIR="${MHF_RECORDS_DIR}"
     MHF_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_test(NAME unit.${name} COMMAND ${name})
@@ -26,7 +34,7 @@ endforeach()
 
 # The library example of docs (examples/linear_peaks.c) builds and runs on the demo case.
 add_executable(example_linear_peaks ${CMAKE_SOURCE_DIR}/examples/linear_peaks.c)
-target_link_libraries(example_linear_peaks PRIVATE mhf m)
+target_link_libraries(example_linear_peaks PRIVATE ${MHF_PUBLIC_LIB} m)
 add_test(NAME example.linear_peaks COMMAND example_linear_peaks ${CMAKE_SOURCE_DIR}/cases/frame6/demo.yaml)
 set_tests_properties(example.linear_peaks PROPERTIES PASS_REGULAR_EXPRESSION "y6 peak")
 

@@ -24,8 +24,23 @@ CM
 cmake -S "$scratch/consumer" -B "$scratch/consumer/build" -DCMAKE_PREFIX_PATH="$scratch/prefix" >/dev/null
 cmake --build "$scratch/consumer/build" >/dev/null
 "$scratch/consumer/build/linear_peaks" "$src/cases/frame6/demo.yaml" | grep -q "y6 peak"
-libdir=$(ls -d "$scratch"/prefix/lib*/pkgconfig | head -n1)
-PKG_CONFIG_PATH="$libdir" cc "$src/examples/linear_peaks.c" $(PKG_CONFIG_PATH="$libdir" pkg-config --cflags mhf) \
-  $(PKG_CONFIG_PATH="$libdir" pkg-config --libs --static mhf) -o "$scratch/lp_pc"
+pcdir=$(ls -d "$scratch"/prefix/lib*/pkgconfig | head -n1)
+libdir=$(dirname "$pcdir")
+# the shared library: its SONAME, and it exports the API only
+test -f "$libdir/libmhf.a"
+soname=$(objdump -p "$libdir/libmhf.so" | awk '$1 == "SONAME" {print $2}')
+[ "$soname" = "libmhf.so.0" ] || { echo "FAIL: SONAME is '$soname'"; exit 1; }
+if nm -D --defined-only "$libdir/libmhf.so" | awk '{print $NF}' | grep -q '^mhf__'; then
+  echo "FAIL: libmhf.so exports internal symbols:"; nm -D --defined-only "$libdir/libmhf.so" | grep mhf__ | head
+  exit 1
+fi
+# pkg-config: linked against libmhf.so (run path to the scratch prefix) ...
+PKG_CONFIG_PATH="$pcdir" cc "$src/examples/linear_peaks.c" $(PKG_CONFIG_PATH="$pcdir" pkg-config --cflags mhf) \
+  $(PKG_CONFIG_PATH="$pcdir" pkg-config --libs mhf) -Wl,-rpath,"$libdir" -o "$scratch/lp_pc"
 "$scratch/lp_pc" "$src/cases/frame6/demo.yaml" | grep -q "y6 peak"
-echo "PASS: the installed CLI draws; find_package(mhf) and pkg-config consumers build and run"
+ldd "$scratch/lp_pc" | grep -q "libmhf.so.0 => $libdir" || { echo "FAIL: lp_pc does not use the installed libmhf.so"; exit 1; }
+# ... and against libmhf.a with --static's private libraries
+PKG_CONFIG_PATH="$pcdir" cc "$src/examples/linear_peaks.c" $(PKG_CONFIG_PATH="$pcdir" pkg-config --cflags mhf) \
+  $(PKG_CONFIG_PATH="$pcdir" pkg-config --libs --static mhf | sed 's#-lmhf#'"$libdir"'/libmhf.a#') -o "$scratch/lp_pc_static"
+"$scratch/lp_pc_static" "$src/cases/frame6/demo.yaml" | grep -q "y6 peak"
+echo "PASS: the installed CLI draws; find_package(mhf), pkg-config (shared and static) consumers build and run; libmhf.so.0 exports no mhf__ symbol"

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Write src/pow10_table.h: 10^p = P * 2^E with P in [2^127, 2^128)
+"""Write src/base/pow10_table.h: 10^p = P * 2^E with P in [2^127, 2^128)
 truncated (floor), for p in [PMIN, PMAX], from exact integer arithmetic.
-Used by src/dtoa.c (the shortest round-trip double printer).
-Run: python3 tools/gen_pow10.py > src/pow10_table.h"""
+Used by src/base/dtoa.c (the shortest round-trip double printer).
+Run: python3 tools/gen_pow10.py > src/base/pow10_table.h"""
 PMIN, PMAX = -300, 350
 
 def mant(p):

@@ -8,6 +8,8 @@
 #ifndef MHF_CASE_H
 #define MHF_CASE_H
 
+#include "mhf/export.h"
+
 #include <stddef.h>
 
 #include "mhf/error.h"
@@ -85,15 +87,15 @@ typedef struct mhf_case_options {
 /* Read and validate a case file. On success *out owns a new case.
  * Errors: MHF_EIO (cannot open the case or a record), MHF_EINPUT (with
  * file:line:col), MHF_ENOMEM. */
-int mhf_case_read(const char *path, const mhf_case_options *opt, mhf_case **out, mhf_error *err);
+MHF_API int mhf_case_read(const char *path, const mhf_case_options *opt, mhf_case **out, mhf_error *err);
 
 /* The same from text in memory; `name` stands for the file in messages and
  * `dir` is where relative record paths start (NULL = current folder). */
-int mhf_case_parse(const char *name, const char *dir, const char *text, size_t len,
+MHF_API int mhf_case_parse(const char *name, const char *dir, const char *text, size_t len,
                    const mhf_case_options *opt, mhf_case **out, mhf_error *err);
 
 /* NULL is harmless. */
-void mhf_case_destroy(mhf_case *c);
+MHF_API void mhf_case_destroy(mhf_case *c);
 
 #ifdef __cplusplus
 }

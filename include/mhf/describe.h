@@ -34,6 +34,8 @@
 #ifndef MHF_DESCRIBE_H
 #define MHF_DESCRIBE_H
 
+#include "mhf/export.h"
+
 #include <complex.h>
 #include <stddef.h>
 
@@ -52,7 +54,7 @@ enum {
 };
 
 /* The flags above for damper d. */
-int mhf_describe_flags(const mhf_damper *d);
+MHF_API int mhf_describe_flags(const mhf_damper *d);
 
 /* Numerical describing function: drives the element (mhf/element.h, the
  * law code of the stepper) with delta = amplitude sin(2 pi freq_hz t),
@@ -69,21 +71,21 @@ int mhf_describe_flags(const mhf_damper *d);
  * parameters invalid, or tau so long against the period that settling
  * would take more than 1e5 cycles), MHF_EUNSUPPORTED (viscous with a
  * brace). Cost O(samples + 256 (3 + 40 tau freq)) element steps (~10 ms). */
-int mhf_describe(const mhf_damper *d, double freq_hz, double amplitude, double complex *k,
+MHF_API int mhf_describe(const mhf_damper *d, double freq_hz, double amplitude, double complex *k,
                  mhf_error *err);
-int mhf_describe_n(const mhf_damper *d, double freq_hz, double amplitude, size_t samples,
+MHF_API int mhf_describe_n(const mhf_damper *d, double freq_hz, double amplitude, size_t samples,
                    double complex *k, mhf_error *err);
 
 /* Closed-form steady-state describing function (the list above).
  * MHF_EUNSUPPORTED when there is none (see mhf_describe_flags), MHF_EINPUT
  * for a non-positive amplitude or frequency (the frequency matters only
  * for viscous dampers). Cost O(1). */
-int mhf_describe_closed(const mhf_damper *d, double freq_hz, double amplitude,
+MHF_API int mhf_describe_closed(const mhf_damper *d, double freq_hz, double amplitude,
                         double complex *k, mhf_error *err);
 
 /* The elastic-perfectly-plastic element under delta = d0 sin(W t) in
  * steady state: stiffness kb (0 = rigid), yield force c >= 0, d0 > 0. */
-double complex mhf_describe_epp(double kb, double c, double d0);
+MHF_API double complex mhf_describe_epp(double kb, double c, double d0);
 
 #ifdef __cplusplus
 }

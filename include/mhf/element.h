@@ -3,7 +3,7 @@
  * functions).
  *
  * The element evaluates exactly the same law code as the time-stepper
- * (src/stepper_law.c: each law's contact force, the n_min floor, the
+ * (src/stepper/stepper_law.c: each law's contact force, the n_min floor, the
  * actuator lag E6, the prior-peak operator E4 and the connector return map
  * E7), so the two cannot disagree.
  *
@@ -20,6 +20,8 @@
  */
 #ifndef MHF_ELEMENT_H
 #define MHF_ELEMENT_H
+
+#include "mhf/export.h"
 
 #include "mhf/error.h"
 #include "mhf/model.h"
@@ -46,10 +48,10 @@ typedef struct mhf_element_state {
  * NULL on failure (err filled: MHF_EINPUT for invalid parameters,
  * MHF_EUNSUPPORTED for a viscous damper with a connector). The element
  * starts as after mhf_element_reset(e, 0, 0). Cost O(1). */
-mhf_element *mhf_element_create(const mhf_damper *d, mhf_error *err);
+MHF_API mhf_element *mhf_element_create(const mhf_damper *d, mhf_error *err);
 
 /* NULL is harmless. */
-void mhf_element_destroy(mhf_element *e);
+MHF_API void mhf_element_destroy(mhf_element *e);
 
 /* Restart at t = 0 with deformation delta0 and rate rate0. Same rule as
  * the stepper: a zero initial rate makes t = 0 a local extremum, so
@@ -57,21 +59,21 @@ void mhf_element_destroy(mhf_element *e);
  * its command (the actuator is settled); a connector starts as if delta
  * had grown monotonically from 0 to delta0. Returns MHF_OK or MHF_EINPUT
  * (non-finite values). */
-int mhf_element_reset(mhf_element *e, double delta0, double rate0);
+MHF_API int mhf_element_reset(mhf_element *e, double delta0, double rate0);
 
 /* Advance to time t > current time with deformation delta, linear in
  * between. out (may be NULL) receives the new state. MHF_OK, or MHF_EINPUT
  * when t does not increase or a value is not finite (state unchanged). */
-int mhf_element_step(mhf_element *e, double t, double delta, mhf_element_state *out);
+MHF_API int mhf_element_step(mhf_element *e, double t, double delta, mhf_element_state *out);
 
 /* As mhf_element_step with the deformation a cubic Hermite between the
  * current (delta, rate) and (delta, rate) given here: peaks inside the
  * interval are located on the cubic and P takes the located value. */
-int mhf_element_step_cubic(mhf_element *e, double t, double delta, double rate,
+MHF_API int mhf_element_step_cubic(mhf_element *e, double t, double delta, double rate,
                            mhf_element_state *out);
 
 /* The current state. */
-void mhf_element_get(const mhf_element *e, mhf_element_state *out);
+MHF_API void mhf_element_get(const mhf_element *e, mhf_element_state *out);
 
 #ifdef __cplusplus
 }

@@ -8,6 +8,8 @@
 #ifndef MHF_ERROR_H
 #define MHF_ERROR_H
 
+#include "mhf/export.h"
+
 #include <stddef.h>
 
 #ifdef __cplusplus
@@ -44,13 +46,13 @@ typedef struct mhf_error {
 } mhf_error;
 
 /* Short description of a status code; never NULL. */
-const char *mhf_status_string(int code);
+MHF_API const char *mhf_status_string(int code);
 
 /* Reset err to MHF_OK with empty fields. err may be NULL. */
-void mhf_error_clear(mhf_error *err);
+MHF_API void mhf_error_clear(mhf_error *err);
 
 /* Fill err (may be NULL) and return code. file may be NULL. printf-style. */
-int mhf_error_set(mhf_error *err, int code, const char *file, long line, long col, const char *fmt,
+MHF_API int mhf_error_set(mhf_error *err, int code, const char *file, long line, long col, const char *fmt,
                   ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 6, 7)))
@@ -59,7 +61,7 @@ int mhf_error_set(mhf_error *err, int code, const char *file, long line, long co
 
 /* Format "FILE:LINE:COL: message" (or just the message when there is no
  * file) into buf of size len. Returns buf. */
-char *mhf_error_format(const mhf_error *err, char *buf, size_t len);
+MHF_API char *mhf_error_format(const mhf_error *err, char *buf, size_t len);
 
 #ifdef __cplusplus
 }

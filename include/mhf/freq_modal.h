@@ -40,6 +40,8 @@
 #ifndef MHF_FREQ_MODAL_H
 #define MHF_FREQ_MODAL_H
 
+#include "mhf/export.h"
+
 #include <complex.h>
 #include <stddef.h>
 
@@ -85,33 +87,33 @@ typedef struct mhf_freq_modal {
  * above MHF_MODAL_CONDITION_MAX) is MHF_ESINGULAR with a message saying
  * which; the measured values are still reported in *defect and *condition
  * when those are not NULL. Cost O(n^3); allocates. */
-mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, double *condition,
+MHF_API mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, double *condition,
                                       mhf_error *err);
 
 /* NULL is harmless. */
-void mhf_freq_modal_destroy(mhf_freq_modal *p);
+MHF_API void mhf_freq_modal_destroy(mhf_freq_modal *p);
 
 /* h_r = 1 / d_r(w) for one frequency w > 0 (h has nm entries), with
  * d_r = lambda_r - w^2 + jw c_r (classical) or jw - s_r (state space).
  * MHF_ESINGULAR (err filled, naming the frequency) when some |d_r| is below
  * 1e-13 of its scale: an undamped natural frequency on w. O(nm), no
  * allocation. */
-int mhf_freq_modal_inverse(const mhf_freq_modal *p, double w, double complex *h, mhf_error *err);
+MHF_API int mhf_freq_modal_inverse(const mhf_freq_modal *p, double w, double complex *h, mhf_error *err);
 
 /* beta_r = psi_r^T b for a real load b (n): nm entries. O(n nm). */
-void mhf_freq_modal_load(const mhf_freq_modal *p, const double *b, double complex *beta);
+MHF_API void mhf_freq_modal_load(const mhf_freq_modal *p, const double *b, double complex *beta);
 
 /* Projections of the modes on output rows R (nr x n, column-major real; an
  * output is R y): P = (R Psi)^T, nm x nr column-major (P[r + i nm]). Zero
  * entries of R are skipped (output rows are usually sparse). */
-void mhf_freq_modal_project(const mhf_freq_modal *p, const double *R, size_t nr,
+MHF_API void mhf_freq_modal_project(const mhf_freq_modal *p, const double *R, size_t nr,
                             double complex *P);
 
 /* Ground responses of the outputs R (NULL: every DOF, nr = n) at nw
  * frequencies w (any sign; 0 solved directly with K through L): Y is
  * nr x nw column-major, Y[i + k nr] = (R A(w_k)^{-1} (-M r))_i. Allocates
  * its workspace once (frequencies in blocks). */
-int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *R, size_t nr,
+MHF_API int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *R, size_t nr,
                           const double *w, size_t nw, double complex *Y, mhf_error *err);
 
 /* Largest relative difference max_k ||Y_modal - Y_direct||_inf /
@@ -119,7 +121,7 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *
  * may be NULL; b0 NULL = the ground load -M r), the direct responses from
  * mhf_linear_solve. *rel receives it and *worst (may be NULL) the
  * frequency where it occurs. Cost nw direct solves. */
-int mhf_freq_modal_verify(const mhf_freq_modal *p, mhf_linear *L, const double *b0,
+MHF_API int mhf_freq_modal_verify(const mhf_freq_modal *p, mhf_linear *L, const double *b0,
                           const double *b1, const double *w, size_t nw, double *rel,
                           double *worst, mhf_error *err);
 
@@ -130,7 +132,7 @@ int mhf_freq_modal_verify(const mhf_freq_modal *p, mhf_linear *L, const double *
  * them). The set is
  * w[0..nw) or, when w is NULL, the grid k dw, k = 1..nw-1. Writes the
  * chosen frequencies to out and returns how many. */
-size_t mhf_freq_modal_sample(const mhf_freq_modal *p, const double *w, double dw, size_t nw,
+MHF_API size_t mhf_freq_modal_sample(const mhf_freq_modal *p, const double *w, double dw, size_t nw,
                              double *out, size_t max);
 
 /* ---- choosing the solver ---- */
@@ -149,7 +151,7 @@ typedef struct mhf_solver_report {
 /* Auto's choice by size: 1 when the modal solver is expected to be cheaper
  * for nsolve frequency solves of an n-DOF model (an eigendecomposition,
  * costed as the state-space form, against nsolve factorisations). */
-int mhf_freq_modal_preferred(size_t n, size_t nsolve);
+MHF_API int mhf_freq_modal_preferred(size_t n, size_t nsolve);
 
 /* Choose and prepare the solver for nsolve solves: DIRECT -> *plan NULL;
  * MODAL, or AUTO when preferred -> a plan, verified against the direct
@@ -165,7 +167,7 @@ int mhf_freq_modal_preferred(size_t n, size_t nsolve);
  * in L->warnings and the direct solver (*plan NULL), the last the direct
  * solver. A direct solve that fails at a verified frequency is returned as
  * is (it fails for both solvers). rep (may be NULL) says what was done. */
-int mhf_freq_solver_setup(mhf_linear *L, mhf_solver solver, size_t nsolve, const double *w,
+MHF_API int mhf_freq_solver_setup(mhf_linear *L, mhf_solver solver, size_t nsolve, const double *w,
                           double dw, size_t nw, const double *extra, size_t nextra,
                           const double *b0, const double *b1, mhf_freq_modal **plan,
                           mhf_solver_report *rep, mhf_error *err);
@@ -173,7 +175,7 @@ int mhf_freq_solver_setup(mhf_linear *L, mhf_solver solver, size_t nsolve, const
 /* Ground responses of every DOF at nw frequencies (any sign) with the
  * chosen solver: Y is n x nw, Y[i + k n]. The modal solver is verified at
  * a sample of the frequencies (mhf_freq_solver_setup). */
-int mhf_freq_response(mhf_linear *L, mhf_solver solver, const double *w, size_t nw,
+MHF_API int mhf_freq_response(mhf_linear *L, mhf_solver solver, const double *w, size_t nw,
                       double complex *Y, mhf_solver_report *rep, mhf_error *err);
 
 #ifdef __cplusplus

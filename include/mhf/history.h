@@ -8,6 +8,8 @@
 #ifndef MHF_HISTORY_H
 #define MHF_HISTORY_H
 
+#include "mhf/export.h"
+
 #include <stddef.h>
 
 #include "mhf/error.h"
@@ -28,13 +30,13 @@ typedef struct mhf_history {
 } mhf_history;
 
 /* Allocate with every array zeroed; NULL on failure. Cost O(nt (n + nd)). */
-mhf_history *mhf_history_create(size_t n, size_t nd, size_t nt, double dt, mhf_error *err);
+MHF_API mhf_history *mhf_history_create(size_t n, size_t nd, size_t nt, double dt, mhf_error *err);
 
 /* NULL is harmless. */
-void mhf_history_destroy(mhf_history *h);
+MHF_API void mhf_history_destroy(mhf_history *h);
 
 /* Peak absolute values: disp[n], acc[n], def[nd], force[nd] (any may be NULL). */
-void mhf_history_peaks(const mhf_history *h, double *disp, double *acc, double *def,
+MHF_API void mhf_history_peaks(const mhf_history *h, double *disp, double *acc, double *def,
                        double *force);
 
 #ifdef __cplusplus

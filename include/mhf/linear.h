@@ -17,7 +17,7 @@
  *    mhf_linear_create refuses coulomb (MHF_EUNSUPPORTED) and uses the
  *    n_min-free equivalent with a warning for n_min; mhf_linear_create_ex
  *    with amplitude_dependent = 1 plans them, and mhf_linear_iterate
- *    finds the amplitude (src/linear_iter.c).
+ *    finds the amplitude (src/linear/linear_iter.c).
  *
  * Linearizations (mhf_linearization):
  *  - hysteretic: E10 as written (not causal: a precursor before the
@@ -42,6 +42,8 @@
 #ifndef MHF_LINEAR_H
 #define MHF_LINEAR_H
 
+#include "mhf/export.h"
+
 #include <complex.h>
 #include <stddef.h>
 
@@ -63,7 +65,7 @@ typedef struct mhf_warnings {
 } mhf_warnings;
 
 /* Append a warning (dropped silently past MHF_WARN_MAX). */
-void mhf_warnings_add(mhf_warnings *w, const char *fmt, ...)
+MHF_API void mhf_warnings_add(mhf_warnings *w, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))
 #endif
@@ -72,7 +74,7 @@ void mhf_warnings_add(mhf_warnings *w, const char *fmt, ...)
 /* Equivalent hysteretic stiffness s_i of the ideal (rigid, n_min-free)
  * device (count included): 4 mu g / pi (mhf), 2 mu e / pi (reid), 0
  * otherwise. The plan's s_damper includes braces (mhf/describe.h). */
-double mhf_damper_s(const mhf_damper *d);
+MHF_API double mhf_damper_s(const mhf_damper *d);
 
 /* S of E9 for the ideal devices into out (n x n). */
 void mhf_linear_S(const mhf_model *m, double *out);
@@ -116,14 +118,14 @@ typedef struct mhf_linear_options {
 
 /* Plan the equivalent linear system of m (borrowed; must outlive the plan).
  * Refuses coulomb dampers (MHF_EUNSUPPORTED). */
-mhf_linear *mhf_linear_create(const mhf_model *m, mhf_linearization kind, mhf_error *err);
+MHF_API mhf_linear *mhf_linear_create(const mhf_model *m, mhf_linearization kind, mhf_error *err);
 
 /* The same with options (opt NULL = mhf_linear_create(m, hysteretic)). */
-mhf_linear *mhf_linear_create_ex(const mhf_model *m, const mhf_linear_options *opt,
+MHF_API mhf_linear *mhf_linear_create_ex(const mhf_model *m, const mhf_linear_options *opt,
                                  mhf_error *err);
 
 /* Options of a case: kind and causal keys of `analysis` (docs/case-format.md). */
-void mhf_linear_options_from_case(const mhf_case *cs, mhf_linear_options *opt);
+MHF_API void mhf_linear_options_from_case(const mhf_case *cs, mhf_linear_options *opt);
 
 /* Set the effective amplitude of each amplitude-dependent damper
  * (amplitude[j] for j with L->amplitude_dependent[j]; others ignored),
@@ -134,15 +136,15 @@ void mhf_linear_options_from_case(const mhf_case *cs, mhf_linear_options *opt);
  * s_i and k_i at most 1e6 times the stiffness L_i K L_i^T / |L_i|^4 the
  * structure offers along L_i (the device is then effectively locked).
  * MHF_OK or an error of the describing function or the assembly. */
-int mhf_linear_set_amplitudes(mhf_linear *L, const double *amplitude, mhf_error *err);
+MHF_API int mhf_linear_set_amplitudes(mhf_linear *L, const double *amplitude, mhf_error *err);
 
 /* The complex stiffness of damper j at W in the model, beyond the
  * j sgn(W) s_j and j W c_j terms: k_damper[j] (hysteretic and viscous
  * linearizations), k_damper[j] + s_j (kappa(W) - j sgn W) (causal). The
  * damper force is then F_j = (extra + j sgn(W) s_j + j W c_j) Delta_j. */
-double complex mhf_linear_force_extra(const mhf_linear *L, size_t j, double w);
+MHF_API double complex mhf_linear_force_extra(const mhf_linear *L, size_t j, double w);
 
-void mhf_linear_destroy(mhf_linear *L);
+MHF_API void mhf_linear_destroy(mhf_linear *L);
 
 /* Rebuild K, S and (for the viscous linearization) C from the per-damper
  * equivalents k_damper, s_damper and c_damper, after a caller changed them
@@ -153,17 +155,17 @@ void mhf_linear_destroy(mhf_linear *L);
  * zeta_equivalent and alpha_modal are updated. Cost O(nd n^2) plus O(n^3)
  * at BLAS-3 speed (the modal ratios, two or three n x n x n DGEMMs; and
  * the modes of the stiffened structure when braces add stiffness). */
-int mhf_linear_assemble(mhf_linear *L, mhf_error *err);
+MHF_API int mhf_linear_assemble(mhf_linear *L, mhf_error *err);
 
 /* Solve A(W) X = B for nrhs right-hand sides (B n x nrhs column-major,
  * overwritten with X), A(W) = -W^2 M + j W C + K + j sgn(W) S (kappa(W) S
  * for the causal linearization). A singular or ill-conditioned A (reciprocal
  * condition below 1e-13) is MHF_ESINGULAR naming the frequency. */
-int mhf_linear_solve(mhf_linear *L, double w, double complex *B, size_t nrhs, mhf_error *err);
+MHF_API int mhf_linear_solve(mhf_linear *L, double w, double complex *B, size_t nrhs, mhf_error *err);
 
 /* Relative displacement per unit ground acceleration at W: solves with
  * F = -M r. Y has n entries. */
-int mhf_linear_ground(mhf_linear *L, double w, double complex *Y, mhf_error *err);
+MHF_API int mhf_linear_ground(mhf_linear *L, double w, double complex *Y, mhf_error *err);
 
 #ifdef __cplusplus
 }

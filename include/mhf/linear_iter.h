@@ -22,6 +22,8 @@
 #ifndef MHF_LINEAR_ITER_H
 #define MHF_LINEAR_ITER_H
 
+#include "mhf/export.h"
+
 #include <stddef.h>
 
 #include "mhf/case.h"
@@ -50,7 +52,7 @@ typedef struct mhf_linear_iteration_info {
 } mhf_linear_iteration_info;
 
 /* The analysis.coulomb keys of a case (zero = default). */
-void mhf_linear_iteration_from_case(const mhf_case *cs, mhf_linear_iteration *it);
+MHF_API void mhf_linear_iteration_from_case(const mhf_case *cs, mhf_linear_iteration *it);
 
 /* The linear time response of plan L (mhf_linear_response's arguments),
  * iterating the amplitude-dependent dampers as above when L has any
@@ -59,7 +61,7 @@ void mhf_linear_iteration_from_case(const mhf_case *cs, mhf_linear_iteration *it
  * response. MHF_EUNSUPPORTED for the causal linearization without a record
  * (free vibration), MHF_EINPUT for options out of range; else the errors
  * of mhf_linear_response. Cost: (iterations + 1) responses. */
-int mhf_linear_iterate(mhf_linear *L, const mhf_record *rec, const double *y0, const double *v0,
+MHF_API int mhf_linear_iterate(mhf_linear *L, const mhf_record *rec, const double *y0, const double *v0,
                        const mhf_response_options *opt, const mhf_linear_iteration *it,
                        mhf_history **out, mhf_response_info *info,
                        mhf_linear_iteration_info *ii, mhf_error *err);
@@ -68,7 +70,7 @@ int mhf_linear_iterate(mhf_linear *L, const mhf_record *rec, const double *y0, c
  * NULL = auto, all). While iterating every damper's deformation is computed
  * (the peaks are needed), so *out may hold more damper columns than req
  * asked for. rep (may be NULL) describes the last response's solver. */
-int mhf_linear_iterate_request(mhf_linear *L, const mhf_record *rec, const double *y0,
+MHF_API int mhf_linear_iterate_request(mhf_linear *L, const mhf_record *rec, const double *y0,
                                const double *v0, const mhf_response_options *opt,
                                const mhf_response_request *req, const mhf_linear_iteration *it,
                                mhf_history **out, mhf_response_info *info,
@@ -84,7 +86,7 @@ int mhf_linear_iterate_request(mhf_linear *L, const mhf_record *rec, const doubl
  * equivalents of L are used as they are (iterate first for coulomb).
  * *lead_used (may be NULL) gets the delay. MHF_EUNSUPPORTED without a
  * record. Cost: one response of length record + lead. */
-int mhf_linear_precursor(mhf_linear *L, const mhf_record *rec, const mhf_response_options *opt,
+MHF_API int mhf_linear_precursor(mhf_linear *L, const mhf_record *rec, const mhf_response_options *opt,
                          double lead, double *fraction, double *lead_used, mhf_error *err);
 
 #ifdef __cplusplus

@@ -9,6 +9,8 @@
 #ifndef MHF_MODAL_H
 #define MHF_MODAL_H
 
+#include "mhf/export.h"
+
 #include <stddef.h>
 
 #include "mhf/error.h"
@@ -25,27 +27,27 @@ typedef struct mhf_modes {
 } mhf_modes;
 
 /* Modes of (K, M); M must be positive definite. NULL on failure. Cost O(n^3). */
-mhf_modes *mhf_modes_create(const double *K, const double *M, size_t n, mhf_error *err);
+MHF_API mhf_modes *mhf_modes_create(const double *K, const double *M, size_t n, mhf_error *err);
 
-void mhf_modes_destroy(mhf_modes *m);
+MHF_API void mhf_modes_destroy(mhf_modes *m);
 
 /* out = M Phi diag(2 zeta_r omega_r) Phi^T M (n x n). zeta has n entries. */
-int mhf_modes_damping(const mhf_modes *modes, const double *M, const double *zeta, double *out,
+MHF_API int mhf_modes_damping(const mhf_modes *modes, const double *M, const double *zeta, double *out,
                       mhf_error *err);
 
 /* Modal damping ratios of a symmetric C, taking only the diagonal of
  * Phi^T C Phi: zeta_r = phi_r^T C phi_r / (2 omega_r). out has n entries.
  * MHF_ENOMEM as mhf_modes_quads. */
-int mhf_modes_ratios(const mhf_modes *modes, const double *C, double *out, mhf_error *err);
+MHF_API int mhf_modes_ratios(const mhf_modes *modes, const double *C, double *out, mhf_error *err);
 
 /* out_r = phi_r^T A phi_r for the n columns of Phi (n x n) and an n x n
  * column-major A: blocks of A Phi by DGEMM (O(n^3) at BLAS-3 speed; n
  * quadratic forms one by one ran at a twentieth of it: 3.7 s at n = 1000).
  * MHF_ENOMEM when its workspace (up to 16 MB) cannot be had. */
-int mhf_modes_quads(const double *A, const double *Phi, size_t n, double *out, mhf_error *err);
+MHF_API int mhf_modes_quads(const double *A, const double *Phi, size_t n, double *out, mhf_error *err);
 
 /* x^T A y for n-vectors and an n x n column-major matrix. */
-double mhf_quad(const double *A, const double *x, const double *y, size_t n);
+MHF_API double mhf_quad(const double *A, const double *x, const double *y, size_t n);
 
 #ifdef __cplusplus
 }

@@ -10,6 +10,8 @@
 #ifndef MHF_MODEL_H
 #define MHF_MODEL_H
 
+#include "mhf/export.h"
+
 #include <stddef.h>
 
 #include "mhf/error.h"
@@ -27,7 +29,7 @@ typedef enum mhf_law {
 } mhf_law;
 
 /* Name of a law as written in case files ("mhf", "reid", ...). */
-const char *mhf_law_name(mhf_law law);
+MHF_API const char *mhf_law_name(mhf_law law);
 
 #define MHF_NAME_MAX 64
 
@@ -54,21 +56,21 @@ typedef struct mhf_model {
 /* Allocate a model with n DOFs and nd dampers; matrices and vectors zeroed,
  * r all ones, every damper law MHF_LAW_OFF with count 1. NULL on failure
  * (err filled). Cost O(n^2 + nd n). */
-mhf_model *mhf_model_create(size_t n, size_t nd, mhf_error *err);
+MHF_API mhf_model *mhf_model_create(size_t n, size_t nd, mhf_error *err);
 
 /* Free a model; NULL is harmless. */
-void mhf_model_destroy(mhf_model *m);
+MHF_API void mhf_model_destroy(mhf_model *m);
 
 /* Deep copy; NULL on failure. */
-mhf_model *mhf_model_copy(const mhf_model *m, mhf_error *err);
+MHF_API mhf_model *mhf_model_copy(const mhf_model *m, mhf_error *err);
 
 /* Check symmetry, finiteness, M positive definite, K positive semidefinite,
  * damper parameters. MHF_OK or MHF_EINPUT with a message. */
-int mhf_model_validate(const mhf_model *m, mhf_error *err);
+MHF_API int mhf_model_validate(const mhf_model *m, mhf_error *err);
 
 /* C_total = C + sum over viscous dampers of count * c * L^T L, into out
  * (n x n, column-major, caller-allocated). */
-void mhf_model_damping_total(const mhf_model *m, double *out);
+MHF_API void mhf_model_damping_total(const mhf_model *m, double *out);
 
 #ifdef __cplusplus
 }

@@ -12,6 +12,8 @@
 #ifndef MHF_RECORD_H
 #define MHF_RECORD_H
 
+#include "mhf/export.h"
+
 #include <stddef.h>
 #include <stdint.h>
 
@@ -31,10 +33,10 @@ typedef enum mhf_record_format {
 
 /* Parse "auto", "at2", "single", "two-column", "csv" (any case; "two_column"
  * too); -1 if unknown or NULL. */
-int mhf_record_format_parse(const char *s);
+MHF_API int mhf_record_format_parse(const char *s);
 
 /* The name mhf_record_format_parse accepts for f ("unknown" if none). */
-const char *mhf_record_format_name(mhf_record_format f);
+MHF_API const char *mhf_record_format_name(mhf_record_format f);
 
 #define MHF_RECORD_PATH_MAX 4096
 
@@ -87,11 +89,11 @@ typedef struct mhf_record_options {
  * Errors: MHF_EIO (cannot open or read), MHF_EINPUT (malformed: err->file,
  * line and col point at the offending token or line), MHF_EUSAGE (bad
  * options), MHF_ENOMEM. */
-int mhf_record_read(const char *path, const mhf_record_options *opt, mhf_record **out,
+MHF_API int mhf_record_read(const char *path, const mhf_record_options *opt, mhf_record **out,
                     mhf_error *err);
 
 /* Parse a record held in memory (same rules; `name` is used in messages). */
-int mhf_record_parse(const char *name, const char *text, size_t len, const mhf_record_options *opt,
+MHF_API int mhf_record_parse(const char *name, const char *text, size_t len, const mhf_record_options *opt,
                      mhf_record **out, mhf_error *err);
 
 /* Resolve a record path: tried as given when absolute, else relative to
@@ -101,7 +103,7 @@ int mhf_record_parse(const char *name, const char *text, size_t len, const mhf_r
  * resolved (size len). On failure MHF_EIO with a one-line message listing
  * every place that was tried; MHF_EUSAGE for an empty name or when the
  * resolved path does not fit in len. */
-int mhf_record_resolve(const char *name, const char *base_dir, const char *const *dirs,
+MHF_API int mhf_record_resolve(const char *name, const char *base_dir, const char *const *dirs,
                        size_t ndirs, char *resolved, size_t len, mhf_error *err);
 
 typedef enum mhf_synthetic_model {
@@ -127,7 +129,7 @@ typedef struct mhf_synthetic {
 /* Fill p with the documented defaults (Kanai-Tajimi, omega_g = 15.6 rad/s,
  * zeta_g = 0.6, omega_f = 1.5 rad/s, zeta_f = 0.6, pga 350, duration 30 s,
  * dt 0.01 s, seed 1, envelope t_rise 2 s, t_strong 12 s, decay 0.25 /s). */
-void mhf_synthetic_defaults(mhf_synthetic *p);
+MHF_API void mhf_synthetic_defaults(mhf_synthetic *p);
 
 /* Generate a synthetic record of npts = round(duration / dt) samples,
  * a_k = e(t_k) s(t_k), t_k = k dt, where s is the stationary filtered noise
@@ -139,15 +141,15 @@ void mhf_synthetic_defaults(mhf_synthetic *p);
  * function whose last bit varies is used. Method in docs/records.md.
  * Errors: MHF_EINPUT for a parameter out of range (message names it; more
  * than MHF_SYNTHETIC_NPTS_MAX samples is one), MHF_ENOMEM. Cost O(npts). */
-int mhf_record_synthetic(const mhf_synthetic *p, mhf_record **out, mhf_error *err);
+MHF_API int mhf_record_synthetic(const mhf_synthetic *p, mhf_record **out, mhf_error *err);
 
 /* Allocate an empty record of npts samples (zeroed; npts may be 0, then
  * a is NULL), dt > 0. NULL on failure (MHF_EUSAGE for a bad dt or npts >
  * MHF_RECORD_NPTS_MAX, MHF_ENOMEM). */
-mhf_record *mhf_record_create(size_t npts, double dt, mhf_error *err);
+MHF_API mhf_record *mhf_record_create(size_t npts, double dt, mhf_error *err);
 
 /* NULL is harmless. */
-void mhf_record_destroy(mhf_record *r);
+MHF_API void mhf_record_destroy(mhf_record *r);
 
 #ifdef __cplusplus
 }

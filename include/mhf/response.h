@@ -19,6 +19,8 @@
 #ifndef MHF_RESPONSE_H
 #define MHF_RESPONSE_H
 
+#include "mhf/export.h"
+
 #include <stddef.h>
 
 #include "mhf/error.h"
@@ -51,22 +53,22 @@ typedef struct mhf_response_info {
  * least damped combination of its shapes, whatever basis the eigensolver
  * gave inside it. 0 when a mode is undamped. omega_s (or NULL): that
  * mode's frequency, rad/s. What the automatic padding and duration use. */
-double mhf_linear_decay_min(const mhf_linear *L, double *omega_s);
+MHF_API double mhf_linear_decay_min(const mhf_linear *L, double *omega_s);
 
 /* Default response duration: the record (if any) plus the time the slowest
  * mode takes to decay to 1 % (inherent plus equivalent damping), at least
  * 5 and at most 200 fundamental periods. */
-double mhf_default_duration(const mhf_linear *L, const mhf_record *rec);
+MHF_API double mhf_default_duration(const mhf_linear *L, const mhf_record *rec);
 
 /* Automatic step for free vibration: the highest natural period / 40. */
-double mhf_default_free_dt(const mhf_linear *L);
+MHF_API double mhf_default_free_dt(const mhf_linear *L);
 
 /* Response of the equivalent linear system to the ground record rec (NULL
  * for free vibration from y0, v0; either may be NULL = zero). On success
  * *out is a new history (destroy it): y, a (absolute), d, f (equivalent
  * linear damper forces). Warnings (padding capped, ...) are appended to
  * L->warnings. */
-int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, const double *v0,
+MHF_API int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, const double *v0,
                         const mhf_response_options *opt, mhf_history **out,
                         mhf_response_info *info, mhf_error *err);
 
@@ -94,7 +96,7 @@ typedef struct mhf_response_request {
  * ill-conditioned basis is an error). With a ground record the padding
  * energy fraction is over the requested DOFs (the requested deformations
  * when no DOF is requested). rep (may be NULL) says which solver ran. */
-int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const double *y0,
+MHF_API int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const double *y0,
                                 const double *v0, const mhf_response_options *opt,
                                 const mhf_response_request *req, mhf_history **out,
                                 mhf_response_info *info, mhf_solver_report *rep,

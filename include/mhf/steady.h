@@ -11,6 +11,8 @@
 #ifndef MHF_STEADY_H
 #define MHF_STEADY_H
 
+#include "mhf/export.h"
+
 #include <stddef.h>
 
 #include "mhf/error.h"
@@ -27,7 +29,7 @@ extern "C" {
  * sign over each half period), 0 when the device would stick inside a half
  * cycle (the formula then does not describe the motion). MHF_ENUMERIC if
  * Newton does not converge; MHF_EINPUT for alpha outside [0, 1/2) etc. */
-int mhf_sdof_exact_steady(double alpha, double omega, double W, double Wa, double *Y, double *phi,
+MHF_API int mhf_sdof_exact_steady(double alpha, double omega, double W, double Wa, double *Y, double *phi,
                           int *valid, mhf_error *err);
 
 typedef struct mhf_steady_options {
@@ -47,7 +49,7 @@ typedef struct mhf_steady_info {
  * value; divide by A for "per unit excitation") under a_g = A sin(2 pi f t)
  * along the model's r. opt may be NULL. Not converged is not an error:
  * info->converged says so (the caller reports it). */
-int mhf_steady_harmonic(const mhf_model *m, double f_hz, double A, const mhf_steady_options *opt,
+MHF_API int mhf_steady_harmonic(const mhf_model *m, double f_hz, double A, const mhf_steady_options *opt,
                         double *amp, mhf_steady_info *info, mhf_error *err);
 
 #ifdef __cplusplus

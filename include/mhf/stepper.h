@@ -34,6 +34,8 @@
 #ifndef MHF_STEPPER_H
 #define MHF_STEPPER_H
 
+#include "mhf/export.h"
+
 #include <stddef.h>
 
 #include "mhf/error.h"
@@ -114,10 +116,10 @@ typedef struct mhf_stepper_stats {
  * viscous damper with a connector (a Maxwell element), MHF_EINPUT for a
  * negative or non-finite criterion of the reduced option. Cost O(n^3 + nd n)
  * (reduced: one full eigenproblem, O(n^3), plus O(n^2 m)). */
-mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *opt, mhf_error *err);
+MHF_API mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *opt, mhf_error *err);
 
 /* NULL is harmless. */
-void mhf_stepper_destroy(mhf_stepper *s);
+MHF_API void mhf_stepper_destroy(mhf_stepper *s);
 
 /* Describe the coordinates the stepper integrates for excitation ex (the
  * default criterion of the reduced option depends on the record step; ex
@@ -125,7 +127,7 @@ void mhf_stepper_destroy(mhf_stepper *s);
  * here if it has not yet (what the next run with ex would do). Full model:
  * size = modes = n, statics = 0, omega_mode = 0 (modes not computed).
  * MHF_OK, MHF_EUSAGE for NULL arguments, or an error of planning the basis. */
-int mhf_stepper_basis(mhf_stepper *s, const mhf_excitation *ex, mhf_stepper_basis_info *info,
+MHF_API int mhf_stepper_basis(mhf_stepper *s, const mhf_excitation *ex, mhf_stepper_basis_info *info,
                       mhf_error *err);
 
 /* Integration step the stepper will use with this excitation: opt->dt if
@@ -136,7 +138,7 @@ int mhf_stepper_basis(mhf_stepper *s, const mhf_excitation *ex, mhf_stepper_basi
  * (braces included) sets the step, not the stiffest mode of the full
  * model. The output spacing is output_dt, else the record step, else the
  * step. Returns 0 if no step can be chosen (no stiffness, no record, no dt). */
-double mhf_stepper_step(const mhf_stepper *s, const mhf_excitation *ex);
+MHF_API double mhf_stepper_step(const mhf_stepper *s, const mhf_excitation *ex);
 
 /* Run from initial displacement y0 and velocity v0 (length n each; NULL =
  * zero) for `duration` seconds. On success *out is a new history on the
@@ -154,7 +156,7 @@ double mhf_stepper_step(const mhf_stepper *s, const mhf_excitation *ex);
  * did not converge: names time and damper), MHF_ENOMEM. On error *out is
  * NULL. Not thread-safe on one stepper (it holds the run state); use one
  * stepper per thread. */
-int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, const double *v0,
+MHF_API int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, const double *v0,
                     double duration, mhf_history **out, mhf_stepper_stats *stats, mhf_error *err);
 
 #ifdef __cplusplus

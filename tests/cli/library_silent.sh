@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The library never prints, exits or aborts (STYLE.md, docs/robustness.md):
 # libmhf.a imports none of the C library's printing, exit or abort entry
-# points and never touches stdout or stderr, and no library source (src/
-# outside cli_*.c and plot*.c) calls them or uses assert.
+# points and never touches stdout or stderr, and no library source (src/, the
+# library alone: the tool lives in cli/) calls them or uses assert.
 set -u
 : "${MHF:?}" "${SRC:?}"
 lib="$(dirname "$MHF")/libmhf.a"
@@ -16,7 +16,7 @@ if [ -z "$found" ]; then
 else
   echo "FAIL: $lib imports: $found"; fail=1
 fi
-srcs=$(ls "$SRC"/src/*.c | grep -Ev '/(cli_|plot)[^/]*\.c$')
+srcs=$(ls "$SRC"/src/*/*.c)
 hits=$(grep -nE '\b(printf|fprintf|vfprintf|puts|fputs|putchar|perror|exit|_exit|abort|assert)[[:space:]]*\(|\bstd(err|out)\b|<assert\.h>' $srcs |
        grep -v 'snprintf\|vsnprintf' | grep -vE '^[^:]+:[0-9]+:\s*(/?\*|//)')
 if [ -z "$hits" ]; then

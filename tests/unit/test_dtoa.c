@@ -1,4 +1,4 @@
-/* test_dtoa.c - the shortest round-trip double printer (src/dtoa.c):
+/* test_dtoa.c - the shortest round-trip double printer (src/base/dtoa.c):
  * every output reads back (strtod) as the same bits; its digits are never
  * more than the shortest %.{1..17}g that round-trips and, over random
  * doubles, almost never more; its notation is %.17g's. */
@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "harness.h"
-#include "util.h"
+#include "base/util.h"
 
 static uint64_t rng = 0x9e3779b97f4a7c15u;
 static uint64_t next(void) { /* xorshift64* */

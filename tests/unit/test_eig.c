@@ -1,4 +1,4 @@
-/* test_eig.c - mhf__eig_sym (src/la.c: the lumped-mass path by dsyevd and
+/* test_eig.c - mhf__eig_sym (src/base/la.c: the lumped-mass path by dsyevd and
  * the general one by dsygvd, see check_sym), and mhf__zgeev on complex
  * symmetric tridiagonal matrices, where it takes the O(n^2) path (QL with
  * complex orthogonal rotations and inverse iteration,
@@ -19,7 +19,7 @@
 #include <string.h>
 
 #include "harness.h"
-#include "la.h"
+#include "base/la.h"
 
 static unsigned long long rs = 0x2545f4914f6cdd1dULL;
 static double rnd(void) {

@@ -1,4 +1,4 @@
-/* test_fft.c - the FFTW layer (src/fft.c): the real inverse of a Hermitian
+/* test_fft.c - the FFTW layer (src/base/fft.c): the real inverse of a Hermitian
  * spectrum against a direct sum, and two inverses in one complex transform
  * (mhf__fft_inverse_pair) against one at a time, for even lengths of every
  * factor kind FFTW plans differently. The imaginary parts of bins 0 and
@@ -10,8 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cmplx.h"
-#include "fft.h"
+#include "base/cmplx.h"
+#include "base/fft.h"
 #include "harness.h"
 
 static unsigned long rng = 12345;

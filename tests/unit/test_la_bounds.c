@@ -17,7 +17,7 @@
 #include <unistd.h>
 
 #include "harness.h"
-#include "la.h"
+#include "base/la.h"
 
 /* bytes ending at a page boundary, the next page inaccessible */
 static void *guarded(size_t bytes, void **base, size_t *len) {

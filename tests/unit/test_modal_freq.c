@@ -26,7 +26,7 @@
 #include <string.h>
 
 #include "frame6.h"
-#include "freq_modal_impl.h"
+#include "frequency/freq_modal_impl.h"
 #include "harness.h"
 #include "mhf/case.h"
 #include "mhf/freq_modal.h"

@@ -15,7 +15,7 @@
 #include "mhf/linear.h"
 #include "mhf/model.h"
 #include "mhf/stepper.h"
-#include "stepper_impl.h"
+#include "stepper/stepper_impl.h"
 
 /* M = I, modes at f1 = 0.55 Hz and f2 = 2 Hz, phi = (1, +-1) / sqrt 2 */
 static mhf_model *two_modes(size_t nd) {

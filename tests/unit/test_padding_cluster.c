@@ -1,5 +1,5 @@
 /* test_padding_cluster.c - the automatic zero padding of the linear time
- * response with repeated undamped frequencies (src/response.c,
+ * response with repeated undamped frequencies (src/response/response.c,
  * cluster_sigma). A ring of four masses with dampers on two opposite ones
  * has a repeated pair whose combination with nodes at both dampers is
  * undamped; which basis the eigensolver gives inside the pair is its

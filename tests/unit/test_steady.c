@@ -1,5 +1,5 @@
 /* test_steady.c - harmonic steady states:
- *  - the closed-form MHF SDOF steady state (MODEL.md 4, src/steady.c) against
+ *  - the closed-form MHF SDOF steady state (MODEL.md 4, src/steady/steady.c) against
  *    the equivalent linear E13 when alpha -> 0 and against the stepper
  *    driven to steady state (1e-3, the issue's tolerance; measured ~1e-5);
  *  - its assumption check (y' keeps its sign) flags the sticking cases;

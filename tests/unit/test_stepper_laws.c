@@ -1,6 +1,6 @@
 /* test_stepper_laws.c - the stepper with the other damper laws, the
  * actuator lag and the connector, each against a closed form derived and
- * evaluated here (independent of src/stepper_law.c):
+ * evaluated here (independent of src/stepper/stepper_law.c):
  *  - Reid (N = e|y|): a bilinear-elastic oscillator, peak ratio
  *    sqrt((k - mu e)/(k + mu e)), half period pi/(2 w1) + pi/(2 w2);
  *  - Coulomb: peaks decrease by 2 fs/k per half cycle, period 2 pi/omega;

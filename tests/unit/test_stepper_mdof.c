@@ -6,7 +6,7 @@
  * step against the generic one. */
 #include <time.h>
 
-#include "stepper_impl.h"
+#include "stepper/stepper_impl.h"
 #include "test_stepper_util.h"
 
 static mhf_history *run(const mhf_model *m, const mhf_excitation *ex, const double *y0, double dur,

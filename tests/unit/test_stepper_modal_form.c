@@ -9,8 +9,8 @@
  * many damper rows), which must then be the original stepper bit for bit.
  * Also the Jacobi eigensolver of small models (mhf__eig_sym_small) against
  * LAPACK's and against its own residuals, repeated eigenvalues included. */
-#include "stepper_impl.h"
-#include "stepper_reduce.h"
+#include "stepper/stepper_impl.h"
+#include "stepper/stepper_reduce.h"
 #include "test_stepper_util.h"
 
 typedef struct run_out {

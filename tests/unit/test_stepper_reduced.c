@@ -20,7 +20,7 @@
  *  - options are validated.
  */
 #include "mhf/modal.h"
-#include "stepper_impl.h"
+#include "stepper/stepper_impl.h"
 #include "test_stepper_util.h"
 
 #define N 60

@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "harness.h"
-#include "la.h"
+#include "base/la.h"
 #include "mhf/model.h"
 #include "mhf/stepper.h"
 

@@ -13,9 +13,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cmplx.h"
+#include "base/cmplx.h"
 #include "harness.h"
-#include "la.h"
+#include "base/la.h"
 
 static unsigned long long rs = 777;
 static double rnd(void) {

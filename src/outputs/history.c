@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "util.h"
+#include "base/util.h"
 
 /* One block holds the struct and the six arrays. From 1 MB of arrays, the
  * arrays start on a 2 MB boundary with room to the next one and are

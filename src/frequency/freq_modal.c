@@ -34,10 +34,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cmplx.h"
+#include "base/cmplx.h"
 #include "freq_modal_impl.h"
-#include "la.h"
-#include "util.h"
+#include "base/la.h"
+#include "base/util.h"
 
 #define SINGULAR_TOL 1e-13
 /* frequencies verified against the direct solve: near the two lowest and

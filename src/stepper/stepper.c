@@ -36,7 +36,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "la.h"
+#include "base/la.h"
 #include "stepper_impl.h"
 #include "stepper_law.h"
 #include "stepper_reduce.h"

@@ -10,7 +10,7 @@
 #include "mhf/freq_modal.h"
 #include "mhf/linear.h"
 #include "mhf/steady.h"
-#include "util.h"
+#include "tool.h"
 
 static const char *frf_help =
     "usage: mhf frf CASE [-o DIR] [--fmin HZ] [--fmax HZ] [--points N] [--log]\n"

@@ -15,9 +15,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "la.h"
+#include "base/la.h"
 #include "mhf/modal.h"
-#include "util.h"
+#include "base/util.h"
 
 /* ---------------------------------------------------------------------- */
 /* parse context and locations                                             */

@@ -15,7 +15,7 @@
 #include "mhf/response.h"
 #include "mhf/stepper.h"
 #include "plot.h"
-#include "util.h"
+#include "tool.h"
 
 static const char *run_help =
     "usage: mhf run CASE [-o DIR] [--records DIR]... [--method linear|nonlinear|both]\n"

@@ -16,7 +16,7 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "util.h"
+#include "tool.h"
 
 /* ---- drawing: PLplot in a module loaded on first use ---- */
 

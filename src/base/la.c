@@ -568,14 +568,14 @@ void mhf__dgemv(size_t m, size_t n, const double *A, const double *x, double *y)
   }
 }
 
-/* ---- added for the time-stepper (src/stepper.c): no-allocation variant ---- */
+/* ---- added for the time-stepper (src/stepper/stepper.c): no-allocation variant ---- */
 
 int mhf__solve_spd_work(const double *A, size_t n, double *B, size_t nrhs, double *work) {
   memcpy(work, A, n * n * sizeof(double));
   return (int)dposv_upper(work, n, B, nrhs);
 }
 
-/* ---- added for the modal frequency solver (src/freq_modal.c) and bench/ ---- */
+/* ---- added for the modal frequency solver (src/frequency/freq_modal.c) and bench/ ---- */
 
 /* 1 when A (n x n) is symmetric (exactly) and tridiagonal */
 static int is_sym_tridiagonal(const double complex *A, size_t n) {

@@ -1,8 +1,11 @@
-/* util.h - small internal helpers shared by the modules: locale-independent
- * number parsing, "did you mean", whole-file reads, paths, atomic writes.
- * Internal: not part of the public API. */
-#ifndef MHF_UTIL_H
-#define MHF_UTIL_H
+/* tool.h - the library's internal services that the mhf tool (cli/) also
+ * uses: locale-independent number parsing and printing, "did you mean",
+ * whole-file reads, paths, atomic output files, BLAS threads. The one
+ * internal header the tool includes (CMakeLists.txt names its folder);
+ * not part of the public API and not exported by libmhf.so: the tool links
+ * libmhf.a. */
+#ifndef MHF_TOOL_H
+#define MHF_TOOL_H
 
 #include <stddef.h>
 #include <stdio.h>
@@ -30,11 +33,6 @@ void mhf__put_double(FILE *fp, double x);
 #define MHF__HUGE_PAGE ((size_t)2 << 20)
 void mhf__advise_huge(void *p, size_t len);
 
-/* malloc for big work arrays (matrices of large models, spectra): the
- * 2 MB-aligned interior of a block of 4 MB or more is offered to
- * transparent huge pages (madvise), one page fault per 2 MB instead of
- * 512 (each fault is ~5-10 us on a virtual machine). Free with free(). */
-void *mhf__malloc_big(size_t size);
 
 /* The candidate closest to `word` by edit distance when close enough to be
  * a likely typo (distance <= max(1, len/3)), else NULL. */
@@ -64,5 +62,11 @@ void mhf__atomic_abort(mhf__afile *f);
  * leaves no partial file. The one piece of process-wide state in the
  * library, and only the CLI uses it. */
 void mhf__atomic_remove_all(void);
+
+/* Set OpenBLAS's number of threads (nthreads <= 0: leave it) and return
+ * the previous one (0 when the BLAS is not OpenBLAS, then a no-op); one
+ * thread also stops the idle worker threads, which would spin on the other
+ * cores. Process policy: for the tool, not the library (src/base/la.c). */
+int mhf__blas_threads(int nthreads);
 
 #endif

@@ -27,7 +27,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "la.h"
+#include "base/la.h"
 
 #define MHF__RITZ_PI 3.14159265358979323846
 

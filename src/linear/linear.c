@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "la.h"
+#include "base/la.h"
 #include "mhf/describe.h"
 
 typedef struct impl {

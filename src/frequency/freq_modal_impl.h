@@ -1,5 +1,5 @@
 /* freq_modal_impl.h - what the tests of the modal solver reach inside it
- * (src/freq_modal.c). */
+ * (src/frequency/freq_modal.c). */
 #ifndef MHF_FREQ_MODAL_IMPL_H
 #define MHF_FREQ_MODAL_IMPL_H
 

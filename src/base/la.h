@@ -9,6 +9,8 @@
 #include <complex.h>
 #include <stddef.h>
 
+#include "tool/tool.h"
+
 /* Largest model handled (dense n x n matrices). */
 #define MHF__MAX_DOF 20000
 
@@ -78,21 +80,17 @@ int mhf__zsym_solve(mhf__zsym *w, double complex *B, size_t nrhs);
 /* y = A x for real column-major A (m x n). */
 void mhf__dgemv(size_t m, size_t n, const double *A, const double *x, double *y);
 
-/* ---- added for the time-stepper (src/stepper.c): no-allocation variant ---- */
+/* ---- added for the time-stepper (src/stepper/stepper.c): no-allocation variant ---- */
 
 /* As mhf__solve_spd, but the factor is formed in caller workspace `work`
  * (n * n doubles) so nothing is allocated. A is not modified. */
 int mhf__solve_spd_work(const double *A, size_t n, double *B, size_t nrhs, double *work);
 
-/* Set OpenBLAS's number of threads (nthreads <= 0: leave it) and return
- * the previous one (0 when the BLAS is not OpenBLAS, then a no-op); one
- * thread also stops the idle worker threads, which would spin on the other
- * cores. Process policy: for the CLI, not the library. */
-int mhf__blas_threads(int nthreads);
+/* mhf__blas_threads: src/tool/tool.h */
 
 #endif
 
-/* ---- added for the modal frequency solver (src/freq_modal.c) and bench/ ---- */
+/* ---- added for the modal frequency solver (src/frequency/freq_modal.c) and bench/ ---- */
 
 /* Eigenvalues w[n] and right eigenvectors V (n x n, column-major, each of
  * unit 2-norm) of a general complex A (zgeev; A is destroyed). A complex

@@ -16,7 +16,7 @@
 #include "cli.h"
 #include "mhf/describe.h"
 #include "mhf/element.h"
-#include "util.h"
+#include "tool.h"
 
 static const char *element_help =
     "usage: mhf element LAW [--mu M] [--gain G] [--tau T] [--brace K] [--n-min N]\n"

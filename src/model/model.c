@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "la.h"
+#include "base/la.h"
 
 const char *mhf_law_name(mhf_law law) {
   switch (law) {

@@ -1,4 +1,5 @@
-/* cli_main.c - the mhf command: dispatch, errors, shared output helpers. */
+/* common.c - what the commands share: errors, arguments, the case read,
+ * output folders, JSON numbers, BLAS threads. */
 #include <errno.h>
 #include <limits.h>
 #include <malloc.h>
@@ -13,34 +14,7 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "la.h"
-#include "util.h"
-
-#ifndef MHF_VERSION
-#define MHF_VERSION "unknown"
-#endif
-
-static const char *usage_text =
-    "usage: mhf COMMAND [options]\n"
-    "\n"
-    "Structures with modulated-homogeneous-friction (MHF) dampers: the\n"
-    "equivalent linear estimate and the nonlinear time-stepper.\n"
-    "\n"
-    "commands:\n"
-    "  run CASE    time responses (linear, nonlinear or both): summary.json, linear.csv,\n"
-    "              nonlinear.csv and a peak table\n"
-    "  show CASE   the model: natural periods, damping ratios, S, equivalent ratios, alpha\n"
-    "  frf CASE    frequency-response curves, linear (and --nonlinear): frf.csv\n"
-    "  element LAW one damper under a prescribed deformation (element.csv), or its\n"
-    "              describing function (--describe)\n"
-    "  plot DIR    redraw the pictures of a result folder (PNG and SVG)\n"
-    "  gallery     regenerate the gallery of the model's behaviour into one folder\n"
-    "\n"
-    "options:\n"
-    "  --help      this text (mhf COMMAND --help for a command's options)\n"
-    "  --version   the version\n"
-    "\n"
-    "Exit status: 0 success, 2 bad input or usage, 1 a failure while computing.\n";
+#include "tool.h"
 
 int cli_fail(const mhf_error *err) {
   char buf[MHF_ERROR_FILE_MAX + MHF_ERROR_MESSAGE_MAX + 64];
@@ -239,80 +213,9 @@ void cli_json_mat(FILE *fp, const double *A, size_t n) {
   fputc(']', fp);
 }
 
-/* SIGINT, SIGTERM, SIGHUP: remove the temporary output files (outputs are
- * renamed into place only when complete, so nothing partial remains) and
- * exit 128 + the signal (130 for Ctrl-C). Async-signal-safe calls only. */
-static void on_signal(int sig) {
-  mhf__atomic_remove_all();
-  static const char msg[] = "\nmhf: interrupted\n";
-  ssize_t w = write(STDERR_FILENO, msg, sizeof msg - 1);
-  (void)w;
-  _exit(128 + sig);
-}
-
-/* A signal ignored on entry (a background job of a shell, nohup) stays
- * ignored, as the shell meant. */
-static void catch_signals(void) {
-  static const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
-  for (size_t k = 0; k < sizeof sigs / sizeof sigs[0]; k++) {
-    struct sigaction old, sa;
-    if (sigaction(sigs[k], NULL, &old) != 0 || old.sa_handler == SIG_IGN)
-      continue;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(sigs[k], &sa, NULL);
-  }
-}
-
-/* Memory policy of the process (the CLI's to set, not the library's).
- * Every fresh 4 kB page costs a fault when first touched, and on the
- * virtual machines most runs happen on a fault costs ~10 us: a six-storey
- * linear run touches ~4 MB, 1000 faults, a quarter of its time. So big
- * blocks stay on the heap (not one mmap each, faulted afresh every time),
- * freed memory is kept for reuse, and the first 32 MB of heap is offered to
- * transparent huge pages (one fault per 2 MB; a no-op where THP is off). */
-#define HEAP_HUGE ((size_t)32 << 20)
-static void tune_memory(void) {
-  if (!mallopt(M_MMAP_THRESHOLD, 64 << 20) || !mallopt(M_TRIM_THRESHOLD, 256 << 20))
-    return;
-  char *p = malloc(HEAP_HUGE);
-  if (!p)
-    return;
-  mhf__advise_huge(p, HEAP_HUGE);
-  free(p); /* stays mapped (below the trim threshold) for what follows */
-}
-
-int main(int argc, char **argv) {
-  tune_memory();
+int cli_blas_init(void) {
   blas_threads_default = mhf__blas_threads(1);
   if (blas_cores > 0) /* started on one thread (blas_start_single) */
     blas_threads_default = blas_cores;
-  catch_signals();
-  if (argc < 2) {
-    fputs(usage_text, stderr);
-    return 2;
-  }
-  const char *cmd = argv[1];
-  if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
-    fputs(usage_text, stdout);
-    return 0;
-  }
-  if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0) {
-    printf("mhf %s\n", MHF_VERSION);
-    return 0;
-  }
-  if (strcmp(cmd, "run") == 0)
-    return cmd_run(argc - 1, argv + 1);
-  if (strcmp(cmd, "show") == 0)
-    return cmd_show(argc - 1, argv + 1);
-  if (strcmp(cmd, "frf") == 0)
-    return cmd_frf(argc - 1, argv + 1);
-  if (strcmp(cmd, "plot") == 0)
-    return cmd_plot(argc - 1, argv + 1);
-  if (strcmp(cmd, "gallery") == 0)
-    return cmd_gallery(argc - 1, argv + 1);
-  if (strcmp(cmd, "element") == 0)
-    return cmd_element(argc - 1, argv + 1);
-  return cli_usage_error("unknown command '%s' (mhf --help lists them)", cmd);
+  return blas_threads_default;
 }

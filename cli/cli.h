@@ -79,6 +79,9 @@ void cli_progress_start(cli_progress_bar *p, const char *label, double total);
 void cli_progress(cli_progress_bar *p, double done);
 void cli_progress_end(cli_progress_bar *p);
 
+/* Set up BLAS threads at start (one; the cores kept for big models). */
+int cli_blas_init(void);
+
 int cmd_run(int argc, char **argv);
 int cmd_show(int argc, char **argv);
 int cmd_frf(int argc, char **argv);

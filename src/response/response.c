@@ -18,10 +18,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cmplx.h"
-#include "fft.h"
-#include "la.h"
-#include "util.h"
+#include "base/cmplx.h"
+#include "base/fft.h"
+#include "base/la.h"
+#include "base/util.h"
 
 /* Aliases beyond the principal band: terms decay like 1/m^4, so 64 pairs
  * leave < 1e-7 of an already small correction. */

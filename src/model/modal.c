@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "la.h"
+#include "base/la.h"
 
 mhf_modes *mhf_modes_create(const double *K, const double *M, size_t n, mhf_error *err) {
   mhf_modes *m = calloc(1, sizeof *m);

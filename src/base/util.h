@@ -1,0 +1,20 @@
+/* util.h - small internal helpers shared by the library's modules: those
+ * the tool uses too (src/tool/tool.h) and big work arrays. Internal: not
+ * part of the public API. */
+#ifndef MHF_UTIL_H
+#define MHF_UTIL_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "mhf/error.h"
+
+#include "tool/tool.h"
+
+/* malloc for big work arrays (matrices of large models, spectra): the
+ * 2 MB-aligned interior of a block of 4 MB or more is offered to
+ * transparent huge pages (madvise), one page fault per 2 MB instead of
+ * 512 (each fault is ~5-10 us on a virtual machine). Free with free(). */
+void *mhf__malloc_big(size_t size);
+
+#endif
