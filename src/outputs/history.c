@@ -21,9 +21,11 @@ mhf_history *mhf_history_create(size_t n, size_t nd, size_t nt, double dt, mhf_e
   int big = 0;
   if (nt && (n > SIZE_MAX / nt || nd > SIZE_MAX / nt))
     goto nomem;
-  if (nn > (SIZE_MAX / 8 - HUGE * 4) / 6 || nnd > (SIZE_MAX / 8 - HUGE * 4) / 6)
+  if (nn > (SIZE_MAX / 8 - HUGE * 4) / 8 || nnd > (SIZE_MAX / 8 - HUGE * 4) / 8 ||
+      n > SIZE_MAX / 64 || nd > SIZE_MAX / 64)
     goto nomem;
-  bytes = (2 * nn + 4 * nnd) * sizeof(double);
+  size_t npk = 4 * (n + nd) + 1; /* the peaks and their times */
+  bytes = (2 * nn + 4 * nnd + npk) * sizeof(double);
   big = bytes >= HUGE / 2;
   room = big ? HUGE + ((bytes + HUGE - 1) & ~(HUGE - 1)) : bytes;
   char *blk = malloc(head + room);
@@ -47,6 +49,16 @@ mhf_history *mhf_history_create(size_t n, size_t nd, size_t nt, double dt, mhf_e
   h->f = h->d + nnd;
   h->N = h->f + nnd;
   h->P = h->N + nnd;
+  memset(&h->peaks, 0, sizeof h->peaks);
+  h->peaks.y = h->P + nnd;
+  h->peaks.a = h->peaks.y + n;
+  h->peaks.d = h->peaks.a + n;
+  h->peaks.f = h->peaks.d + nd;
+  h->peaks.t_y = h->peaks.f + nd;
+  h->peaks.t_a = h->peaks.t_y + n;
+  h->peaks.t_d = h->peaks.t_a + n;
+  h->peaks.t_f = h->peaks.t_d + nd;
+  h->peaks.continuous = -1; /* not filled yet */
   return h;
 nomem:
   mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory for a history of %zu samples", nt);
@@ -57,23 +69,63 @@ void mhf_history_destroy(mhf_history *h) {
   free(h); /* the arrays are in the same block */
 }
 
-static void peaks(const double *x, size_t nt, size_t m, double *out) {
+/* out[i] = max_k |x[k m + i]| (NaN wins), at[i] = k dt of the first maximum */
+static void row_peaks(const double *x, size_t nt, size_t m, double dt, double *out,
+                      double *at) {
   if (!out)
     return;
-  for (size_t i = 0; i < m; i++)
+  for (size_t i = 0; i < m; i++) {
     out[i] = 0.0;
+    if (at)
+      at[i] = 0.0;
+  }
   for (size_t k = 0; k < nt; k++)
     for (size_t i = 0; i < m; i++) {
       double v = fabs(x[k * m + i]);
-      if (v > out[i] || isnan(v))
+      if (v > out[i] || (isnan(v) && !isnan(out[i]))) {
         out[i] = v;
+        if (at)
+          at[i] = (double)k * dt;
+      }
     }
+}
+
+static void copy_or_rows(const double *pk, const double *x, size_t nt, size_t m, double dt,
+                         double *out) {
+  if (!out)
+    return;
+  if (pk)
+    memcpy(out, pk, m * sizeof(double));
+  else
+    row_peaks(x, nt, m, dt, out, NULL);
 }
 
 void mhf_history_peaks(const mhf_history *h, double *disp, double *acc, double *def,
                        double *force) {
-  peaks(h->y, h->nt, h->n, disp);
-  peaks(h->a, h->nt, h->n, acc);
-  peaks(h->d, h->nt, h->nd, def);
-  peaks(h->f, h->nt, h->nd, force);
+  int filled = h->peaks.continuous >= 0;
+  copy_or_rows(filled ? h->peaks.y : NULL, h->y, h->nt, h->n, h->dt, disp);
+  copy_or_rows(filled ? h->peaks.a : NULL, h->a, h->nt, h->n, h->dt, acc);
+  copy_or_rows(filled ? h->peaks.d : NULL, h->d, h->nt, h->nd, h->dt, def);
+  copy_or_rows(filled ? h->peaks.f : NULL, h->f, h->nt, h->nd, h->dt, force);
+}
+
+void mhf_history_sample_peaks(mhf_history *h, const double *mr) {
+  mhf_peaks *p = &h->peaks;
+  row_peaks(h->y, h->nt, h->n, h->dt, p->y, p->t_y);
+  row_peaks(h->a, h->nt, h->n, h->dt, p->a, p->t_a);
+  row_peaks(h->d, h->nt, h->nd, h->dt, p->d, p->t_d);
+  row_peaks(h->f, h->nt, h->nd, h->dt, p->f, p->t_f);
+  p->base_shear = 0.0;
+  p->t_base_shear = 0.0;
+  for (size_t k = 0; mr && k < h->nt; k++) {
+    double v = 0.0;
+    for (size_t i = 0; i < h->n; i++)
+      v += mr[i] * h->a[k * h->n + i];
+    v = fabs(v);
+    if (v > p->base_shear || (isnan(v) && !isnan(p->base_shear))) {
+      p->base_shear = v;
+      p->t_base_shear = (double)k * h->dt;
+    }
+  }
+  p->continuous = 0;
 }
