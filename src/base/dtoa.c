@@ -18,8 +18,10 @@
  *    more than a margin of 2^-40 units (for the errors of steps 1-2) are
  *    a < c <= b; each reads back as x. Digits are dropped from a, b and D
  *    while (a, b] still holds a multiple of the next power of ten, and the
- *    rounded D is kept within (a, b]. The margin can at worst keep a digit
- *    too many, never give a wrong one.
+ *    rounded D is kept within (a, b]. The margin can keep a digit too many
+ *    (never give a wrong one): where the interval widened by the margin
+ *    would allow one digit fewer, that shorter candidate is tried with
+ *    strtod, so the result is the shortest that round-trips.
  * 4. The digits are made eight, then two at a time, and placed with
  *    fixed-size copies (hence MHF__DTOA_SIZE > the longest output).
  * About 40 ns a number.
@@ -30,6 +32,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "pow10_table.h"
@@ -44,6 +47,25 @@ __extension__ typedef unsigned __int128 u128;
 static const char DIG2[201] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
                               "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
                               "8081828384858687888990919293949596979899";
+
+/* One digit fewer: k, the multiple of 10 nearest c within (aw, bw] (units
+ * 10^ex10), in units 10^(ex10 + 1), if it reads back as |x|; then c, aw
+ * and bw move to the new units and 1 is returned. */
+static int try_shorter(double x, uint64_t *c, uint64_t *aw, uint64_t *bw, int ex10) {
+  uint64_t k = (*c + 5) / 10, lo = *aw / 10, hi = *bw / 10;
+  if (k > hi)
+    k = hi;
+  if (k <= lo)
+    k = lo + 1;
+  char t[48];
+  snprintf(t, sizeof t, "%llue%d", (unsigned long long)k, ex10 + 1);
+  if (strtod(t, NULL) != fabs(x))
+    return 0;
+  *c = k;
+  *aw = lo;
+  *bw = hi;
+  return 1;
+}
 
 size_t mhf__dtoa(double x, char *out) {
   if (!isfinite(x))
@@ -122,6 +144,20 @@ size_t mhf__dtoa(double x, char *out) {
     c = b;
   if (c <= a)
     c = a + 1;
+  /* the margin may have hidden a shorter candidate near an edge of the
+   * interval: where the interval widened by the margin holds a multiple of
+   * the next power of ten, try the nearest one by strtod (rare: about 1 in
+   * 10^4 numbers) */
+  {
+    uint64_t aw = (uint64_t)((T - lo - margin) >> 61) >> s61;
+    uint64_t bw = (uint64_t)((T + hi + margin) >> 61) >> s61;
+    for (int k = 0; k < j; k++) {
+      aw /= 10;
+      bw /= 10;
+    }
+    while (aw / 10 < bw / 10 && c >= 10 && try_shorter(x, &c, &aw, &bw, X + j - 16))
+      j++;
+  }
   /* the digits of c, right-aligned at buf + 24 (no trailing zero: a
    * multiple of 10 in (a, b] would have let the loop go on): eight at a
    * time, then pairs. buf has room for the fixed-size copies below. */

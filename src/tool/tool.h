@@ -17,8 +17,10 @@
  * *used receives the characters consumed. 0 on success, -1 if no number. */
 int mhf__parse_double(const char *s, double *out, size_t *used);
 
-/* The shortest decimal that reads back (strtod) as x, in the style of
- * "%.17g" (fixed or exponent notation as %g chooses at precision 17):
+/* The shortest decimal that reads back (strtod) as x: no string with
+ * fewer significant digits reads back as x (where several of that length
+ * do, the one nearest x), in the style of "%.17g" (fixed or exponent
+ * notation as %g chooses at precision 17; non-finite values as %.17g):
  * returns its length (at most 24) and NUL-terminates it, but may write
  * anything up to MHF__DTOA_SIZE bytes (fixed-size copies are faster).
  * About 6x faster than printf (src/dtoa.c says how). */

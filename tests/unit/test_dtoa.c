@@ -1,7 +1,7 @@
 /* test_dtoa.c - the shortest round-trip double printer (src/base/dtoa.c):
- * every output reads back (strtod) as the same bits; its digits are never
- * more than the shortest %.{1..17}g that round-trips and, over random
- * doubles, almost never more; its notation is %.17g's. */
+ * every output reads back (strtod) as the same bits; its digits are
+ * exactly as many as the shortest %.{1..17}g that round-trips; its
+ * notation is %.17g's. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -119,11 +119,13 @@ int main(void) {
         snprintf(first_bad, sizeof first_bad, "%a printed %s", v[q], b);
     }
   }
-  mhf_test_report_(bad == 0, "%ld subnormal, binade-edge, power-of-ten, t-column and integer values "
-                   "read back (failures %ld%s%s)", n_hard, bad, bad ? ", first: " : "", first_bad);
+  mhf_test_report_(bad == 0,
+                   "%ld subnormal, binade-edge, power-of-ten, t-column and integer values "
+                   "read back (failures %ld%s%s)",
+                   n_hard, bad, bad ? ", first: " : "", first_bad);
 
-  /* 3. shortest: never more digits than the shortest %.{p}g, and over
-   * random doubles of physical size as short in all but a few */
+  /* 3. shortest: exactly the digits of the shortest %.{p}g, over random
+   * doubles of physical size, short decimals and the interval edges */
   long n_short = 200000, shorter = 0;
   for (long i = 0; i < n_short; i++) {
     double x = ldexp((double)(next() >> 11), -53) * pow(10.0, (double)(next() % 20) - 10.0);
@@ -136,24 +138,70 @@ int main(void) {
     if (ours < ref)
       shorter++; /* impossible if both round-trip and ref is the shortest */
   }
-  mhf_test_report_(shorter == 0, "no output shorter than the shortest %%.{p}g (%ld of %ld)", shorter,
-                   n_short);
-  mhf_test_report_(longer <= n_short / 10000,
-                   "at most 1 in 10^4 outputs longer than the shortest (%ld of %ld)", longer, n_short);
+  mhf_test_report_(shorter == 0, "no output shorter than the shortest %%.{p}g (%ld of %ld)",
+                   shorter, n_short);
+  mhf_test_report_(longer == 0, "no output longer than the shortest (%ld of %ld)", longer, n_short);
+
+  /* 3b. the interval's edges: doubles x = m 2^s (m even) for which
+   * x + 2^(s-1), the midpoint to the next double, is a multiple of 10^q;
+   * that midpoint reads back as x (ties to even), so it is the shortest
+   * output, on the very edge of the rounding interval (the fast path's
+   * safety margin excluded it: 17 digits instead of 15, say) */
+  long n_edge = 0, longer_edge = 0;
+  char first_long[128] = "";
+  for (int p = 54; p < 70; p++)
+    for (int t = 0; t < 400; t++)
+      for (int q = 2; q <= 4; q++) {
+        uint64_t m = (next() >> 12) | (UINT64_C(1) << 52), pq = 1;
+        for (int k = 0; k < q; k++)
+          pq *= 10;
+        /* in units of 2^(s-1), s = p - 52: the edge E = 2m + 1, rounded down to a
+         * multiple of 10^q / 2^(s-1) exists when 10^q is a multiple of 2^(s-1)
+         * in the integers: work with the integer value directly (below 2^70) */
+        unsigned __int128 ulp = (unsigned __int128)1 << (p - 52),
+                          x = (unsigned __int128)(m & ~UINT64_C(1)) * ulp;
+        unsigned __int128 e = x + ulp / 2, e2 = e / pq * pq, xp = e2 - ulp / 2;
+        if (xp % ulp != 0 || (xp / ulp) % 2 != 0 || xp / ulp < (UINT64_C(1) << 52) ||
+            xp / ulp >= (UINT64_C(1) << 53))
+          continue;
+        double v = ldexp((double)(uint64_t)(xp / ulp), p - 52);
+        mhf__dtoa(v, b);
+        n_edge++;
+        if (trimmed_digits(b) > shortest_printf(v) && !longer_edge++)
+          snprintf(first_long, sizeof first_long, "%a printed %s", v, b);
+        if (strtod(b, NULL) != v && !bad++)
+          snprintf(first_bad, sizeof first_bad, "%a printed %s", v, b);
+      }
+  mhf_test_report_(n_edge > 500 && longer_edge == 0 && bad == 0,
+                   "%ld doubles whose shortest output is on the interval's edge: none longer "
+                   "(%ld%s%s), all read back",
+                   n_edge, longer_edge, longer_edge ? ", first: " : "", first_long);
 
   /* 4. the notation of %.17g, and exact strings */
   static const struct {
     double x;
     const char *want;
-  } ex[] = {{0.0, "0"},          {-0.0, "-0"},         {1.0, "1"},
-            {0.1, "0.1"},        {0.3, "0.3"},         {0.1 + 0.2, "0.30000000000000004"},
-            {1e16, "10000000000000000"}, {1e17, "1e+17"},  {123456.75, "123456.75"},
-            {1e-4, "0.0001"},    {1.5e-5, "1.5e-05"},  {-2.5e-300, "-2.5e-300"},
-            {5e-324, "5e-324"},  {1.7976931348623157e308, "1.7976931348623157e+308"},
-            {0.06, "0.06"},      {1.1 * 1.1, "1.2100000000000002"}, {100.0, "100"}};
+  } ex[] = {{0.0, "0"},
+            {-0.0, "-0"},
+            {1.0, "1"},
+            {0.1, "0.1"},
+            {0.3, "0.3"},
+            {0.1 + 0.2, "0.30000000000000004"},
+            {1e16, "10000000000000000"},
+            {1e17, "1e+17"},
+            {123456.75, "123456.75"},
+            {1e-4, "0.0001"},
+            {1.5e-5, "1.5e-05"},
+            {-2.5e-300, "-2.5e-300"},
+            {5e-324, "5e-324"},
+            {1.7976931348623157e308, "1.7976931348623157e+308"},
+            {0.06, "0.06"},
+            {1.1 * 1.1, "1.2100000000000002"},
+            {100.0, "100"}};
   for (size_t i = 0; i < sizeof ex / sizeof ex[0]; i++) {
     mhf__dtoa(ex[i].x, b);
-    mhf_test_report_(strcmp(b, ex[i].want) == 0, "%a prints as %s (got %s)", ex[i].x, ex[i].want, b);
+    mhf_test_report_(strcmp(b, ex[i].want) == 0, "%a prints as %s (got %s)", ex[i].x, ex[i].want,
+                     b);
   }
   /* notation agrees with %.17g wherever the digits do */
   bad = 0;
