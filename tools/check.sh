@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Fresh machine to the whole test suite, in three builds (docs/robustness.md):
 #   1. build/       the normal build (tools/setup.sh installs what is missing); ctest
+#   1b. build-shared/ the same suite with BUILD_SHARED_LIBS=ON: the tests of the
+#                   public API and the example link libmhf.so
 #   2. build-asan/  the same suite under AddressSanitizer and UndefinedBehaviorSanitizer
 #                   (-DMHF_SANITIZE=ON); ctest
 #   3. build-fuzz/  when clang is installed: the libFuzzer targets, each run for
 #                   MHF_FUZZ_SECONDS seconds (default 10) on its corpus (ctest -R fuzz)
 # Tests that need ../shared/data/records skip (and say so) when it is absent.
 # MHF_CHECK_QUICK=1 runs only the first build. The folders can be moved with
-# MHF_BUILD_DIR, MHF_ASAN_BUILD_DIR, MHF_FUZZ_BUILD_DIR. Extra arguments go to
+# MHF_BUILD_DIR, MHF_SHARED_BUILD_DIR, MHF_ASAN_BUILD_DIR, MHF_FUZZ_BUILD_DIR. Extra arguments go to
 # the ctest of the first two builds (e.g. -R bad_inputs).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -21,6 +23,11 @@ bash tools/setup.sh
 (cd "${MHF_BUILD_DIR:-build}" && ctest --output-on-failure -j "$jobs" "$@")
 
 if [ "${MHF_CHECK_QUICK:-0}" != 1 ]; then
+  stage "shared-library build (BUILD_SHARED_LIBS=ON) and tests"
+  shared="${MHF_SHARED_BUILD_DIR:-build-shared}"
+  MHF_BUILD_DIR="$shared" MHF_CMAKE_FLAGS="-DBUILD_SHARED_LIBS=ON" bash tools/setup.sh
+  (cd "$shared" && ctest --output-on-failure -j "$jobs" "$@")
+
   stage "sanitizer build (ASan + UBSan) and tests"
   asan="${MHF_ASAN_BUILD_DIR:-build-asan}"
   MHF_BUILD_DIR="$asan" MHF_CMAKE_FLAGS="-DMHF_SANITIZE=ON" bash tools/setup.sh

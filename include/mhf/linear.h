@@ -77,7 +77,7 @@ MHF_API void mhf_warnings_add(mhf_warnings *w, const char *fmt, ...)
 MHF_API double mhf_damper_s(const mhf_damper *d);
 
 /* S of E9 for the ideal devices into out (n x n). */
-void mhf_linear_S(const mhf_model *m, double *out);
+MHF_API void mhf_linear_S(const mhf_model *m, double *out);
 
 typedef struct mhf_linear {
   const mhf_model *model; /* borrowed */
