@@ -44,9 +44,80 @@ __extension__ typedef unsigned __int128 u128;
 #define E17 UINT64_C(100000000000000000)
 
 /* two digits at a time */
-static const char DIG2[201] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-                              "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-                              "8081828384858687888990919293949596979899";
+static const char DIG2[201] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+/* Write the digits of c (no trailing zero), whose last digit has the
+ * decimal exponent ex10, at s in %.17g's notation; returns the end. The
+ * output has MHF__DTOA_SIZE bytes: fixed-size copies may write past the
+ * end of the text. */
+static inline char *place_digits(char *s, uint64_t c, int ex10) {
+  /* the digits of c, right-aligned at buf + 24 (no trailing zero: a
+   * multiple of 10 in (a, b] would have let the loop go on): eight at a
+   * time, then pairs. buf has room for the fixed-size copies below. */
+  char buf[48], *end = buf + 24, *q = end;
+  while (c >= 100000000u) {
+    uint32_t low = (uint32_t)(c % 100000000u);
+    c /= 100000000u;
+    /* two halves of four digits, then pairs: two short chains of
+     * divisions (by multiplication) instead of one of four */
+    uint32_t h4 = low / 10000, l4 = low % 10000;
+    q -= 8;
+    memcpy(q, DIG2 + 2 * (h4 / 100), 2);
+    memcpy(q + 2, DIG2 + 2 * (h4 % 100), 2);
+    memcpy(q + 4, DIG2 + 2 * (l4 / 100), 2);
+    memcpy(q + 6, DIG2 + 2 * (l4 % 100), 2);
+  }
+  uint32_t v = (uint32_t)c;
+  while (v >= 100) {
+    uint32_t r = v % 100;
+    v /= 100;
+    q -= 2;
+    memcpy(q, DIG2 + 2 * r, 2);
+  }
+  if (v >= 10) {
+    q -= 2;
+    memcpy(q, DIG2 + 2 * v, 2);
+  } else {
+    *--q = (char)('0' + v);
+  }
+  int nd = (int)(end - q);
+  int lead = ex10 + nd - 1; /* decimal exponent of the first digit */
+  /* fixed-size copies (the output has MHF__DTOA_SIZE bytes): the bytes
+   * past the end are overwritten or ignored */
+  if (lead < -4 || lead >= 17) { /* d.ddde+XX, as %g */
+    s[0] = q[0];
+    s[1] = '.';
+    memcpy(s + 2, q + 1, 16);
+    s += nd > 1 ? nd + 1 : 1;
+    int ae = lead < 0 ? -lead : lead;
+    *s++ = 'e';
+    *s++ = lead < 0 ? '-' : '+';
+    if (ae >= 100) {
+      *s++ = (char)('0' + ae / 100);
+      ae %= 100;
+    }
+    memcpy(s, DIG2 + 2 * ae, 2);
+    s += 2;
+  } else if (lead < 0) { /* 0.000ddd, at most three zeros */
+    memcpy(s, "0.000", 5);
+    s += 1 - lead;
+    memcpy(s, q, 24);
+    s += nd;
+  } else if (nd <= lead + 1) { /* ddd000 */
+    memcpy(s, q, 17);
+    memset(s + nd, '0', 17);
+    s += lead + 1;
+  } else { /* ddd.ddd */
+    memcpy(s, q, 24);
+    memcpy(s + lead + 2, q + lead + 1, 16);
+    s[lead + 1] = '.';
+    s += nd + 1;
+  }
+  return s;
+}
 
 /* One digit fewer: k, the multiple of 10 nearest c within (aw, bw] (units
  * 10^ex10), in units 10^(ex10 + 1), if it reads back as |x|; then c, aw
@@ -130,7 +201,7 @@ size_t mhf__dtoa(double x, char *out) {
   /* drop digits while a multiple of the next power of ten is a candidate;
    * d follows D, rounded at the end (nearest, ties up: D is itself
    * rounded, so a tie here is not one of x) */
-  uint64_t d = D;
+  uint64_t d = D, a0 = a, b0 = b;
   int j = 0, last = 0;
   while (a / 10 < b / 10) {
     a /= 10;
@@ -146,11 +217,11 @@ size_t mhf__dtoa(double x, char *out) {
     c = a + 1;
   /* the margin may have hidden a shorter candidate near an edge of the
    * interval: where the interval widened by the margin holds a multiple of
-   * the next power of ten, try the nearest one by strtod (rare: about 1 in
-   * 10^4 numbers) */
-  {
-    uint64_t aw = (uint64_t)((T - lo - margin) >> 61) >> s61;
-    uint64_t bw = (uint64_t)((T + hi + margin) >> 61) >> s61;
+   * the next power of ten, try the nearest one by strtod (rare: only
+   * numbers within the margin of an edge get past the first test) */
+  uint64_t aw = (uint64_t)((T - lo - margin) >> 61) >> s61;
+  uint64_t bw = (uint64_t)((T + hi - 1 + margin) >> 61) >> s61;
+  if (aw != a0 || bw != b0) {
     for (int k = 0; k < j; k++) {
       aw /= 10;
       bw /= 10;
@@ -158,68 +229,7 @@ size_t mhf__dtoa(double x, char *out) {
     while (aw / 10 < bw / 10 && c >= 10 && try_shorter(x, &c, &aw, &bw, X + j - 16))
       j++;
   }
-  /* the digits of c, right-aligned at buf + 24 (no trailing zero: a
-   * multiple of 10 in (a, b] would have let the loop go on): eight at a
-   * time, then pairs. buf has room for the fixed-size copies below. */
-  char buf[48], *end = buf + 24, *q = end;
-  while (c >= 100000000u) {
-    uint32_t low = (uint32_t)(c % 100000000u);
-    c /= 100000000u;
-    /* two halves of four digits, then pairs: two short chains of
-     * divisions (by multiplication) instead of one of four */
-    uint32_t h4 = low / 10000, l4 = low % 10000;
-    q -= 8;
-    memcpy(q, DIG2 + 2 * (h4 / 100), 2);
-    memcpy(q + 2, DIG2 + 2 * (h4 % 100), 2);
-    memcpy(q + 4, DIG2 + 2 * (l4 / 100), 2);
-    memcpy(q + 6, DIG2 + 2 * (l4 % 100), 2);
-  }
-  uint32_t v = (uint32_t)c;
-  while (v >= 100) {
-    uint32_t r = v % 100;
-    v /= 100;
-    q -= 2;
-    memcpy(q, DIG2 + 2 * r, 2);
-  }
-  if (v >= 10) {
-    q -= 2;
-    memcpy(q, DIG2 + 2 * v, 2);
-  } else {
-    *--q = (char)('0' + v);
-  }
-  int nd = (int)(end - q);
-  int lead = X + j - 16 + nd - 1; /* decimal exponent of the first digit */
-  /* fixed-size copies (the output has MHF__DTOA_SIZE bytes): the bytes
-   * past the end are overwritten or ignored */
-  if (lead < -4 || lead >= 17) { /* d.ddde+XX, as %g */
-    s[0] = q[0];
-    s[1] = '.';
-    memcpy(s + 2, q + 1, 16);
-    s += nd > 1 ? nd + 1 : 1;
-    int ae = lead < 0 ? -lead : lead;
-    *s++ = 'e';
-    *s++ = lead < 0 ? '-' : '+';
-    if (ae >= 100) {
-      *s++ = (char)('0' + ae / 100);
-      ae %= 100;
-    }
-    memcpy(s, DIG2 + 2 * ae, 2);
-    s += 2;
-  } else if (lead < 0) { /* 0.000ddd, at most three zeros */
-    memcpy(s, "0.000", 5);
-    s += 1 - lead;
-    memcpy(s, q, 24);
-    s += nd;
-  } else if (nd <= lead + 1) { /* ddd000 */
-    memcpy(s, q, 17);
-    memset(s + nd, '0', 17);
-    s += lead + 1;
-  } else { /* ddd.ddd */
-    memcpy(s, q, 24);
-    memcpy(s + lead + 2, q + lead + 1, 16);
-    s[lead + 1] = '.';
-    s += nd + 1;
-  }
+  s = place_digits(s, c, X + j - 16);
   *s = '\0';
   return (size_t)(s - out);
 }
