@@ -743,6 +743,46 @@ static int rd_not_time(rd_ctx *c, size_t bad, int have_dt) {
                  have_dt ? "" : " and give dt");
 }
 
+/* The format of a file read with format auto and no value column: csv
+ * when delimited, two-column for two columns, else a stream of values (a
+ * fixed count per line except a shorter last line), refused when it looks
+ * like a table whose first column is time. */
+static int rd_auto_format(rd_ctx *c, int csv, size_t ncols, mhf_record_format *fmt) {
+  if (csv)
+    *fmt = MHF_RECORD_CSV;
+  else if (ncols == 2)
+    *fmt = MHF_RECORD_TWO_COLUMN;
+  else {
+    /* a stream of values, a fixed count per line except a shorter last line */
+    for (size_t k = 0; k + 1 < c->nrows; k++)
+      if (c->rows[k].n != ncols)
+        return rd_fail(c, MHF_EINPUT, c->rows[k].line, 0,
+                       "%zu values on this line but %zu on line %ld (only the last line of a "
+                       "stream of values may be shorter; use format 'single' to accept any "
+                       "count per line)",
+                       c->rows[k].n, ncols, c->rows[0].line);
+    if (c->nrows && c->rows[c->nrows - 1].n > ncols)
+      return rd_fail(c, MHF_EINPUT, c->rows[c->nrows - 1].line, 0,
+                     "%zu values on the last line but %zu on line %ld", c->rows[c->nrows - 1].n,
+                     ncols, c->rows[0].line);
+    if (ncols >= 3 && c->nrows >= 3) {
+      /* a table whose first column is time would be misread as a stream */
+      size_t full = c->rows[c->nrows - 1].n == ncols ? c->nrows : c->nrows - 1;
+      int inc = full >= 3;
+      for (size_t k = 1; k < full && inc; k++)
+        inc = c->v[c->rows[k].first] > c->v[c->rows[k - 1].first];
+      if (inc)
+        return rd_fail(c, MHF_EINPUT, c->rows[0].line, 0,
+                       "%zu columns whose first column increases like a time: choose the value "
+                       "column with the column option (or use format 'single' to read the "
+                       "numbers in order)",
+                       ncols);
+    }
+    *fmt = MHF_RECORD_SINGLE;
+  }
+  return 0;
+}
+
 static int rd_read_columns(rd_ctx *c, const char *text, size_t len, mhf_record **out) {
   const mhf_record_options *o = c->opt;
   rd_cursor cur;
@@ -829,40 +869,8 @@ static int rd_read_columns(rd_ctx *c, const char *text, size_t len, mhf_record *
     return rd_make(c, vc - 1, ncols, c->nrows, dt, fmt, src, t0, out);
   }
 
-  if (fmt == MHF_RECORD_AUTO) {
-    if (csv)
-      fmt = MHF_RECORD_CSV;
-    else if (ncols == 2)
-      fmt = MHF_RECORD_TWO_COLUMN;
-    else {
-      /* a stream of values, a fixed count per line except a shorter last line */
-      for (size_t k = 0; k + 1 < c->nrows; k++)
-        if (c->rows[k].n != ncols)
-          return rd_fail(c, MHF_EINPUT, c->rows[k].line, 0,
-                         "%zu values on this line but %zu on line %ld (only the last line of a "
-                         "stream of values may be shorter; use format 'single' to accept any "
-                         "count per line)",
-                         c->rows[k].n, ncols, c->rows[0].line);
-      if (c->nrows && c->rows[c->nrows - 1].n > ncols)
-        return rd_fail(c, MHF_EINPUT, c->rows[c->nrows - 1].line, 0,
-                       "%zu values on the last line but %zu on line %ld", c->rows[c->nrows - 1].n,
-                       ncols, c->rows[0].line);
-      if (ncols >= 3 && c->nrows >= 3) {
-        /* a table whose first column is time would be misread as a stream */
-        size_t full = c->rows[c->nrows - 1].n == ncols ? c->nrows : c->nrows - 1;
-        int inc = full >= 3;
-        for (size_t k = 1; k < full && inc; k++)
-          inc = c->v[c->rows[k].first] > c->v[c->rows[k - 1].first];
-        if (inc)
-          return rd_fail(c, MHF_EINPUT, c->rows[0].line, 0,
-                         "%zu columns whose first column increases like a time: choose the value "
-                         "column with the column option (or use format 'single' to read the "
-                         "numbers in order)",
-                         ncols);
-      }
-      fmt = MHF_RECORD_SINGLE;
-    }
-  }
+  if (fmt == MHF_RECORD_AUTO && (rc = rd_auto_format(c, csv, ncols, &fmt)))
+    return rc;
 
   switch (fmt) {
   case MHF_RECORD_SINGLE:
