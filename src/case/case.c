@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "base/la.h"
+#include "case/case_yaml.h"
 #include "mhf/modal.h"
 #include "base/util.h"
 
@@ -1351,4 +1352,116 @@ void mhf_case_destroy(mhf_case *c) {
   free(c->out_dofs);
   free(c->out_dampers);
   free(c);
+}
+
+/* ---------------------------------------------------------------------- */
+/* the reader's pieces for other input files (case/case_yaml.h)           */
+
+static ctx ctx_of(const mhf__yctx *c) {
+  ctx k = {c->file, c->err, c->opt};
+  return k;
+}
+static loc loc_of(mhf__yloc l) {
+  loc k = {l.line, l.col};
+  return k;
+}
+
+int mhf__yaml_load(const char *name, const char *text, size_t len, struct fy_document **doc,
+                   mhf_error *err) {
+  *doc = NULL;
+  int rc = check_text(name, text, len, err);
+  if (rc == MHF_OK)
+    rc = prescan(name, text, len, err);
+  if (rc != MHF_OK)
+    return rc;
+  struct fy_diag *diag = quiet_diag();
+  if (!diag)
+    return mhf_error_set(err, MHF_ENOMEM, name, 0, 0, "out of memory");
+  struct fy_parse_cfg cfg = {.search_path = NULL,
+                             .flags = FYPCF_QUIET | FYPCF_DEFAULT_VERSION_1_2,
+                             .userdata = NULL,
+                             .diag = diag};
+  *doc = fy_document_build_from_string(&cfg, text, len);
+  if (!*doc) {
+    void *it = NULL;
+    struct fy_diag_error *de = fy_diag_errors_iterate(diag, &it);
+    if (de)
+      rc = mhf_error_set(err, MHF_EINPUT, name, de->line > 0 ? de->line : 1,
+                         de->column > 0 ? de->column : 1, "YAML syntax error: %s",
+                         de->msg ? de->msg : "malformed YAML");
+    else
+      rc = mhf_error_set(err, MHF_EINPUT, name, 1, 1, "the file is empty or not YAML");
+  }
+  fy_diag_destroy(diag);
+  return rc;
+}
+
+struct fy_node *mhf__yaml_root(struct fy_document *doc) {
+  return doc ? fy_document_root(doc) : NULL;
+}
+
+mhf__yloc mhf__yaml_loc(struct fy_node *n, mhf__yloc fallback) {
+  loc l = node_loc(n, loc_of(fallback));
+  mhf__yloc r = {l.line, l.col};
+  return r;
+}
+
+int mhf__yaml_mapping(const mhf__yctx *c, struct fy_node *n, mhf__yloc at, const char *what,
+                      const char *const *keys, mhf__ykeyval *out) {
+  ctx k = ctx_of(c);
+  size_t nk = 0;
+  while (keys[nk])
+    nk++;
+  keyval *kv = calloc(nk + 1, sizeof *kv);
+  if (!kv)
+    return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
+  int rc = mapping(&k, n, loc_of(at), what, keys, kv);
+  for (size_t q = 0; q < nk; q++) {
+    out[q].key = kv[q].key;
+    out[q].val = kv[q].val;
+    out[q].at.line = kv[q].at.line;
+    out[q].at.col = kv[q].at.col;
+  }
+  free(kv);
+  return rc;
+}
+
+int mhf__yaml_text(const mhf__yctx *c, struct fy_node *n, mhf__yloc at, const char *what, char *buf,
+                   size_t len) {
+  ctx k = ctx_of(c);
+  return scalar_text(&k, n, loc_of(at), what, buf, len);
+}
+
+int mhf__yaml_number(const mhf__yctx *c, struct fy_node *n, mhf__yloc at, const char *what,
+                     double *out) {
+  ctx k = ctx_of(c);
+  return get_number(&k, n, loc_of(at), what, out);
+}
+
+int mhf__yaml_integer(const mhf__yctx *c, struct fy_node *n, mhf__yloc at, const char *what,
+                      double lo, double hi, double *out) {
+  ctx k = ctx_of(c);
+  return get_integer(&k, n, loc_of(at), what, lo, hi, out);
+}
+
+int mhf__yaml_seq_count(struct fy_node *n) {
+  return seq_count(n);
+}
+
+struct fy_node *mhf__yaml_seq_item(struct fy_node *n, int i) {
+  return n && fy_node_get_type(n) == FYNT_SEQUENCE ? fy_node_sequence_get_by_index(n, i) : NULL;
+}
+
+int mhf__yaml_is(struct fy_node *n, const char *s) {
+  if (!n || fy_node_get_type(n) != FYNT_SCALAR)
+    return 0;
+  size_t l = 0;
+  const char *t = fy_node_get_scalar(n, &l);
+  return t && l == strlen(s) && memcmp(t, s, l) == 0;
+}
+
+int mhf__yaml_excitation(const mhf__yctx *c, struct fy_node *n, mhf__yloc at, mhf_case *cs,
+                         const char *dir) {
+  ctx k = ctx_of(c);
+  return parse_excitation(&k, n, loc_of(at), cs, dir);
 }
