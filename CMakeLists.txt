@@ -54,7 +54,10 @@ set(MHF_LIB_SOURCES
   # model -> stepper (and what is built on it)
   src/stepper/stepper.c src/stepper/stepper_law.c src/stepper/stepper_reduce.c
   src/stepper/stepper_copies_hi.c src/stepper/stepper_copies_lo.c src/stepper/element.c
-  src/steady/steady.c)
+  src/steady/steady.c
+  # on top: response spectra and gain design (issue 21)
+  src/design/run.c src/design/spectrum.c src/design/spec.c src/design/design.c
+  src/design/design_yaml.c)
 list(TRANSFORM MHF_LIB_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 
 # One set of objects, compiled once with hidden visibility (only what
@@ -126,7 +129,7 @@ file(RELATIVE_PATH MHF_PLOT_MODULE_REL "${CMAKE_INSTALL_FULL_BINDIR}"
 
 # ---- the tool: cli/, a client of include/ plus src/tool/tool.h ------------
 set(MHF_CLI_SOURCES main.c common.c progress.c run.c show.c frf.c element.c gallery.c
-  plot_cmd.c plot.c)
+  plot_cmd.c plot.c spectrum.c design.c)
 list(TRANSFORM MHF_CLI_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/cli/)
 add_executable(mhf_cli ${MHF_CLI_SOURCES})
 set_target_properties(mhf_cli PROPERTIES OUTPUT_NAME mhf)
@@ -221,7 +224,7 @@ if(MHF_FUZZ)
   # most of this build's compile time
   target_compile_definitions(mhf_objects PRIVATE MHF_NO_STEP_COPIES)
   enable_testing()
-  set(MHF_FUZZ_TARGETS case run record_auto record_at2 record_single record_two_column record_csv)
+  set(MHF_FUZZ_TARGETS case spectrum run record_auto record_at2 record_single record_two_column record_csv)
   foreach(t ${MHF_FUZZ_TARGETS})
     if(t MATCHES "^record_(.*)$")
       string(TOUPPER "${CMAKE_MATCH_1}" fmt)

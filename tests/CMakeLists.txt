@@ -11,7 +11,7 @@ foreach(src ${MHF_UNIT_TESTS})
   # a test that reaches internal functions (it includes a header of src/)
   # links libmhf.a; one of the public API alone links the library the build
   # chose (libmhf.so with BUILD_SHARED_LIBS=ON)
-  file(STRINGS ${src} internal_includes REGEX "^#include \"(test_stepper_util.h|(base|tool|records|outputs|case|model|linear|frequency|response|stepper|steady)/)")
+  file(STRINGS ${src} internal_includes REGEX "^#include \"(test_stepper_util.h|(base|tool|records|outputs|case|model|linear|frequency|response|stepper|steady|design)/)")
   if(internal_includes OR name STREQUAL "test_alloc")
     target_link_libraries(${name} PRIVATE mhf_internal PkgConfig::FFTW3 m)
   else()

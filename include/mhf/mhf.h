@@ -10,6 +10,7 @@
 #define MHF_MHF_H
 
 #include "mhf/case.h"
+#include "mhf/design.h"
 #include "mhf/error.h"
 #include "mhf/history.h"
 #include "mhf/linear.h"
