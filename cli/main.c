@@ -34,6 +34,8 @@ static const char *usage_text =
     "              describing function (--describe)\n"
     "  plot DIR    redraw the pictures of a result folder (PNG and SVG)\n"
     "  gallery     regenerate the gallery of the model's behaviour into one folder\n"
+    "  spectrum SPEC  response spectra of the friction-damped oscillator (spectrum.csv)\n"
+    "  design CASE    the gain factor that meets a target (design.json, design.yaml)\n"
     "\n"
     "options:\n"
     "  --help      this text (mhf COMMAND --help for a command's options)\n"
@@ -114,5 +116,9 @@ int main(int argc, char **argv) {
     return cmd_gallery(argc - 1, argv + 1);
   if (strcmp(cmd, "element") == 0)
     return cmd_element(argc - 1, argv + 1);
+  if (strcmp(cmd, "spectrum") == 0)
+    return cmd_spectrum(argc - 1, argv + 1);
+  if (strcmp(cmd, "design") == 0)
+    return cmd_design(argc - 1, argv + 1);
   return cli_usage_error("unknown command '%s' (mhf --help lists them)", cmd);
 }
