@@ -372,7 +372,7 @@ static int g_frame_pictures(const char *dir, const char *cases, const char *cons
   mhf_history *hn[3] = {0}, *hl = NULL;
   double *tt = NULL;
   int rc = 0;
-  mhf_case_options opt = {rdirs, nr};
+  mhf_case_options opt = {rdirs, nr, 0};
   mhf_error err;
   for (int c = 0; c < 3; c++) {
     snprintf(path, sizeof path, "%s/frame6/case%d.yaml", cases, c + 1);

@@ -82,6 +82,10 @@ typedef struct mhf_case {
 typedef struct mhf_case_options {
   const char *const *record_dirs; /* extra record folders, searched in order after the case folder */
   size_t nrecord_dirs;
+  /* 1: the excitation is checked (keys, values, direction) but its record
+   * is neither looked for nor read or generated: cs->record stays NULL. For
+   * callers that replace the excitation (record suites, mhf/suite.h). */
+  int skip_record;
 } mhf_case_options;
 
 /* Read and validate a case file. On success *out owns a new case.

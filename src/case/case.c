@@ -681,6 +681,10 @@ static int parse_ground(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const c
     return rc;
   char resolved[MHF_RECORD_PATH_MAX];
   const mhf_case_options *o = c->opt;
+  if (o && o->skip_record) {
+    cs->excitation = MHF_EXCITATION_GROUND;
+    return MHF_OK;
+  }
   mhf_error e2;
   mhf_error_clear(&e2);
   loc rl = node_loc(kv[0].val, kv[0].at);
@@ -744,6 +748,10 @@ static int parse_synthetic(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
                 p->duration / p->dt);
   if ((rc = parse_direction(c, &kv[12], cs)))
     return rc;
+  if (c->opt && c->opt->skip_record) {
+    cs->excitation = MHF_EXCITATION_SYNTHETIC;
+    return MHF_OK;
+  }
   mhf_error e2;
   mhf_error_clear(&e2);
   rc = mhf_record_synthetic(p, &cs->record, &e2);
