@@ -54,7 +54,9 @@ set(MHF_LIB_SOURCES
   # model -> stepper (and what is built on it)
   src/stepper/stepper.c src/stepper/stepper_law.c src/stepper/stepper_reduce.c
   src/stepper/stepper_copies_hi.c src/stepper/stepper_copies_lo.c src/stepper/element.c
-  src/steady/steady.c)
+  src/steady/steady.c
+  # on top: record suites (mhf/suite.h)
+  src/suite/suite_file.c src/suite/suite_run.c src/suite/suite_stats.c)
 list(TRANSFORM MHF_LIB_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 
 # One set of objects, compiled once with hidden visibility (only what
@@ -126,7 +128,7 @@ file(RELATIVE_PATH MHF_PLOT_MODULE_REL "${CMAKE_INSTALL_FULL_BINDIR}"
 
 # ---- the tool: cli/, a client of include/ plus src/tool/tool.h ------------
 set(MHF_CLI_SOURCES main.c common.c progress.c run.c show.c frf.c element.c gallery.c
-  plot_cmd.c plot.c)
+  plot_cmd.c plot.c suite.c suite_io.c plot_suite.c)
 list(TRANSFORM MHF_CLI_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/cli/)
 add_executable(mhf_cli ${MHF_CLI_SOURCES})
 set_target_properties(mhf_cli PROPERTIES OUTPUT_NAME mhf)
@@ -140,6 +142,29 @@ target_compile_definitions(mhf_cli PRIVATE MHF_VERSION="${PROJECT_VERSION}"
   MHF_PLOT_MODULE_INSTALLED="${CMAKE_INSTALL_PREFIX}/${MHF_PLOT_MODULE_DIR}/mhf_plot.so")
 target_link_libraries(mhf_cli PRIVATE mhf_static m ${CMAKE_DL_LIBS} Threads::Threads)
 add_dependencies(mhf_cli mhf_plot)
+
+# MPI for `mhf suite` under mpirun (docs/suites.md): a module the CLI loads
+# only when it runs under mpirun, so that no other command (nor a serial
+# suite) pays MPI's start-up. Built when MPI is found (-DMHF_MPI=OFF: never).
+find_package(MPI COMPONENTS C QUIET)
+option(MHF_MPI "Build the MPI module of mhf suite (when MPI is found)" ${MPI_C_FOUND})
+if(MHF_MPI AND NOT MPI_C_FOUND)
+  message(FATAL_ERROR "MHF_MPI=ON but no MPI was found (tools/setup.sh installs libopenmpi-dev)")
+endif()
+if(MHF_MPI)
+  add_library(mhf_mpi MODULE ${CMAKE_CURRENT_SOURCE_DIR}/cli/suite_mpi.c)
+  set_target_properties(mhf_mpi PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+    C_VISIBILITY_PRESET hidden)
+  target_include_directories(mhf_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli
+    ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_compile_options(mhf_mpi PRIVATE ${MHF_WARNINGS})
+  target_link_libraries(mhf_mpi PRIVATE MPI::MPI_C)
+  target_compile_definitions(mhf_cli PRIVATE MHF_MPI_MODULE_NAME="mhf_mpi.so"
+    MHF_MPI_MODULE_INSTALLED="${CMAKE_INSTALL_PREFIX}/${MHF_PLOT_MODULE_DIR}/mhf_mpi.so")
+  add_dependencies(mhf_cli mhf_mpi)
+  install(TARGETS mhf_mpi LIBRARY DESTINATION ${MHF_PLOT_MODULE_DIR})
+  message(STATUS "mhf suite: MPI module (${MPI_C_LIBRARIES})")
+endif()
 
 # The CLI takes OpenBLAS from its static archive (Debian's
 # libopenblas-pthread-dev ships it), with libgfortran and libquadmath

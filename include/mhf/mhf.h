@@ -19,5 +19,6 @@
 #include "mhf/response.h"
 #include "mhf/steady.h"
 #include "mhf/stepper.h"
+#include "mhf/suite.h"
 
 #endif
