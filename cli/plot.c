@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "suite.h"
 #include "tool.h"
 
 /* ---- drawing: PLplot in a module loaded on first use ---- */
@@ -380,6 +381,7 @@ int plot_dir(const char *dir, const char *outputs) {
   int rc = plot_histories(dir, outputs, &u);
   rc |= plot_frf(dir);
   rc |= plot_element(dir);
+  rc |= suite_plot_dir(dir);
   return rc;
 }
 

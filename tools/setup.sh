@@ -6,7 +6,8 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 
 pkgs=(build-essential cmake pkg-config libfftw3-dev libopenblas-dev
-      libfyaml-dev libplplot-dev plplot-driver-cairo python3)
+      libfyaml-dev libplplot-dev plplot-driver-cairo python3
+      libopenmpi-dev openmpi-bin) # OpenMPI: mpirun mhf suite (optional: -DMHF_MPI=OFF)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
