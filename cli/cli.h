@@ -90,5 +90,6 @@ int cmd_gallery(int argc, char **argv);
 int cmd_element(int argc, char **argv);
 int cmd_spectrum(int argc, char **argv);
 int cmd_design(int argc, char **argv);
+int cmd_suite(int argc, char **argv);
 
 #endif

@@ -328,7 +328,7 @@ int cmd_spectrum(int argc, char **argv) {
   if (!c.case_path)
     return cli_usage_error("spectrum: which SPEC file? (mhf spectrum SPEC; mhf spectrum --help)");
   cli_add_env_dirs(&c);
-  mhf_case_options opt = {c.record_dirs, c.nrecord_dirs};
+  mhf_case_options opt = {c.record_dirs, c.nrecord_dirs, 0};
   mhf_error err;
   mhf_error_clear(&err);
   mhf_spectrum_spec *s = NULL;

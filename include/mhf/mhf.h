@@ -20,5 +20,6 @@
 #include "mhf/response.h"
 #include "mhf/steady.h"
 #include "mhf/stepper.h"
+#include "mhf/suite.h"
 
 #endif
