@@ -88,5 +88,6 @@ int cmd_frf(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_gallery(int argc, char **argv);
 int cmd_element(int argc, char **argv);
+int cmd_compare(int argc, char **argv);
 
 #endif

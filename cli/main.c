@@ -32,6 +32,9 @@ static const char *usage_text =
     "  frf CASE    frequency-response curves, linear (and --nonlinear): frf.csv\n"
     "  element LAW one damper under a prescribed deformation (element.csv), or its\n"
     "              describing function (--describe)\n"
+    "  compare RUN_DIR OTHER\n"
+    "              a run against a history from another program (OpenSees, CSV):\n"
+    "              comparison.json and a table\n"
     "  plot DIR    redraw the pictures of a result folder (PNG and SVG)\n"
     "  gallery     regenerate the gallery of the model's behaviour into one folder\n"
     "\n"
@@ -114,5 +117,7 @@ int main(int argc, char **argv) {
     return cmd_gallery(argc - 1, argv + 1);
   if (strcmp(cmd, "element") == 0)
     return cmd_element(argc - 1, argv + 1);
+  if (strcmp(cmd, "compare") == 0)
+    return cmd_compare(argc - 1, argv + 1);
   return cli_usage_error("unknown command '%s' (mhf --help lists them)", cmd);
 }
