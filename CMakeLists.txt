@@ -126,7 +126,7 @@ file(RELATIVE_PATH MHF_PLOT_MODULE_REL "${CMAKE_INSTALL_FULL_BINDIR}"
 
 # ---- the tool: cli/, a client of include/ plus src/tool/tool.h ------------
 set(MHF_CLI_SOURCES main.c common.c progress.c run.c show.c frf.c element.c gallery.c
-  plot_cmd.c plot.c)
+  plot_cmd.c plot.c compare.c)
 list(TRANSFORM MHF_CLI_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/cli/)
 add_executable(mhf_cli ${MHF_CLI_SOURCES})
 set_target_properties(mhf_cli PROPERTIES OUTPUT_NAME mhf)
@@ -193,6 +193,18 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mhfConfig.cmake
 file(RELATIVE_PATH MHF_PC_UP "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
 configure_file(cmake/mhf.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mhf.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mhf.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# ---- the Python module: python/ (docs/python.md) ----------------------------
+# AUTO (default): built when Python 3 with its development files and NumPy is
+# found, except under the sanitizers (the interpreter would need their run
+# time preloaded); ON: required; OFF: not built.
+set(MHF_PYTHON AUTO CACHE STRING "Build the Python module: AUTO, ON or OFF")
+set(MHF_PYTHON_BUILT OFF)
+if(MHF_PYTHON STREQUAL "ON" OR (MHF_PYTHON STREQUAL "AUTO" AND NOT MHF_SANITIZE))
+  add_subdirectory(python)
+else()
+  message(STATUS "mhf Python module: not built (MHF_PYTHON=${MHF_PYTHON}, MHF_SANITIZE=${MHF_SANITIZE})")
+endif()
 
 if(MHF_BUILD_TESTS)
   enable_testing()

@@ -38,12 +38,29 @@ target_link_libraries(example_linear_peaks PRIVATE ${MHF_PUBLIC_LIB} m)
 add_test(NAME example.linear_peaks COMMAND example_linear_peaks ${CMAKE_SOURCE_DIR}/cases/frame6/demo.yaml)
 set_tests_properties(example.linear_peaks PROPERTIES PASS_REGULAR_EXPRESSION "y6 peak")
 
+# The Python module's tests (tests/python/, pytest): skipped (77) when the
+# module is not built. OpenBLAS on one thread, as the CLI runs small models:
+# its idle workers spin on the cores the threads of the GIL test need.
+if(MHF_PYTHON_BUILT)
+  set(mhf_py_env "MHF_PYTHON_EXE=${MHF_PYTHON_EXECUTABLE}" "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
+    "OPENBLAS_NUM_THREADS=1")
+else()
+  set(mhf_py_env "MHF_PYTHON_EXE=")
+endif()
+add_test(NAME python.pytest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run.sh)
+set_tests_properties(python.pytest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+  ENVIRONMENT "${mhf_py_env};MHF=$<TARGET_FILE:mhf_cli>;SRC=${CMAKE_SOURCE_DIR};RECORDS=${MHF_RECORDS_DIR};SCRATCH=${CMAKE_CURRENT_BINARY_DIR}/scratch/python")
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/scratch/python)
+
 # Installing gives a working package: find_package(mhf) and pkg-config.
 # (Not under the sanitizers: the outside consumer is built without them.)
 if(NOT MHF_SANITIZE)
 add_test(NAME install.package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_package.sh
   ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scratch/install)
 set_tests_properties(install.package PROPERTIES TIMEOUT 300)
+if(MHF_PYTHON_BUILT)
+  set_tests_properties(install.package PROPERTIES ENVIRONMENT "MHF_PYTHON_EXE=${MHF_PYTHON_EXECUTABLE}")
+endif()
 endif()
 
 # ---- robustness (docs/robustness.md) ----------------------------------------

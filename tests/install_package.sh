@@ -43,4 +43,16 @@ ldd "$scratch/lp_pc" | grep -q "libmhf.so.0 => $libdir" || { echo "FAIL: lp_pc d
 PKG_CONFIG_PATH="$pcdir" cc "$src/examples/linear_peaks.c" $(PKG_CONFIG_PATH="$pcdir" pkg-config --cflags mhf) \
   $(PKG_CONFIG_PATH="$pcdir" pkg-config --libs --static mhf | sed 's#-lmhf#'"$libdir"'/libmhf.a#') -o "$scratch/lp_pc_static"
 "$scratch/lp_pc_static" "$src/cases/frame6/demo.yaml" | grep -q "y6 peak"
-echo "PASS: the installed CLI draws; find_package(mhf), pkg-config (shared and static) consumers build and run; libmhf.so.0 exports no mhf__ symbol"
+# the Python package (when built): imported from the prefix's site-packages
+pydir=$(ls -d "$scratch"/prefix/lib/python3*/site-packages/mhf 2>/dev/null | head -n1)
+pymsg=""
+if [ -n "$pydir" ]; then
+  PYTHONPATH=$(dirname "$pydir") "${MHF_PYTHON_EXE:-/usr/bin/python3}" -c "
+import sys, mhf
+assert mhf.__file__.startswith(sys.argv[2]), mhf.__file__
+r = mhf.read_case(sys.argv[1]).linear()
+assert r.y.shape[1] == 6 and r.peaks['displacement'][5] > 0
+" "$src/cases/frame6/demo.yaml" "$pydir"
+  pymsg="; the Python package imports from $(basename "$(dirname "$(dirname "$pydir")")")/site-packages and runs"
+fi
+echo "PASS: the installed CLI draws; find_package(mhf), pkg-config (shared and static) consumers build and run; libmhf.so.0 exports no mhf__ symbol$pymsg"

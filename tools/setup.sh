@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Install what is missing (Debian packages) and build mhf into build/.
-# Used by tools/quickstart.sh, tools/check.sh and .ci/run.
+# Used by tools/quickstart.sh, tools/check.sh and .ci/run. python3-dev,
+# python3-numpy and python3-pytest: the Python module and its tests (docs/python.md).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 
 pkgs=(build-essential cmake pkg-config libfftw3-dev libopenblas-dev
-      libfyaml-dev libplplot-dev plplot-driver-cairo python3)
+      libfyaml-dev libplplot-dev plplot-driver-cairo python3
+      python3-dev python3-numpy python3-pytest)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
