@@ -91,5 +91,6 @@ int cmd_element(int argc, char **argv);
 int cmd_spectrum(int argc, char **argv);
 int cmd_design(int argc, char **argv);
 int cmd_suite(int argc, char **argv);
+int cmd_compare(int argc, char **argv);
 
 #endif

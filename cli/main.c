@@ -34,6 +34,9 @@ static const char *usage_text =
     "              describing function (--describe)\n"
     "  suite SUITE a case under a suite of records and intensities: statistics, criteria\n"
     "              (suite.csv, suite.json); threads, MPI ranks or Slurm shards\n"
+    "  compare RUN_DIR OTHER\n"
+    "              a run against a history from another program (OpenSees, CSV):\n"
+    "              comparison.json and a table\n"
     "  plot DIR    redraw the pictures of a result folder (PNG and SVG)\n"
     "  gallery     regenerate the gallery of the model's behaviour into one folder\n"
     "  spectrum SPEC  response spectra of the friction-damped oscillator (spectrum.csv)\n"
@@ -124,5 +127,7 @@ int main(int argc, char **argv) {
     return cmd_design(argc - 1, argv + 1);
   if (strcmp(cmd, "suite") == 0)
     return cmd_suite(argc - 1, argv + 1);
+  if (strcmp(cmd, "compare") == 0)
+    return cmd_compare(argc - 1, argv + 1);
   return cli_usage_error("unknown command '%s' (mhf --help lists them)", cmd);
 }
