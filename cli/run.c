@@ -451,6 +451,15 @@ int cmd_run(int argc, char **argv) {
   size_t n = m->n, nd = m->nd;
   mhf_error err;
   mhf_error_clear(&err);
+  if (cs->excitation == MHF_EXCITATION_PSD) {
+    /* a stationary process has no time history to run: `mhf rvt` */
+    mhf_error_set(&err, MHF_EINPUT, cs->path, cs->line_excitation, 1,
+                  "excitation.psd is a stationary process, not a time history: use mhf rvt "
+                  "(and mhf rvt --check N for time histories drawn from it)");
+    mhf_case_destroy(cs);
+    free(c.env_dirs);
+    return cli_fail(&err);
+  }
   mhf_warnings warn = {0};
   mhf_linear *lin = NULL, *lin_dur = NULL;
   mhf_model *m_nocoul = NULL;

@@ -14,6 +14,7 @@
 
 #include "mhf/error.h"
 #include "mhf/model.h"
+#include "mhf/psd.h"
 #include "mhf/record.h"
 
 #ifdef __cplusplus
@@ -23,7 +24,8 @@ extern "C" {
 typedef enum mhf_excitation_kind {
   MHF_EXCITATION_NONE = 0, /* free vibration from `initial`   */
   MHF_EXCITATION_GROUND,   /* a record file                   */
-  MHF_EXCITATION_SYNTHETIC /* generated (mhf_record_synthetic) */
+  MHF_EXCITATION_SYNTHETIC, /* generated (mhf_record_synthetic) */
+  MHF_EXCITATION_PSD        /* a stationary process given by its PSD (mhf/psd.h; `mhf rvt`) */
 } mhf_excitation_kind;
 
 typedef enum mhf_linearization {
@@ -46,6 +48,8 @@ typedef struct mhf_case {
   mhf_excitation_kind excitation;
   mhf_record *record;   /* ground acceleration in case units (owned); NULL for free vibration */
   mhf_synthetic synthetic; /* the parameters, when excitation is synthetic */
+  mhf_psd psd; /* excitation psd (its table owned; a record PSD's record is cs->record);
+                  a synthetic table model's table lives here too */
 
   int has_initial;
   double *y0, *v0; /* n each, zero when absent (owned) */

@@ -15,9 +15,11 @@
 #include "mhf/linear.h"
 #include "mhf/modal.h"
 #include "mhf/model.h"
+#include "mhf/psd.h"
 #include "mhf/record.h"
 #include "mhf/response.h"
 #include "mhf/steady.h"
 #include "mhf/stepper.h"
+#include "mhf/stochastic.h"
 
 #endif

@@ -108,11 +108,22 @@ MHF_API int mhf_record_resolve(const char *name, const char *base_dir, const cha
 
 typedef enum mhf_synthetic_model {
   MHF_SYNTH_KANAI_TAJIMI = 0,
-  MHF_SYNTH_CLOUGH_PENZIEN
+  MHF_SYNTH_CLOUGH_PENZIEN,
+  MHF_SYNTH_WHITE, /* band-limited white noise, Phi = S0 for |W| <= cutoff  */
+  MHF_SYNTH_TABLE  /* Phi tabulated (tab_w, tab_phi), linear between points */
 } mhf_synthetic_model;
 
-/* Stationary filtered white noise under a deterministic envelope, scaled so
- * that max |a_g| equals pga exactly. */
+/* Envelope of a synthetic motion. */
+typedef enum mhf_synthetic_envelope {
+  MHF_ENVELOPE_DEFAULT = 0, /* rise, strong phase, exponential decay (below) */
+  MHF_ENVELOPE_NONE         /* e(t) = 1: a stationary motion                 */
+} mhf_synthetic_envelope;
+
+/* Stationary Gaussian noise of a given spectrum under a deterministic
+ * envelope. The level: S0 > 0 (or, for a table, no pga) gives the
+ * process its spectrum as stated (two-sided Phi(W) of mhf/psd.h:
+ * Kanai-Tajimi and Clough-Penzien S0 times their filters, white S0 up to
+ * cutoff); otherwise it is scaled so that max |a_g| equals pga exactly. */
 typedef struct mhf_synthetic {
   mhf_synthetic_model model;
   double pga;       /* target peak ground acceleration, case units      */
@@ -124,6 +135,13 @@ typedef struct mhf_synthetic {
   double t_rise;    /* envelope: quadratic rise to 1 over [0, t_rise]   */
   double t_strong;  /* end of the strong phase                          */
   double decay;     /* exponential decay rate after t_strong, 1/s       */
+  double S0;        /* > 0: two-sided intensity of the white noise (sets the level; pga
+                       unused); 0 = scale to pga                         */
+  mhf_synthetic_envelope envelope;
+  double cutoff;    /* white: W_max, rad/s (required, at most pi / dt)  */
+  size_t ntab;      /* table: Phi(tab_w[k]) = tab_phi[k], tab_w rad/s increasing (borrowed;
+                       S0 unused: the table is the level unless pga > 0 is given) */
+  const double *tab_w, *tab_phi;
 } mhf_synthetic;
 
 /* Fill p with the documented defaults (Kanai-Tajimi, omega_g = 15.6 rad/s,
@@ -132,9 +150,14 @@ typedef struct mhf_synthetic {
 MHF_API void mhf_synthetic_defaults(mhf_synthetic *p);
 
 /* Generate a synthetic record of npts = round(duration / dt) samples,
+ * for Kanai-Tajimi and Clough-Penzien as follows (white and table: by
+ * spectral representation, docs/records.md: N >= npts Fourier bins with
+ * independent Gaussian coefficients of variance Phi(W_k) dW, one inverse
+ * FFT; reproducible on one machine, not bit for bit across FFT libraries),
  * a_k = e(t_k) s(t_k), t_k = k dt, where s is the stationary filtered noise
  * (started in its stationary state) and e the envelope above, scaled so that
- * max_k |a_k| == pga exactly. Bit-for-bit reproducible for a given p on any
+ * max_k |a_k| == pga exactly (with S0 > 0: not scaled, s has the spectrum
+ * S0 |H|^2). Bit-for-bit reproducible for a given p on any
  * IEEE-754 machine that evaluates double expressions in double
  * (FLT_EVAL_METHOD 0, no FMA contraction): own PRNG (xoshiro256** seeded by
  * splitmix64), a ziggurat for the Gaussians and own exp/log, so no libm

@@ -638,21 +638,31 @@ static int copy_record_error(ctx *c, const mhf_error *e2, loc at) {
   return mhf_error_set(c->err, e2->code, c->file, at.line, at.col, "%s", e2->message);
 }
 
-static int parse_ground(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const char *case_dir) {
+/* "what.key" into buf */
+static const char *subkey(char *buf, size_t len, const char *what, const char *key) {
+  snprintf(buf, len, "%s.%s", what, key);
+  return buf;
+}
+
+/* A record reference (record, format, dt, scale, direction, column) at
+ * `what` (excitation.ground, excitation.psd.record) into cs->record. */
+static int parse_ground(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const char *case_dir,
+                        const char *what) {
+  char w[96];
   static const char *const keys[] = {"record", "format", "dt", "scale", "direction", "column", NULL};
   keyval kv[6];
-  int rc = mapping(c, n, at, "excitation.ground", keys, kv);
+  int rc = mapping(c, n, at, what, keys, kv);
   if (rc)
     return rc;
-  if ((rc = require(c, &kv[0], at, "excitation.ground")))
+  if ((rc = require(c, &kv[0], at, what)))
     return rc;
   char name[MHF_RECORD_PATH_MAX];
-  if ((rc = scalar_text(c, kv[0].val, kv[0].at, "excitation.ground.record", name, sizeof name)))
+  if ((rc = scalar_text(c, kv[0].val, kv[0].at, subkey(w, sizeof w, what, "record"), name, sizeof name)))
     return rc;
   mhf_record_options ro = {MHF_RECORD_AUTO, 0.0, 1.0, 0};
   if (kv[1].val) {
     char f[32];
-    if ((rc = scalar_text(c, kv[1].val, kv[1].at, "excitation.ground.format", f, sizeof f)))
+    if ((rc = scalar_text(c, kv[1].val, kv[1].at, subkey(w, sizeof w, what, "format"), f, sizeof f)))
       return rc;
     int fmt = mhf_record_format_parse(f);
     if (fmt < 0) {
@@ -663,17 +673,17 @@ static int parse_ground(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const c
     }
     ro.format = (mhf_record_format)fmt;
   }
-  if (kv[2].val && (rc = get_positive(c, kv[2].val, kv[2].at, "excitation.ground.dt", &ro.dt)))
+  if (kv[2].val && (rc = get_positive(c, kv[2].val, kv[2].at, subkey(w, sizeof w, what, "dt"), &ro.dt)))
     return rc;
   if (kv[3].val) {
-    if ((rc = get_number(c, kv[3].val, kv[3].at, "excitation.ground.scale", &ro.scale)))
+    if ((rc = get_number(c, kv[3].val, kv[3].at, subkey(w, sizeof w, what, "scale"), &ro.scale)))
       return rc;
     if (ro.scale == 0)
-      return FAIL(c, node_loc(kv[3].val, at), "excitation.ground.scale must not be zero");
+      return FAIL(c, node_loc(kv[3].val, at), "%s.scale must not be zero", what);
   }
   if (kv[5].val) {
     double col;
-    if ((rc = get_integer(c, kv[5].val, kv[5].at, "excitation.ground.column", 1, 1000, &col)))
+    if ((rc = get_integer(c, kv[5].val, kv[5].at, subkey(w, sizeof w, what, "column"), 1, 1000, &col)))
       return rc;
     ro.column = (int)col;
   }
@@ -691,35 +701,97 @@ static int parse_ground(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const c
   rc = mhf_record_read(resolved, &ro, &cs->record, &e2);
   if (rc)
     return copy_record_error(c, &e2, rl);
-  cs->excitation = MHF_EXCITATION_GROUND;
   return MHF_OK;
 }
 
-static int parse_synthetic(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
-  static const char *const keys[] = {"model",   "pga",    "duration", "dt",      "seed",
-                                     "omega_g", "zeta_g", "omega_f",  "zeta_f",  "t_rise",
-                                     "t_strong", "decay", "direction", NULL};
-  keyval kv[13];
+static int parse_synthetic_model(ctx *c, keyval *kv, loc at, mhf_synthetic *p) {
+  char mname[32];
+  int rc = scalar_text(c, kv->val, kv->at, "excitation.synthetic.model", mname, sizeof mname);
+  if (rc)
+    return rc;
+  static const char *const ms[] = {"kanai-tajimi", "clough-penzien", "white", "table"};
+  for (int k = 0; k < 4; k++)
+    if (strcmp(mname, ms[k]) == 0) {
+      p->model = (mhf_synthetic_model)k;
+      return MHF_OK;
+    }
+  const char *best = mhf__closest(mname, ms, 4);
+  return FAIL(c, node_loc(kv->val, at),
+              "unknown synthetic model '%s'%s%s%s (kanai-tajimi, clough-penzien, white or table)",
+              mname, best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
+}
+
+/* envelope, S0, cutoff and table of excitation.synthetic (the stochastic
+ * extension: docs/stochastic.md) */
+static int parse_synthetic_level(ctx *c, keyval *kv, loc at, mhf_case *cs, const char *dir) {
+  enum { S_PGA = 1, S_ENV = 13, S_S0, S_CUT, S_TABLE };
+  mhf_synthetic *p = &cs->synthetic;
+  int rc;
+  if (kv[S_ENV].val) {
+    char e[16];
+    if ((rc = scalar_text(c, kv[S_ENV].val, kv[S_ENV].at, "excitation.synthetic.envelope", e,
+                          sizeof e)))
+      return rc;
+    if (strcmp(e, "none") && strcmp(e, "default"))
+      return FAIL(c, node_loc(kv[S_ENV].val, at),
+                  "excitation.synthetic.envelope must be none or default, not '%s'", e);
+    p->envelope = e[0] == 'n' ? MHF_ENVELOPE_NONE : MHF_ENVELOPE_DEFAULT;
+  }
+  if (kv[S_S0].val) {
+    if (p->model == MHF_SYNTH_TABLE)
+      return FAIL(c, kv[S_S0].at, "excitation.synthetic.S0 is not a parameter of the table model");
+    if (kv[S_PGA].val)
+      return FAIL(c, kv[S_S0].at, "excitation.synthetic: give S0 or pga, not both (each sets the level)");
+    if ((rc = get_positive(c, kv[S_S0].val, kv[S_S0].at, "excitation.synthetic.S0", &p->S0)))
+      return rc;
+  } else if (p->model == MHF_SYNTH_WHITE)
+    return FAIL(c, at, "excitation.synthetic: the white model needs 'S0'");
+  if (p->model == MHF_SYNTH_TABLE && !kv[S_PGA].val)
+    p->pga = 0; /* the table is the level */
+  if (kv[S_CUT].val &&
+      (rc = get_positive(c, kv[S_CUT].val, kv[S_CUT].at, "excitation.synthetic.cutoff", &p->cutoff)))
+    return rc;
+  if ((p->model == MHF_SYNTH_WHITE) != (kv[S_CUT].val != NULL))
+    return FAIL(c, kv[S_CUT].val ? kv[S_CUT].at : at, "excitation.synthetic: 'cutoff' is %s",
+                kv[S_CUT].val ? "only for the white model" : "required by the white model (rad/s)");
+  if ((p->model == MHF_SYNTH_TABLE) != (kv[S_TABLE].val != NULL))
+    return FAIL(c, kv[S_TABLE].val ? kv[S_TABLE].at : at, "excitation.synthetic: 'table' is %s",
+                kv[S_TABLE].val ? "only for the table model" : "required by the table model (f_hz,G)");
+  if (kv[S_TABLE].val) {
+    char name[MHF_RECORD_PATH_MAX], resolved[MHF_RECORD_PATH_MAX];
+    if ((rc = scalar_text(c, kv[S_TABLE].val, kv[S_TABLE].at, "excitation.synthetic.table", name,
+                          sizeof name)))
+      return rc;
+    mhf_error e2;
+    mhf_error_clear(&e2);
+    const mhf_case_options *o = c->opt;
+    rc = mhf_record_resolve(name, dir, o ? o->record_dirs : NULL, o ? o->nrecord_dirs : 0,
+                            resolved, sizeof resolved, &e2);
+    if (!rc)
+      rc = mhf_psd_table_read(resolved, &cs->psd, &e2);
+    if (rc)
+      return copy_record_error(c, &e2, node_loc(kv[S_TABLE].val, kv[S_TABLE].at));
+    cs->psd.model = MHF_PSD_TABLE;
+    p->ntab = cs->psd.ntab;
+    p->tab_w = cs->psd.tab_w;
+    p->tab_phi = cs->psd.tab_phi;
+  }
+  return MHF_OK;
+}
+
+static int parse_synthetic(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const char *dir) {
+  static const char *const keys[] = {"model",    "pga",    "duration", "dt",       "seed",
+                                     "omega_g",  "zeta_g", "omega_f",  "zeta_f",   "t_rise",
+                                     "t_strong", "decay",  "direction", "envelope", "S0",
+                                     "cutoff",   "table",  NULL};
+  keyval kv[17];
   int rc = mapping(c, n, at, "excitation.synthetic", keys, kv);
   if (rc)
     return rc;
   mhf_synthetic *p = &cs->synthetic;
   mhf_synthetic_defaults(p);
-  if (kv[0].val) {
-    char mname[32];
-    if ((rc = scalar_text(c, kv[0].val, kv[0].at, "excitation.synthetic.model", mname, sizeof mname)))
-      return rc;
-    if (strcmp(mname, "kanai-tajimi") == 0)
-      p->model = MHF_SYNTH_KANAI_TAJIMI;
-    else if (strcmp(mname, "clough-penzien") == 0)
-      p->model = MHF_SYNTH_CLOUGH_PENZIEN;
-    else {
-      static const char *const ms[] = {"kanai-tajimi", "clough-penzien"};
-      const char *best = mhf__closest(mname, ms, 2);
-      return FAIL(c, node_loc(kv[0].val, at), "unknown synthetic model '%s'%s%s%s (kanai-tajimi or clough-penzien)",
-                  mname, best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
-    }
-  }
+  if (kv[0].val && (rc = parse_synthetic_model(c, &kv[0], at, p)))
+    return rc;
   double *pos[] = {&p->pga, &p->duration, &p->dt, NULL, &p->omega_g, &p->zeta_g,
                    &p->omega_f, &p->zeta_f, &p->t_rise, &p->t_strong, &p->decay};
   for (int k = 1; k <= 11; k++) {
@@ -742,7 +814,7 @@ static int parse_synthetic(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
   if (p->duration / p->dt > 1e8)
     return FAIL(c, at, "excitation.synthetic: duration / dt = %.3g samples is too many (at most 1e8)",
                 p->duration / p->dt);
-  if ((rc = parse_direction(c, &kv[12], cs)))
+  if ((rc = parse_direction(c, &kv[12], cs)) || (rc = parse_synthetic_level(c, kv, at, cs, dir)))
     return rc;
   mhf_error e2;
   mhf_error_clear(&e2);
@@ -753,18 +825,115 @@ static int parse_synthetic(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
   return MHF_OK;
 }
 
+/* excitation.psd (mhf/psd.h): a closed-form model, a table file or a record */
+static int parse_psd(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const char *dir) {
+  static const char *const keys[] = {"model",  "S0",     "omega_g", "zeta_g",   "omega_f",
+                                     "zeta_f", "cutoff", "table",   "record",   "duration",
+                                     "direction", NULL};
+  enum { P_MODEL, P_S0, P_WG, P_ZG, P_WF, P_ZF, P_CUT, P_TABLE, P_REC, P_DUR, P_DIR };
+  keyval kv[11];
+  int rc = mapping(c, n, at, "excitation.psd", keys, kv);
+  if (rc)
+    return rc;
+  mhf_psd *p = &cs->psd;
+  cs->excitation = MHF_EXCITATION_PSD;
+  if ((rc = require(c, &kv[P_MODEL], at, "excitation.psd")))
+    return rc;
+  char mname[32];
+  if ((rc = scalar_text(c, kv[P_MODEL].val, kv[P_MODEL].at, "excitation.psd.model", mname,
+                        sizeof mname)))
+    return rc;
+  int model = mhf_psd_model_parse(mname);
+  if (model < 0) {
+    static const char *const ms[] = {"kanai-tajimi", "clough-penzien", "white", "table", "record"};
+    const char *best = mhf__closest(mname, ms, 5);
+    return FAIL(c, node_loc(kv[P_MODEL].val, at),
+                "unknown psd model '%s'%s%s%s (kanai-tajimi, clough-penzien, white, table or record)",
+                mname, best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
+  }
+  p->model = (mhf_psd_model)model;
+  /* which keys each model takes: S0 wg zg wf zf */
+  static const char use[5][5] = {
+      {1, 1, 1, 0, 0}, {1, 1, 1, 1, 1}, {1, 0, 0, 0, 0}, {0, 0, 0, 0, 0}, {0, 0, 0, 0, 0}};
+  double *dst[5] = {&p->S0, &p->omega_g, &p->zeta_g, &p->omega_f, &p->zeta_f};
+  for (int k = 0; k < 5; k++) {
+    keyval *e = &kv[P_S0 + k];
+    char w[64];
+    snprintf(w, sizeof w, "excitation.psd.%s", e->key);
+    if (e->val && !use[model][k])
+      return FAIL(c, e->at, "%s is not a parameter of the %s model", w, mname);
+    if (!e->val && use[model][k])
+      return FAIL(c, at, "excitation.psd: the %s model needs '%s'", mname, e->key);
+    if (e->val && (rc = get_positive(c, e->val, e->at, w, dst[k])))
+      return rc;
+  }
+  if (kv[P_CUT].val && (rc = get_positive(c, kv[P_CUT].val, kv[P_CUT].at, "excitation.psd.cutoff",
+                                          &p->cutoff)))
+    return rc;
+  if (model == MHF_PSD_WHITE && !kv[P_CUT].val)
+    return FAIL(c, at, "excitation.psd: the white model needs 'cutoff' (rad/s): its variance is "
+                       "infinite without one");
+  if ((kv[P_TABLE].val != NULL) != (model == MHF_PSD_TABLE))
+    return FAIL(c, kv[P_TABLE].val ? kv[P_TABLE].at : at,
+                kv[P_TABLE].val ? "excitation.psd.table is only for the table model"
+                                : "excitation.psd: the table model needs 'table' (a CSV file f_hz,G)");
+  if ((kv[P_REC].val != NULL) != (model == MHF_PSD_RECORD))
+    return FAIL(c, kv[P_REC].val ? kv[P_REC].at : at,
+                kv[P_REC].val ? "excitation.psd.record is only for the record model"
+                              : "excitation.psd: the record model needs 'record' (record, format, dt, scale)");
+  if (kv[P_DUR].val &&
+      (rc = get_positive(c, kv[P_DUR].val, kv[P_DUR].at, "excitation.psd.duration", &p->duration)))
+    return rc;
+  if (!kv[P_DUR].val) {
+    p->duration_default = 1;
+    if (model != MHF_PSD_RECORD)
+      p->duration = MHF_PSD_DURATION_DEFAULT;
+  }
+  if ((rc = parse_direction(c, &kv[P_DIR], cs)))
+    return rc;
+  mhf_error e2;
+  mhf_error_clear(&e2);
+  if (model == MHF_PSD_TABLE) {
+    char name[MHF_RECORD_PATH_MAX], resolved[MHF_RECORD_PATH_MAX];
+    if ((rc = scalar_text(c, kv[P_TABLE].val, kv[P_TABLE].at, "excitation.psd.table", name,
+                          sizeof name)))
+      return rc;
+    loc tl = node_loc(kv[P_TABLE].val, kv[P_TABLE].at);
+    const mhf_case_options *o = c->opt;
+    rc = mhf_record_resolve(name, dir, o ? o->record_dirs : NULL, o ? o->nrecord_dirs : 0,
+                            resolved, sizeof resolved, &e2);
+    if (!rc)
+      rc = mhf_psd_table_read(resolved, p, &e2);
+    if (rc)
+      return copy_record_error(c, &e2, tl);
+  } else if (model == MHF_PSD_RECORD) {
+    if ((rc = parse_ground(c, kv[P_REC].val, kv[P_REC].at, cs, dir, "excitation.psd.record")))
+      return rc;
+    if ((rc = mhf_psd_from_record(cs->record, p, &e2)))
+      return mhf_error_set(c->err, rc, c->file, kv[P_REC].at.line, kv[P_REC].at.col, "%s",
+                           e2.message);
+  }
+  if ((rc = mhf_psd_validate(p, &e2)))
+    return mhf_error_set(c->err, rc, c->file, at.line, at.col, "%s", e2.message);
+  return MHF_OK;
+}
+
 static int parse_excitation(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const char *dir) {
-  static const char *const keys[] = {"ground", "synthetic", NULL};
-  keyval kv[2];
+  static const char *const keys[] = {"ground", "synthetic", "psd", NULL};
+  keyval kv[3];
   int rc = mapping(c, n, at, "excitation", keys, kv);
   if (rc)
     return rc;
-  if ((kv[0].val != NULL) + (kv[1].val != NULL) != 1)
-    return FAIL(c, at, "excitation must have exactly one of 'ground' or 'synthetic'");
+  if ((kv[0].val != NULL) + (kv[1].val != NULL) + (kv[2].val != NULL) != 1)
+    return FAIL(c, at, "excitation must have exactly one of 'ground', 'synthetic' or 'psd'");
   cs->line_excitation = at.line;
-  if (kv[0].val)
-    return parse_ground(c, kv[0].val, kv[0].at, cs, dir);
-  return parse_synthetic(c, kv[1].val, kv[1].at, cs);
+  if (kv[0].val) {
+    cs->excitation = MHF_EXCITATION_GROUND;
+    return parse_ground(c, kv[0].val, kv[0].at, cs, dir, "excitation.ground");
+  }
+  if (kv[2].val)
+    return parse_psd(c, kv[2].val, kv[2].at, cs, dir);
+  return parse_synthetic(c, kv[1].val, kv[1].at, cs, dir);
 }
 
 static int parse_initial(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
@@ -1346,6 +1515,7 @@ void mhf_case_destroy(mhf_case *c) {
     return;
   mhf_model_destroy(c->model);
   mhf_record_destroy(c->record);
+  mhf_psd_clear(&c->psd);
   free(c->y0);
   free(c->v0);
   free(c->out_dofs);

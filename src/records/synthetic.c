@@ -37,10 +37,13 @@
  */
 #include "mhf/record.h"
 
+#include <complex.h>
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "base/fft.h"
 
 /* Never fuse a * b + c into one rounding: the result would depend on the
  * machine (GCC contracts by default outside -std=c11, clang within
@@ -371,6 +374,8 @@ void mhf_synthetic_defaults(mhf_synthetic *p) {
 }
 
 static double sy_envelope(const mhf_synthetic *p, double t) {
+  if (p->envelope == MHF_ENVELOPE_NONE)
+    return 1.0;
   if (t < p->t_rise) {
     double r = t / p->t_rise;
     return r * r;
@@ -382,15 +387,110 @@ static double sy_envelope(const mhf_synthetic *p, double t) {
 
 #define SY_BAD(what, ...) mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "synthetic: " what, __VA_ARGS__)
 
+/* 1 when the level is the spectrum's own (S0, or a table without pga) */
+static int sy_spectral_level(const mhf_synthetic *p) {
+  return p->S0 > 0 || (p->model == MHF_SYNTH_TABLE && !(p->pga > 0));
+}
+
+static void sy_finish(mhf_record *r) {
+  r->format = MHF_RECORD_AUTO;
+  r->dt_source = MHF_RECORD_DT_SYNTHETIC;
+  r->t0 = 0.0;
+  r->path[0] = '\0';
+}
+
+/* Phi(W) of the white and table models, two-sided */
+static double sy_phi(const mhf_synthetic *p, double w) {
+  if (p->model == MHF_SYNTH_WHITE)
+    return w <= p->cutoff ? p->S0 : 0.0;
+  size_t n = p->ntab;
+  if (w < p->tab_w[0] || w > p->tab_w[n - 1])
+    return 0.0;
+  size_t lo = 0, hi = n - 1;
+  while (hi - lo > 1) {
+    size_t mid = (lo + hi) / 2;
+    if (p->tab_w[mid] <= w)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  double w0 = p->tab_w[lo], w1 = p->tab_w[hi], t = w1 > w0 ? (w - w0) / (w1 - w0) : 0.0;
+  double v = p->tab_phi[lo] + t * (p->tab_phi[hi] - p->tab_phi[lo]);
+  return v;
+}
+
+/* White and table models by spectral representation: N >= npts bins of
+ * spacing dW = 2 pi / (N dt), X_k = sqrt(Phi(W_k) dW / 2) (g1 + j g2) for
+ * 0 < k < N/2 (X_0 = X_{N/2} = 0), x_n = sum over the N bins (Hermitian):
+ * a Gaussian process, periodic over N dt, whose variance is the Riemann
+ * sum of Phi and whose periodogram averages to Phi(W_k). */
+static int sy_spectral(const mhf_synthetic *p, double nd, mhf_record **out, mhf_error *err) {
+  if (p->model == MHF_SYNTH_WHITE &&
+      (!(p->cutoff > 0) || !isfinite(p->cutoff) || p->cutoff > 3.141592653589793 / p->dt))
+    return SY_BAD("the white model needs a cutoff %g in (0, pi/dt = %g] rad/s", p->cutoff,
+                  3.141592653589793 / p->dt);
+  if (p->model == MHF_SYNTH_TABLE && (p->ntab < 2 || !p->tab_w || !p->tab_phi))
+    return SY_BAD("the table model needs a table of at least %d points", 2);
+  size_t npts = (size_t)nd, N = mhf__fft_good_size(npts);
+  mhf_record *r = mhf_record_create(npts, p->dt, err);
+  mhf__fft f;
+  if (!r || mhf__fft_init(&f, N) != 0) {
+    mhf_record_destroy(r);
+    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory for a synthetic motion");
+  }
+  sy_zig zig;
+  sy_zig_init(&zig);
+  sy_rng g;
+  sy_rng_seed(&g, p->seed);
+  double dw = 2.0 * 3.141592653589793 / ((double)N * p->dt);
+  for (size_t k = 0; k <= N / 2; k++) {
+    double g1 = sy_gauss(&zig, &g), g2 = sy_gauss(&zig, &g);
+    double s = k == 0 || 2 * k == N ? 0.0 : sqrt(0.5 * sy_phi(p, (double)k * dw) * dw);
+    f.X[k] = s * g1 + I * (s * g2);
+  }
+  mhf__fft_inverse(&f);
+  double peak = 0.0;
+  size_t ipeak = 0;
+  for (size_t k = 0; k < npts; k++) {
+    double a = sy_envelope(p, (double)k * p->dt) * f.x[k];
+    r->a[k] = a;
+    if (fabs(a) > peak) {
+      peak = fabs(a);
+      ipeak = k;
+    }
+  }
+  mhf__fft_free(&f);
+  if (!(peak > 0) || !isfinite(peak)) {
+    mhf_record_destroy(r);
+    return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                         "synthetic: the generated motion has peak %g (a spectrum zero below "
+                         "the Nyquist frequency?)",
+                         peak);
+  }
+  if (!sy_spectral_level(p)) {
+    double c = p->pga / peak;
+    for (size_t k = 0; k < npts; k++)
+      r->a[k] = fmin(fmax(r->a[k] * c, -p->pga), p->pga);
+    r->a[ipeak] = r->a[ipeak] < 0 ? -p->pga : p->pga;
+  }
+  sy_finish(r);
+  *out = r;
+  return MHF_OK;
+}
+
 int mhf_record_synthetic(const mhf_synthetic *p, mhf_record **out, mhf_error *err) {
   if (!out)
     return mhf_error_set(err, MHF_EUSAGE, NULL, 0, 0, "mhf_record_synthetic: out is NULL");
   *out = NULL;
   if (!p)
     return mhf_error_set(err, MHF_EUSAGE, NULL, 0, 0, "mhf_record_synthetic: no parameters");
-  if (p->model != MHF_SYNTH_KANAI_TAJIMI && p->model != MHF_SYNTH_CLOUGH_PENZIEN)
+  if ((unsigned)p->model > MHF_SYNTH_TABLE)
     return SY_BAD("unknown model %d", (int)p->model);
-  if (!(p->pga > 0) || !isfinite(p->pga))
+  if ((unsigned)p->envelope > MHF_ENVELOPE_NONE)
+    return SY_BAD("unknown envelope %d", (int)p->envelope);
+  if (!(p->S0 >= 0) || !isfinite(p->S0))
+    return SY_BAD("S0 %g must be positive", p->S0);
+  if (!sy_spectral_level(p) && (!(p->pga > 0) || !isfinite(p->pga)))
     return SY_BAD("pga %g must be positive", p->pga);
   if (!(p->dt > 0) || !isfinite(p->dt))
     return SY_BAD("dt %g must be positive", p->dt);
@@ -402,6 +502,8 @@ int mhf_record_synthetic(const mhf_synthetic *p, mhf_record **out, mhf_error *er
   if (nd > MHF_SYNTHETIC_NPTS_MAX)
     return SY_BAD("duration / dt = %.3g samples is more than the %d allowed", nd,
                   MHF_SYNTHETIC_NPTS_MAX);
+  if (p->model == MHF_SYNTH_WHITE || p->model == MHF_SYNTH_TABLE)
+    return sy_spectral(p, nd, out, err);
   if (!(p->omega_g > 0) || !isfinite(p->omega_g) || !(p->zeta_g > 0) || !isfinite(p->zeta_g))
     return SY_BAD("omega_g %g and zeta_g %g must be positive", p->omega_g, p->zeta_g);
   if (!(p->omega_g * p->dt < 3.141592653589793))
@@ -469,6 +571,15 @@ int mhf_record_synthetic(const mhf_synthetic *p, mhf_record **out, mhf_error *er
     return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
                          "synthetic: the generated motion has peak %g", peak);
   }
+  if (sy_spectral_level(p)) {
+    /* the filters are driven by unit white noise (two-sided PSD 1 / (2 pi)) */
+    double c = sqrt(2.0 * 3.141592653589793 * p->S0);
+    for (size_t k = 0; k < npts; k++)
+      r->a[k] *= c;
+    sy_finish(r);
+    *out = r;
+    return MHF_OK;
+  }
   /* scale; rounding may leave a sample a last bit above pga: clamp it */
   double c = p->pga / peak;
   for (size_t k = 0; k < npts; k++) {
@@ -478,10 +589,7 @@ int mhf_record_synthetic(const mhf_synthetic *p, mhf_record **out, mhf_error *er
     r->a[k] = a;
   }
   r->a[ipeak] = r->a[ipeak] < 0 ? -p->pga : p->pga;
-  r->format = MHF_RECORD_AUTO;
-  r->dt_source = MHF_RECORD_DT_SYNTHETIC;
-  r->t0 = 0.0;
-  r->path[0] = '\0';
+  sy_finish(r);
   *out = r;
   return MHF_OK;
 }
