@@ -8,7 +8,10 @@
  *   mhf_case_parse (synthetic record) + mhf_case_read (a case file with a
  *   two-column record) + mhf_record_parse in every format + mhf_linear_create
  *   + mhf_linear_response (ground and free vibration) + mhf_stepper_create
- *   + mhf_stepper_run (rigid, braced and lagged dampers),
+ *   + mhf_stepper_run (rigid, braced and lagged dampers) + the stochastic
+ *   analysis (a psd case and a PSD table parsed, mhf_rvt_compute with
+ *   the spectra kept, a two-run mhf_montecarlo_run; white and table
+ *   synthetic motions),
  * until a run completes with no failure injected. Each run with a failure
  * must return MHF_ENOMEM with a message, and every run must give back all it
  * allocated (the wrappers keep a table of live blocks); under the
@@ -28,6 +31,7 @@
 #include "mhf/record.h"
 #include "mhf/response.h"
 #include "mhf/stepper.h"
+#include "mhf/stochastic.h"
 
 /* ---- the wrappers ---------------------------------------------------- */
 
@@ -174,6 +178,16 @@ static const char *case_free =
     "initial: {displacement: [1, -1], velocity: [0, 2]}\n"
     "analysis: {duration: 1.0, output_dt: 0.01}\n";
 
+static const char *case_psd =
+    "structure:\n"
+    "  mass: [1.0, 1.0]\n"
+    "  stiffness: [[200, -100], [-100, 100]]\n"
+    "  damping: {modal: 0.05}\n"
+    "dampers:\n"
+    "  - {name: a, law: mhf, mu: 0.2, gain: 10, L: {1: 1.0}}\n"
+    "excitation:\n"
+    "  psd: {model: kanai-tajimi, S0: 1, omega_g: 15, zeta_g: 0.6, duration: 2}\n";
+
 /* record texts, one per format (with the dt option where needed) */
 static const struct {
   mhf_record_format fmt;
@@ -238,6 +252,49 @@ done:
   return rc;
 }
 
+/* RVT and a short Monte Carlo check of a psd case; white and table motions. */
+static int stochastic(mhf_error *err) {
+  mhf_case *cs = NULL;
+  int rc = mhf_case_parse("alloc.yaml", NULL, case_psd, strlen(case_psd), NULL, &cs, err);
+  if (rc)
+    return rc;
+  mhf_linear *L = mhf_linear_create(cs->model, MHF_LINEARIZATION_HYSTERETIC, err);
+  mhf_rvt *r = NULL;
+  mhf_rvt_options ro = {MHF_PEAK_VANMARCKE, 1e-6, 0, 1};
+  rc = L ? mhf_rvt_compute(L, &cs->psd, &ro, &r, err) : err->code;
+  mhf_rvt_destroy(r);
+  mhf_linear_destroy(L);
+  mhf_montecarlo_options mo;
+  memset(&mo, 0, sizeof mo);
+  mo.runs = 2;
+  mo.linear = mo.nonlinear = 1;
+  mo.transient = 0.5;
+  mhf_montecarlo *mc = NULL;
+  if (!rc)
+    rc = mhf_montecarlo_run(cs->model, &cs->psd, &mo, &mc, err);
+  mhf_montecarlo_destroy(mc);
+  static const char table[] = "f_hz,G\n0.5,0\n2,3\n8,0\n";
+  mhf_psd p;
+  memset(&p, 0, sizeof p);
+  if (!rc)
+    rc = mhf_psd_table_parse("t.csv", table, strlen(table), &p, err);
+  mhf_synthetic sp;
+  mhf_synthetic_defaults(&sp);
+  sp.duration = 1.0;
+  sp.model = MHF_SYNTH_TABLE;
+  sp.pga = 0;
+  sp.ntab = p.ntab;
+  sp.tab_w = p.tab_w;
+  sp.tab_phi = p.tab_phi;
+  mhf_record *rec = NULL;
+  if (!rc)
+    rc = mhf_record_synthetic(&sp, &rec, err);
+  mhf_record_destroy(rec);
+  mhf_psd_clear(&p);
+  mhf_case_destroy(cs);
+  return rc;
+}
+
 /* The whole pipeline; the first failing status (and its message in err). */
 static int pipeline(mhf_error *err) {
   mhf_case *cs = NULL;
@@ -268,7 +325,7 @@ static int pipeline(mhf_error *err) {
     if (rc)
       return rc;
   }
-  return MHF_OK;
+  return stochastic(err);
 }
 
 static int write_case_file(void) {
