@@ -54,7 +54,10 @@ set(MHF_LIB_SOURCES
   # model -> stepper (and what is built on it)
   src/stepper/stepper.c src/stepper/stepper_law.c src/stepper/stepper_reduce.c
   src/stepper/stepper_copies_hi.c src/stepper/stepper_copies_lo.c src/stepper/element.c
-  src/steady/steady.c)
+  src/steady/steady.c
+  # PSD models (read by the case file) and random vibration on the linear system
+  src/stochastic/psd.c src/stochastic/peak.c src/stochastic/rvt.c
+  src/stochastic/montecarlo.c)
 list(TRANSFORM MHF_LIB_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 
 # One set of objects, compiled once with hidden visibility (only what
@@ -125,8 +128,8 @@ file(RELATIVE_PATH MHF_PLOT_MODULE_REL "${CMAKE_INSTALL_FULL_BINDIR}"
   "${CMAKE_INSTALL_PREFIX}/${MHF_PLOT_MODULE_DIR}")
 
 # ---- the tool: cli/, a client of include/ plus src/tool/tool.h ------------
-set(MHF_CLI_SOURCES main.c common.c progress.c run.c show.c frf.c element.c gallery.c
-  plot_cmd.c plot.c)
+set(MHF_CLI_SOURCES main.c common.c progress.c run.c show.c frf.c rvt.c element.c gallery.c
+  plot_cmd.c plot.c plot_rvt.c)
 list(TRANSFORM MHF_CLI_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/cli/)
 add_executable(mhf_cli ${MHF_CLI_SOURCES})
 set_target_properties(mhf_cli PROPERTIES OUTPUT_NAME mhf)

@@ -85,6 +85,7 @@ int cli_blas_init(void);
 int cmd_run(int argc, char **argv);
 int cmd_show(int argc, char **argv);
 int cmd_frf(int argc, char **argv);
+int cmd_rvt(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_gallery(int argc, char **argv);
 int cmd_element(int argc, char **argv);

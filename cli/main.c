@@ -30,6 +30,8 @@ static const char *usage_text =
     "              nonlinear.csv and a peak table\n"
     "  show CASE   the model: natural periods, damping ratios, S, equivalent ratios, alpha\n"
     "  frf CASE    frequency-response curves, linear (and --nonlinear): frf.csv\n"
+    "  rvt CASE    random vibration under the case's ground-motion PSD: rms and expected\n"
+    "              peaks (rvt.json, rvt.csv), --check N by Monte Carlo on the stepper\n"
     "  element LAW one damper under a prescribed deformation (element.csv), or its\n"
     "              describing function (--describe)\n"
     "  plot DIR    redraw the pictures of a result folder (PNG and SVG)\n"
@@ -108,6 +110,8 @@ int main(int argc, char **argv) {
     return cmd_show(argc - 1, argv + 1);
   if (strcmp(cmd, "frf") == 0)
     return cmd_frf(argc - 1, argv + 1);
+  if (strcmp(cmd, "rvt") == 0)
+    return cmd_rvt(argc - 1, argv + 1);
   if (strcmp(cmd, "plot") == 0)
     return cmd_plot(argc - 1, argv + 1);
   if (strcmp(cmd, "gallery") == 0)

@@ -380,6 +380,7 @@ int plot_dir(const char *dir, const char *outputs) {
   int rc = plot_histories(dir, outputs, &u);
   rc |= plot_frf(dir);
   rc |= plot_element(dir);
+  rc |= plot_rvt_dir(dir);
   return rc;
 }
 

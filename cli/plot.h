@@ -51,6 +51,9 @@ const double *plot_csv_col(const plot_csv *t, const char *name);
  * is a comma-separated list of history columns (y6,f_s1a,...). */
 int plot_dir(const char *dir, const char *outputs);
 
+/* The pictures of an `mhf rvt` folder (rvt.csv, rvt_check.csv): plot_rvt.c. */
+int plot_rvt_dir(const char *dir);
+
 /* One FRF chart comparing the frf.csv of several folders. */
 int plot_frf_compare(const char *const *dirs, size_t ndirs, const char *out_base);
 
