@@ -59,7 +59,10 @@ set(MHF_LIB_SOURCES
   src/design/run.c src/design/spectrum.c src/design/spec.c src/design/design.c
   src/design/design_yaml.c
   # on top: record suites (mhf/suite.h)
-  src/suite/suite_file.c src/suite/suite_run.c src/suite/suite_stats.c)
+  src/suite/suite_file.c src/suite/suite_run.c src/suite/suite_stats.c
+  # PSD models (read by the case file) and random vibration on the linear system
+  src/stochastic/psd.c src/stochastic/peak.c src/stochastic/rvt.c
+  src/stochastic/montecarlo.c)
 list(TRANSFORM MHF_LIB_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 
 # One set of objects, compiled once with hidden visibility (only what
@@ -130,8 +133,8 @@ file(RELATIVE_PATH MHF_PLOT_MODULE_REL "${CMAKE_INSTALL_FULL_BINDIR}"
   "${CMAKE_INSTALL_PREFIX}/${MHF_PLOT_MODULE_DIR}")
 
 # ---- the tool: cli/, a client of include/ plus src/tool/tool.h ------------
-set(MHF_CLI_SOURCES main.c common.c progress.c run.c show.c frf.c element.c gallery.c
-  plot_cmd.c plot.c spectrum.c design.c suite.c suite_io.c plot_suite.c compare.c)
+set(MHF_CLI_SOURCES main.c common.c progress.c run.c show.c frf.c rvt.c element.c gallery.c
+  plot_cmd.c plot.c plot_rvt.c spectrum.c design.c suite.c suite_io.c plot_suite.c compare.c)
 list(TRANSFORM MHF_CLI_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/cli/)
 add_executable(mhf_cli ${MHF_CLI_SOURCES})
 set_target_properties(mhf_cli PROPERTIES OUTPUT_NAME mhf)

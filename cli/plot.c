@@ -382,6 +382,7 @@ int plot_dir(const char *dir, const char *outputs) {
   rc |= plot_frf(dir);
   rc |= plot_element(dir);
   rc |= suite_plot_dir(dir);
+  rc |= plot_rvt_dir(dir);
   return rc;
 }
 
