@@ -50,7 +50,7 @@ set(MHF_LIB_SOURCES
   # model -> linearization -> frequency response -> time response
   src/linear/describe.c src/linear/linear.c src/linear/linear_iter.c
   src/frequency/freq_modal.c
-  src/response/response.c
+  src/response/response.c src/response/peaks.c
   # model -> stepper (and what is built on it)
   src/stepper/stepper.c src/stepper/stepper_law.c src/stepper/stepper_reduce.c
   src/stepper/stepper_copies_hi.c src/stepper/stepper_copies_lo.c src/stepper/element.c

@@ -11,7 +11,7 @@
  *       (classical form) or, with `rayleigh`, Rayleigh C (the state-space
  *       form).
  *   bench_linear frame6 CASE RECORDS_DIR REPEATS [CSV]
- *       the linear time response of a case (mhf_linear_response_request) by
+ *       the linear time response of a case (mhf_linear_response) by
  *       auto, direct and modal, compute alone (case read and plan outside);
  *       CSV: also write the auto run's displacement histories (t, y1..yn)
  *       for the peer's self-check.
@@ -197,7 +197,7 @@ static void essential_once(const essential_work *l, double *te, double *tz) {
 static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleigh, int alone) {
   mhf_error err;
   mhf_model *m = shear(n, rayleigh);
-  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
+  mhf_linear *L = mhf_linear_create(m, NULL, &err);
   if (!L)
     die("linear plan", &err);
   double wmax = 0;
@@ -277,7 +277,7 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
   direct_once(&dw, NULL, NULL);
   mhf_solver_report rp;
   double t0 = now();
-  if (mhf_freq_response(L, MHF_SOLVER_MODAL, w, nb, Ym, &rp, &err) != 0)
+  if (mhf_freq_response(L, MHF_SOLVER_MODAL, w, nb, Ym, &rp, NULL, &err) != 0)
     die("modal", &err);
   double twarm = now() - t0, want = MODAL_BUDGET_S / (twarm > 1e-9 ? twarm : 1e-9);
   int mreps = want > MODAL_REPS_MAX ? MODAL_REPS_MAX : want > reps ? (int)want | 1 : reps;
@@ -296,7 +296,7 @@ static int bench_freq(size_t n, size_t nb, int reps, size_t ndirect, int rayleig
       essential_once(&l, te + done + j, tz + done + j);
     for (int j = 0; j < k; j++) {
       t0 = now();
-      if (mhf_freq_response(L, MHF_SOLVER_MODAL, w, nb, Ym, &rp, &err) != 0)
+      if (mhf_freq_response(L, MHF_SOLVER_MODAL, w, nb, Ym, &rp, NULL, &err) != 0)
         die("modal", &err);
       tm[done + j] = now() - t0;
     }
@@ -387,10 +387,11 @@ static int bench_case(const char *path, const char *recdir, int reps, const char
   mhf_case *cs = NULL;
   if (mhf_case_read(path, &co, &cs, &err) != 0)
     die("case", &err);
-  mhf_linear *L = mhf_linear_create(cs->model, cs->linearization, &err);
+  mhf_linear *L =
+      mhf_linear_create(cs->model, &(mhf_linear_options){.kind = cs->linearization}, &err);
   if (!L)
     die("linear plan", &err);
-  mhf_response_options ro = {cs->duration, cs->pad, cs->output_dt};
+  mhf_response_options ro = {.duration = cs->duration, .pad = cs->pad, .dt = cs->output_dt};
   mhf_solver sv[3] = {MHF_SOLVER_AUTO, MHF_SOLVER_DIRECT, MHF_SOLVER_MODAL};
   const char *nm[3] = {"auto", "direct", "modal"};
   double med[3];
@@ -403,13 +404,15 @@ static int bench_case(const char *path, const char *recdir, int reps, const char
   double *t = malloc(3 * (size_t)reps * sizeof(double));
   for (int rep = -2; rep < reps; rep++)
     for (int s = 0; s < 3; s++) {
-      mhf_response_request rq = {sv[s], NULL, 0, NULL, 0};
+      mhf_response_options rq = ro;
+      rq.solver = sv[s];
       mhf_history_destroy(h[s]);
       h[s] = NULL;
+      mhf_response_info ri;
       double t0 = now();
-      if (mhf_linear_response_request(L, cs->record, NULL, NULL, &ro, &rq, &h[s], NULL, &rp[s],
-                                      &err) != 0)
+      if (mhf_linear_response(L, cs->record, NULL, NULL, &rq, &h[s], &ri, &err) != 0)
         die("response", &err);
+      rp[s] = ri.solver;
       if (rep >= 0)
         t[(size_t)s * (size_t)reps + (size_t)rep] = now() - t0;
     }

@@ -118,9 +118,8 @@ int cmd_frf(int argc, char **argv) {
   mhf_error_clear(&err);
   const mhf_model *m = cs->model;
   size_t n = m->n, nd = m->nd;
-  mhf_linear *L = mhf_linear_create(m, cs->linearization, &err);
-  mhf_linear *Lm = NULL; /* for the modes when L is missing */
-  mhf_model *mnc = NULL;
+  mhf_linear *L = mhf_linear_create(m, &(mhf_linear_options){.kind = cs->linearization}, &err);
+  mhf_linear *Lm = NULL;                  /* for the modes when L is missing */
   double complex *Y = NULL, *Yall = NULL; /* Yall: a chunk of linear responses */
   double *wl = NULL;
   double *nlamp = NULL;
@@ -130,12 +129,8 @@ int cmd_frf(int argc, char **argv) {
     /* coulomb dampers: the nonlinear columns can still be computed; the
      * linear ones stay empty, and the modes come from the model without them */
     fprintf(stderr, "mhf: note: the linear columns are left empty: %s\n", err.message);
-    mnc = mhf_model_copy(m, &err);
-    if (mnc)
-      for (size_t j = 0; j < nd; j++)
-        if (mnc->dampers[j].law == MHF_LAW_COULOMB)
-          mnc->dampers[j].law = MHF_LAW_OFF;
-    Lm = mnc ? mhf_linear_create(mnc, cs->linearization, &err) : NULL;
+    Lm = mhf_linear_create(m, &(mhf_linear_options){.kind = cs->linearization, .coulomb_off = 1},
+                           &err);
     if (!Lm) {
       code = cli_fail(&err);
       goto done;
@@ -252,7 +247,9 @@ int cmd_frf(int argc, char **argv) {
     code = cli_fail(&err);
     goto done;
   }
-  size_t nwarn = L ? L->warnings.n : 0;
+  mhf_warnings fwarn; /* the responses' warnings, printed as they come */
+  fwarn.n = 0;
+  size_t nwarn = 0;
   int by_modal = 0, by_direct = 0; /* which solver the chunks took (auto may differ) */
   for (size_t k = 0; k < np; k++) {
     double t = np > 1 ? (double)k / (double)(np - 1) : 0.0;
@@ -267,16 +264,16 @@ int cmd_frf(int argc, char **argv) {
       }
       mhf_solver_report rep = {0};
       rc = mhf_freq_response(L, solver >= 0 ? (mhf_solver)solver : cs->solver, wl, nk, Yall, &rep,
-                             &err);
+                             &fwarn, &err);
       by_modal |= !rc && rep.used == MHF_SOLVER_MODAL;
       by_direct |= !rc && rep.used != MHF_SOLVER_MODAL;
-      for (; nwarn < L->warnings.n; nwarn++)
-        fprintf(stderr, "mhf: warning: %s\n", L->warnings.text[nwarn]);
+      for (; nwarn < fwarn.n; nwarn++)
+        fprintf(stderr, "mhf: warning: %s\n", fwarn.text[nwarn]);
     }
     if (L && !rc)
       memcpy(Y, Yall + (k - k0) * n, n * sizeof(double complex));
     if (rc) {
-      if (strstr(err.message, "at W = 0 (")) {
+      if (err.detail == MHF_DETAIL_FREE_FLOATING) {
         char msg[MHF_ERROR_MESSAGE_MAX];
         snprintf(msg, sizeof msg, "%s", err.message);
         mhf_error_set(&err, MHF_EINPUT, cs->path, cs->line_stiffness, 1, "%s", msg);
@@ -379,7 +376,6 @@ done:
   free(wl);
   mhf_linear_destroy(L);
   mhf_linear_destroy(Lm);
-  mhf_model_destroy(mnc);
   mhf_case_destroy(cs);
   free(c.env_dirs);
   return code;

@@ -315,7 +315,7 @@ static int g_sdof_pictures(const char *dir) {
       fp[k] = 0.42 + 1.5 * k / (NP - 1.0);
     for (int i = 0; i < 4; i++) {
       mhf_model *m = sdof(fam[i]);
-      mhf_linear *L = m ? mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err) : NULL;
+      mhf_linear *L = m ? mhf_linear_create(m, NULL, &err) : NULL;
       if (!L) {
         mhf_model_destroy(m);
         rc = fail_lib(&err);
@@ -323,7 +323,7 @@ static int g_sdof_pictures(const char *dir) {
       }
       for (int k = 0; k < NF; k++) {
         double complex Y;
-        mhf_linear_ground(L, 2 * M_PI * fl[k], &Y, NULL);
+        mhf_linear_ground(L, NULL, 2 * M_PI * fl[k], &Y, NULL);
         yl[i][k] = cabs(Y);
       }
       for (int k = 0; k < NP; k++) {
@@ -395,8 +395,8 @@ static int g_frame_pictures(const char *dir, const char *cases, const char *cons
     mhf_stepper_destroy(st);
   }
   {
-    mhf_linear *L = mhf_linear_create(cs[2]->model, MHF_LINEARIZATION_HYSTERETIC, &err);
-    mhf_response_options ro = {40.0, -1, 0};
+    mhf_linear *L = mhf_linear_create(cs[2]->model, NULL, &err);
+    mhf_response_options ro = {.duration = 40.0, .pad = -1};
     if (!L || mhf_linear_response(L, cs[2]->record, NULL, NULL, &ro, &hl, NULL, &err)) {
       mhf_linear_destroy(L);
       rc = fail_lib(&err);

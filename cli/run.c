@@ -453,7 +453,6 @@ int cmd_run(int argc, char **argv) {
   mhf_error_clear(&err);
   mhf_warnings warn = {0};
   mhf_linear *lin = NULL, *lin_dur = NULL;
-  mhf_model *m_nocoul = NULL;
   mhf_history *hl = NULL, *hn = NULL;
   mhf_stepper *st = NULL;
   mhf_response_info rinfo = {0};
@@ -483,15 +482,8 @@ int cmd_run(int argc, char **argv) {
   stats.stick_fraction = nl_stats + nd;
 
   /* the plan used for the default duration: coulomb dampers do not count */
-  m_nocoul = mhf_model_copy(m, &err);
-  if (!m_nocoul) {
-    code = cli_fail(&err);
-    goto done;
-  }
-  for (size_t j = 0; j < nd; j++)
-    if (m_nocoul->dampers[j].law == MHF_LAW_COULOMB)
-      m_nocoul->dampers[j].law = MHF_LAW_OFF;
-  lin_dur = mhf_linear_create(m_nocoul, cs->linearization, &err);
+  lin_dur = mhf_linear_create(m, &(mhf_linear_options){.kind = cs->linearization, .coulomb_off = 1},
+                              &err);
   if (!lin_dur) {
     code = fail_at(&err, cs, cs->line_dampers);
     goto done;
@@ -519,7 +511,7 @@ int cmd_run(int argc, char **argv) {
   if (method & M_LINEAR) {
     mhf_linear_options lo;
     mhf_linear_options_from_case(cs, &lo);
-    lin = mhf_linear_create_ex(m, &lo, &err);
+    lin = mhf_linear_create(m, &lo, &err);
     if (!lin) {
       if (err.code == MHF_EUNSUPPORTED && method == M_BOTH) {
         snprintf(lin_missing, sizeof lin_missing, "%s", err.message);
@@ -534,18 +526,19 @@ int cmd_run(int argc, char **argv) {
         goto done;
       }
     } else {
-      mhf_response_options ro = {duration, cs->pad, dt_out};
-      mhf_response_request rq = {solver >= 0 ? (mhf_solver)solver : cs->solver, sel.dof, sel.ny,
-                                 sel.dmp, sel.nds};
+      mhf_response_options ro = {
+          duration, cs->pad, dt_out,  solver >= 0 ? (mhf_solver)solver : cs->solver,
+          sel.dof,  sel.ny,  sel.dmp, sel.nds};
       /* coulomb and n_min dampers: their equivalents depend on the amplitude,
        * found by iterating the response (a no-op for amplitude-free models) */
       mhf_linear_iteration it;
       mhf_linear_iteration_from_case(cs, &it);
-      int rc = mhf_linear_iterate_request(lin, cs->record, cs->has_initial ? cs->y0 : NULL,
-                                          cs->has_initial ? cs->v0 : NULL, &ro, &rq, &it, &hl,
-                                          &rinfo, &srep, &iinfo, &err);
+      int rc =
+          mhf_linear_iterate(lin, cs->record, cs->has_initial ? cs->y0 : NULL,
+                             cs->has_initial ? cs->v0 : NULL, &ro, &it, &hl, &rinfo, &iinfo, &err);
+      srep = rinfo.solver;
       if (rc) {
-        if (rc == MHF_ESINGULAR && strstr(err.message, "at W = 0 (")) {
+        if (rc == MHF_ESINGULAR && err.detail == MHF_DETAIL_FREE_FLOATING) {
           /* a structure that is not fixed: the case is at fault */
           char msg[MHF_ERROR_MESSAGE_MAX];
           snprintf(msg, sizeof msg, "%s", err.message);
@@ -561,8 +554,10 @@ int cmd_run(int argc, char **argv) {
         code = cli_fail(&err);
         goto done;
       }
-      for (size_t k = 0; k < lin->warnings.n; k++)
+      for (size_t k = 0; k < lin->warnings.n; k++) /* the plan's, then the responses' */
         mhf_warnings_add(&warn, "%s", lin->warnings.text[k]);
+      for (size_t k = 0; k < rinfo.warnings.n; k++)
+        mhf_warnings_add(&warn, "%s", rinfo.warnings.text[k]);
       mhf_history_peaks(hl, pl.disp, pl.acc, pl.def, pl.force);
     }
   }
@@ -806,7 +801,6 @@ done:
   mhf_stepper_destroy(st);
   mhf_linear_destroy(lin);
   mhf_linear_destroy(lin_dur);
-  mhf_model_destroy(m_nocoul);
   mhf_case_destroy(cs);
   free(c.env_dirs);
   return code;

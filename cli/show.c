@@ -52,22 +52,15 @@ int cmd_show(int argc, char **argv) {
     return code;
   }
   mhf_error err;
-  mhf_model *mc = mhf_model_copy(cs->model, &err);
+  const mhf_model *mc = cs->model;
   mhf_linear *L = NULL;
   double *periods = NULL;
-  if (!mc) {
-    code = cli_fail(&err);
-    goto done;
-  }
   int has_coulomb = 0;
   for (size_t j = 0; j < mc->nd; j++)
-    if (mc->dampers[j].law == MHF_LAW_COULOMB) {
-      mc->dampers[j].law = MHF_LAW_OFF;
-      has_coulomb = 1;
-    }
-  /* S and the ratios are reported for the hysteretic model; C is the
-   * inherent damping plus viscous dampers */
-  L = mhf_linear_create(mc, MHF_LINEARIZATION_HYSTERETIC, &err);
+    has_coulomb |= mc->dampers[j].law == MHF_LAW_COULOMB;
+  /* S and the ratios are reported for the hysteretic model without the
+   * coulomb dampers; C is the inherent damping plus viscous dampers */
+  L = mhf_linear_create(mc, &(mhf_linear_options){.coulomb_off = 1}, &err);
   if (!L) {
     code = cli_fail(&err);
     goto done;
@@ -139,7 +132,6 @@ int cmd_show(int argc, char **argv) {
 done:
   free(periods);
   mhf_linear_destroy(L);
-  mhf_model_destroy(mc);
   mhf_case_destroy(cs);
   free(c.env_dirs);
   return code;

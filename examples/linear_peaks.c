@@ -22,17 +22,21 @@ int main(int argc, char **argv) {
     fprintf(stderr, "%s\n", mhf_error_format(&err, buf, sizeof buf));
     return 2;
   }
-  mhf_linear *lin = mhf_linear_create(cs->model, cs->linearization, &err);
+  /* the case's linearization; the other options (NULL = all zero) are defaults */
+  mhf_linear_options lo = {.kind = cs->linearization};
+  mhf_linear *lin = mhf_linear_create(cs->model, &lo, &err);
   mhf_history *h = NULL;
-  mhf_response_options opt = {cs->duration, cs->pad, cs->output_dt};
+  mhf_response_options opt = {.duration = cs->duration, .pad = cs->pad, .dt = cs->output_dt};
   mhf_response_info info;
   int rc = lin ? mhf_linear_response(lin, cs->record, cs->y0, cs->v0, &opt, &h, &info, &err)
                : err.code;
   if (rc == MHF_OK) {
+    /* the maxima of the continuous response (they may exceed every sample) */
     double *peak = malloc(cs->model->n * sizeof(double));
     mhf_history_peaks(h, peak, NULL, NULL, NULL);
     for (size_t i = 0; i < cs->model->n; i++)
-      printf("y%zu peak %.6g %s\n", i + 1, peak[i], cs->unit_length);
+      printf("y%zu peak %.6g %s at t = %.4f %s\n", i + 1, peak[i], cs->unit_length, h->peaks.t_y[i],
+             cs->unit_time);
     printf("padding %.3g s, energy in the padding %.3g\n", info.pad_s,
            info.padding_energy_fraction);
     free(peak);

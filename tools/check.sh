@@ -3,11 +3,13 @@
 #   1. build/       the normal build (tools/setup.sh installs what is missing); ctest
 #   2. build-asan/  the same suite under AddressSanitizer and UndefinedBehaviorSanitizer
 #                   (-DMHF_SANITIZE=ON); ctest
-#   3. build-fuzz/  when clang is installed: the libFuzzer targets, each run for
+#   3. build-tsan/  ThreadSanitizer (-DMHF_SANITIZE=thread): only the test of plans shared
+#                   by threads (unit.test_concurrent_plans), built and run
+#   4. build-fuzz/  when clang is installed: the libFuzzer targets, each run for
 #                   MHF_FUZZ_SECONDS seconds (default 10) on its corpus (ctest -R fuzz)
 # Tests that need ../shared/data/records skip (and say so) when it is absent.
 # MHF_CHECK_QUICK=1 runs only the first build. The folders can be moved with
-# MHF_BUILD_DIR, MHF_ASAN_BUILD_DIR, MHF_FUZZ_BUILD_DIR. Extra arguments go to
+# MHF_BUILD_DIR, MHF_ASAN_BUILD_DIR, MHF_TSAN_BUILD_DIR, MHF_FUZZ_BUILD_DIR. Extra arguments go to
 # the ctest of the first two builds (e.g. -R bad_inputs).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -25,6 +27,14 @@ if [ "${MHF_CHECK_QUICK:-0}" != 1 ]; then
   asan="${MHF_ASAN_BUILD_DIR:-build-asan}"
   MHF_BUILD_DIR="$asan" MHF_CMAKE_FLAGS="-DMHF_SANITIZE=ON" bash tools/setup.sh
   (cd "$asan" && ctest --output-on-failure -j "$jobs" "$@")
+
+  stage "ThreadSanitizer build: plans shared by threads"
+  tsan="${MHF_TSAN_BUILD_DIR:-build-tsan}"
+  cmake -S . -B "$tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMHF_SANITIZE=thread \
+    -DMHF_BUILD_TESTS=ON >/dev/null
+  cmake --build "$tsan" -j "$jobs" --target test_concurrent_plans 2>&1 |
+    grep -Ev '^\[|^make|Entering|Leaving|Consolidate' || true
+  TSAN_OPTIONS="halt_on_error=1 exitcode=66" "$tsan/tests/test_concurrent_plans"
 
   if command -v clang >/dev/null 2>&1; then
     stage "fuzz targets (clang, libFuzzer, ${MHF_FUZZ_SECONDS:-10} s each)"

@@ -13,6 +13,9 @@
 #include <stddef.h>
 
 #include "mhf/error.h"
+#include "mhf/freq_modal.h"
+#include "mhf/linear.h"
+#include "mhf/linear_iter.h"
 #include "mhf/model.h"
 #include "mhf/record.h"
 
@@ -25,14 +28,6 @@ typedef enum mhf_excitation_kind {
   MHF_EXCITATION_GROUND,   /* a record file                   */
   MHF_EXCITATION_SYNTHETIC /* generated (mhf_record_synthetic) */
 } mhf_excitation_kind;
-
-typedef enum mhf_linearization {
-  MHF_LINEARIZATION_HYSTERETIC = 0, /* E10                              */
-  MHF_LINEARIZATION_VISCOUS,        /* modal strain energy, MODEL.md 3 */
-  MHF_LINEARIZATION_CAUSAL          /* Biot's causal hysteretic model (mhf/linear.h) */
-} mhf_linearization;
-
-typedef enum mhf_solver { MHF_SOLVER_AUTO = 0, MHF_SOLVER_DIRECT, MHF_SOLVER_MODAL } mhf_solver;
 
 #define MHF_UNIT_MAX 32
 
@@ -96,6 +91,14 @@ MHF_API int mhf_case_parse(const char *name, const char *dir, const char *text, 
 
 /* NULL is harmless. */
 MHF_API void mhf_case_destroy(mhf_case *c);
+
+/* The linear plan's options of a case: its linearization and the causal
+ * keys of `analysis` (docs/case-format.md), with amplitude_dependent set
+ * (coulomb and n_min dampers are iterated). */
+MHF_API void mhf_linear_options_from_case(const mhf_case *cs, mhf_linear_options *opt);
+
+/* The analysis.coulomb keys of a case (zero = default; mhf/linear_iter.h). */
+MHF_API void mhf_linear_iteration_from_case(const mhf_case *cs, mhf_linear_iteration *it);
 
 #ifdef __cplusplus
 }

@@ -37,23 +37,30 @@ typedef enum mhf_status {
 #define MHF_ERROR_FILE_MAX 1024
 #define MHF_ERROR_MESSAGE_MAX 1024
 
+/* What a status is about, when a caller may act on it (MHF_DETAIL_NONE
+ * otherwise): a free-floating model (a singular stiffness: the structure
+ * is not fixed to the ground), reported by the linear solves at W = 0. */
+typedef enum mhf_error_detail { MHF_DETAIL_NONE = 0, MHF_DETAIL_FREE_FLOATING } mhf_error_detail;
+
 typedef struct mhf_error {
-  int code;                           /* an mhf_status */
-  char file[MHF_ERROR_FILE_MAX];      /* input file the error is about, "" if none */
-  long line;                          /* 1-based line in that file, 0 if unknown */
-  long col;                           /* 1-based column, 0 if unknown */
+  int code;                            /* an mhf_status */
+  int detail;                          /* an mhf_error_detail */
+  char file[MHF_ERROR_FILE_MAX];       /* input file the error is about, "" if none */
+  long line;                           /* 1-based line in that file, 0 if unknown */
+  long col;                            /* 1-based column, 0 if unknown */
   char message[MHF_ERROR_MESSAGE_MAX]; /* one line, no trailing newline */
 } mhf_error;
 
 /* Short description of a status code; never NULL. */
 MHF_API const char *mhf_status_string(int code);
 
-/* Reset err to MHF_OK with empty fields. err may be NULL. */
+/* Reset err to MHF_OK with empty fields (detail NONE). err may be NULL. */
 MHF_API void mhf_error_clear(mhf_error *err);
 
-/* Fill err (may be NULL) and return code. file may be NULL. printf-style. */
-MHF_API int mhf_error_set(mhf_error *err, int code, const char *file, long line, long col, const char *fmt,
-                  ...)
+/* Fill err (may be NULL; detail NONE) and return code. file may be NULL.
+ * printf-style. */
+MHF_API int mhf_error_set(mhf_error *err, int code, const char *file, long line, long col,
+                          const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 6, 7)))
 #endif

@@ -36,6 +36,11 @@
  * real and imaginary parts), instead of an
  * O(n^3) factorisation per frequency.
  * Matrices are column-major.
+ *
+ * Threads: a modal plan is read-only once created; any number of threads
+ * may use one plan (and the linear plan it was made of) at once. Every
+ * function here that solves directly makes its own workspace
+ * (mhf_linear_work) for the call.
  */
 #ifndef MHF_FREQ_MODAL_H
 #define MHF_FREQ_MODAL_H
@@ -45,13 +50,16 @@
 #include <complex.h>
 #include <stddef.h>
 
-#include "mhf/case.h"
 #include "mhf/error.h"
 #include "mhf/linear.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* The frequency-domain solver of a response: chosen by size (auto), the
+ * direct solve of E10 at every frequency, or the modal one. */
+typedef enum mhf_solver { MHF_SOLVER_AUTO = 0, MHF_SOLVER_DIRECT, MHF_SOLVER_MODAL } mhf_solver;
 
 typedef enum mhf_modal_form {
   MHF_MODAL_NONE = 0,    /* not modal (the direct solver was used) */
@@ -113,17 +121,18 @@ MHF_API void mhf_freq_modal_project(const mhf_freq_modal *p, const double *R, si
  * frequencies w (any sign; 0 solved directly with K through L): Y is
  * nr x nw column-major, Y[i + k nr] = (R A(w_k)^{-1} (-M r))_i. Allocates
  * its workspace once (frequencies in blocks). */
-MHF_API int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *R, size_t nr,
-                          const double *w, size_t nw, double complex *Y, mhf_error *err);
+MHF_API int mhf_freq_modal_ground(const mhf_freq_modal *p, const mhf_linear *L, const double *R,
+                                  size_t nr, const double *w, size_t nw, double complex *Y,
+                                  mhf_error *err);
 
 /* Largest relative difference max_k ||Y_modal - Y_direct||_inf /
  * ||Y_direct||_inf over nw frequencies w > 0 for the load b0 + jW b1 (b1
  * may be NULL; b0 NULL = the ground load -M r), the direct responses from
  * mhf_linear_solve. *rel receives it and *worst (may be NULL) the
  * frequency where it occurs. Cost nw direct solves. */
-MHF_API int mhf_freq_modal_verify(const mhf_freq_modal *p, mhf_linear *L, const double *b0,
-                          const double *b1, const double *w, size_t nw, double *rel,
-                          double *worst, mhf_error *err);
+MHF_API int mhf_freq_modal_verify(const mhf_freq_modal *p, const mhf_linear *L, const double *b0,
+                                  const double *b1, const double *w, size_t nw, double *rel,
+                                  double *worst, mhf_error *err);
 
 /* Up to max frequencies of a set to verify at: those nearest the two
  * lowest and the highest modal frequencies, plus spread ones; when the
@@ -164,19 +173,23 @@ MHF_API int mhf_freq_modal_preferred(size_t n, size_t nsolve);
  * failed check MHF_ENUMERIC, each saying why (an error, not a wrong
  * answer); so is a linearization without a fixed pencil
  * (MHF_EUNSUPPORTED). With MHF_SOLVER_AUTO the first two become a warning
- * in L->warnings and the direct solver (*plan NULL), the last the direct
- * solver. A direct solve that fails at a verified frequency is returned as
- * is (it fails for both solvers). rep (may be NULL) says what was done. */
-MHF_API int mhf_freq_solver_setup(mhf_linear *L, mhf_solver solver, size_t nsolve, const double *w,
-                          double dw, size_t nw, const double *extra, size_t nextra,
-                          const double *b0, const double *b1, mhf_freq_modal **plan,
-                          mhf_solver_report *rep, mhf_error *err);
+ * appended to warn (may be NULL) and the direct solver (*plan NULL), the
+ * last the direct solver. A direct solve that fails at a verified
+ * frequency is returned as is (it fails for both solvers). rep (may be
+ * NULL) says what was done. */
+MHF_API int mhf_freq_solver_setup(const mhf_linear *L, mhf_solver solver, size_t nsolve,
+                                  const double *w, double dw, size_t nw, const double *extra,
+                                  size_t nextra, const double *b0, const double *b1,
+                                  mhf_freq_modal **plan, mhf_solver_report *rep, mhf_warnings *warn,
+                                  mhf_error *err);
 
 /* Ground responses of every DOF at nw frequencies (any sign) with the
  * chosen solver: Y is n x nw, Y[i + k n]. The modal solver is verified at
- * a sample of the frequencies (mhf_freq_solver_setup). */
-MHF_API int mhf_freq_response(mhf_linear *L, mhf_solver solver, const double *w, size_t nw,
-                      double complex *Y, mhf_solver_report *rep, mhf_error *err);
+ * a sample of the frequencies (mhf_freq_solver_setup; its warnings
+ * appended to warn, which may be NULL). */
+MHF_API int mhf_freq_response(const mhf_linear *L, mhf_solver solver, const double *w, size_t nw,
+                              double complex *Y, mhf_solver_report *rep, mhf_warnings *warn,
+                              mhf_error *err);
 
 #ifdef __cplusplus
 }

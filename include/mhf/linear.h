@@ -15,9 +15,10 @@
  *  - viscous dampers add count c L^T L to C;
  *  - amplitude-dependent dampers (coulomb; n_min > 0) need an amplitude:
  *    mhf_linear_create refuses coulomb (MHF_EUNSUPPORTED) and uses the
- *    n_min-free equivalent with a warning for n_min; mhf_linear_create_ex
- *    with amplitude_dependent = 1 plans them, and mhf_linear_iterate
- *    finds the amplitude (src/linear/linear_iter.c).
+ *    n_min-free equivalent with a warning for n_min, unless its options
+ *    ask for amplitude_dependent (then mhf_linear_iterate finds the
+ *    amplitude: src/linear/linear_iter.c) or coulomb_off (the structure
+ *    without its passive friction dampers).
  *
  * Linearizations (mhf_linearization):
  *  - hysteretic: E10 as written (not causal: a precursor before the
@@ -36,8 +37,16 @@
  *    static stiffness (stability).
  *
  * mhf_linear is a plan: create it once (allocates, builds matrices, modes),
- * then solve at as many frequencies as needed without allocating.
- * Matrices are n x n column-major.
+ * then solve at as many frequencies as needed. Matrices are n x n
+ * column-major.
+ *
+ * Threads: a plan is read-only once created, so several threads may use
+ * one plan at once (mhf_linear_solve, mhf_linear_ground, the frequency
+ * responses of mhf/freq_modal.h and the time responses of mhf/response.h)
+ * provided each passes its own workspace (mhf_linear_work) or NULL. The
+ * functions that change a plan (mhf_linear_set_amplitudes,
+ * mhf_linear_assemble, mhf_linear_iterate) must not run while another
+ * thread uses it. The model must not change while a plan of it exists.
  */
 #ifndef MHF_LINEAR_H
 #define MHF_LINEAR_H
@@ -47,7 +56,6 @@
 #include <complex.h>
 #include <stddef.h>
 
-#include "mhf/case.h"
 #include "mhf/error.h"
 #include "mhf/model.h"
 #include "mhf/modal.h"
@@ -55,6 +63,12 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+typedef enum mhf_linearization {
+  MHF_LINEARIZATION_HYSTERETIC = 0, /* E10                              */
+  MHF_LINEARIZATION_VISCOUS,        /* modal strain energy, MODEL.md 3 */
+  MHF_LINEARIZATION_CAUSAL          /* Biot's causal hysteretic model (above) */
+} mhf_linearization;
 
 #define MHF_WARN_MAX 16
 #define MHF_WARN_LEN 256
@@ -80,7 +94,7 @@ MHF_API double mhf_damper_s(const mhf_damper *d);
 void mhf_linear_S(const mhf_model *m, double *out);
 
 typedef struct mhf_linear {
-  const mhf_model *model; /* borrowed */
+  const mhf_model *model; /* borrowed (or the plan's own copy, with coulomb_off) */
   size_t n, nd;
   mhf_linearization kind;
   double *K;         /* stiffness used in E10: the structure's K plus sum k_i L_i^T L_i */
@@ -94,9 +108,9 @@ typedef struct mhf_linear {
   double *zeta_inherent;   /* n: phi_r^T C phi_r / (2 omega_r) */
   double *zeta_equivalent; /* n: phi_r^T S phi_r / (2 omega_r^2) */
   double *alpha_modal;     /* n: E14 with D = (pi/4) S */
-  mhf_warnings warnings;
-  void *impl; /* workspace */
-  /* amplitude-dependent dampers (mhf_linear_create_ex, mhf_linear_iterate) */
+  mhf_warnings warnings;   /* of the plan's creation and of the calls that change it */
+  void *impl;              /* private, read-only once created */
+  /* amplitude-dependent dampers (options.amplitude_dependent, mhf_linear_iterate) */
   int *amplitude_dependent; /* nd: 1 for coulomb and n_min > 0 (when planned as such) */
   size_t n_amplitude;       /* how many */
   double *amplitude;        /* nd: effective amplitude behind k_damper, s_damper (0 = none yet) */
@@ -107,25 +121,25 @@ typedef struct mhf_linear {
   double causal_beta; /* -kappa(0) */
 } mhf_linear;
 
-/* Options of mhf_linear_create_ex; zero-initialised = defaults. */
+/* Options of mhf_linear_create; zero-initialised = defaults. */
 typedef struct mhf_linear_options {
   mhf_linearization kind;
   int amplitude_dependent;    /* 1: plan coulomb and n_min dampers (equivalents zero until
                                  mhf_linear_set_amplitudes or mhf_linear_iterate) */
   double causal_reference_hz; /* causal: W_r / (2 pi); 0 = fundamental of (K_eq, M) */
   double causal_cutoff_ratio; /* causal: eps / W_r; 0 = 0.1 */
+  int coulomb_off;            /* 1: coulomb dampers are left out (as law off): the plan of
+                                 the structure without its passive friction, whose modes and
+                                 decay set a case's default duration */
 } mhf_linear_options;
 
-/* Plan the equivalent linear system of m (borrowed; must outlive the plan).
- * Refuses coulomb dampers (MHF_EUNSUPPORTED). */
-MHF_API mhf_linear *mhf_linear_create(const mhf_model *m, mhf_linearization kind, mhf_error *err);
-
-/* The same with options (opt NULL = mhf_linear_create(m, hysteretic)). */
-MHF_API mhf_linear *mhf_linear_create_ex(const mhf_model *m, const mhf_linear_options *opt,
-                                 mhf_error *err);
-
-/* Options of a case: kind and causal keys of `analysis` (docs/case-format.md). */
-MHF_API void mhf_linear_options_from_case(const mhf_case *cs, mhf_linear_options *opt);
+/* Plan the equivalent linear system of m (borrowed; must outlive the plan)
+ * with options opt (NULL: zero options, the hysteretic linearization).
+ * Coulomb dampers are refused (MHF_EUNSUPPORTED) unless opt asks for
+ * amplitude_dependent or coulomb_off. Errors of the model's modes and
+ * describing functions; MHF_ENOMEM. Cost O(n^3) (the modes). */
+MHF_API mhf_linear *mhf_linear_create(const mhf_model *m, const mhf_linear_options *opt,
+                                      mhf_error *err);
 
 /* Set the effective amplitude of each amplitude-dependent damper
  * (amplitude[j] for j with L->amplitude_dependent[j]; others ignored),
@@ -157,15 +171,28 @@ MHF_API void mhf_linear_destroy(mhf_linear *L);
  * the modes of the stiffened structure when braces add stiffness). */
 MHF_API int mhf_linear_assemble(mhf_linear *L, mhf_error *err);
 
+/* A caller-owned workspace for the solves of plan L (its factorisation of
+ * A(W)): one per thread. NULL on failure (MHF_ENOMEM). */
+typedef struct mhf_linear_work mhf_linear_work;
+MHF_API mhf_linear_work *mhf_linear_work_create(const mhf_linear *L, mhf_error *err);
+/* NULL is harmless. */
+MHF_API void mhf_linear_work_destroy(mhf_linear_work *w);
+
 /* Solve A(W) X = B for nrhs right-hand sides (B n x nrhs column-major,
  * overwritten with X), A(W) = -W^2 M + j W C + K + j sgn(W) S (kappa(W) S
- * for the causal linearization). A singular or ill-conditioned A (reciprocal
- * condition below 1e-13) is MHF_ESINGULAR naming the frequency. */
-MHF_API int mhf_linear_solve(mhf_linear *L, double w, double complex *B, size_t nrhs, mhf_error *err);
+ * for the causal linearization), in workspace w (made for L; NULL: one is
+ * allocated for the call). A singular or ill-conditioned A (reciprocal
+ * condition below 1e-13) is MHF_ESINGULAR naming the frequency; at W = 0
+ * err->detail is then MHF_DETAIL_FREE_FLOATING (K singular: a structure
+ * not fixed to the ground). Cost O(n^3) (a symmetric factorisation; O(n)
+ * when A(W) is tridiagonal: a chain with lumped masses). */
+MHF_API int mhf_linear_solve(const mhf_linear *L, mhf_linear_work *w, double W, double complex *B,
+                             size_t nrhs, mhf_error *err);
 
 /* Relative displacement per unit ground acceleration at W: solves with
- * F = -M r. Y has n entries. */
-MHF_API int mhf_linear_ground(mhf_linear *L, double w, double complex *Y, mhf_error *err);
+ * F = -M r (mhf_linear_solve). Y has n entries. */
+MHF_API int mhf_linear_ground(const mhf_linear *L, mhf_linear_work *w, double W, double complex *Y,
+                              mhf_error *err);
 
 #ifdef __cplusplus
 }

@@ -16,8 +16,9 @@
  *      in the logarithm, so a locking damper, d_eff -> 0, converges
  *      geometrically to the lock cap of mhf_linear_set_amplitudes);
  *   repeat up to max_iter times. Non-convergence is not an error: the last
- *   iterate is returned, info->converged is 0 and a warning that says so
- *   is added to L->warnings.
+ *   iterate is returned, ii->converged is 0 and a warning that says so
+ *   is added to info->warnings.
+ * The peaks are those of the continuous response (mhf_history_peaks).
  */
 #ifndef MHF_LINEAR_ITER_H
 #define MHF_LINEAR_ITER_H
@@ -26,7 +27,6 @@
 
 #include <stddef.h>
 
-#include "mhf/case.h"
 #include "mhf/error.h"
 #include "mhf/history.h"
 #include "mhf/linear.h"
@@ -51,30 +51,21 @@ typedef struct mhf_linear_iteration_info {
   size_t locked;   /* dampers whose equivalent sits at the lock cap */
 } mhf_linear_iteration_info;
 
-/* The analysis.coulomb keys of a case (zero = default). */
-MHF_API void mhf_linear_iteration_from_case(const mhf_case *cs, mhf_linear_iteration *it);
-
 /* The linear time response of plan L (mhf_linear_response's arguments),
  * iterating the amplitude-dependent dampers as above when L has any
- * (L->n_amplitude > 0); otherwise exactly one mhf_linear_response. `it`
- * and `ii` may be NULL. On return L holds the equivalents of the returned
- * response. MHF_EUNSUPPORTED for the causal linearization without a record
- * (free vibration), MHF_EINPUT for options out of range; else the errors
- * of mhf_linear_response. Cost: (iterations + 1) responses. */
-MHF_API int mhf_linear_iterate(mhf_linear *L, const mhf_record *rec, const double *y0, const double *v0,
-                       const mhf_response_options *opt, const mhf_linear_iteration *it,
-                       mhf_history **out, mhf_response_info *info,
-                       mhf_linear_iteration_info *ii, mhf_error *err);
-
-/* The same through mhf_linear_response_request (solver and outputs; req
- * NULL = auto, all). While iterating every damper's deformation is computed
- * (the peaks are needed), so *out may hold more damper columns than req
- * asked for. rep (may be NULL) describes the last response's solver. */
-MHF_API int mhf_linear_iterate_request(mhf_linear *L, const mhf_record *rec, const double *y0,
+ * (L->n_amplitude > 0); otherwise exactly one mhf_linear_response. While
+ * iterating every damper's deformation is computed (the peaks are
+ * needed), so *out may hold more damper columns than opt asked for. `it`,
+ * `info` and `ii` may be NULL; info receives the last response's sizes
+ * and solver report and the warnings of every response. On return L holds
+ * the equivalents of the returned response (L is changed: not while other
+ * threads use it). MHF_EUNSUPPORTED for the causal linearization without
+ * a record (free vibration), MHF_EINPUT for options out of range; else the
+ * errors of mhf_linear_response. Cost: (iterations + 1) responses. */
+MHF_API int mhf_linear_iterate(mhf_linear *L, const mhf_record *rec, const double *y0,
                                const double *v0, const mhf_response_options *opt,
-                               const mhf_response_request *req, const mhf_linear_iteration *it,
-                               mhf_history **out, mhf_response_info *info,
-                               mhf_solver_report *rep, mhf_linear_iteration_info *ii,
+                               const mhf_linear_iteration *it, mhf_history **out,
+                               mhf_response_info *info, mhf_linear_iteration_info *ii,
                                mhf_error *err);
 
 /* The non-causal precursor under ground record rec: the record is delayed
@@ -86,8 +77,9 @@ MHF_API int mhf_linear_iterate_request(mhf_linear *L, const mhf_record *rec, con
  * equivalents of L are used as they are (iterate first for coulomb).
  * *lead_used (may be NULL) gets the delay. MHF_EUNSUPPORTED without a
  * record. Cost: one response of length record + lead. */
-MHF_API int mhf_linear_precursor(mhf_linear *L, const mhf_record *rec, const mhf_response_options *opt,
-                         double lead, double *fraction, double *lead_used, mhf_error *err);
+MHF_API int mhf_linear_precursor(const mhf_linear *L, const mhf_record *rec,
+                                 const mhf_response_options *opt, double lead, double *fraction,
+                                 double *lead_used, mhf_error *err);
 
 #ifdef __cplusplus
 }

@@ -41,8 +41,7 @@ MHF_API int mhf_modes_damping(const mhf_modes *modes, const double *M, const dou
 MHF_API int mhf_modes_ratios(const mhf_modes *modes, const double *C, double *out, mhf_error *err);
 
 /* out_r = phi_r^T A phi_r for the n columns of Phi (n x n) and an n x n
- * column-major A: blocks of A Phi by DGEMM (O(n^3) at BLAS-3 speed; n
- * quadratic forms one by one ran at a twentieth of it: 3.7 s at n = 1000).
+ * column-major A: blocks of A Phi by DGEMM (O(n^3) at BLAS-3 speed).
  * MHF_ENOMEM when its workspace (up to 16 MB) cannot be had. */
 MHF_API int mhf_modes_quads(const double *A, const double *Phi, size_t n, double *out, mhf_error *err);
 

@@ -21,6 +21,7 @@ void mhf_error_clear(mhf_error *err) {
   if (!err)
     return;
   err->code = MHF_OK;
+  err->detail = MHF_DETAIL_NONE;
   err->file[0] = '\0';
   err->line = 0;
   err->col = 0;
@@ -32,6 +33,7 @@ int mhf_error_set(mhf_error *err, int code, const char *file, long line, long co
   if (!err)
     return code;
   err->code = code;
+  err->detail = MHF_DETAIL_NONE;
   snprintf(err->file, sizeof err->file, "%s", file ? file : "");
   err->line = line;
   err->col = col;

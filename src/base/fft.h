@@ -3,7 +3,7 @@
  * bins and the unnormalised inverse, as FFTW's r2c and c2r (done with
  * complex transforms, which plan faster: fft.c). Plans are made once per
  * size (FFTW_ESTIMATE: deterministic and quick to plan) and executed many
- * times. */
+ * times, from any thread, each mhf__fft on its own arrays. */
 #ifndef MHF_FFT_H
 #define MHF_FFT_H
 
@@ -15,10 +15,14 @@ typedef struct mhf__fft {
   double *x;         /* n real samples (fftw_malloc) */
   double complex *X; /* n/2 + 1 bins (fftw_malloc) */
   double complex *z; /* n: the complex transform's work array */
-  void *fwd, *inv;
+  void *fwd, *inv;   /* FFTW's plans of length n (shared by every mhf__fft of that length) */
+  int owned;         /* 1: fwd, inv are this one's own (the table of lengths was full) */
 } mhf__fft;
 
-/* 0, or -1 when out of memory. Thread-safe (plans are made under a lock). */
+/* The buffers of length n (the caller's own) and the plans of that length
+ * (made once per length under a lock, then shared: executing them on
+ * different buffers from several threads at once is safe). 0, or -1 when
+ * out of memory. */
 int mhf__fft_init(mhf__fft *f, size_t n);
 void mhf__fft_free(mhf__fft *f);
 void mhf__fft_forward(mhf__fft *f); /* x -> X */

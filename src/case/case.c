@@ -1352,3 +1352,21 @@ void mhf_case_destroy(mhf_case *c) {
   free(c->out_dampers);
   free(c);
 }
+
+/* ---- the analysis settings as the plans' options ---- */
+
+void mhf_linear_options_from_case(const mhf_case *cs, mhf_linear_options *opt) {
+  memset(opt, 0, sizeof *opt);
+  opt->kind = cs->linearization;
+  opt->amplitude_dependent = 1;
+  opt->causal_reference_hz = cs->causal_reference_hz;
+  opt->causal_cutoff_ratio = cs->causal_cutoff_ratio;
+}
+
+void mhf_linear_iteration_from_case(const mhf_case *cs, mhf_linear_iteration *it) {
+  memset(it, 0, sizeof *it);
+  it->amplitude_ratio = cs->coulomb_amplitude_ratio;
+  it->tol = cs->coulomb_tol;
+  it->max_iter = (int)cs->coulomb_max_iter;
+  it->relax = cs->coulomb_relax;
+}

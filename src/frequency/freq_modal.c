@@ -66,16 +66,14 @@
 #define THREE_M_MIN ((size_t)400)
 /* OpenBLAS runs a GEMM of m n k <= 2^18 on one thread (its default
  * GEMM_MULTITHREAD_THRESHOLD, 4 x 65536) and threads larger ones. Below
- * about 2^25 multiply-adds in all, threads cost more than they save (1.3x
- * at 24 DOFs, 6x at 6 on the machine of bench/README.md; they gain 1.2x at
- * 50), so such products go in blocks of at most 2^18. */
+ * about 2^25 multiply-adds in all, threads cost more than they save
+ * (bench/README.md), so such products go in blocks of at most 2^18. */
 #define GEMM_SERIAL_MNK ((size_t)1 << 18)
 #define GEMM_THREADED_MIN ((size_t)1 << 25)
 /* up to this many outputs and modes the product is small_product's own
- * loop: on the Zen 1 host of bench/README.md, at 8193 bins, 0.72x the
- * DGEMM's time at 6 DOFs (the calls, packing and zeroing of Y cost as much
- * as the arithmetic there), 0.5x at 10, 0.64x at 24 and 0.7x at 30, where
- * a threaded ZGEMM is as fast; from 40 the ZGEMM is faster */
+ * loop, faster than the DGEMM there (its calls, packing and zeroing of Y
+ * cost as much as the arithmetic); from 40 the ZGEMM is faster
+ * (docs/linear.md, bench/README.md) */
 #define SMALL_PRODUCT_MAX ((size_t)32)
 
 typedef struct impl {
@@ -329,260 +327,257 @@ static double near_pass(double complex *X, double complex *BX, size_t len, doubl
   return err;
 }
 
-mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, double *condition,
-                                      mhf_error *err) {
-  size_t n = L->n, nn = n * n;
-  const double *M = L->model->M;
-  if (defect)
-    *defect = 0;
-  if (condition)
-    *condition = 0;
-  mhf_freq_modal *p = calloc(1, sizeof *p);
-  impl *im = calloc(1, sizeof *im);
-  double *Kt = mhf__malloc_big(3 * nn * sizeof(double));
-  double complex *V = NULL, *A = NULL, *W = NULL, *T = NULL, *lam = NULL;
-  double complex *Xd = NULL; /* displacement halves of the vectors, mass-normalised, n x nm */
-  double *kappa = NULL, *aux = NULL, *bw = NULL;
-  double near_err = 0, near_w = 0;
-  int rc = MHF_OK;
-  if (!p || !im || !Kt) {
-    free(p);
-    free(im);
-    free(Kt);
-    mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory planning the modal solver (n = %zu)",
-                  n);
-    return NULL;
-  }
-  p->impl = im;
-  p->n = n;
-  double *St = Kt + nn, *Ct = Kt + 2 * nn;
+/* What the plan is built from, step by step (mhf_freq_modal_create). */
+typedef struct mbuild {
+  const mhf_linear *L;
+  size_t n, nn;
+  mhf_freq_modal *p;
+  impl *im;
+  double *Kt, *St, *Ct; /* K, S, C in mass-normalised coordinates (one block) */
+  int hasS, hasC;
+  double complex *V, *lam; /* classical candidate: vectors and eigenvalues */
+  double complex *Xd;      /* displacement halves of the vectors, mass-normalised, n x nm */
+  double *kappa, *bw;      /* condition numbers; bandwidths of near-repeated groups */
+  double defect_cl, cond_cl, near_cl, near_wcl; /* of the classical candidate */
+  double near_err, near_w;                      /* of the form kept */
+} mbuild;
 
-  /* a lumped mass: U = diag(sqrt m_i); otherwise (a non-positive
-   * diagonal too, which the Cholesky factor then refuses) its factor */
+static int mb_nomem(const mbuild *b, mhf_error *err) {
+  return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
+                       "out of memory planning the modal solver (n = %zu)", b->n);
+}
+
+static int eig_failed(int e, const char *what, mhf_error *err) {
+  return e < 0 ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory in the eigensolver")
+               : mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0, "%s (info %d)", what, e);
+}
+
+/* the mass normalisation: a lumped mass U = diag(sqrt m_i); otherwise (a
+ * non-positive diagonal too, which the Cholesky factor then refuses) its
+ * factor; Kt, St, Ct = U^-T {K, S, C} U^-1 */
+static int mb_mass(mbuild *b, mhf_error *err) {
+  const mhf_linear *L = b->L;
+  size_t n = b->n, nn = b->nn;
+  impl *im = b->im;
+  const double *M = L->model->M;
   if (!(im->ud = malloc(n * sizeof(double))))
-    goto nomem;
+    return mb_nomem(b, err);
   if (!mhf__diag_sqrt(M, n, im->ud)) {
     free(im->ud);
     im->ud = NULL;
     if (!(im->U = malloc(nn * sizeof(double))))
-      goto nomem;
-    if (mhf__chol_upper(M, n, im->U) != 0) {
-      rc = mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "the mass matrix is not positive definite");
-      goto fail;
-    }
+      return mb_nomem(b, err);
+    if (mhf__chol_upper(M, n, im->U) != 0)
+      return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "the mass matrix is not positive definite");
   }
-  memcpy(Kt, L->K, nn * sizeof(double));
-  memcpy(St, L->S, nn * sizeof(double));
-  memcpy(Ct, L->C, nn * sizeof(double));
-  if (to_mass(im, n, Kt) || to_mass(im, n, St) || to_mass(im, n, Ct)) {
-    rc = mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0, "mass normalisation failed");
-    goto fail;
-  }
-  int hasS = any_nonzero(St, nn), hasC = any_nonzero(Ct, nn);
+  memcpy(b->Kt, L->K, nn * sizeof(double));
+  memcpy(b->St, L->S, nn * sizeof(double));
+  memcpy(b->Ct, L->C, nn * sizeof(double));
+  if (to_mass(im, n, b->Kt) || to_mass(im, n, b->St) || to_mass(im, n, b->Ct))
+    return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0, "mass normalisation failed");
+  b->hasS = any_nonzero(b->St, nn);
+  b->hasC = any_nonzero(b->Ct, nn);
+  return MHF_OK;
+}
 
-  /* ---- the classical candidate: modes of At ---- */
-  V = mhf__malloc_big(nn * sizeof(double complex));
-  lam = malloc(n * sizeof(double complex));
-  kappa = malloc(2 * n * sizeof(double));
-  if (!V || !lam || !kappa)
-    goto nomem;
-  if (!hasS) {
-    /* a real symmetric pencil: dsygvd gives real orthonormal vectors, even
-     * for repeated eigenvalues */
-    aux = malloc((2 * nn + n) * sizeof(double));
+/* the classical candidate: modes of Kt + j St, normalised, the defect of
+ * V^T V = I with near-repeated groups made orthogonal first (S = 0:
+ * dsygvd's real orthonormal vectors, even for repeated eigenvalues) */
+static int mb_classical_modes(mbuild *b, mhf_error *err) {
+  size_t n = b->n, nn = b->nn;
+  b->V = mhf__malloc_big(nn * sizeof(double complex));
+  b->lam = malloc(n * sizeof(double complex));
+  b->kappa = malloc(2 * n * sizeof(double));
+  if (!b->V || !b->lam || !b->kappa)
+    return mb_nomem(b, err);
+  if (!b->hasS) {
+    double *aux = malloc((2 * nn + n) * sizeof(double));
     if (!aux)
-      goto nomem;
+      return mb_nomem(b, err);
     double *Id = aux, *Phi = aux + nn, *w2 = aux + 2 * nn;
     memset(Id, 0, nn * sizeof(double));
     for (size_t i = 0; i < n; i++)
       Id[i + i * n] = 1.0;
-    int e = mhf__eig_sym(Kt, Id, n, w2, Phi);
-    if (e != 0) {
-      rc = e < 0 ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory in the eigensolver")
-                 : mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
-                                 "the symmetric eigensolver failed (info %d)", e);
-      goto fail;
+    int e = mhf__eig_sym(b->Kt, Id, n, w2, Phi);
+    if (e == 0) {
+      for (size_t k = 0; k < nn; k++)
+        b->V[k] = Phi[k];
+      for (size_t r = 0; r < n; r++)
+        b->lam[r] = w2[r];
     }
-    for (size_t k = 0; k < nn; k++)
-      V[k] = Phi[k];
-    for (size_t r = 0; r < n; r++)
-      lam[r] = w2[r];
     free(aux);
-    aux = NULL;
+    if (e != 0)
+      return eig_failed(e, "the symmetric eigensolver failed", err);
   } else {
-    A = mhf__malloc_big(nn * sizeof(double complex));
+    double complex *A = mhf__malloc_big(nn * sizeof(double complex));
     if (!A)
-      goto nomem;
+      return mb_nomem(b, err);
     for (size_t k = 0; k < nn; k++)
-      A[k] = Kt[k] + I * St[k];
-    int e = mhf__zgeev(n, A, lam, V);
+      A[k] = b->Kt[k] + I * b->St[k];
+    int e = mhf__zgeev(n, A, b->lam, b->V);
     free(A);
-    A = NULL;
-    if (e != 0) {
-      rc = e < 0 ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory in the eigensolver")
-                 : mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
-                                 "the eigensolver (zgeev) did not converge (info %d)", e);
-      goto fail;
-    }
+    if (e != 0)
+      return eig_failed(e, "the eigensolver (zgeev) did not converge", err);
   }
-  normalise(V, NULL, n, n, kappa);
-  double cond_cl = max_of(kappa, n);
-  /* the defect of V^T V = I, near-repeated groups made orthogonal first
-   * (S = 0: dsygvd's vectors are orthonormal) */
-  bw = calloc(2 * n, sizeof(double));
-  T = mhf__malloc_big(nn * sizeof(double complex));
-  if (!bw || !T)
-    goto nomem;
-  mhf__zsyrk_t(n, n, V, n, T, n);
-  double defect_cl = defect_of(T, n);
-  double near_cl = 0, near_wcl = 0;
-  if (hasS && !(defect_cl <= NEAR_TOL)) {
-    bandwidths(lam, V, hasC ? Ct : NULL, n, n, 1, bw);
-    near_cl = near_pass(V, NULL, n, T, lam, bw, kappa, &defect_cl, &near_wcl);
-    if (near_cl < 0)
-      goto nomem;
-    cond_cl = max_of(kappa, n);
+  normalise(b->V, NULL, n, n, b->kappa);
+  b->cond_cl = max_of(b->kappa, n);
+  b->bw = calloc(2 * n, sizeof(double));
+  double complex *T = mhf__malloc_big(nn * sizeof(double complex));
+  if (!b->bw || !T) {
+    free(T);
+    return mb_nomem(b, err);
+  }
+  mhf__zsyrk_t(n, n, b->V, n, T, n);
+  b->defect_cl = defect_of(T, n);
+  if (b->hasS && !(b->defect_cl <= NEAR_TOL)) {
+    bandwidths(b->lam, b->V, b->hasC ? b->Ct : NULL, n, n, 1, b->bw);
+    b->near_cl = near_pass(b->V, NULL, n, T, b->lam, b->bw, b->kappa, &b->defect_cl, &b->near_wcl);
+    if (b->near_cl < 0) {
+      free(T);
+      return mb_nomem(b, err);
+    }
+    b->cond_cl = max_of(b->kappa, n);
   }
   free(T);
-  T = NULL;
-  int classical = 1;
-  double complex *cm = NULL;
-  if (hasC) {
-    /* Cm = V^T Ct V: classical when its off-diagonal is negligible */
-    T = mhf__malloc_big(2 * nn * sizeof(double complex));
-    if (!T)
-      goto nomem;
-    double complex *Cc = T + nn;
-    for (size_t k = 0; k < nn; k++)
-      Cc[k] = Ct[k];
-    mhf__zgemm('N', 'N', n, n, n, 1.0, Cc, n, V, n, 0.0, T, n); /* T = Ct V */
-    mhf__zgemm('T', 'N', n, n, n, 1.0, V, n, T, n, 0.0, Cc, n); /* Cc = V^T Ct V */
-    double cpl = 0;
-    for (size_t s = 0; s < n; s++)
-      for (size_t r = 0; r < s; r++) {
-        double den = sqrt(cabs(Cc[r + r * n]) * cabs(Cc[s + s * n]));
-        double q = cabs(Cc[r + s * n]) / (den > 0 ? den : 1e-300);
-        if (!(q <= cpl))
-          cpl = q;
-      }
-    p->coupling = cpl;
-    classical = cpl <= MHF_MODAL_CLASSICAL_TOL;
-    if (classical) {
-      cm = malloc(n * sizeof(double complex));
-      if (!cm)
-        goto nomem;
-      for (size_t r = 0; r < n; r++)
-        cm[r] = Cc[r + r * n];
-    }
-    free(T);
-    T = NULL;
-  }
+  return MHF_OK;
+}
 
-  if (classical) {
-    p->form = MHF_MODAL_CLASSICAL;
-    p->nm = n;
-    p->pole = lam;
-    lam = NULL;
-    p->c = cm ? cm : calloc(n, sizeof(double complex));
-    if (!p->c)
-      goto nomem;
-    p->basis_defect = defect_cl;
-    p->condition = cond_cl;
-    near_err = near_cl;
-    near_w = near_wcl;
-    Xd = V;
-    V = NULL;
-  } else {
-    /* ---- the first-order form: Z = [0 -I; At Ct] (2n) ---- */
-    free(V);
-    V = NULL;
-    free(lam);
-    lam = NULL;
-    size_t m2 = 2 * n, mm = m2 * m2;
-    A = mhf__malloc_big(mm * sizeof(double complex));
-    W = mhf__malloc_big(mm * sizeof(double complex));
-    lam = malloc(m2 * sizeof(double complex));
-    double *k2 = realloc(kappa, m2 * sizeof(double));
-    if (k2)
-      kappa = k2;
-    if (!A || !W || !lam || !k2)
-      goto nomem;
-    memset(A, 0, mm * sizeof(double complex));
-    for (size_t j = 0; j < n; j++) {
-      A[j + (n + j) * m2] = -1.0;
-      for (size_t i = 0; i < n; i++) {
-        A[(n + i) + j * m2] = Kt[i + j * n] + I * St[i + j * n];
-        A[(n + i) + (n + j) * m2] = Ct[i + j * n];
-      }
+/* Cm = V^T Ct V: classical when its off-diagonal is negligible; *cm (n)
+ * receives its diagonal then (NULL when C = 0) */
+static int mb_coupling(mbuild *b, int *classical, double complex **cm, mhf_error *err) {
+  size_t n = b->n, nn = b->nn;
+  *classical = 1;
+  *cm = NULL;
+  if (!b->hasC)
+    return MHF_OK;
+  double complex *T = mhf__malloc_big(2 * nn * sizeof(double complex));
+  if (!T)
+    return mb_nomem(b, err);
+  double complex *Cc = T + nn;
+  for (size_t k = 0; k < nn; k++)
+    Cc[k] = b->Ct[k];
+  mhf__zgemm('N', 'N', n, n, n, 1.0, Cc, n, b->V, n, 0.0, T, n); /* T = Ct V */
+  mhf__zgemm('T', 'N', n, n, n, 1.0, b->V, n, T, n, 0.0, Cc, n); /* Cc = V^T Ct V */
+  double cpl = 0;
+  for (size_t s = 0; s < n; s++)
+    for (size_t r = 0; r < s; r++) {
+      double den = sqrt(cabs(Cc[r + r * n]) * cabs(Cc[s + s * n]));
+      double q = cabs(Cc[r + s * n]) / (den > 0 ? den : 1e-300);
+      if (!(q <= cpl))
+        cpl = q;
     }
-    int e = mhf__zgeev(m2, A, lam, W);
-    if (e != 0) {
-      rc = e < 0 ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory in the eigensolver")
-                 : mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
-                                 "the eigensolver (zgeev, first-order form) did not converge "
-                                 "(info %d)",
-                                 e);
-      goto fail;
-    }
-    /* B x = [Ct u + w; u] for x = [u; w], built in A (2n x 2n) */
-    double complex *Cc = mhf__malloc_big(nn * sizeof(double complex));
-    if (!Cc)
-      goto nomem;
-    for (size_t k = 0; k < nn; k++)
-      Cc[k] = Ct[k];
-    /* top half rows of A: Ct U (U = rows 0..n-1 of W, leading dimension 2n) */
-    mhf__zgemm('N', 'N', n, m2, n, 1.0, Cc, n, W, m2, 0.0, A, m2);
-    free(Cc);
-    for (size_t r = 0; r < m2; r++)
-      for (size_t i = 0; i < n; i++) {
-        A[i + r * m2] += W[n + i + r * m2];
-        A[n + i + r * m2] = W[i + r * m2];
-      }
-    /* normalise x^T B x = 1 (scaling B x alike), condition ||x|| ||Bx|| / |x^T B x| */
-    normalise(W, A, m2, m2, kappa);
-    /* Gamma = X^T (B X) */
-    T = mhf__malloc_big(mm * sizeof(double complex));
-    if (!T)
-      goto nomem;
-    mhf__zgemm('T', 'N', m2, m2, m2, 1.0, W, m2, A, m2, 0.0, T, m2);
-    p->basis_defect = defect_of(T, m2);
-    if (!(p->basis_defect <= NEAR_TOL)) {
-      bandwidths(lam, NULL, NULL, 0, m2, 0, bw);
-      near_err = near_pass(W, A, m2, T, lam, bw, kappa, &p->basis_defect, &near_w);
-      if (near_err < 0)
-        goto nomem;
-    }
-    free(T);
-    T = NULL;
-    p->condition = max_of(kappa, m2);
-    p->form = MHF_MODAL_STATE_SPACE;
-    p->nm = m2;
-    p->pole = lam;
-    lam = NULL;
-    for (size_t r = 0; r < m2; r++)
-      p->pole[r] = -p->pole[r]; /* s_r = -mu_r */
-    p->c = calloc(m2, sizeof(double complex));
-    /* displacement halves, contiguous n x 2n */
-    Xd = mhf__malloc_big(n * m2 * sizeof(double complex));
-    if (!p->c || !Xd)
-      goto nomem;
-    for (size_t r = 0; r < m2; r++)
-      memcpy(Xd + r * n, W + r * m2, n * sizeof(double complex));
-    free(A);
-    A = NULL;
-    free(W);
-    W = NULL;
+  b->p->coupling = cpl;
+  *classical = cpl <= MHF_MODAL_CLASSICAL_TOL;
+  int rc = MHF_OK;
+  if (*classical) {
+    *cm = malloc(n * sizeof(double complex));
+    if (!*cm)
+      rc = mb_nomem(b, err);
+    else
+      for (size_t r = 0; r < n; r++)
+        (*cm)[r] = Cc[r + r * n];
   }
-  /* the worst-conditioned mode, verified when its condition is high: in
-   * the state-space form over the (1 + |s|^2) / 2|s| that even a
-   * well-determined mode of that normalisation has (x = [u; -s u]) */
+  free(T);
+  return rc;
+}
+
+/* the first-order form: Z = [0 -I; At Ct] (2n), vectors normalised by
+ * x^T B x = 1 with B x = [Ct u + w; u] for x = [u; w] */
+static int mb_state_space(mbuild *b, mhf_error *err) {
+  size_t n = b->n, nn = b->nn, m2 = 2 * n, mm = m2 * m2;
+  mhf_freq_modal *p = b->p;
+  free(b->V);
+  b->V = NULL;
+  free(b->lam);
+  b->lam = NULL;
+  double complex *A = mhf__malloc_big(mm * sizeof(double complex));
+  double complex *W = mhf__malloc_big(mm * sizeof(double complex));
+  double complex *T = NULL, *Cc = NULL;
+  b->lam = malloc(m2 * sizeof(double complex));
+  double *k2 = realloc(b->kappa, m2 * sizeof(double));
+  if (k2)
+    b->kappa = k2;
+  int rc = MHF_OK;
+  if (!A || !W || !b->lam || !k2)
+    goto nomem;
+  memset(A, 0, mm * sizeof(double complex));
+  for (size_t j = 0; j < n; j++) {
+    A[j + (n + j) * m2] = -1.0;
+    for (size_t i = 0; i < n; i++) {
+      A[(n + i) + j * m2] = b->Kt[i + j * n] + I * b->St[i + j * n];
+      A[(n + i) + (n + j) * m2] = b->Ct[i + j * n];
+    }
+  }
+  int e = mhf__zgeev(m2, A, b->lam, W);
+  if (e != 0) {
+    rc = eig_failed(e, "the eigensolver (zgeev, first-order form) did not converge", err);
+    goto done;
+  }
+  /* B x, built in A (2n x 2n): the top half rows Ct U (U = rows 0..n-1 of
+   * W, leading dimension 2n) plus w, the bottom half u */
+  if (!(Cc = mhf__malloc_big(nn * sizeof(double complex))))
+    goto nomem;
+  for (size_t k = 0; k < nn; k++)
+    Cc[k] = b->Ct[k];
+  mhf__zgemm('N', 'N', n, m2, n, 1.0, Cc, n, W, m2, 0.0, A, m2);
+  for (size_t r = 0; r < m2; r++)
+    for (size_t i = 0; i < n; i++) {
+      A[i + r * m2] += W[n + i + r * m2];
+      A[n + i + r * m2] = W[i + r * m2];
+    }
+  /* normalise x^T B x = 1 (scaling B x alike), condition ||x|| ||Bx|| / |x^T B x| */
+  normalise(W, A, m2, m2, b->kappa);
+  if (!(T = mhf__malloc_big(mm * sizeof(double complex)))) /* Gamma = X^T (B X) */
+    goto nomem;
+  mhf__zgemm('T', 'N', m2, m2, m2, 1.0, W, m2, A, m2, 0.0, T, m2);
+  p->basis_defect = defect_of(T, m2);
+  if (!(p->basis_defect <= NEAR_TOL)) {
+    bandwidths(b->lam, NULL, NULL, 0, m2, 0, b->bw);
+    b->near_err = near_pass(W, A, m2, T, b->lam, b->bw, b->kappa, &p->basis_defect, &b->near_w);
+    if (b->near_err < 0)
+      goto nomem;
+  }
+  p->condition = max_of(b->kappa, m2);
+  p->form = MHF_MODAL_STATE_SPACE;
+  p->nm = m2;
+  p->pole = b->lam;
+  b->lam = NULL;
+  for (size_t r = 0; r < m2; r++)
+    p->pole[r] = -p->pole[r]; /* s_r = -mu_r */
+  p->c = calloc(m2, sizeof(double complex));
+  /* displacement halves, contiguous n x 2n */
+  b->Xd = mhf__malloc_big(n * m2 * sizeof(double complex));
+  if (!p->c || !b->Xd)
+    goto nomem;
+  for (size_t r = 0; r < m2; r++)
+    memcpy(b->Xd + r * n, W + r * m2, n * sizeof(double complex));
+  goto done;
+nomem:
+  rc = mb_nomem(b, err);
+done:
+  free(A);
+  free(W);
+  free(T);
+  free(Cc);
+  return rc;
+}
+
+/* the worst-conditioned mode (verified when its condition is high: in the
+ * state-space form over the (1 + |s|^2) / 2|s| that even a well-determined
+ * mode of that normalisation has, x = [u; -s u]), the vectors in physical
+ * coordinates Psi = U^-1 Xd, the modal ground load, |pole| */
+static int mb_finish(mbuild *b, mhf_error *err) {
+  mhf_freq_modal *p = b->p;
+  impl *im = b->im;
+  size_t n = b->n, nm = p->nm;
+  const double *M = b->L->model->M;
   double kx = 0;
   size_t kw = 0;
-  for (size_t r = 0; r < p->nm; r++) {
+  for (size_t r = 0; r < nm; r++) {
     double as = cabs(p->pole[r]), k0 = 1.0;
     if (p->form == MHF_MODAL_STATE_SPACE && as > 0)
       k0 = fmax(1.0, (1.0 + as * as) / (2.0 * as));
-    double q = kappa[r] / k0;
+    double q = b->kappa[r] / k0;
     if (!(q <= kx)) {
       kx = q;
       kw = r;
@@ -590,83 +585,120 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
   }
   if (!(kx <= COND_VERIFY))
     im->wcond = mode_frequency(p->pole, kw, p->form == MHF_MODAL_CLASSICAL);
-  free(kappa);
-  kappa = NULL;
-  free(Kt);
-  Kt = NULL;
-
-  /* physical coordinates: Psi = U^-1 Xd */
-  size_t nm = p->nm;
   if (im->ud) {
     for (size_t r = 0; r < nm; r++)
       for (size_t i = 0; i < n; i++)
-        Xd[i + r * n] /= im->ud[i];
+        b->Xd[i + r * n] /= im->ud[i];
   } else {
-    double complex *Uc = mhf__malloc_big(nn * sizeof(double complex));
+    double complex *Uc = mhf__malloc_big(b->nn * sizeof(double complex));
     if (!Uc)
-      goto nomem;
-    mhf__trsm_upper_complex(im->U, n, Xd, nm, Uc);
+      return mb_nomem(b, err);
+    mhf__trsm_upper_complex(im->U, n, b->Xd, nm, Uc);
     free(Uc);
   }
-  p->Psi = Xd;
-  Xd = NULL;
+  p->Psi = b->Xd;
+  b->Xd = NULL;
   p->beta = malloc(nm * sizeof(double complex));
-  aux = malloc(n * sizeof(double));
-  if (!p->beta || !aux)
-    goto nomem;
+  double *aux = malloc(n * sizeof(double));
+  if (!p->beta || !aux) {
+    free(aux);
+    return mb_nomem(b, err);
+  }
   for (size_t i = 0; i < n; i++) {
     double s = 0;
     for (size_t j = 0; j < n; j++)
-      s += M[i + j * n] * L->model->r[j];
+      s += M[i + j * n] * b->L->model->r[j];
     aux[i] = -s;
   }
   mhf_freq_modal_load(p, aux, p->beta);
   free(aux);
-  aux = NULL;
-
   if (!(im->absp = malloc(nm * sizeof(double))))
-    goto nomem;
+    return mb_nomem(b, err);
   for (size_t r = 0; r < nm; r++)
     im->absp[r] = cabs(p->pole[r]);
-  p->near_error = near_err;
-  im->wnear = near_w;
-  free(bw);
-  bw = NULL;
+  p->near_error = b->near_err;
+  im->wnear = b->near_w;
+  return MHF_OK;
+}
+
+mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, double *condition,
+                                      mhf_error *err) {
+  mbuild b;
+  memset(&b, 0, sizeof b);
+  b.L = L;
+  b.n = L->n;
+  b.nn = b.n * b.n;
   if (defect)
-    *defect = p->basis_defect;
+    *defect = 0;
   if (condition)
-    *condition = p->condition;
-  if (!(p->basis_defect <= MHF_MODAL_DEFECT_MAX) || !(p->condition <= MHF_MODAL_CONDITION_MAX) ||
-      !(p->near_error <= MHF_MODAL_DEFECT_MAX)) {
-    rc = mhf_error_set(
-        err, MHF_ESINGULAR, NULL, 0, 0,
-        "the modal basis (%s form) is ill-conditioned: eigenvalue condition %.3g (limit %.0e), "
-        "orthogonality defect %.3g (limit %.0e), error of the near-repeated modes made orthogonal "
-        "%.3g (limit %.0e); the pencil has near-repeated or defective eigenvalues",
-        p->form == MHF_MODAL_CLASSICAL ? "classical" : "state-space", p->condition,
-        MHF_MODAL_CONDITION_MAX, p->basis_defect, MHF_MODAL_DEFECT_MAX, p->near_error,
-        MHF_MODAL_DEFECT_MAX);
-    goto fail;
+    *condition = 0;
+  b.p = calloc(1, sizeof *b.p);
+  b.im = calloc(1, sizeof *b.im);
+  b.Kt = mhf__malloc_big(3 * b.nn * sizeof(double));
+  if (!b.p || !b.im || !b.Kt) {
+    free(b.p);
+    free(b.im);
+    free(b.Kt);
+    mb_nomem(&b, err);
+    return NULL;
+  }
+  mhf_freq_modal *p = b.p;
+  p->impl = b.im;
+  p->n = b.n;
+  b.St = b.Kt + b.nn;
+  b.Ct = b.Kt + 2 * b.nn;
+  int classical = 1;
+  double complex *cm = NULL;
+  int rc = mb_mass(&b, err);
+  if (!rc)
+    rc = mb_classical_modes(&b, err);
+  if (!rc)
+    rc = mb_coupling(&b, &classical, &cm, err);
+  if (!rc && classical) {
+    p->form = MHF_MODAL_CLASSICAL;
+    p->nm = b.n;
+    p->pole = b.lam;
+    b.lam = NULL;
+    p->c = cm ? cm : calloc(b.n, sizeof(double complex));
+    if (!p->c)
+      rc = mb_nomem(&b, err);
+    p->basis_defect = b.defect_cl;
+    p->condition = b.cond_cl;
+    b.near_err = b.near_cl;
+    b.near_w = b.near_wcl;
+    b.Xd = b.V;
+    b.V = NULL;
+  } else if (!rc)
+    rc = mb_state_space(&b, err);
+  if (!rc)
+    rc = mb_finish(&b, err);
+  if (!rc) {
+    if (defect)
+      *defect = p->basis_defect;
+    if (condition)
+      *condition = p->condition;
+    if (!(p->basis_defect <= MHF_MODAL_DEFECT_MAX) || !(p->condition <= MHF_MODAL_CONDITION_MAX) ||
+        !(p->near_error <= MHF_MODAL_DEFECT_MAX))
+      rc = mhf_error_set(
+          err, MHF_ESINGULAR, NULL, 0, 0,
+          "the modal basis (%s form) is ill-conditioned: eigenvalue condition %.3g (limit "
+          "%.0e), orthogonality defect %.3g (limit %.0e), error of the near-repeated modes made "
+          "orthogonal %.3g (limit %.0e); the pencil has near-repeated or defective eigenvalues",
+          p->form == MHF_MODAL_CLASSICAL ? "classical" : "state-space", p->condition,
+          MHF_MODAL_CONDITION_MAX, p->basis_defect, MHF_MODAL_DEFECT_MAX, p->near_error,
+          MHF_MODAL_DEFECT_MAX);
+  }
+  free(b.Kt);
+  free(b.V);
+  free(b.lam);
+  free(b.kappa);
+  free(b.bw);
+  free(b.Xd);
+  if (rc) {
+    mhf_freq_modal_destroy(p);
+    return NULL;
   }
   return p;
-
-nomem:
-  rc = mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
-                     "out of memory planning the modal solver (n = %zu)", n);
-fail:
-  (void)rc;
-  free(Kt);
-  free(V);
-  free(A);
-  free(W);
-  free(T);
-  free(lam);
-  free(kappa);
-  free(aux);
-  free(bw);
-  free(Xd);
-  mhf_freq_modal_destroy(p);
-  return NULL;
 }
 
 /* d_r(w) = lambda_r - w^2 + j w c_r (classical) or j w - s_r (state space),
@@ -1030,7 +1062,7 @@ void mhf_freq_modal_project(const mhf_freq_modal *p, const double *R, size_t nr,
   }
 }
 
-int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *R, size_t nr,
+int mhf_freq_modal_ground(const mhf_freq_modal *p, const mhf_linear *L, const double *R, size_t nr,
                           const double *w, size_t nw, double complex *Y, mhf_error *err) {
   size_t n = p->n, nm = p->nm;
   if (!R)
@@ -1046,8 +1078,8 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *
    * large one is a ZGEMM in big blocks (15 % faster than the DGEMM there),
    * by the 3M method when both sides are at least THREE_M_MIN (zgemm3m:
    * three real products instead of four, agreeing with ZGEMM to 1.5e-15
-   * of the largest entry; on a Zen 1 host 20 % faster at 1000 outputs and
-   * modes, 17 % at 400, but 1.7x slower at 50-250). */
+   * of the largest entry; faster from 400 outputs and modes, slower below:
+   * docs/linear.md). */
   int three_m = nr >= THREE_M_MIN && nm >= THREE_M_MIN;
   /* 2: small_product (3: its plain loops, a test's); 1: DGEMM; 0: ZGEMM
    * (split: factors apart) */
@@ -1154,7 +1186,7 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, mhf_linear *L, const double *
         for (size_t i = 0; i < nr; i++)
           yk[i] = conj(yk[i]);
       else if (wk == 0) {
-        if (!have0 && (rc = mhf_linear_ground(L, 0.0, y0, err)))
+        if (!have0 && (rc = mhf_linear_ground(L, NULL, 0.0, y0, err)))
           goto done;
         have0 = 1;
         for (size_t i = 0; i < nr; i++) {
@@ -1179,18 +1211,20 @@ done:
   return rc;
 }
 
-int mhf_freq_modal_verify(const mhf_freq_modal *p, mhf_linear *L, const double *b0,
-                          const double *b1, const double *w, size_t nw, double *rel,
-                          double *worst, mhf_error *err) {
+int mhf_freq_modal_verify(const mhf_freq_modal *p, const mhf_linear *L, const double *b0,
+                          const double *b1, const double *w, size_t nw, double *rel, double *worst,
+                          mhf_error *err) {
   size_t n = p->n, nm = p->nm;
   *rel = 0;
   if (worst)
     *worst = 0;
   double complex *buf = malloc((3 * nm + 2 * n) * sizeof(double complex));
   double *bg = malloc(n * sizeof(double));
-  if (!buf || !bg) {
+  mhf_linear_work *work = mhf_linear_work_create(L, NULL);
+  if (!buf || !bg || !work) {
     free(buf);
     free(bg);
+    mhf_linear_work_destroy(work);
     return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory verifying the modal solver");
   }
   double complex *be0 = buf, *be1 = buf + nm, *h = buf + 2 * nm, *ym = buf + 3 * nm,
@@ -1226,7 +1260,7 @@ int mhf_freq_modal_verify(const mhf_freq_modal *p, mhf_linear *L, const double *
     }
     for (size_t i = 0; i < n; i++)
       yd[i] = b0[i] + (b1 ? I * wk * b1[i] : 0.0);
-    if ((rc = mhf_linear_solve(L, wk, yd, 1, err)))
+    if ((rc = mhf_linear_solve(L, work, wk, yd, 1, err)))
       break;
     double dmax = 0, ymax = 0;
     for (size_t i = 0; i < n; i++) {
@@ -1242,6 +1276,7 @@ int mhf_freq_modal_verify(const mhf_freq_modal *p, mhf_linear *L, const double *
   }
   free(buf);
   free(bg);
+  mhf_linear_work_destroy(work);
   return rc;
 }
 
@@ -1412,10 +1447,10 @@ int mhf_freq_modal_preferred(size_t n, size_t nsolve) {
   return modal < direct;
 }
 
-int mhf_freq_solver_setup(mhf_linear *L, mhf_solver solver, size_t nsolve, const double *w,
+int mhf_freq_solver_setup(const mhf_linear *L, mhf_solver solver, size_t nsolve, const double *w,
                           double dw, size_t nw, const double *extra, size_t nextra,
                           const double *b0, const double *b1, mhf_freq_modal **plan,
-                          mhf_solver_report *rep, mhf_error *err) {
+                          mhf_solver_report *rep, mhf_warnings *warn, mhf_error *err) {
   *plan = NULL;
   mhf_solver_report rr;
   memset(&rr, 0, sizeof rr);
@@ -1447,9 +1482,9 @@ int mhf_freq_solver_setup(mhf_linear *L, mhf_solver solver, size_t nsolve, const
     if (forced || e2.code == MHF_ENOMEM || e2.code == MHF_EINPUT)
       return mhf_error_set(err, e2.code, NULL, 0, 0, "%s%s", forced ? "solver modal: " : "",
                            e2.message);
-    mhf_warnings_add(&L->warnings,
-                     "modal solver not used (solved frequency by frequency instead): %s",
-                     e2.message);
+    if (warn)
+      mhf_warnings_add(warn, "modal solver not used (solved frequency by frequency instead): %s",
+                       e2.message);
     rr.fell_back = 1;
     if (rep)
       *rep = rr;
@@ -1473,7 +1508,10 @@ int mhf_freq_solver_setup(mhf_linear *L, mhf_solver solver, size_t nsolve, const
     mhf_freq_modal_destroy(p);
     if (rep)
       *rep = rr;
-    return mhf_error_set(err, e2.code, NULL, 0, 0, "%s", e2.message);
+    mhf_error_set(err, e2.code, NULL, 0, 0, "%s", e2.message);
+    if (err)
+      err->detail = e2.detail; /* a free-floating model stays one */
+    return e2.code;
   }
   if (!(rel <= MHF_MODAL_VERIFY_TOL)) {
     mhf_freq_modal_destroy(p);
@@ -1485,10 +1523,12 @@ int mhf_freq_solver_setup(mhf_linear *L, mhf_solver solver, size_t nsolve, const
                            "(relative) at f = %.9g Hz, more than the %.0e allowed (eigenvalue "
                            "condition %.3g, orthogonality defect %.3g)",
                            rel, worst / (2 * M_PI), MHF_MODAL_VERIFY_TOL, cond, defect);
-    mhf_warnings_add(&L->warnings,
-                     "modal solver not used (solved frequency by frequency instead): it differs "
-                     "from the direct solve by %.3g (relative) at f = %.6g Hz, more than %.0e",
-                     rel, worst / (2 * M_PI), MHF_MODAL_VERIFY_TOL);
+    if (warn)
+      mhf_warnings_add(warn,
+                       "modal solver not used (solved frequency by frequency instead): it "
+                       "differs from the direct solve by %.3g (relative) at f = %.6g Hz, more "
+                       "than %.0e",
+                       rel, worst / (2 * M_PI), MHF_MODAL_VERIFY_TOL);
     rr.fell_back = 1;
     if (rep)
       *rep = rr;
@@ -1501,11 +1541,13 @@ int mhf_freq_solver_setup(mhf_linear *L, mhf_solver solver, size_t nsolve, const
   return MHF_OK;
 }
 
-int mhf_freq_response(mhf_linear *L, mhf_solver solver, const double *w, size_t nw,
-                      double complex *Y, mhf_solver_report *rep, mhf_error *err) {
+int mhf_freq_response(const mhf_linear *L, mhf_solver solver, const double *w, size_t nw,
+                      double complex *Y, mhf_solver_report *rep, mhf_warnings *warn,
+                      mhf_error *err) {
   size_t n = L->n;
   mhf_freq_modal *p = NULL;
-  int rc = mhf_freq_solver_setup(L, solver, nw, w, 0.0, nw, NULL, 0, NULL, NULL, &p, rep, err);
+  int rc =
+      mhf_freq_solver_setup(L, solver, nw, w, 0.0, nw, NULL, 0, NULL, NULL, &p, rep, warn, err);
   if (rc)
     return rc;
   if (p) {
@@ -1513,8 +1555,11 @@ int mhf_freq_response(mhf_linear *L, mhf_solver solver, const double *w, size_t 
     mhf_freq_modal_destroy(p);
     return rc;
   }
-  for (size_t k = 0; k < nw; k++)
-    if ((rc = mhf_linear_ground(L, w[k], Y + k * n, err)))
-      return rc;
-  return MHF_OK;
+  mhf_linear_work *work = mhf_linear_work_create(L, err);
+  if (!work)
+    return MHF_ENOMEM;
+  for (size_t k = 0; k < nw && rc == MHF_OK; k++)
+    rc = mhf_linear_ground(L, work, w[k], Y + k * n, err);
+  mhf_linear_work_destroy(work);
+  return rc;
 }

@@ -14,7 +14,7 @@
 #include "mhf/describe.h"
 
 typedef struct impl {
-  mhf__zsym zs;
+  mhf_model *own;      /* the plan's copy of the model (coulomb_off), or NULL */
   double complex *rhs; /* n: -M r */
   mhf_linear_options opt;
   double f_ref; /* Hz: the structure's fundamental, for rate-dependent describing functions */
@@ -90,27 +90,62 @@ static double fundamental_hz(const mhf_modes *modes) {
   return 1.0;
 }
 
-mhf_linear *mhf_linear_create(const mhf_model *m, mhf_linearization kind, mhf_error *err) {
-  mhf_linear_options o;
-  memset(&o, 0, sizeof o);
-  o.kind = kind;
-  return mhf_linear_create_ex(m, &o, err);
+struct mhf_linear_work {
+  mhf__zsym zs; /* A(W) and its factors */
+};
+
+mhf_linear_work *mhf_linear_work_create(const mhf_linear *L, mhf_error *err) {
+  mhf_linear_work *w = calloc(1, sizeof *w);
+  if (!w || mhf__zsym_init(&w->zs, L->n) != 0) {
+    free(w);
+    mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
+                  "out of memory for a linear solve's workspace (n = %zu)", L->n);
+    return NULL;
+  }
+  return w;
 }
 
-void mhf_linear_options_from_case(const mhf_case *cs, mhf_linear_options *opt) {
-  memset(opt, 0, sizeof *opt);
-  opt->kind = cs->linearization;
-  opt->amplitude_dependent = 1;
-  opt->causal_reference_hz = cs->causal_reference_hz;
-  opt->causal_cutoff_ratio = cs->causal_cutoff_ratio;
+void mhf_linear_work_destroy(mhf_linear_work *w) {
+  if (!w)
+    return;
+  mhf__zsym_free(&w->zs);
+  free(w);
 }
 
-mhf_linear *mhf_linear_create_ex(const mhf_model *m, const mhf_linear_options *opt,
-                                 mhf_error *err) {
+/* the model without its coulomb dampers (law off), or NULL when it has none
+ * (*rc MHF_OK) or on failure (*rc set) */
+static mhf_model *coulomb_off_copy(const mhf_model *m, int *rc, mhf_error *err) {
+  *rc = MHF_OK;
+  int any = 0;
+  for (size_t k = 0; k < m->nd; k++)
+    any |= m->dampers[k].law == MHF_LAW_COULOMB;
+  if (!any)
+    return NULL;
+  mhf_model *c = mhf_model_copy(m, err);
+  if (!c) {
+    *rc = err ? err->code : MHF_ENOMEM;
+    return NULL;
+  }
+  for (size_t k = 0; k < c->nd; k++)
+    if (c->dampers[k].law == MHF_LAW_COULOMB)
+      c->dampers[k].law = MHF_LAW_OFF;
+  return c;
+}
+
+mhf_linear *mhf_linear_create(const mhf_model *m, const mhf_linear_options *opt, mhf_error *err) {
   mhf_linear_options o;
   memset(&o, 0, sizeof o);
   if (opt)
     o = *opt;
+  mhf_model *own = NULL;
+  if (o.coulomb_off) {
+    int rc;
+    own = coulomb_off_copy(m, &rc, err);
+    if (rc)
+      return NULL;
+    if (own)
+      m = own;
+  }
   size_t n = m->n, nd = m->nd;
   for (size_t k = 0; k < nd; k++) {
     const mhf_damper *d = &m->dampers[k];
@@ -120,6 +155,7 @@ mhf_linear *mhf_linear_create_ex(const mhf_model *m, const mhf_linear_options *o
                     "the amplitude and is not linearized by this plan (mhf_linear_create_ex with "
                     "amplitude_dependent and mhf_linear_iterate do)",
                     d->name);
+      mhf_model_destroy(own);
       return NULL;
     }
     if (d->law == MHF_LAW_VISCOUS && d->brace_stiffness > 0) {
@@ -127,6 +163,7 @@ mhf_linear *mhf_linear_create_ex(const mhf_model *m, const mhf_linear_options *o
                     "damper %s: a viscous damper with a flexible connector (a Maxwell element) "
                     "is not supported",
                     d->name);
+      mhf_model_destroy(own);
       return NULL;
     }
   }
@@ -135,9 +172,11 @@ mhf_linear *mhf_linear_create_ex(const mhf_model *m, const mhf_linear_options *o
   if (!L || !im) {
     free(L);
     free(im);
+    mhf_model_destroy(own);
     goto nomem;
   }
   L->impl = im;
+  im->own = own;
   L->model = m;
   L->n = n;
   L->nd = nd;
@@ -158,8 +197,8 @@ mhf_linear *mhf_linear_create_ex(const mhf_model *m, const mhf_linear_options *o
   L->alpha_modal = calloc(n, sizeof(double));
   im->rhs = malloc(n * sizeof(double complex));
   if (!L->K || !L->k_damper || !L->S || !L->S_full || !L->C || !L->s_damper || !L->c_damper ||
-      !L->amplitude || !L->amplitude_dependent || !L->locked || !L->zeta_inherent || !L->zeta_equivalent ||
-      !L->alpha_modal || !im->rhs || mhf__zsym_init(&im->zs, n) != 0)
+      !L->amplitude || !L->amplitude_dependent || !L->locked || !L->zeta_inherent ||
+      !L->zeta_equivalent || !L->alpha_modal || !im->rhs)
     goto nomem_destroy;
   {
     mhf_error e2;
@@ -402,7 +441,7 @@ void mhf_linear_destroy(mhf_linear *L) {
     return;
   impl *im = L->impl;
   if (im) {
-    mhf__zsym_free(&im->zs);
+    mhf_model_destroy(im->own);
     free(im->rhs);
     free(im);
   }
@@ -423,13 +462,21 @@ void mhf_linear_destroy(mhf_linear *L) {
   free(L);
 }
 
-int mhf_linear_solve(mhf_linear *L, double w, double complex *B, size_t nrhs, mhf_error *err) {
-  impl *im = L->impl;
+int mhf_linear_solve(const mhf_linear *L, mhf_linear_work *wk, double w, double complex *B,
+                     size_t nrhs, mhf_error *err) {
+  if (!wk) { /* a workspace for this call */
+    mhf_linear_work *tmp = mhf_linear_work_create(L, err);
+    if (!tmp)
+      return MHF_ENOMEM;
+    int rc = mhf_linear_solve(L, tmp, w, B, nrhs, err);
+    mhf_linear_work_destroy(tmp);
+    return rc;
+  }
   size_t n = L->n;
   const mhf_model *m = L->model;
   double sg = w > 0 ? 1.0 : w < 0 ? -1.0 : 0.0;
   double w2 = w * w;
-  double complex *A = im->zs.A;
+  double complex *A = wk->zs.A;
   /* upper triangle of -W^2 M + j W C + K + j sgn(W) S, or kappa(W) S */
   double sr = 0.0, si = sg;
   if (L->kind == MHF_LINEARIZATION_CAUSAL) {
@@ -443,14 +490,18 @@ int mhf_linear_solve(mhf_linear *L, double w, double complex *B, size_t nrhs, mh
       A[k] = (L->K[k] + sr * L->S[k] - w2 * m->M[k]) + I * (w * L->C[k] + si * L->S[k]);
     }
   double rcond = 0;
-  int info = mhf__zsym_factor(&im->zs, &rcond);
+  int info = mhf__zsym_factor(&wk->zs, &rcond);
   double f = w / (2.0 * M_PI);
   if (info != 0 || !(rcond >= 1e-13)) {
-    if (w == 0)
-      return mhf_error_set(err, MHF_ESINGULAR, NULL, 0, 0,
-                           "the system matrix is singular at W = 0 (the zero-frequency bin, where "
-                           "it is K): the stiffness matrix is singular, so a ground-excited "
-                           "structure has no static equilibrium (is it fixed to the ground?)");
+    if (w == 0) {
+      mhf_error_set(err, MHF_ESINGULAR, NULL, 0, 0,
+                    "the system matrix is singular at W = 0 (the zero-frequency bin, where "
+                    "it is K): the stiffness matrix is singular, so a ground-excited "
+                    "structure has no static equilibrium (is it fixed to the ground?)");
+      if (err)
+        err->detail = MHF_DETAIL_FREE_FLOATING;
+      return MHF_ESINGULAR;
+    }
     {
       /* the undamped mode nearest to the bin: the one that falls on it */
       size_t r0 = 0;
@@ -465,13 +516,14 @@ int mhf_linear_solve(mhf_linear *L, double w, double complex *B, size_t nrhs, mh
                            L->modes->omega[r0] / (2.0 * M_PI));
     }
   }
-  if (mhf__zsym_solve(&im->zs, B, nrhs) != 0)
+  if (mhf__zsym_solve(&wk->zs, B, nrhs) != 0)
     return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0, "the solve failed at f = %.9g Hz", f);
   return MHF_OK;
 }
 
-int mhf_linear_ground(mhf_linear *L, double w, double complex *Y, mhf_error *err) {
-  impl *im = L->impl;
+int mhf_linear_ground(const mhf_linear *L, mhf_linear_work *wk, double w, double complex *Y,
+                      mhf_error *err) {
+  const impl *im = L->impl;
   memcpy(Y, im->rhs, L->n * sizeof(double complex));
-  return mhf_linear_solve(L, w, Y, 1, err);
+  return mhf_linear_solve(L, wk, w, Y, 1, err);
 }

@@ -10,35 +10,25 @@
 #include "mhf/describe.h"
 #include "mhf/response.h"
 
-void mhf_linear_iteration_from_case(const mhf_case *cs, mhf_linear_iteration *it) {
-  memset(it, 0, sizeof *it);
-  it->amplitude_ratio = cs->coulomb_amplitude_ratio;
-  it->tol = cs->coulomb_tol;
-  it->max_iter = (int)cs->coulomb_max_iter;
-  it->relax = cs->coulomb_relax;
+/* the continuous peaks of every damper's deformation */
+static void deformation_peaks(const mhf_history *h, double *pk) {
+  mhf_history_peaks(h, NULL, NULL, pk, NULL);
 }
 
-static void deformation_peaks(const mhf_history *h, double *pk) {
-  for (size_t j = 0; j < h->nd; j++)
-    pk[j] = 0.0;
-  for (size_t k = 0; k < h->nt; k++)
-    for (size_t j = 0; j < h->nd; j++)
-      pk[j] = fmax(pk[j], fabs(h->d[k * h->nd + j]));
+/* one response of the iteration; its warnings appended to acc */
+static int respond(const mhf_linear *L, const mhf_record *rec, const double *y0, const double *v0,
+                   const mhf_response_options *opt, mhf_history **out, mhf_response_info *info,
+                   mhf_warnings *acc, mhf_error *err) {
+  int rc = mhf_linear_response(L, rec, y0, v0, opt, out, info, err);
+  for (size_t k = 0; k < info->warnings.n; k++)
+    mhf_warnings_add(acc, "%s", info->warnings.text[k]);
+  return rc;
 }
 
 int mhf_linear_iterate(mhf_linear *L, const mhf_record *rec, const double *y0, const double *v0,
                        const mhf_response_options *opt, const mhf_linear_iteration *it,
-                       mhf_history **out, mhf_response_info *info,
-                       mhf_linear_iteration_info *ii, mhf_error *err) {
-  return mhf_linear_iterate_request(L, rec, y0, v0, opt, NULL, it, out, info, NULL, ii, err);
-}
-
-int mhf_linear_iterate_request(mhf_linear *L, const mhf_record *rec, const double *y0,
-                               const double *v0, const mhf_response_options *opt,
-                               const mhf_response_request *req, const mhf_linear_iteration *it,
-                               mhf_history **out, mhf_response_info *info,
-                               mhf_solver_report *rep, mhf_linear_iteration_info *ii,
-                               mhf_error *err) {
+                       mhf_history **out, mhf_response_info *info, mhf_linear_iteration_info *ii,
+                       mhf_error *err) {
   *out = NULL;
   mhf_linear_iteration o = {0.65, 1e-4, 50, 0.5};
   if (it) {
@@ -65,15 +55,19 @@ int mhf_linear_iterate_request(mhf_linear *L, const mhf_record *rec, const doubl
                          "the causal linearization is implemented for ground excitation only, not "
                          "for free vibration from an initial state (use hysteretic or viscous)");
   if (L->n_amplitude == 0)
-    return mhf_linear_response_request(L, rec, y0, v0, opt, req, out, info, rep, err);
-  /* the iteration needs every damper's deformation: the caller's request
+    return mhf_linear_response(L, rec, y0, v0, opt, out, info, err);
+  /* the iteration needs every damper's deformation: the caller's options
    * with all dampers (more columns than asked for, not fewer) */
-  mhf_response_request rq = {MHF_SOLVER_AUTO, NULL, 0, NULL, 0};
-  if (req) {
-    rq = *req;
+  mhf_response_options rq = {0, -1, 0, MHF_SOLVER_AUTO, NULL, 0, NULL, 0};
+  if (opt) {
+    rq = *opt;
     rq.dampers = NULL;
     rq.ndampers = 0;
   }
+  mhf_response_info iloc;
+  mhf_response_info *inf = info ? info : &iloc;
+  mhf_warnings acc;
+  acc.n = 0;
 
   size_t nd = L->nd;
   const mhf_model *m = L->model;
@@ -91,7 +85,7 @@ int mhf_linear_iterate_request(mhf_linear *L, const mhf_record *rec, const doubl
     }
   int rc = mhf_linear_assemble(L, err);
   if (!rc)
-    rc = mhf_linear_response_request(L, rec, y0, v0, opt, &rq, &h, info, rep, err);
+    rc = respond(L, rec, y0, v0, &rq, &h, inf, &acc, err);
   if (rc)
     goto done;
   deformation_peaks(h, pk);
@@ -103,7 +97,7 @@ int mhf_linear_iterate_request(mhf_linear *L, const mhf_record *rec, const doubl
     h = NULL;
     if ((rc = mhf_linear_set_amplitudes(L, a, err)))
       goto done;
-    if ((rc = mhf_linear_response_request(L, rec, y0, v0, opt, &rq, &h, info, rep, err)))
+    if ((rc = respond(L, rec, y0, v0, &rq, &h, inf, &acc, err)))
       goto done;
     ii->iterations = k;
     deformation_peaks(h, pk);
@@ -137,14 +131,14 @@ int mhf_linear_iterate_request(mhf_linear *L, const mhf_record *rec, const doubl
   for (size_t j = 0; j < nd; j++)
     if (L->amplitude_dependent[j] && L->locked[j]) {
       ii->locked++;
-      mhf_warnings_add(&L->warnings,
+      mhf_warnings_add(&acc,
                        "damper %s: its linear equivalent locks (effective amplitude %.3g): the "
                        "device barely slips, and the linear model holds it with the cap of "
                        "1e6 times the structure's stiffness along it",
                        m->dampers[j].name, L->amplitude[j]);
     }
   if (!ii->converged)
-    mhf_warnings_add(&L->warnings,
+    mhf_warnings_add(&acc,
                      "the amplitude iteration of the amplitude-dependent dampers did NOT converge "
                      "in %d iterations (last relative change %.3g, tol %.3g): the linear result "
                      "is the last iterate and may be off; raise analysis.coulomb.max_iter or "
@@ -153,13 +147,15 @@ int mhf_linear_iterate_request(mhf_linear *L, const mhf_record *rec, const doubl
   *out = h;
   h = NULL;
 done:
+  inf->warnings = acc; /* every response's, then the iteration's */
   mhf_history_destroy(h);
   free(a);
   return rc;
 }
 
-int mhf_linear_precursor(mhf_linear *L, const mhf_record *rec, const mhf_response_options *opt,
-                         double lead, double *fraction, double *lead_used, mhf_error *err) {
+int mhf_linear_precursor(const mhf_linear *L, const mhf_record *rec,
+                         const mhf_response_options *opt, double lead, double *fraction,
+                         double *lead_used, mhf_error *err) {
   if (!rec || rec->npts == 0)
     return mhf_error_set(err, MHF_EUNSUPPORTED, NULL, 0, 0,
                          "the precursor is measured under a ground record (there is none)");
@@ -176,7 +172,7 @@ int mhf_linear_precursor(mhf_linear *L, const mhf_record *rec, const mhf_respons
   if (!r2)
     return err ? err->code : MHF_ENOMEM;
   memcpy(r2->a + nlead, rec->a, rec->npts * sizeof(double));
-  mhf_response_options o = {0, -1, 0};
+  mhf_response_options o = {0, -1, 0, MHF_SOLVER_AUTO, NULL, 0, NULL, 0};
   if (opt)
     o = *opt;
   o.duration = (o.duration > 0 ? o.duration : mhf_default_duration(L, rec)) + (double)nlead * rec->dt;

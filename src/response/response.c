@@ -22,6 +22,7 @@
 #include "base/fft.h"
 #include "base/la.h"
 #include "base/util.h"
+#include "response/peaks.h"
 
 /* Aliases beyond the principal band: terms decay like 1/m^4, so 64 pairs
  * leave < 1e-7 of an already small correction. */
@@ -207,8 +208,8 @@ static size_t bin_terms(double w, double ws, double dt, int mex, int nyq, double
       sum[0] += t1, sum[1] += t2, sum[2] += t3, sum[3] += t4;
     }
     if (mm <= ALIAS_TERMS) {
-      double xi = 1.0 / (w + sg * mm * ws), x2 = xi * xi, t1 = x2 * xi, t2 = t1 * xi,
-             t3 = t2 * xi, t4 = t3 * xi;
+      double xi = 1.0 / (w + sg * mm * ws), x2 = xi * xi, t1 = x2 * xi, t2 = t1 * xi, t3 = t2 * xi,
+             t4 = t3 * xi;
       v2d t[4] = {{t1, 0}, {t2, 0}, {t3, 0}, {t4, 0}};
       for (int q = 0; q < 4; q++)
         sum[q] += t[q];
@@ -231,7 +232,7 @@ typedef struct outsel {
   size_t *twin, *tmul, ntwin;
 } outsel;
 
-static int outsel_make(outsel *o, const mhf_response_request *req, size_t n, size_t nd,
+static int outsel_make(outsel *o, const mhf_response_options *req, size_t n, size_t nd,
                        mhf_error *err) {
   memset(o, 0, sizeof *o);
   o->dof = malloc((n ? n : 1) * sizeof(size_t));
@@ -306,7 +307,7 @@ static int outsel_twins(outsel *o, const mhf_linear *L, const mhf_model *m, size
 /* What the ground spectra need. Channels, each nb bins: Y of the DOFs
  * (ny), deformations (nds), absolute accelerations (ny), forces (nds). */
 typedef struct ground {
-  mhf_linear *L;
+  const mhf_linear *L;
   const mhf_model *m;
   const outsel *o;
   size_t n, nb;
@@ -321,11 +322,15 @@ typedef struct ground {
 static int ground_direct(const ground_ctx *g, mhf_error *err) {
   size_t n = g->n, nb = g->nb, ny = g->o->ny, nds = g->o->nds;
   const mhf_model *m = g->m;
-  mhf_linear *L = g->L;
+  const mhf_linear *L = g->L;
   double complex *Yv = malloc(5 * n * sizeof(double complex));
   double xs[2 * 8 + 2], s2s[2 * 8 + 2];
-  if (!Yv)
+  mhf_linear_work *work = mhf_linear_work_create(L, NULL);
+  if (!Yv || !work) {
+    free(Yv);
+    mhf_linear_work_destroy(work);
     return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
+  }
   acc a = {Yv + n, Yv + 2 * n, Yv + 3 * n, Yv + 4 * n};
   double complex *SY = g->spec, *SD = SY + ny * nb, *SA = SD + nds * nb, *SF = SA + ny * nb;
   int rc = MHF_OK;
@@ -340,7 +345,7 @@ static int ground_direct(const ground_ctx *g, mhf_error *err) {
       if (nyq && t == 1) { /* -w: the conjugate of the principal term */
         for (size_t i = 0; i < n; i++)
           Yv[i] = conj(Yv[i]);
-      } else if ((rc = mhf_linear_ground(L, x, Yv, err)))
+      } else if ((rc = mhf_linear_ground(L, work, x, Yv, err)))
         goto done;
       add_exact(&a, n, s2s[t], x, Yv, m->r);
     }
@@ -374,40 +379,64 @@ static int ground_direct(const ground_ctx *g, mhf_error *err) {
   }
 done:
   free(Yv);
+  mhf_linear_work_destroy(work);
   return rc;
 }
 
 /* ---- the modal solver: the same sums in modal coordinates ---- */
-static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mhf_error *err) {
-  size_t n = g->n, nb = g->nb, ny = g->o->ny, nds = g->o->nds, nyd = ny + nds, nm = p->nm;
+
+/* The modal path's workspace: output rows, their modal projections, the
+ * per-block sums and the high-frequency vectors. */
+typedef struct mwork {
+  size_t nm, ny, nds, nyd, nbk, nrow;
+  int visc;                 /* some requested damper is viscous */
+  double *R, *R1, *R2;      /* rows: [DOFs; deformations] (nyd x n), s_j L_j, c_j L_j (nds x n) */
+  double complex *Pyd, *P2; /* projections of R and R2 (R1's rows need none) */
+  double complex *Pm, *G, *T, *h;
+  double *bs;                      /* per bin of a block: P[1..4], Q[1..4], sum s2 */
+  const double *hr, *hK, *hC, *hS; /* r, qK, qC, qS through every row set */
+} mwork;
+
+static void mwork_free(mwork *w) {
+  free(w->R);
+  free(w->Pm);
+  free(w->G);
+  free(w->T);
+  free(w->h);
+  free(w->bs);
+}
+
+static int modal_setup(const ground_ctx *g, const mhf_freq_modal *p, mwork *w, mhf_error *err) {
+  size_t n = g->n, nm = p->nm;
   const mhf_model *m = g->m;
-  mhf_linear *L = g->L;
-  int visc = 0;
+  const mhf_linear *L = g->L;
+  memset(w, 0, sizeof *w);
+  w->nm = nm;
+  w->ny = g->o->ny;
+  w->nds = g->o->nds;
+  size_t ny = w->ny, nds = w->nds, nyd = w->nyd = ny + nds;
   for (size_t c = 0; c < nds; c++)
     if (L->c_damper[g->o->dmp[c]] != 0)
-      visc = 1;
+      w->visc = 1;
   /* blocks of bins: the sums of a block stay in cache for small models and
    * the ZGEMMs keep at least 256 rows for large ones */
   size_t nbk = MODAL_CACHE_ENTRIES / nm;
   if (nbk < 256)
     nbk = 256;
-  if (nbk > nb)
-    nbk = nb;
-  size_t ncolmax = nyd > nds ? nyd : nds;
-  /* rows: [DOFs; deformations] (nyd x n), s_j L_j and c_j L_j (nds x n) */
-  double *R = calloc((nyd + 2 * nds) * n + 4 * (nyd + 2 * nds), sizeof(double));
-  double complex *Pm = malloc(nm * (nyd + nds) * sizeof(double complex));
-  double complex *G = mhf__malloc_big(6 * nm * nbk * sizeof(double complex));
-  double complex *T = malloc(nbk * (ncolmax ? ncolmax : 1) * sizeof(double complex));
-  double complex *h = malloc((nm + n) * sizeof(double complex));
-  double *bs = malloc(nbk * 11 * sizeof(double));
-  int rc = MHF_OK;
-  if (!R || !Pm || !G || !T || !h || !bs) {
-    rc = mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
-                       "out of memory for the modal response (%zu modes, %zu outputs)", nm, nyd);
-    goto done;
-  }
-  double *R1 = R + nyd * n, *R2 = R1 + nds * n;
+  if (nbk > g->nb)
+    nbk = g->nb;
+  w->nbk = nbk;
+  size_t ncolmax = nyd > nds ? nyd : nds, nrow = w->nrow = nyd + 2 * nds;
+  w->R = calloc(nrow * n + 4 * nrow, sizeof(double));
+  w->Pm = malloc(nm * (nyd + nds) * sizeof(double complex));
+  w->G = mhf__malloc_big(6 * nm * nbk * sizeof(double complex));
+  w->T = malloc(nbk * (ncolmax ? ncolmax : 1) * sizeof(double complex));
+  w->h = malloc((nm + n) * sizeof(double complex));
+  w->bs = malloc(nbk * 11 * sizeof(double));
+  if (!w->R || !w->Pm || !w->G || !w->T || !w->h || !w->bs)
+    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
+                         "out of memory for the modal response (%zu modes, %zu outputs)", nm, nyd);
+  double *R = w->R, *R1 = w->R1 = R + nyd * n, *R2 = w->R2 = R1 + nds * n;
   for (size_t c = 0; c < ny; c++)
     R[c + g->o->dof[c] * nyd] = 1.0;
   for (size_t c = 0; c < nds; c++) {
@@ -419,13 +448,12 @@ static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mhf_error 
       R2[c + l * nds] = L->c_damper[j] * Lj[l];
     }
   }
-  double complex *Pyd = Pm, *P2 = Pm + nm * nyd; /* R1's rows need no projection */
-  mhf_freq_modal_project(p, R, nyd, Pyd);
-  if (visc)
-    mhf_freq_modal_project(p, R2, nds, P2);
-  /* the high-frequency vectors r, qK, qC, qS through every row set */
-  double *hv = R2 + nds * n; /* 4 x (nyd + 2 nds) */
-  size_t nrow = nyd + 2 * nds;
+  w->Pyd = w->Pm;
+  w->P2 = w->Pm + nm * nyd;
+  mhf_freq_modal_project(p, R, nyd, w->Pyd);
+  if (w->visc)
+    mhf_freq_modal_project(p, R2, nds, w->P2);
+  double *hv = R2 + nds * n; /* 4 x nrow */
   for (size_t i = 0; i < nrow; i++) {
     const double *Rs = i < nyd ? R : i < nyd + nds ? R1 : R2;
     size_t ld = i < nyd ? nyd : nds, ii = i < nyd ? i : i < nyd + nds ? i - nyd : i - nyd - nds;
@@ -440,181 +468,211 @@ static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mhf_error 
     for (int q = 0; q < 4; q++)
       hv[q * nrow + i] = v[q];
   }
-  const double *hr = hv, *hK = hv + nrow, *hC = hv + 2 * nrow, *hS = hv + 3 * nrow;
-  double complex *y0 = h + nm;
-  double complex *SY = g->spec, *SA = SY + nyd * nb, *SF = SA + ny * nb; /* SD follows SY */
-  size_t kn = nb - 1;
-  double xs[2 * 8 + 2], s2s[2 * 8 + 2];
+  w->hr = hv, w->hK = hv + nrow, w->hC = hv + 2 * nrow, w->hS = hv + 3 * nrow;
+  return MHF_OK;
+}
 
-  for (size_t k0 = 0; k0 < nb; k0 += nbk) {
-    size_t nk = nb - k0 < nbk ? nb - k0 : nbk;
-    /* sums of s2 {1, x, x^2} beta h(|x|) A(k): plus (x > 0) and minus
-     * (x < 0, with conj(A(k)) so that conjugating the product gives A(k));
-     * the sums weighted by sgn(x) are the plus ones and minus the minus
-     * ones, and x-weighted ones are needed for viscous dampers only */
-    int nset = visc ? 3 : 2;
-    memset(G, 0, 2 * (size_t)nset * nm * nk * sizeof(double complex));
-    double complex *Gp0 = G, *Gp3 = G + nm * nk, *Gp2 = visc ? G + 2 * nm * nk : NULL;
-    double complex *Gn0 = G + (size_t)nset * nm * nk, *Gn3 = Gn0 + nm * nk,
-                   *Gn2 = visc ? Gn0 + 2 * nm * nk : NULL;
-    size_t qa = nk, qb = 0; /* rows with minus terms */
-    for (size_t q = 0; q < nk; q++) {
-      size_t k = k0 + q;
-      double w = (double)k * g->dw;
-      double *b = bs + q * 11; /* P[1..4], Q[1..4], sum s2 */
-      double P[5], Q[5];
-      size_t ne = bin_terms(w, g->ws, g->dt, g->mex, k == kn, xs, s2s, P, Q);
-      double s2sum = 0;
-      for (size_t t = 0; t < ne; t++)
-        s2sum += s2s[t];
-      for (int pp = 1; pp <= 4; pp++) {
-        b[pp - 1] = P[pp];
-        b[3 + pp] = Q[pp];
-      }
-      b[8] = s2sum;
-      if (k == 0)
-        continue; /* solved directly below */
-      double complex Ak = g->X[k];
-      for (size_t t = 0; t < ne; t++) {
-        double x = xs[t], ax = fabs(x);
-        if ((rc = mhf_freq_modal_inverse(p, ax, h, err)))
-          goto done;
-        int neg = x < 0;
-        double complex f = s2s[t] * (neg ? conj(Ak) : Ak);
-        double x2 = x * x;
-        double complex *g0 = (neg ? Gn0 : Gp0) + q * nm, *g3 = (neg ? Gn3 : Gp3) + q * nm;
-        for (size_t r = 0; r < nm; r++) {
-          double complex v = f * p->beta[r] * h[r];
-          g0[r] += v;
-          g3[r] += x2 * v;
-        }
-        if (visc) {
-          double complex *g2 = (neg ? Gn2 : Gp2) + q * nm;
-          for (size_t r = 0; r < nm; r++)
-            g2[r] += x * (f * p->beta[r] * h[r]);
-        }
-        if (neg) {
-          if (q < qa)
-            qa = q;
-          if (q + 1 > qb)
-            qb = q + 1;
-        }
-      }
+/* The block's sums of s2 {1, x, x^2} beta h(|x|) A(k): plus (x > 0) and
+ * minus (x < 0, with conj(A(k)) so that conjugating the product gives
+ * A(k)); the sums weighted by sgn(x) are the plus ones and minus the minus
+ * ones, and x-weighted ones are needed for viscous dampers only. [*qa,
+ * *qb) are the rows with minus terms. */
+static int modal_block_sums(const ground_ctx *g, const mhf_freq_modal *p, mwork *w, size_t k0,
+                            size_t nk, size_t *qa, size_t *qb, mhf_error *err) {
+  size_t nm = w->nm, kn = g->nb - 1;
+  int visc = w->visc, nset = visc ? 3 : 2;
+  double xs[2 * 8 + 2], s2s[2 * 8 + 2];
+  double complex *G = w->G, *h = w->h;
+  memset(G, 0, 2 * (size_t)nset * nm * nk * sizeof(double complex));
+  double complex *Gp0 = G, *Gp3 = G + nm * nk, *Gp2 = visc ? G + 2 * nm * nk : NULL;
+  double complex *Gn0 = G + (size_t)nset * nm * nk, *Gn3 = Gn0 + nm * nk,
+                 *Gn2 = visc ? Gn0 + 2 * nm * nk : NULL;
+  *qa = nk;
+  *qb = 0;
+  for (size_t q = 0; q < nk; q++) {
+    size_t k = k0 + q;
+    double wk = (double)k * g->dw;
+    double *b = w->bs + q * 11; /* P[1..4], Q[1..4], sum s2 */
+    double P[5], Q[5];
+    size_t ne = bin_terms(wk, g->ws, g->dt, g->mex, k == kn, xs, s2s, P, Q);
+    double s2sum = 0;
+    for (size_t t = 0; t < ne; t++)
+      s2sum += s2s[t];
+    for (int pp = 1; pp <= 4; pp++) {
+      b[pp - 1] = P[pp];
+      b[3 + pp] = Q[pp];
     }
-    /* back to the outputs: spectra rows k0 .. k0 + nk of each channel */
-    /* the hysteretic forces' rows are s_j times the deformations' (R1 =
-     * diag(s) R_d): j s_j times their product, not a product of their own
-     * (a quarter of the flops with a damper per DOF); the viscous rows
-     * (c_j L_j, weighted by x) need theirs */
-    mhf__zgemm('T', 'N', nk, nyd, nm, 1.0, Gp0, nm, Pyd, nm, 0.0, SY + k0, nb);
-    mhf__zgemm('T', 'N', nk, ny, nm, -1.0, Gp3, nm, Pyd, nm, 0.0, SA + k0, nb);
-    for (size_t c = 0; c < nds; c++) {
-      double sj = L->s_damper[g->o->dmp[c]];
-      const double complex *sd = SY + (ny + c) * nb + k0;
-      double complex *sf = SF + c * nb + k0;
-      for (size_t q = 0; q < nk; q++)
-        sf[q] = CMPLX(-sj * cimag(sd[q]), sj * creal(sd[q]));
-    }
-    if (visc)
-      mhf__zgemm('T', 'N', nk, nds, nm, I, Gp2, nm, P2, nm, 1.0, SF + k0, nb);
-    if (qb > qa) {
-      size_t cnt = qb - qa;
-      mhf__zgemm('T', 'N', cnt, nyd, nm, 1.0, Gn0 + qa * nm, nm, Pyd, nm, 0.0, T, cnt);
-      for (size_t c = 0; c < nyd; c++)
-        for (size_t q = 0; q < cnt; q++)
-          SY[c * nb + k0 + qa + q] += conj(T[q + c * cnt]);
-      /* sgn(x) = -1 here: j conj(-s_j T_d) = j (-s_j) conj(T_d) */
-      for (size_t c = 0; c < nds; c++) {
-        double sj = L->s_damper[g->o->dmp[c]];
-        const double complex *td = T + (ny + c) * cnt;
-        double complex *sf = SF + c * nb + k0 + qa;
-        for (size_t q = 0; q < cnt; q++)
-          sf[q] += CMPLX(-sj * cimag(td[q]), -sj * creal(td[q]));
+    b[8] = s2sum;
+    if (k == 0)
+      continue; /* solved directly (modal_block_scalar) */
+    double complex Ak = g->X[k];
+    for (size_t t = 0; t < ne; t++) {
+      double x = xs[t], ax = fabs(x);
+      int rc = mhf_freq_modal_inverse(p, ax, h, err);
+      if (rc)
+        return rc;
+      int neg = x < 0;
+      double complex f = s2s[t] * (neg ? conj(Ak) : Ak);
+      double x2 = x * x;
+      double complex *g0 = (neg ? Gn0 : Gp0) + q * nm, *g3 = (neg ? Gn3 : Gp3) + q * nm;
+      for (size_t r = 0; r < nm; r++) {
+        double complex v = f * p->beta[r] * h[r];
+        g0[r] += v;
+        g3[r] += x2 * v;
       }
-      mhf__zgemm('T', 'N', cnt, ny, nm, 1.0, Gn3 + qa * nm, nm, Pyd, nm, 0.0, T, cnt);
-      for (size_t c = 0; c < ny; c++)
-        for (size_t q = 0; q < cnt; q++)
-          SA[c * nb + k0 + qa + q] -= conj(T[q + c * cnt]);
       if (visc) {
-        mhf__zgemm('T', 'N', cnt, nds, nm, 1.0, Gn2 + qa * nm, nm, P2, nm, 0.0, T, cnt);
-        for (size_t c = 0; c < nds; c++)
-          for (size_t q = 0; q < cnt; q++)
-            SF[c * nb + k0 + qa + q] += I * conj(T[q + c * cnt]);
+        double complex *g2 = (neg ? Gn2 : Gp2) + q * nm;
+        for (size_t r = 0; r < nm; r++)
+          g2[r] += x * (f * p->beta[r] * h[r]);
       }
-    }
-    /* the scalar parts: r s2 of the accelerations and the high-frequency
-     * expansion, as in ground_direct */
-    for (size_t q = 0; q < nk; q++) {
-      size_t k = k0 + q;
-      const double *b = bs + q * 11;
-      double complex Ak = g->X[k];
-      if (k == 0) {
-        if ((rc = mhf_linear_ground(L, 0.0, y0, err)))
-          goto done;
-        for (size_t c = 0; c < nyd; c++) {
-          double complex s = 0;
-          for (size_t l = 0; l < n; l++)
-            s += R[c + l * nyd] * y0[l];
-          SY[c * nb] = s * Ak;
-        }
-        for (size_t c = 0; c < ny; c++)
-          SA[c * nb] = hr[c] * Ak;
-        for (size_t c = 0; c < nds; c++)
-          SF[c * nb] = 0;
-        continue;
-      }
-      double P1s = b[0], P2s = b[1], P3s = b[2], P4s = b[3];
-      double Q2s = b[5], Q3s = b[6], Q4s = b[7];
-      for (size_t c = 0; c < nyd; c++)
-        SY[c * nb + k] +=
-            (hr[c] * P2s + hK[c] * P4s + I * (hC[c] * P3s + hS[c] * Q4s)) * Ak;
-      for (size_t c = 0; c < ny; c++)
-        SA[c * nb + k] +=
-            (b[8] * hr[c] - (hK[c] * P2s + I * (hC[c] * P1s + hS[c] * Q2s))) * Ak;
-      for (size_t c = 0; c < nds; c++) {
-        size_t i1 = nyd + c, i2 = nyd + nds + c;
-        double complex ys = hr[i1] * Q2s + hK[i1] * Q4s + I * (hC[i1] * Q3s + hS[i1] * P4s);
-        double complex yx = hr[i2] * P1s + hK[i2] * P3s + I * (hC[i2] * P2s + hS[i2] * Q3s);
-        SF[c * nb + k] += I * (ys + yx) * Ak;
+      if (neg) {
+        if (q < *qa)
+          *qa = q;
+        if (q + 1 > *qb)
+          *qb = q + 1;
       }
     }
   }
-done:
-  free(R);
-  free(Pm);
-  free(G);
-  free(T);
-  free(h);
-  free(bs);
+  return MHF_OK;
+}
+
+/* Back to the outputs: spectra rows k0 .. k0 + nk of each channel. The
+ * hysteretic forces' rows are s_j times the deformations' (R1 = diag(s)
+ * R_d): j s_j times their product, not a product of their own (a quarter
+ * of the flops with a damper per DOF); the viscous rows (c_j L_j, weighted
+ * by x) need theirs. */
+static void modal_block_back(const ground_ctx *g, const mwork *w, size_t k0, size_t nk, size_t qa,
+                             size_t qb) {
+  size_t nm = w->nm, nb = g->nb, ny = w->ny, nds = w->nds, nyd = w->nyd;
+  const mhf_linear *L = g->L;
+  int visc = w->visc, nset = visc ? 3 : 2;
+  const double complex *G = w->G, *Pyd = w->Pyd, *P2 = w->P2;
+  const double complex *Gp0 = G, *Gp3 = G + nm * nk, *Gp2 = G + 2 * nm * nk;
+  const double complex *Gn0 = G + (size_t)nset * nm * nk, *Gn3 = Gn0 + nm * nk,
+                       *Gn2 = Gn0 + 2 * nm * nk;
+  double complex *SY = g->spec, *SA = SY + nyd * nb, *SF = SA + ny * nb; /* SD follows SY */
+  double complex *T = w->T;
+  mhf__zgemm('T', 'N', nk, nyd, nm, 1.0, Gp0, nm, Pyd, nm, 0.0, SY + k0, nb);
+  mhf__zgemm('T', 'N', nk, ny, nm, -1.0, Gp3, nm, Pyd, nm, 0.0, SA + k0, nb);
+  for (size_t c = 0; c < nds; c++) {
+    double sj = L->s_damper[g->o->dmp[c]];
+    const double complex *sd = SY + (ny + c) * nb + k0;
+    double complex *sf = SF + c * nb + k0;
+    for (size_t q = 0; q < nk; q++)
+      sf[q] = CMPLX(-sj * cimag(sd[q]), sj * creal(sd[q]));
+  }
+  if (visc)
+    mhf__zgemm('T', 'N', nk, nds, nm, I, Gp2, nm, P2, nm, 1.0, SF + k0, nb);
+  if (qb <= qa)
+    return;
+  size_t cnt = qb - qa;
+  mhf__zgemm('T', 'N', cnt, nyd, nm, 1.0, Gn0 + qa * nm, nm, Pyd, nm, 0.0, T, cnt);
+  for (size_t c = 0; c < nyd; c++)
+    for (size_t q = 0; q < cnt; q++)
+      SY[c * nb + k0 + qa + q] += conj(T[q + c * cnt]);
+  /* sgn(x) = -1 here: j conj(-s_j T_d) = j (-s_j) conj(T_d) */
+  for (size_t c = 0; c < nds; c++) {
+    double sj = L->s_damper[g->o->dmp[c]];
+    const double complex *td = T + (ny + c) * cnt;
+    double complex *sf = SF + c * nb + k0 + qa;
+    for (size_t q = 0; q < cnt; q++)
+      sf[q] += CMPLX(-sj * cimag(td[q]), -sj * creal(td[q]));
+  }
+  mhf__zgemm('T', 'N', cnt, ny, nm, 1.0, Gn3 + qa * nm, nm, Pyd, nm, 0.0, T, cnt);
+  for (size_t c = 0; c < ny; c++)
+    for (size_t q = 0; q < cnt; q++)
+      SA[c * nb + k0 + qa + q] -= conj(T[q + c * cnt]);
+  if (visc) {
+    mhf__zgemm('T', 'N', cnt, nds, nm, 1.0, Gn2 + qa * nm, nm, P2, nm, 0.0, T, cnt);
+    for (size_t c = 0; c < nds; c++)
+      for (size_t q = 0; q < cnt; q++)
+        SF[c * nb + k0 + qa + q] += I * conj(T[q + c * cnt]);
+  }
+}
+
+/* the scalar parts: r s2 of the accelerations and the high-frequency
+ * expansion, as in ground_direct; bin 0 solved directly */
+static int modal_block_scalar(const ground_ctx *g, const mwork *w, size_t k0, size_t nk,
+                              mhf_error *err) {
+  size_t n = g->n, nb = g->nb, ny = w->ny, nds = w->nds, nyd = w->nyd;
+  const double *hr = w->hr, *hK = w->hK, *hC = w->hC, *hS = w->hS;
+  double complex *SY = g->spec, *SA = SY + nyd * nb, *SF = SA + ny * nb;
+  for (size_t q = 0; q < nk; q++) {
+    size_t k = k0 + q;
+    const double *b = w->bs + q * 11;
+    double complex Ak = g->X[k];
+    if (k == 0) {
+      double complex *y0 = w->h + w->nm;
+      int rc = mhf_linear_ground(g->L, NULL, 0.0, y0, err);
+      if (rc)
+        return rc;
+      for (size_t c = 0; c < nyd; c++) {
+        double complex s = 0;
+        for (size_t l = 0; l < n; l++)
+          s += w->R[c + l * nyd] * y0[l];
+        SY[c * nb] = s * Ak;
+      }
+      for (size_t c = 0; c < ny; c++)
+        SA[c * nb] = hr[c] * Ak;
+      for (size_t c = 0; c < nds; c++)
+        SF[c * nb] = 0;
+      continue;
+    }
+    double P1s = b[0], P2s = b[1], P3s = b[2], P4s = b[3];
+    double Q2s = b[5], Q3s = b[6], Q4s = b[7];
+    for (size_t c = 0; c < nyd; c++)
+      SY[c * nb + k] += (hr[c] * P2s + hK[c] * P4s + I * (hC[c] * P3s + hS[c] * Q4s)) * Ak;
+    for (size_t c = 0; c < ny; c++)
+      SA[c * nb + k] += (b[8] * hr[c] - (hK[c] * P2s + I * (hC[c] * P1s + hS[c] * Q2s))) * Ak;
+    for (size_t c = 0; c < nds; c++) {
+      size_t i1 = nyd + c, i2 = nyd + nds + c;
+      double complex ys = hr[i1] * Q2s + hK[i1] * Q4s + I * (hC[i1] * Q3s + hS[i1] * P4s);
+      double complex yx = hr[i2] * P1s + hK[i2] * P3s + I * (hC[i2] * P2s + hS[i2] * Q3s);
+      SF[c * nb + k] += I * (ys + yx) * Ak;
+    }
+  }
+  return MHF_OK;
+}
+
+static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mhf_error *err) {
+  mwork w;
+  int rc = modal_setup(g, p, &w, err);
+  for (size_t k0 = 0; k0 < g->nb && rc == MHF_OK; k0 += w.nbk) {
+    size_t nk = g->nb - k0 < w.nbk ? g->nb - k0 : w.nbk, qa, qb;
+    rc = modal_block_sums(g, p, &w, k0, nk, &qa, &qb, err);
+    if (rc == MHF_OK) {
+      modal_block_back(g, &w, k0, nk, qa, qb);
+      rc = modal_block_scalar(g, &w, k0, nk, err);
+    }
+  }
+  mwork_free(&w);
   return rc;
 }
 
-int mhf_linear_response(mhf_linear *L, const mhf_record *rec, const double *y0, const double *v0,
-                        const mhf_response_options *opt, mhf_history **out,
-                        mhf_response_info *info, mhf_error *err) {
-  return mhf_linear_response_request(L, rec, y0, v0, opt, NULL, out, info, NULL, err);
-}
+/* ---- the response plan: what depends on the plan and the record's length ---- */
 
-int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const double *y0,
-                                const double *v0, const mhf_response_options *opt,
-                                const mhf_response_request *req, mhf_history **out,
-                                mhf_response_info *info, mhf_solver_report *rep,
-                                mhf_error *err) {
-  *out = NULL;
-  const mhf_model *m = L->model;
-  size_t n = L->n, nd = L->nd;
-  int ground = rec && rec->npts > 0;
-  mhf_response_options o = {0, -1, 0};
-  if (opt)
-    o = *opt;
-  mhf_solver solver = req ? req->solver : MHF_SOLVER_AUTO;
-  if (rep) {
-    memset(rep, 0, sizeof *rep);
-    rep->requested = solver;
-    rep->used = MHF_SOLVER_DIRECT;
-  }
-  double dt = ground ? rec->dt : (o.dt > 0 ? o.dt : mhf_default_free_dt(L));
-  double D = o.duration > 0 ? o.duration : mhf_default_duration(L, rec);
+struct mhf_response_plan {
+  const mhf_linear *L;
+  int ground;            /* 1: ground records of npts samples; 0: free vibration */
+  size_t npts;           /* record length planned for */
+  double dt, D;          /* sample step, response duration */
+  size_t nout, nsig;     /* output samples; samples of signal (record or output) */
+  size_t N, nb;          /* FFT length, bins */
+  double dw, ws, w1;     /* bin spacing, sampling frequency, fundamental (rad/s) */
+  int mex;               /* ground: aliases solved exactly on each side */
+  outsel os;             /* the outputs (ground: twins folded) */
+  double *Minv;          /* n x n: M^{-1} */
+  double *qK, *qC, *qS;  /* n each: M^{-1} K r, M^{-1} C r, M^{-1} S r */
+  mhf_solver solver;     /* as asked */
+  mhf_freq_modal *modal; /* ground: the verified modal plan, or NULL (direct) */
+  mhf_solver_report rep; /* ground: the solver chosen at planning */
+  mhf_warnings warn;     /* planning's warnings, reported by every execution */
+};
+
+/* dt, the duration, the output length and the zero padding: the FFT length */
+static int plan_sizes(mhf_response_plan *P, const mhf_response_options *o, mhf_error *err) {
+  const mhf_linear *L = P->L;
+  double dt = P->dt, D = P->D;
   if (!(dt > 0) || !isfinite(dt))
     return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "the time step must be positive");
   double nout_d = floor(D / dt + 1e-9) + 1;
@@ -622,421 +680,589 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
     return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
                          "duration / dt = %.3g samples is more than the %zu supported", nout_d,
                          NFFT_MAX);
-  size_t nout = (size_t)nout_d;
+  P->nout = (size_t)nout_d;
   double w1 = 0, wsig = 0;
   double sig = sigma_min(L, &w1, &wsig);
+  P->w1 = w1;
   double T1 = w1 > 0 ? 2 * M_PI / w1 : D;
-  size_t nsig = ground ? (rec->npts > nout ? rec->npts : nout) : nout;
+  P->nsig = P->ground ? (P->npts > P->nout ? P->npts : P->nout) : P->nout;
   /* the longest padding the FFT allows: a mode that does not decay by 1/e
    * over it is not padded for (the full length would cost minutes for a
    * wrap-around error of the same order: a mode left undamped by rounding
    * only, at the nodes of every damper, asks for 1e34 s) */
-  double pad_max = ((double)NFFT_MAX - (double)nsig) * dt;
+  double pad_max = ((double)NFFT_MAX - (double)P->nsig) * dt;
   double pad;
-  if (o.pad >= 0)
-    pad = o.pad;
+  if (o->pad >= 0)
+    pad = o->pad;
   else if (sig > 0 && sig * pad_max >= 1.0)
     pad = 1.25 * log(1.0 / PAD_DECAY) / sig; /* decay after + precursor before */
   else {
     pad = fmax(10 * T1, D);
     if (sig > 0)
-      mhf_warnings_add(&L->warnings,
+      mhf_warnings_add(&P->warn,
                        "the least damped mode (%.6g Hz, damping ratio %.3g) does not decay "
                        "within the longest zero padding (%.6g s): not padded for; see "
                        "padding_energy_fraction for the wrap-around error",
                        wsig / (2 * M_PI), sig / wsig, pad_max);
     else if (wsig > 0)
-      mhf_warnings_add(&L->warnings,
+      mhf_warnings_add(&P->warn,
                        "the mode at %.6g Hz is undamped: zero padding cannot absorb its "
                        "response; see padding_energy_fraction for the wrap-around error",
                        wsig / (2 * M_PI));
     else
-      mhf_warnings_add(&L->warnings,
+      mhf_warnings_add(&P->warn,
                        "no mode is damped: zero padding cannot absorb the response; see "
                        "padding_energy_fraction for the wrap-around error");
   }
-  double nreq = (double)nsig + ceil(pad / dt);
+  double nreq = (double)P->nsig + ceil(pad / dt);
   if (nreq > (double)NFFT_MAX) {
-    double cap = (double)NFFT_MAX - (double)nsig;
+    double cap = (double)NFFT_MAX - (double)P->nsig;
     if (cap < 0)
       return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "the record is too long for the FFT");
-    mhf_warnings_add(&L->warnings, "zero padding capped at %.6g s (asked for %.6g s)", cap * dt,
-                     pad);
+    mhf_warnings_add(&P->warn, "zero padding capped at %.6g s (asked for %.6g s)", cap * dt, pad);
     nreq = (double)NFFT_MAX;
   }
-  size_t N = mhf__fft_good_size((size_t)nreq);
-  if (N > NFFT_MAX * 2)
-    N = NFFT_MAX;
-  size_t nb = N / 2 + 1;
+  P->N = mhf__fft_good_size((size_t)nreq);
+  if (P->N > NFFT_MAX * 2)
+    P->N = NFFT_MAX;
+  P->nb = P->N / 2 + 1;
+  P->dw = 2 * M_PI / ((double)P->N * dt);
+  P->ws = 2 * M_PI / dt;
+  return MHF_OK;
+}
 
-  outsel os;
-  int rc = outsel_make(&os, req, n, nd, err);
-  if (rc) {
-    outsel_free(&os);
-    return rc;
-  }
-  if (ground && (rc = outsel_twins(&os, L, m, n, err))) {
-    outsel_free(&os);
-    return rc;
-  }
-  const size_t *twin = os.twin, *tmul = os.tmul, ntwin = os.ntwin;
-  size_t ny = os.ny, nds = os.nds;
-  size_t nch = ground ? 2 * ny + 2 * nds : 2 * n;
-
-  mhf__fft fft;
-  memset(&fft, 0, sizeof fft);
-  double complex *spec = NULL, *Yv = NULL;
-  double *qK = NULL, *Minv = NULL, *ysamp = NULL, *fv = NULL, *x2 = NULL;
-  mhf_history *h = NULL;
-  mhf_freq_modal *plan = NULL;
-  if (mhf__fft_init(&fft, N) != 0)
-    goto nomem;
-  spec = mhf__malloc_big(nch * nb * sizeof(double complex));
-  Yv = malloc(n * sizeof(double complex));
-  qK = malloc(4 * n * sizeof(double));
-  Minv = malloc(n * n * sizeof(double));
-  h = mhf_history_create(n, nd, nout, dt, err);
-  if (!spec || !Yv || !qK || !Minv || !h)
-    goto nomem;
-  double *qC = qK + n, *qS = qK + 2 * n, *tv = qK + 3 * n;
-  /* M^{-1} (for the high-frequency expansion and free-vibration equilibrium) */
-  memset(Minv, 0, n * n * sizeof(double));
+/* M^{-1} (the high-frequency expansion, free-vibration equilibrium) and
+ * the vectors M^{-1} {K, C, S} r of the expansion */
+static int plan_matrices(mhf_response_plan *P, mhf_error *err) {
+  const mhf_linear *L = P->L;
+  const mhf_model *m = L->model;
+  size_t n = L->n;
+  P->Minv = malloc(n * n * sizeof(double));
+  P->qK = malloc(4 * n * sizeof(double));
+  if (!P->Minv || !P->qK)
+    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory planning the response");
+  P->qC = P->qK + n;
+  P->qS = P->qK + 2 * n;
+  double *tv = P->qK + 3 * n;
+  memset(P->Minv, 0, n * n * sizeof(double));
   for (size_t i = 0; i < n; i++)
-    Minv[i + i * n] = 1.0;
-  int spd = mhf__solve_spd(m->M, n, Minv, n);
-  if (spd != 0) { /* -1: its workspace could not be allocated */
-    rc = spd < 0 ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory inverting M")
-                 : mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
-                                 "the mass matrix is not positive definite");
+    P->Minv[i + i * n] = 1.0;
+  int spd = mhf__solve_spd(m->M, n, P->Minv, n);
+  if (spd != 0) /* -1: its workspace could not be allocated */
+    return spd < 0 ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory inverting M")
+                   : mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                                   "the mass matrix is not positive definite");
+  mhf__dgemv(n, n, L->K, m->r, tv);
+  mhf__dgemv(n, n, P->Minv, tv, P->qK);
+  mhf__dgemv(n, n, L->C, m->r, tv);
+  mhf__dgemv(n, n, P->Minv, tv, P->qC);
+  mhf__dgemv(n, n, L->S, m->r, tv);
+  mhf__dgemv(n, n, P->Minv, tv, P->qS);
+  return MHF_OK;
+}
+
+/* ground: the exactly solved aliases and the solver (verified once here) */
+static int plan_ground_solver(mhf_response_plan *P, mhf_error *err) {
+  /* the high-frequency expansion of the aliases needs them well above
+   * every mode; otherwise solve the nearest ones exactly */
+  double wmax = omega_max(P->L), ws = P->ws;
+  /* clamped before the conversion: a huge wmax / ws would overflow int */
+  double mexf = wmax < ws / 20 ? 0.0 : fmin(ceil(4 * wmax / ws), 8.0);
+  P->mex = (int)mexf;
+  /* the solver: every exact alias is one more solve; the modal one is
+   * also verified at two alias frequencies when there are any */
+  size_t nsolve = P->nb * (size_t)(1 + 2 * P->mex);
+  double extra[2] = {ws - wmax * 0.5, ws + 0.25 * ws};
+  return mhf_freq_solver_setup(P->L, P->solver, nsolve, NULL, P->dw, P->nb, extra,
+                               P->mex > 0 ? 2 : 0, NULL, NULL, &P->modal, &P->rep, &P->warn, err);
+}
+
+mhf_response_plan *mhf_response_plan_create(const mhf_linear *L, size_t npts, double dt,
+                                            const mhf_response_options *opt, mhf_error *err) {
+  mhf_response_options o = {0, -1, 0, MHF_SOLVER_AUTO, NULL, 0, NULL, 0};
+  if (opt)
+    o = *opt;
+  mhf_response_plan *P = calloc(1, sizeof *P);
+  if (!P) {
+    mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory planning the response");
+    return NULL;
+  }
+  P->L = L;
+  P->ground = npts > 0;
+  P->npts = npts;
+  P->solver = o.solver;
+  P->rep.requested = o.solver;
+  P->rep.used = MHF_SOLVER_DIRECT;
+  P->dt = P->ground ? dt : (o.dt > 0 ? o.dt : mhf_default_free_dt(L));
+  if (o.duration > 0)
+    P->D = o.duration;
+  else { /* the default of a record of npts samples */
+    mhf_record r = {0};
+    r.npts = npts;
+    r.dt = P->dt;
+    P->D = mhf_default_duration(L, P->ground ? &r : NULL);
+  }
+  int rc = plan_sizes(P, &o, err);
+  if (!rc)
+    rc = outsel_make(&P->os, &o, L->n, L->nd, err);
+  if (!rc && P->ground)
+    rc = outsel_twins(&P->os, L, L->model, L->n, err);
+  if (!rc)
+    rc = plan_matrices(P, err);
+  if (!rc && P->ground)
+    rc = plan_ground_solver(P, err);
+  if (rc) {
+    mhf_response_plan_destroy(P);
+    return NULL;
+  }
+  return P;
+}
+
+void mhf_response_plan_destroy(mhf_response_plan *P) {
+  if (!P)
+    return;
+  outsel_free(&P->os);
+  free(P->Minv);
+  free(P->qK);
+  mhf_freq_modal_destroy(P->modal);
+  free(P);
+}
+
+size_t mhf_response_plan_npts(const mhf_response_plan *P) {
+  return P->npts;
+}
+
+static int nomem_response(const mhf_response_plan *P, mhf_error *err) {
+  size_t nch = P->ground ? 2 * P->os.ny + 2 * P->os.nds : 2 * P->L->n;
+  return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
+                       "out of memory for the FFT response (%zu bins, %zu channels)", P->nb, nch);
+}
+
+/* ---- execution ---- */
+
+/* columns nobody asked for are NaN: not computed, and visibly so */
+static int mark_unrequested(const outsel *os, mhf_history *h, size_t n, size_t nd) {
+  if (os->ny >= n && os->nds + os->ntwin >= nd)
+    return 0;
+  char *want = calloc(n + nd + 1, 1);
+  if (!want)
+    return -1;
+  for (size_t c = 0; c < os->ny; c++)
+    want[os->dof[c]] = 1;
+  for (size_t c = 0; c < os->nds; c++)
+    want[n + os->dmp[c]] = 1;
+  for (size_t t = 0; t < os->ntwin; t++)
+    want[n + os->twin[2 * t]] = 1;
+  for (size_t t = 0; t < h->nt; t++) {
+    for (size_t i = 0; i < n; i++)
+      if (!want[i])
+        h->y[t * n + i] = h->a[t * n + i] = NAN;
+    for (size_t j = 0; j < nd; j++)
+      if (!want[n + j])
+        h->d[t * nd + j] = h->f[t * nd + j] = NAN;
+  }
+  free(want);
+  return 0;
+}
+
+static void fill_info(const mhf_response_plan *P, mhf_response_info *info, double pad_s,
+                      long double ein, long double eall) {
+  if (!info)
+    return;
+  info->duration = P->D;
+  info->pad_s = pad_s;
+  info->padding_energy_fraction = eall > 0 ? (double)(ein / eall) : 0.0;
+  info->nfft = P->N;
+  info->dt = P->dt;
+}
+
+/* ground: every channel back to time (two at a time in one complex
+ * transform, within a kind: y, d, a, f are numbers of one size, so that
+ * each channel's extra rounding is of its own size); the padding energy is
+ * that of the displacements asked for (of the deformations when no DOF is) */
+static int ground_to_time(const mhf_response_plan *P, mhf__fft *fft, const double complex *spec,
+                          mhf_history *h, mhf_response_info *info) {
+  const outsel *os = &P->os;
+  size_t n = P->L->n, nd = P->L->nd, N = P->N, nb = P->nb, nout = P->nout;
+  size_t ny = os->ny, nds = os->nds, nyd = ny + nds, nch = 2 * ny + 2 * nds;
+  long double ein = 0, eall = 0; /* long double: squares of 1e200 must not overflow */
+  double *x2 = malloc(N * sizeof(double));
+  if (!x2)
+    return -1;
+  for (size_t c = 0; c < nch;) {
+    size_t kend = c < ny ? ny : c < nyd ? nyd : c < nyd + ny ? nyd + ny : nch;
+    size_t cnt = c + 1 < kend ? 2 : 1;
+    if (cnt == 2) {
+      mhf__fft_inverse_pair(fft, spec + c * nb, spec + (c + 1) * nb, fft->x, x2);
+    } else {
+      memcpy(fft->X, spec + c * nb, nb * sizeof(double complex));
+      fft->X[0] = creal(fft->X[0]);
+      fft->X[nb - 1] = creal(fft->X[nb - 1]);
+      mhf__fft_inverse(fft);
+    }
+    for (size_t e = 0; e < cnt; e++, c++) {
+      const double *xc = e ? x2 : fft->x;
+      double inv = 1.0 / (double)N;
+      double *dst;
+      size_t stride, off;
+      if ((ny > 0 && c < ny) || (ny == 0 && c < nds)) {
+        long double wt = ny > 0 || !os->tmul ? 1 : (long double)os->tmul[c]; /* (twins) */
+        for (size_t t = 0; t < N; t++) {
+          long double v = (long double)xc[t] * inv;
+          eall += wt * v * v;
+          if (t >= nout)
+            ein += wt * v * v;
+        }
+      }
+      if (c < ny)
+        dst = h->y, stride = n, off = os->dof[c];
+      else if (c < nyd)
+        dst = h->d, stride = nd, off = os->dmp[c - ny];
+      else if (c < nyd + ny)
+        dst = h->a, stride = n, off = os->dof[c - nyd];
+      else
+        dst = h->f, stride = nd, off = os->dmp[c - nyd - ny];
+      for (size_t t = 0; t < nout; t++)
+        dst[t * stride + off] = xc[t] * inv;
+    }
+  }
+  free(x2);
+  for (size_t t = 0; t < os->ntwin; t++) /* the twins' columns */
+    for (size_t k = 0; k < nout; k++) {
+      h->d[k * nd + os->twin[2 * t]] = h->d[k * nd + os->twin[2 * t + 1]];
+      h->f[k * nd + os->twin[2 * t]] = h->f[k * nd + os->twin[2 * t + 1]];
+    }
+  fill_info(P, info, (double)(N - P->nsig) * P->dt, ein, eall);
+  return 0;
+}
+
+/* the response to a ground record: spectra of every channel, then time */
+static int execute_ground(const mhf_response_plan *P, const mhf_record *rec, mhf__fft *fft,
+                          mhf_history *h, mhf_response_info *info, mhf_error *err) {
+  const mhf_linear *L = P->L;
+  const outsel *os = &P->os;
+  size_t nb = P->nb, nch = 2 * os->ny + 2 * os->nds;
+  double complex *spec = mhf__malloc_big(nch * nb * sizeof(double complex));
+  if (!spec)
+    return nomem_response(P, err);
+  memset(fft->x, 0, P->N * sizeof(double));
+  for (size_t k = 0; k < rec->npts; k++)
+    fft->x[k] = rec->a[k];
+  mhf__fft_forward(fft);
+  ground_ctx g = {L,     L->model, os,     L->n,  nb,    P->dt, P->dw,
+                  P->ws, P->mex,   fft->X, P->qK, P->qC, P->qS, spec};
+  int rc = P->modal ? ground_modal(&g, P->modal, err) : ground_direct(&g, err);
+  if (rc == MHF_OK) {
+    /* force beyond j sgn(W) s + j W c (braces, causal model): linear.h */
+    for (size_t c = 0; c < os->nds; c++)
+      for (size_t k = 0; k < nb; k++)
+        spec[(2 * os->ny + os->nds + c) * nb + k] +=
+            mhf_linear_force_extra(L, os->dmp[c], (double)k * P->dw) * spec[(os->ny + c) * nb + k];
+    if (ground_to_time(P, fft, spec, h, info))
+      rc = nomem_response(P, err);
+  }
+  free(spec);
+  return rc;
+}
+
+/* Free vibration from y0, v0: the load M v0 + C y0 + jW M y0; the jumps of
+ * y, y' and y'' at t = 0 are carried by r(t) = (y0 + c1 t + c2 t^2 / 2)
+ * e^{-bt} (r(0) = y0, r'(0) = v0, r''(0) = a0) and r_v(t) = (v0 + (a0 + b
+ * v0) t) e^{-bt}, removed before the FFT and added back after, so that the
+ * remainders fall off like W^-4 and W^-3 and barely alias. a0 is the
+ * viscous-elastic initial acceleration -M^{-1}(C v0 + K y0): the
+ * hysteretic force of a jump is log-singular at t = 0+ and stays in the
+ * remainder. */
+typedef struct freevib {
+  double beta;                     /* decay of the removed jumps, 1/s */
+  double *y0, *v0, *a0, *b0, *My0; /* n each */
+  double complex *SY, *SV;         /* n x nb spectra of the remainders of y and v */
+} freevib;
+
+/* the spectra of the remainders: Y(W) = A(W)^{-1} (b0 + jW M y0) minus the
+ * transform of r, and jW Y - y0 minus that of r_v */
+static int free_spectra(const mhf_response_plan *P, const freevib *fv, const mhf_freq_modal *plan,
+                        mhf_error *err) {
+  const mhf_linear *L = P->L;
+  size_t n = L->n, nb = P->nb;
+  double dt = P->dt, dw = P->dw, beta = fv->beta;
+  double complex *Yb = NULL, *Gb = NULL, *Pt = NULL, *be = NULL;
+  double complex *Yv = malloc(n * sizeof(double complex));
+  mhf_linear_work *work = mhf_linear_work_create(L, NULL);
+  size_t nm = plan ? plan->nm : 0, nbk = nb;
+  if (plan) {
+    nbk = MODAL_BLOCK_ENTRIES / nm;
+    nbk = nbk < 16 ? 16 : nbk > nb ? nb : nbk;
+    Yb = malloc(n * nbk * sizeof(double complex));
+    Gb = malloc(nm * nbk * sizeof(double complex));
+    Pt = malloc(nm * n * sizeof(double complex));
+    be = malloc(2 * nm * sizeof(double complex));
+  }
+  int rc = MHF_OK;
+  if (!Yv || !work || (plan && (!Yb || !Gb || !Pt || !be))) {
+    rc = nomem_response(P, err);
     goto done;
   }
-  mhf__dgemv(n, n, L->K, m->r, tv);
-  mhf__dgemv(n, n, Minv, tv, qK);
-  mhf__dgemv(n, n, L->C, m->r, tv);
-  mhf__dgemv(n, n, Minv, tv, qC);
-  mhf__dgemv(n, n, L->S, m->r, tv);
-  mhf__dgemv(n, n, Minv, tv, qS);
-  double dw = 2 * M_PI / ((double)N * dt), ws = 2 * M_PI / dt;
-  /* columns nobody asked for are NaN: not computed, and visibly so */
-  if (ny < n || nds + ntwin < nd) {
-    char *want = calloc(n + nd + 1, 1);
-    if (!want)
-      goto nomem;
-    for (size_t c = 0; c < ny; c++)
-      want[os.dof[c]] = 1;
-    for (size_t c = 0; c < nds; c++)
-      want[n + os.dmp[c]] = 1;
-    for (size_t t = 0; t < ntwin; t++)
-      want[n + twin[2 * t]] = 1;
-    for (size_t t = 0; t < nout; t++) {
-      for (size_t i = 0; i < n; i++)
-        if (!want[i])
-          h->y[t * n + i] = h->a[t * n + i] = NAN;
-      for (size_t j = 0; j < nd; j++)
-        if (!want[n + j])
-          h->d[t * nd + j] = h->f[t * nd + j] = NAN;
-    }
-    free(want);
+  if (plan) {
+    for (size_t i = 0; i < n; i++)
+      for (size_t r = 0; r < nm; r++)
+        Pt[r + i * nm] = plan->Psi[i + r * n];
+    mhf_freq_modal_load(plan, fv->b0, be);
+    mhf_freq_modal_load(plan, fv->My0, be + nm);
   }
-
-  if (ground) {
-    /* the high-frequency expansion of the aliases needs them well above
-     * every mode; otherwise solve the nearest ones exactly */
-    double wmax = omega_max(L);
-    /* clamped before the conversion: a huge wmax / ws would overflow int */
-    double mexf = wmax < ws / 20 ? 0.0 : fmin(ceil(4 * wmax / ws), 8.0);
-    int mex = (int)mexf;
-    /* the solver: every exact alias is one more solve; the modal one is
-     * also verified at two alias frequencies when there are any */
-    size_t nsolve = nb * (size_t)(1 + 2 * mex);
-    double extra[2] = {ws - wmax * 0.5, ws + 0.25 * ws};
-    if ((rc = mhf_freq_solver_setup(L, solver, nsolve, NULL, dw, nb, extra, mex > 0 ? 2 : 0,
-                                    NULL, NULL, &plan, rep, err)))
-      goto done;
-    memset(fft.x, 0, N * sizeof(double));
-    for (size_t k = 0; k < rec->npts; k++)
-      fft.x[k] = rec->a[k];
-    mhf__fft_forward(&fft);
-    ground_ctx g = {L, m, &os, n, nb, dt, dw, ws, mex, fft.X, qK, qC, qS, spec};
-    rc = plan ? ground_modal(&g, plan, err) : ground_direct(&g, err);
-    if (rc)
-      goto done;
-    /* force beyond j sgn(W) s + j W c (braces, causal model): linear.h */
-    for (size_t c = 0; c < os.nds; c++)
-      for (size_t k = 0; k < nb; k++)
-        spec[(2 * os.ny + os.nds + c) * nb + k] +=
-            mhf_linear_force_extra(L, os.dmp[c], (double)k * dw) * spec[(os.ny + c) * nb + k];
-  } else {
-    /* free vibration: load M v0 + C y0 + jW M y0; the jumps of y, y' and
-     * y'' at t = 0 are carried by r(t) = (y0 + c1 t + c2 t^2 / 2) e^{-bt}
-     * (r(0) = y0, r'(0) = v0, r''(0) = a0) and r_v(t) = (v0 + (a0 + b v0) t)
-     * e^{-bt}, removed before the FFT and added back after, so that the
-     * remainders fall off like W^-4 and W^-3 and barely alias. a0 is the
-     * viscous-elastic initial acceleration -M^{-1}(C v0 + K y0): the
-     * hysteretic force of a jump is log-singular at t = 0+ and stays in the
-     * remainder. */
-    double beta = fmax(w1 > 0 ? w1 : 1.0, 20.0 / ((double)N * dt));
-    fv = calloc(10 * n, sizeof(double));
-    if (!fv)
-      goto nomem;
-    double *y0v = fv, *v0v = fv + n, *b0 = fv + 2 * n, *My0 = fv + 3 * n, *Cy0 = fv + 4 * n;
-    double *yv = fv + 5 * n, *vv = fv + 6 * n, *gv = fv + 7 * n, *f2 = fv + 8 * n;
-    for (size_t i = 0; i < n; i++) {
-      y0v[i] = y0 ? y0[i] : 0.0;
-      v0v[i] = v0 ? v0[i] : 0.0;
-    }
-    mhf__dgemv(n, n, m->M, y0v, My0);
-    mhf__dgemv(n, n, L->C, y0v, Cy0);
-    mhf__dgemv(n, n, m->M, v0v, b0);
-    for (size_t i = 0; i < n; i++)
-      b0[i] += Cy0[i];
-    double *a0v = fv + 9 * n;
-    mhf__dgemv(n, n, L->C, v0v, yv);
-    mhf__dgemv(n, n, L->K, y0v, vv);
-    for (size_t i = 0; i < n; i++)
-      yv[i] = -(yv[i] + vv[i]);
-    mhf__dgemv(n, n, Minv, yv, a0v);
-    if ((rc = mhf_freq_solver_setup(L, solver, nb, NULL, dw, nb, NULL, 0, b0, My0, &plan, rep,
-                                    err)))
-      goto done;
-    double complex *SY = spec, *SV = spec + n * nb;
-    double complex *Yb = NULL, *Gb = NULL, *Pt = NULL, *be = NULL;
-    size_t nm = plan ? plan->nm : 0, nbk = nb;
+  for (size_t k0 = 0; k0 < nb && rc == MHF_OK; k0 += nbk) {
+    size_t nk = nb - k0 < nbk ? nb - k0 : nbk;
     if (plan) {
-      nbk = MODAL_BLOCK_ENTRIES / nm;
-      nbk = nbk < 16 ? 16 : nbk > nb ? nb : nbk;
-      Yb = malloc(n * nbk * sizeof(double complex));
-      Gb = malloc(nm * nbk * sizeof(double complex));
-      Pt = malloc(nm * n * sizeof(double complex));
-      be = malloc(2 * nm * sizeof(double complex));
-      if (!Yb || !Gb || !Pt || !be) {
-        free(Yb);
-        free(Gb);
-        free(Pt);
-        free(be);
-        goto nomem;
-      }
-      for (size_t i = 0; i < n; i++)
-        for (size_t r = 0; r < nm; r++)
-          Pt[r + i * nm] = plan->Psi[i + r * n];
-      mhf_freq_modal_load(plan, b0, be);
-      mhf_freq_modal_load(plan, My0, be + nm);
-    }
-    for (size_t k0 = 0; k0 < nb && rc == MHF_OK; k0 += nbk) {
-      size_t nk = nb - k0 < nbk ? nb - k0 : nbk;
-      if (plan) {
-        /* Y(W) = Psi diag(h(W)) (beta0 + jW beta1) for the block */
-        for (size_t q = 0; q < nk && rc == MHF_OK; q++) {
-          double w = (double)(k0 + q) * dw;
-          double complex *gq = Gb + q * nm;
-          if (w == 0) {
-            memset(gq, 0, nm * sizeof(double complex));
-            continue;
-          }
-          if ((rc = mhf_freq_modal_inverse(plan, w, gq, err)))
-            break;
-          for (size_t r = 0; r < nm; r++)
-            gq[r] *= be[r] + I * w * be[nm + r];
+      /* Y(W) = Psi diag(h(W)) (beta0 + jW beta1) for the block */
+      for (size_t q = 0; q < nk && rc == MHF_OK; q++) {
+        double w = (double)(k0 + q) * dw;
+        double complex *gq = Gb + q * nm;
+        if (w == 0) {
+          memset(gq, 0, nm * sizeof(double complex));
+          continue;
         }
-        if (rc)
+        if ((rc = mhf_freq_modal_inverse(plan, w, gq, err)))
           break;
-        mhf__zgemm('T', 'N', n, nk, nm, 1.0, Pt, nm, Gb, nm, 0.0, Yb, n);
+        for (size_t r = 0; r < nm; r++)
+          gq[r] *= be[r] + I * w * be[nm + r];
       }
-      for (size_t q = 0; q < nk; q++) {
-        size_t k = k0 + q;
-        double w = (double)k * dw;
-        if (plan && w != 0)
-          memcpy(Yv, Yb + q * n, n * sizeof(double complex));
-        else {
-          for (size_t i = 0; i < n; i++)
-            Yv[i] = b0[i] + I * w * My0[i];
-          if ((rc = mhf_linear_solve(L, w, Yv, 1, err)))
-            break;
-        }
-        double complex z = beta + I * w;
-        for (size_t i = 0; i < n; i++) {
-          double c1 = v0v[i] + beta * y0v[i];
-          double c2 = a0v[i] + 2 * beta * v0v[i] + beta * beta * y0v[i];
-          double complex R = y0v[i] / z + c1 / (z * z) + c2 / (z * z * z);
-          double complex Rv = v0v[i] / z + (a0v[i] + beta * v0v[i]) / (z * z);
-          double complex V = I * w * Yv[i] - y0v[i];
-          SY[i * nb + k] = (Yv[i] - R) / dt;
-          SV[i * nb + k] = (V - Rv) / dt;
-        }
-      }
+      if (rc)
+        break;
+      mhf__zgemm('T', 'N', n, nk, nm, 1.0, Pt, nm, Gb, nm, 0.0, Yb, n);
     }
-    free(Yb);
-    free(Gb);
-    free(Pt);
-    free(be);
-    if (rc)
-      goto done;
-    /* back to time: y and v on the whole buffer */
-    ysamp = mhf__malloc_big(3 * n * N * sizeof(double));
-    if (!ysamp)
-      goto nomem;
-    double *yt = ysamp, *vt = ysamp + n * N, *gt = ysamp + 2 * n * N;
-    for (size_t i = 0; i < n; i++) {
-      for (int pass = 0; pass < 2; pass++) {
-        double complex *S = pass ? SV : SY;
-        double *dst = pass ? vt : yt;
-        memcpy(fft.X, S + i * nb, nb * sizeof(double complex));
-        mhf__fft_inverse(&fft);
-        for (size_t t = 0; t < N; t++) {
-          double tt = (double)t * dt, e = exp(-beta * tt);
-          double c1 = v0v[i] + beta * y0v[i];
-          double c2 = a0v[i] + 2 * beta * v0v[i] + beta * beta * y0v[i];
-          double add = pass ? (v0v[i] + (a0v[i] + beta * v0v[i]) * tt) * e
-                            : (y0v[i] + c1 * tt + 0.5 * c2 * tt * tt) * e;
-          dst[i * N + t] = fft.x[t] / (double)N + add;
-        }
+    for (size_t q = 0; q < nk; q++) {
+      size_t k = k0 + q;
+      double w = (double)k * dw;
+      if (plan && w != 0)
+        memcpy(Yv, Yb + q * n, n * sizeof(double complex));
+      else {
+        for (size_t i = 0; i < n; i++)
+          Yv[i] = fv->b0[i] + I * w * fv->My0[i];
+        if ((rc = mhf_linear_solve(L, work, w, Yv, 1, err)))
+          break;
       }
-      /* Hilbert-type transform j sgn(W) Y of the sampled displacement */
-      memcpy(fft.x, yt + i * N, N * sizeof(double));
-      mhf__fft_forward(&fft);
-      fft.X[0] = 0;
-      fft.X[nb - 1] = 0;
-      for (size_t k = 1; k + 1 < nb; k++)
-        fft.X[k] *= I;
-      mhf__fft_inverse(&fft);
-      for (size_t t = 0; t < N; t++)
-        gt[i * N + t] = fft.x[t] / (double)N;
-    }
-    /* outputs on the window; a = -M^{-1} (C v + K y + S g) */
-    double *f1 = My0; /* reused: My0 and Cy0 are no longer needed */
-    for (size_t t = 0; t < nout; t++) {
+      double complex z = beta + I * w;
       for (size_t i = 0; i < n; i++) {
-        yv[i] = yt[i * N + t];
-        vv[i] = vt[i * N + t];
-        gv[i] = gt[i * N + t];
-      }
-      mhf__dgemv(n, n, L->C, vv, f1);
-      mhf__dgemv(n, n, L->K, yv, f2);
-      for (size_t i = 0; i < n; i++)
-        f1[i] += f2[i];
-      mhf__dgemv(n, n, L->S, gv, f2);
-      for (size_t i = 0; i < n; i++)
-        f1[i] += f2[i];
-      mhf__dgemv(n, n, Minv, f1, f2);
-      for (size_t c = 0; c < ny; c++) {
-        size_t i = os.dof[c];
-        h->y[t * n + i] = yv[i];
-        h->a[t * n + i] = -f2[i];
-      }
-      for (size_t c = 0; c < nds; c++) {
-        size_t j = os.dmp[c];
-        const double *Lj = m->dampers[j].L;
-        double dd = 0, dg = 0, dv = 0;
-        for (size_t i = 0; i < n; i++) {
-          dd += Lj[i] * yv[i];
-          dg += Lj[i] * gv[i];
-          dv += Lj[i] * vv[i];
-        }
-        h->d[t * nd + j] = dd;
-        h->f[t * nd + j] = L->k_damper[j] * dd + L->s_damper[j] * dg + L->c_damper[j] * dv;
+        double y0 = fv->y0[i], v0 = fv->v0[i], a0 = fv->a0[i];
+        double c1 = v0 + beta * y0, c2 = a0 + 2 * beta * v0 + beta * beta * y0;
+        double complex R = y0 / z + c1 / (z * z) + c2 / (z * z * z);
+        double complex Rv = v0 / z + (a0 + beta * v0) / (z * z);
+        double complex V = I * w * Yv[i] - y0;
+        fv->SY[i * nb + k] = (Yv[i] - R) / dt;
+        fv->SV[i * nb + k] = (V - Rv) / dt;
       }
     }
-    /* every DOF is computed here, so the energy is over all of them */
-    /* long double: the squares of a large but finite response (1e200) must
-     * not overflow the energy estimate */
-    long double ein = 0, eall = 0;
-    for (size_t i = 0; i < n; i++)
-      for (size_t t = 0; t < N; t++) {
-        long double v = (long double)yt[i * N + t] * yt[i * N + t];
-        eall += v;
-        if (t >= nout)
-          ein += v;
-      }
-    if (info) {
-      info->duration = D;
-      info->pad_s = (double)(N - nout) * dt;
-      info->padding_energy_fraction = eall > 0 ? (double)(ein / eall) : 0.0;
-      info->nfft = N;
-      info->dt = dt;
-    }
-    goto finish;
   }
+done:
+  free(Yv);
+  free(Yb);
+  free(Gb);
+  free(Pt);
+  free(be);
+  mhf_linear_work_destroy(work);
+  return rc;
+}
 
-  /* ground: every channel back to time; the padding energy is that of the
-   * displacements asked for (of the deformations when no DOF is) */
-  {
-    long double ein = 0, eall = 0; /* see above */
-    size_t nyd = ny + nds;
-    /* channels two at a time in one complex transform, within a kind (y,
-     * d, a, f: numbers of one size, so that each channel's extra rounding
-     * is of its own size) */
-    x2 = malloc(N * sizeof(double));
-    if (!x2)
-      goto nomem;
-    for (size_t c = 0; c < nch;) {
-      size_t kend = c < ny ? ny : c < nyd ? nyd : c < nyd + ny ? nyd + ny : nch;
-      size_t cnt = c + 1 < kend ? 2 : 1;
-      if (cnt == 2) {
-        mhf__fft_inverse_pair(&fft, spec + c * nb, spec + (c + 1) * nb, fft.x, x2);
-      } else {
-        memcpy(fft.X, spec + c * nb, nb * sizeof(double complex));
-        fft.X[0] = creal(fft.X[0]);
-        fft.X[nb - 1] = creal(fft.X[nb - 1]);
-        mhf__fft_inverse(&fft);
-      }
-      for (size_t e = 0; e < cnt; e++, c++) {
-        const double *xc = e ? x2 : fft.x;
-        double inv = 1.0 / (double)N;
-        double *dst;
-        size_t stride, off;
-        if ((ny > 0 && c < ny) || (ny == 0 && c < nds)) {
-          long double wt = ny > 0 || !tmul ? 1 : (long double)tmul[c]; /* (twins) */
-          for (size_t t = 0; t < N; t++) {
-            long double v = (long double)xc[t] * inv;
-            eall += wt * v * v;
-            if (t >= nout)
-              ein += wt * v * v;
-          }
-        }
-        if (c < ny)
-          dst = h->y, stride = n, off = os.dof[c];
-        else if (c < nyd)
-          dst = h->d, stride = nd, off = os.dmp[c - ny];
-        else if (c < nyd + ny)
-          dst = h->a, stride = n, off = os.dof[c - nyd];
-        else
-          dst = h->f, stride = nd, off = os.dmp[c - nyd - ny];
-        for (size_t t = 0; t < nout; t++)
-          dst[t * stride + off] = xc[t] * inv;
+/* y and v on the whole buffer (the removed jumps added back) and the
+ * Hilbert-type transform g = j sgn(W) Y of the sampled displacement */
+static void free_inverse(const mhf_response_plan *P, const freevib *fv, mhf__fft *fft, double *yt,
+                         double *vt, double *gt) {
+  size_t n = P->L->n, N = P->N, nb = P->nb;
+  double dt = P->dt, beta = fv->beta;
+  for (size_t i = 0; i < n; i++) {
+    double y0 = fv->y0[i], v0 = fv->v0[i], a0 = fv->a0[i];
+    double c1 = v0 + beta * y0, c2 = a0 + 2 * beta * v0 + beta * beta * y0;
+    for (int pass = 0; pass < 2; pass++) {
+      const double complex *S = pass ? fv->SV : fv->SY;
+      double *dst = pass ? vt : yt;
+      memcpy(fft->X, S + i * nb, nb * sizeof(double complex));
+      mhf__fft_inverse(fft);
+      for (size_t t = 0; t < N; t++) {
+        double tt = (double)t * dt, e = exp(-beta * tt);
+        double add =
+            pass ? (v0 + (a0 + beta * v0) * tt) * e : (y0 + c1 * tt + 0.5 * c2 * tt * tt) * e;
+        dst[i * N + t] = fft->x[t] / (double)N + add;
       }
     }
-    for (size_t t = 0; t < ntwin; t++) /* the twins' columns */
-      for (size_t k = 0; k < nout; k++) {
-        h->d[k * nd + twin[2 * t]] = h->d[k * nd + twin[2 * t + 1]];
-        h->f[k * nd + twin[2 * t]] = h->f[k * nd + twin[2 * t + 1]];
+    memcpy(fft->x, yt + i * N, N * sizeof(double));
+    mhf__fft_forward(fft);
+    fft->X[0] = 0;
+    fft->X[nb - 1] = 0;
+    for (size_t k = 1; k + 1 < nb; k++)
+      fft->X[k] *= I;
+    mhf__fft_inverse(fft);
+    for (size_t t = 0; t < N; t++)
+      gt[i * N + t] = fft->x[t] / (double)N;
+  }
+}
+
+/* the outputs on the window, a = -M^{-1} (C v + K y + S g); every DOF is
+ * computed here, so the padding energy is over all of them */
+static void free_outputs(const mhf_response_plan *P, const double *yt, const double *vt,
+                         const double *gt, double *tmp, mhf_history *h, mhf_response_info *info) {
+  const mhf_linear *L = P->L;
+  const mhf_model *m = L->model;
+  size_t n = L->n, nd = L->nd, N = P->N, nout = P->nout;
+  double *yv = tmp, *vv = tmp + n, *gv = tmp + 2 * n, *f1 = tmp + 3 * n, *f2 = tmp + 4 * n;
+  for (size_t t = 0; t < nout; t++) {
+    for (size_t i = 0; i < n; i++) {
+      yv[i] = yt[i * N + t];
+      vv[i] = vt[i * N + t];
+      gv[i] = gt[i * N + t];
+    }
+    mhf__dgemv(n, n, L->C, vv, f1);
+    mhf__dgemv(n, n, L->K, yv, f2);
+    for (size_t i = 0; i < n; i++)
+      f1[i] += f2[i];
+    mhf__dgemv(n, n, L->S, gv, f2);
+    for (size_t i = 0; i < n; i++)
+      f1[i] += f2[i];
+    mhf__dgemv(n, n, P->Minv, f1, f2);
+    for (size_t c = 0; c < P->os.ny; c++) {
+      size_t i = P->os.dof[c];
+      h->y[t * n + i] = yv[i];
+      h->a[t * n + i] = -f2[i];
+    }
+    for (size_t c = 0; c < P->os.nds; c++) {
+      size_t j = P->os.dmp[c];
+      const double *Lj = m->dampers[j].L;
+      double dd = 0, dg = 0, dv = 0;
+      for (size_t i = 0; i < n; i++) {
+        dd += Lj[i] * yv[i];
+        dg += Lj[i] * gv[i];
+        dv += Lj[i] * vv[i];
       }
-    if (info) {
-      info->duration = D;
-      info->pad_s = (double)(N - nsig) * dt;
-      info->padding_energy_fraction = eall > 0 ? (double)(ein / eall) : 0.0;
-      info->nfft = N;
-      info->dt = dt;
+      h->d[t * nd + j] = dd;
+      h->f[t * nd + j] = L->k_damper[j] * dd + L->s_damper[j] * dg + L->c_damper[j] * dv;
     }
   }
-finish:
-  *out = h;
-  h = NULL;
-  rc = MHF_OK;
-  goto done;
-nomem:
-  rc = mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
-                     "out of memory for the FFT response (%zu bins, %zu channels)", nb, nch);
+  long double ein = 0, eall = 0; /* long double: squares of 1e200 must not overflow */
+  for (size_t i = 0; i < n; i++)
+    for (size_t t = 0; t < N; t++) {
+      long double v = (long double)yt[i * N + t] * yt[i * N + t];
+      eall += v;
+      if (t >= nout)
+        ein += v;
+    }
+  fill_info(P, info, (double)(N - nout) * P->dt, ein, eall);
+}
+
+/* free vibration: the loads, the solver (verified for this load), spectra,
+ * time */
+static int execute_free(const mhf_response_plan *P, const double *y0, const double *v0,
+                        mhf__fft *fft, mhf_history *h, mhf_response_info *info,
+                        mhf_solver_report *rep, mhf_warnings *warn, mhf_error *err) {
+  const mhf_linear *L = P->L;
+  const mhf_model *m = L->model;
+  size_t n = L->n, N = P->N, nb = P->nb;
+  freevib fv;
+  fv.beta = fmax(P->w1 > 0 ? P->w1 : 1.0, 20.0 / ((double)N * P->dt));
+  double *buf = calloc(10 * n, sizeof(double));
+  double complex *spec = mhf__malloc_big(2 * n * nb * sizeof(double complex));
+  double *ysamp = NULL;
+  mhf_freq_modal *plan = NULL;
+  int rc = MHF_OK;
+  if (!buf || !spec) {
+    rc = nomem_response(P, err);
+    goto done;
+  }
+  fv.y0 = buf, fv.v0 = buf + n, fv.b0 = buf + 2 * n, fv.My0 = buf + 3 * n, fv.a0 = buf + 4 * n;
+  double *t1 = buf + 5 * n, *t2 = buf + 6 * n;
+  fv.SY = spec;
+  fv.SV = spec + n * nb;
+  for (size_t i = 0; i < n; i++) {
+    fv.y0[i] = y0 ? y0[i] : 0.0;
+    fv.v0[i] = v0 ? v0[i] : 0.0;
+  }
+  mhf__dgemv(n, n, m->M, fv.y0, fv.My0);
+  mhf__dgemv(n, n, L->C, fv.y0, t1);
+  mhf__dgemv(n, n, m->M, fv.v0, fv.b0);
+  for (size_t i = 0; i < n; i++)
+    fv.b0[i] += t1[i];
+  mhf__dgemv(n, n, L->C, fv.v0, t1);
+  mhf__dgemv(n, n, L->K, fv.y0, t2);
+  for (size_t i = 0; i < n; i++)
+    t1[i] = -(t1[i] + t2[i]);
+  mhf__dgemv(n, n, P->Minv, t1, fv.a0);
+  if ((rc = mhf_freq_solver_setup(L, P->solver, nb, NULL, P->dw, nb, NULL, 0, fv.b0, fv.My0, &plan,
+                                  rep, warn, err)))
+    goto done;
+  if ((rc = free_spectra(P, &fv, plan, err)))
+    goto done;
+  ysamp = mhf__malloc_big(3 * n * N * sizeof(double));
+  if (!ysamp) {
+    rc = nomem_response(P, err);
+    goto done;
+  }
+  free_inverse(P, &fv, fft, ysamp, ysamp + n * N, ysamp + 2 * n * N);
+  free_outputs(P, ysamp, ysamp + n * N, ysamp + 2 * n * N, buf + 5 * n, h, info);
+done:
+  mhf_freq_modal_destroy(plan);
+  free(buf);
+  free(spec);
+  free(ysamp);
+  return rc;
+}
+
+int mhf_response_execute(const mhf_response_plan *P, const mhf_record *rec, const double *y0,
+                         const double *v0, mhf_history **out, mhf_response_info *info,
+                         mhf_error *err) {
+  *out = NULL;
+  const mhf_linear *L = P->L;
+  int ground = rec && rec->npts > 0;
+  if (ground != P->ground || (ground && (rec->npts != P->npts || rec->dt != P->dt)))
+    return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                         "the response was planned for %s; this one is %zu samples at dt = %.9g",
+                         P->ground ? "a ground record of another length or step" : "free vibration",
+                         ground ? rec->npts : 0, ground ? rec->dt : 0.0);
+  mhf_response_info local;
+  mhf_response_info *inf = info ? info : &local;
+  memset(inf, 0, sizeof *inf);
+  inf->warnings = P->warn;
+  inf->solver = P->rep;
+  mhf__fft fft;
+  memset(&fft, 0, sizeof fft);
+  mhf_history *h = mhf_history_create(L->n, L->nd, P->nout, P->dt, err);
+  int rc = MHF_OK;
+  if (!h || mhf__fft_init(&fft, P->N) != 0 || mark_unrequested(&P->os, h, L->n, L->nd)) {
+    rc = nomem_response(P, err);
+    goto done;
+  }
+  if (ground)
+    rc = execute_ground(P, rec, &fft, h, inf, err);
+  else {
+    inf->solver.requested = P->solver;
+    rc = execute_free(P, y0, v0, &fft, h, inf, &inf->solver, &inf->warnings, err);
+  }
+  if (!rc)
+    rc = mhf__linear_peaks(L, ground ? rec : NULL, y0, v0, h, err);
+  if (!rc) {
+    *out = h;
+    h = NULL;
+  }
 done:
   mhf__fft_free(&fft);
-  mhf_freq_modal_destroy(plan);
-  outsel_free(&os);
-  free(spec);
-  free(Yv);
-  free(qK);
-  free(Minv);
-  free(ysamp);
-  free(x2);
-  free(fv);
   mhf_history_destroy(h);
+  return rc;
+}
+
+int mhf_linear_response(const mhf_linear *L, const mhf_record *rec, const double *y0,
+                        const double *v0, const mhf_response_options *opt, mhf_history **out,
+                        mhf_response_info *info, mhf_error *err) {
+  *out = NULL;
+  if (info)
+    memset(info, 0, sizeof *info);
+  int ground = rec && rec->npts > 0;
+  mhf_error e;
+  mhf_error_clear(&e);
+  mhf_response_plan *P =
+      mhf_response_plan_create(L, ground ? rec->npts : 0, ground ? rec->dt : 0.0, opt, &e);
+  if (!P) {
+    if (err)
+      *err = e;
+    return e.code;
+  }
+  int rc = mhf_response_execute(P, rec, y0, v0, out, info, err);
+  mhf_response_plan_destroy(P);
   return rc;
 }

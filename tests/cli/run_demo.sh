@@ -41,7 +41,10 @@ check("one row per sample over the duration", len(rows) - 1 == int(math.floor(du
 vals = [[float(x) for x in r] for r in rows[1:]]
 check("t column is k dt", all(abs(r[0] - k * dt) <= 1e-9 * max(1, k * dt) for k, r in enumerate(vals)))
 pk = max(abs(r[6]) for r in vals)
-check("peak roof displacement in CSV equals summary", abs(pk - lin["peaks"]["displacement"][5]) <= 1e-12 * pk)
+# the summary's peak is the continuous response's maximum (docs/linear.md):
+# at least every row's, and close to it for this well-sampled roof
+check("peak roof displacement in summary: at least the CSV's, within 1e-3",
+      pk * (1 - 1e-12) <= lin["peaks"]["displacement"][5] <= pk * (1 + 1e-3))
 check("all finite", all(math.isfinite(x) for r in vals for x in r))
 if "nonlinear" in s:
     nl = s["nonlinear"]

@@ -52,7 +52,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   const double *y0 = cs->has_initial ? cs->y0 : NULL, *v0 = cs->has_initial ? cs->v0 : NULL;
 
   /* linear (E10 through the FFT) */
-  lin = mhf_linear_create(m, cs->linearization, &err);
+  lin = mhf_linear_create(m, &(mhf_linear_options){.kind = cs->linearization}, &err);
   if (!lin) {
     if (err.code == MHF_OK || err.message[0] == '\0')
       __builtin_trap();
@@ -61,7 +61,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
                            : (cs->output_dt > 0 ? cs->output_dt : mhf_default_free_dt(lin));
     double pad = cs->pad >= 0 ? fmin(cs->pad, FUZZ_MAX_PAD) : FUZZ_MAX_PAD;
     if (dt > 0 && D / dt <= FUZZ_MAX_POINTS && pad / dt <= FUZZ_MAX_POINTS) {
-      mhf_response_options ro = {D, pad, cs->output_dt};
+      mhf_response_options ro = {.duration = D, .pad = pad, .dt = cs->output_dt};
       mhf_response_info info;
       rc = mhf_linear_response(lin, cs->record, y0, v0, &ro, &h, &info, &err);
       if (rc != MHF_OK)

@@ -197,14 +197,14 @@ static int analyse(const mhf_case *cs, mhf_error *err) {
   mhf_stepper *st = NULL;
   mhf_history *h = NULL;
   int rc = MHF_OK;
-  lin = mhf_linear_create(cs->model, cs->linearization, err);
+  lin = mhf_linear_create(cs->model, &(mhf_linear_options){.kind = cs->linearization}, err);
   if (!lin) {
     rc = err->code;
     if (rc != MHF_EUNSUPPORTED) /* coulomb: not linearized, go on */
       goto done;
     rc = MHF_OK;
   } else {
-    mhf_response_options ro = {cs->duration, cs->pad, cs->output_dt};
+    mhf_response_options ro = {.duration = cs->duration, .pad = cs->pad, .dt = cs->output_dt};
     mhf_response_info info;
     rc = mhf_linear_response(lin, cs->record, cs->has_initial ? cs->y0 : NULL,
                              cs->has_initial ? cs->v0 : NULL, &ro, &h, &info, err);

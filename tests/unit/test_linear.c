@@ -62,14 +62,14 @@ static void test_sdof_e13(void) {
   double om = 2 * M_PI;
   for (size_t a = 0; a < 6; a++) {
     mhf_model *m = sdof(1.0, om * om, alphas[a]);
-    mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, NULL);
+    mhf_linear *L = mhf_linear_create(m, NULL, NULL);
     double worst = 0;
     for (int k = 1; k <= 400; k++) {
       double W = om * 3.0 * k / 400.0;
       if (alphas[a] == 0 && fabs(W - om) < 1e-9)
         continue;
       double complex Y;
-      if (mhf_linear_ground(L, W, &Y, NULL))
+      if (mhf_linear_ground(L, NULL, W, &Y, NULL))
         continue;
       double got = cabs(Y) * om * om;
       double e13 = om * om / sqrt(pow(om * om - W * W, 2) + pow(4 * alphas[a] * om * om / M_PI, 2));
@@ -148,7 +148,7 @@ static double *test_motion(size_t npts, double dt) {
 static void check_classical(const char *what, mhf_model *m, mhf_linearization kind, double dt,
                             size_t npts) {
   size_t n = m->n;
-  mhf_linear *L = mhf_linear_create(m, kind, NULL);
+  mhf_linear *L = mhf_linear_create(m, &(mhf_linear_options){.kind = kind}, NULL);
   double *ag = test_motion(npts, dt);
   mhf_record rec;
   memset(&rec, 0, sizeof rec);
@@ -156,7 +156,7 @@ static void check_classical(const char *what, mhf_model *m, mhf_linearization ki
   rec.dt = dt;
   rec.a = ag;
   double duration = (double)npts * dt + 4.0;
-  mhf_response_options ro = {duration, -1, 0};
+  mhf_response_options ro = {.duration = duration, .pad = -1, .dt = 0};
   mhf_history *h = NULL;
   mhf_response_info info;
   mhf_error err;
@@ -233,16 +233,17 @@ static void test_classical(void) {
   mhf_model *s = sdof(1.0, 4 * M_PI * M_PI, 0.15);
   check_classical("SDOF alpha 0.15 viscous linearization", s, MHF_LINEARIZATION_VISCOUS, 0.01,
                   1200);
-  mhf_linear *L = mhf_linear_create(s, MHF_LINEARIZATION_VISCOUS, NULL);
-  check_rel("SDOF viscous equivalent zeta_e = 2 alpha / pi", L->zeta_equivalent[0],
-            2 * 0.15 / M_PI, 1e-12);
+  mhf_linear *L =
+      mhf_linear_create(s, &(mhf_linear_options){.kind = MHF_LINEARIZATION_VISCOUS}, NULL);
+  check_rel("SDOF viscous equivalent zeta_e = 2 alpha / pi", L->zeta_equivalent[0], 2 * 0.15 / M_PI,
+            1e-12);
   mhf_linear_destroy(L);
   mhf_model_destroy(s);
 }
 
 static void test_padding(void) {
   mhf_model *m = test_frame6(98.1, 0.005); /* 0.5 % classical damping */
-  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, NULL);
+  mhf_linear *L = mhf_linear_create(m, NULL, NULL);
   double dt = 0.02;
   size_t npts = 1000;
   double *ag = test_motion(npts, dt);
@@ -251,7 +252,7 @@ static void test_padding(void) {
   rec.npts = npts;
   rec.dt = dt;
   rec.a = ag;
-  mhf_response_options ro = {0.0, -1, 0};
+  mhf_response_options ro = {.duration = 0.0, .pad = -1, .dt = 0};
   mhf_history *h1 = NULL, *h2 = NULL;
   mhf_response_info i1, i2;
   int rc = mhf_linear_response(L, &rec, NULL, NULL, &ro, &h1, &i1, NULL);
@@ -287,16 +288,16 @@ static void test_singular(void) {
   mhf_model *m = mhf_model_create(1, 0, NULL);
   m->M[0] = 1;
   m->K[0] = 4 * M_PI * M_PI;
-  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, NULL);
+  mhf_linear *L = mhf_linear_create(m, NULL, NULL);
   double complex Y;
   mhf_error err;
-  int rc = mhf_linear_ground(L, 2 * M_PI, &Y, &err);
+  int rc = mhf_linear_ground(L, NULL, 2 * M_PI, &Y, &err);
   check_true("undamped resonance on a bin is MHF_ESINGULAR", rc == MHF_ESINGULAR);
   check_true("... and names the frequency", strstr(err.message, "f = 1 Hz") != NULL);
   mhf_linear_destroy(L);
   m->K[0] = 0;
-  L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, NULL);
-  rc = mhf_linear_ground(L, 0.0, &Y, &err);
+  L = mhf_linear_create(m, NULL, NULL);
+  rc = mhf_linear_ground(L, NULL, 0.0, &Y, &err);
   check_true("singular K at W = 0 is MHF_ESINGULAR naming the zero-frequency bin",
              rc == MHF_ESINGULAR && strstr(err.message, "W = 0") != NULL);
   mhf_linear_destroy(L);
@@ -310,9 +311,9 @@ static void test_free_vibration(void) {
   m->M[0] = 1;
   m->K[0] = w * w;
   m->C[0] = 2 * z * w;
-  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, NULL);
+  mhf_linear *L = mhf_linear_create(m, NULL, NULL);
   double y0 = 1.0;
-  mhf_response_options ro = {6.0, -1, 0.005};
+  mhf_response_options ro = {.duration = 6.0, .pad = -1, .dt = 0.005};
   mhf_history *h = NULL;
   int rc = mhf_linear_response(L, NULL, &y0, NULL, &ro, &h, NULL, NULL);
   check_true("free vibration response runs", rc == 0 && h);

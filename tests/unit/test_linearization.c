@@ -75,7 +75,7 @@ static void test_brace_plan(void) {
     double kb = ratios[i] * mu * g;
     mhf_model *m = sdof(1.0, 400.0, MHF_LAW_MHF, mu, g, kb, 0.0);
     m->dampers[0].count = 2;
-    mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, NULL);
+    mhf_linear *L = mhf_linear_create(m, NULL, NULL);
     /* per device: yield mu g d0 with d0 = 1 */
     double complex ref = 2.0 * epp_reference(kb, mu * g, 1.0);
     snprintf(what, sizeof what, "brace k_b / mu g = %g: plan k' = EPP first harmonic (x count)",
@@ -97,7 +97,7 @@ static void test_brace_plan(void) {
     double ws[3] = {5.0, 20.0, 31.0};
     for (int q = 0; q < 3; q++) {
       double complex Y;
-      mhf_linear_ground(L, ws[q], &Y, NULL);
+      mhf_linear_ground(L, NULL, ws[q], &Y, NULL);
       double complex want = -1.0 / (400.0 + ref - ws[q] * ws[q]);
       snprintf(what, sizeof what, "brace k_b / mu g = %g: SDOF response at W = %g", ratios[i],
                ws[q]);
@@ -108,7 +108,7 @@ static void test_brace_plan(void) {
   }
   /* the non-slipping case is pure stiffness */
   mhf_model *m = sdof(1.0, 400.0, MHF_LAW_MHF, mu, g, 0.7 * mu * g, 0.0);
-  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, NULL);
+  mhf_linear *L = mhf_linear_create(m, NULL, NULL);
   check_rel("brace k_b <= mu g: k' = k_b", L->k_damper[0], 0.7 * mu * g, 1e-15);
   check_abs("brace k_b <= mu g: s = 0", L->s_damper[0], 0.0, 0.0);
   mhf_linear_destroy(L);
@@ -118,8 +118,8 @@ static void test_brace_plan(void) {
 static void test_lag_plan(void) {
   mhf_model *m0 = sdof(1.0, 400.0, MHF_LAW_MHF, 0.2, 50.0, 30.0, 0.0);
   mhf_model *m1 = sdof(1.0, 400.0, MHF_LAW_MHF, 0.2, 50.0, 30.0, 0.08);
-  mhf_linear *L0 = mhf_linear_create(m0, MHF_LINEARIZATION_HYSTERETIC, NULL);
-  mhf_linear *L1 = mhf_linear_create(m1, MHF_LINEARIZATION_HYSTERETIC, NULL);
+  mhf_linear *L0 = mhf_linear_create(m0, NULL, NULL);
+  mhf_linear *L1 = mhf_linear_create(m1, NULL, NULL);
   check_rel("lag: the plan's k' does not depend on tau", L1->k_damper[0], L0->k_damper[0], 0.0);
   check_rel("lag: the plan's s does not depend on tau", L1->s_damper[0], L0->s_damper[0], 0.0);
   int said = 0;
@@ -157,14 +157,23 @@ static double peak_window(const mhf_history *h, size_t j, double t0, double t1) 
   return p;
 }
 
+/* the continuous peak of damper j's deformation (what the iteration uses) */
+static double peak_cont(const mhf_history *h, size_t j) {
+  double *pk = malloc(h->nd * sizeof(double)), p;
+  mhf_history_peaks(h, NULL, NULL, pk, NULL);
+  p = pk[j];
+  free(pk);
+  return p;
+}
+
 static void test_brace_force(void) {
   /* brace force = k' Delta + s H[Delta]: in a harmonic steady state the
    * force amplitude is |k| X and it leads the deformation by arg k */
   const double mu = 0.2, g = 50.0, kb = 3 * mu * g, w = 2 * PI / 0.4; /* 80 samples a period */
   mhf_model *m = sdof(1.0, 400.0, MHF_LAW_MHF, mu, g, kb, 0.0);
-  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, NULL);
+  mhf_linear *L = mhf_linear_create(m, NULL, NULL);
   mhf_record *r = harmonic(100.0, w, 60.0, 10.0, 0.005);
-  mhf_response_options ro = {60.0, -1, 0};
+  mhf_response_options ro = {.duration = 60.0, .pad = -1, .dt = 0};
   mhf_history *h = NULL;
   mhf_linear_response(L, r, NULL, NULL, &ro, &h, NULL, NULL);
   double sk = 0, ck = 0, sd = 0, cd = 0;
@@ -196,12 +205,12 @@ static void test_coulomb_iteration(void) {
   const double Ff = 0.3 * mass * A; /* mu N */
   mhf_model *m = sdof(mass, k, MHF_LAW_COULOMB, 0.2, Ff / 0.2, 0.0, 0.0);
   check_true("plain mhf_linear_create still refuses coulomb",
-             mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, NULL) == NULL);
+             mhf_linear_create(m, NULL, NULL) == NULL);
   mhf_linear_options lo = {MHF_LINEARIZATION_HYSTERETIC, 1, 0, 0};
-  mhf_linear *L = mhf_linear_create_ex(m, &lo, NULL);
-  check_true("create_ex plans the coulomb damper", L && L->n_amplitude == 1);
+  mhf_linear *L = mhf_linear_create(m, &lo, NULL);
+  check_true("create with amplitude_dependent plans the coulomb damper", L && L->n_amplitude == 1);
   mhf_record *r = harmonic(A, W, 80.0, 15.0, 0.01);
-  mhf_response_options ro = {80.0, -1, 0};
+  mhf_response_options ro = {.duration = 80.0, .pad = -1, .dt = 0};
   mhf_linear_iteration it = {1.0, 1e-7, 100, 0.7};
   mhf_linear_iteration_info ii;
   mhf_history *h = NULL;
@@ -215,29 +224,30 @@ static void test_coulomb_iteration(void) {
    * sampled history is within (W dt)^2 / 8 = 1e-3 of the amplitude */
   check_rel("coulomb SDOF, harmonic: steady amplitude = Den Hartog's equivalent linear", Xl, X,
             2e-3);
-  double pk = peak_window(h, 0, 0.0, 1e9);
-  check_rel("fixed point: s = 4 mu N / (pi ratio peak)", L->s_damper[0], 4 * Ff / (PI * pk),
-            1e-6);
+  double pk = peak_cont(h, 0);
+  check_rel("fixed point: s = 4 mu N / (pi ratio peak)", L->s_damper[0], 4 * Ff / (PI * pk), 1e-6);
   mhf_history_destroy(h);
-  /* the request variant (direct solver, no damper asked for) iterates the same */
-  mhf_response_request rq = {MHF_SOLVER_DIRECT, NULL, 0, NULL, 0};
+  /* with outputs selected (direct solver, no damper asked for) it iterates the same */
+  mhf_response_options rq = ro;
   const size_t none = 0;
+  rq.solver = MHF_SOLVER_DIRECT;
   rq.dampers = &none;
-  rc = mhf_linear_iterate_request(L, r, NULL, NULL, &ro, NULL, &it, &h, NULL, NULL, &ii, &err);
-  check_true("iterate_request runs", rc == 0 && ii.converged);
+  rc = mhf_linear_iterate(L, r, NULL, NULL, &ro, &it, &h, NULL, &ii, &err);
+  check_true("iterate runs", rc == 0 && ii.converged);
   mhf_history_destroy(h);
-  rc = mhf_linear_iterate_request(L, r, NULL, NULL, &ro, &rq, &it, &h, NULL, NULL, &ii, &err);
-  check_true("iterate_request with no damper requested still converges", rc == 0 && ii.converged);
-  check_rel("... to the same peak", peak_window(h, 0, 0.0, 1e9), pk, 1e-6);
+  rc = mhf_linear_iterate(L, r, NULL, NULL, &rq, &it, &h, NULL, &ii, &err);
+  check_true("iterate with no damper requested still converges", rc == 0 && ii.converged);
+  check_rel("... to the same peak", peak_cont(h, 0), pk, 1e-6);
   mhf_history_destroy(h);
   /* non-convergence is reported */
   mhf_linear_iteration it1 = {0.65, 1e-12, 2, 0.1};
-  rc = mhf_linear_iterate(L, r, NULL, NULL, &ro, &it1, &h, NULL, &ii, &err);
+  mhf_response_info info;
+  rc = mhf_linear_iterate(L, r, NULL, NULL, &ro, &it1, &h, &info, &ii, &err);
   int said = 0;
-  for (size_t w = 0; w < L->warnings.n; w++)
-    said |= strstr(L->warnings.text[w], "did NOT converge") != NULL;
-  check_true("2 iterations at tol 1e-12: converged = 0 and a warning", rc == 0 && !ii.converged &&
-                                                                      ii.iterations == 2 && said);
+  for (size_t w = 0; w < info.warnings.n; w++)
+    said |= strstr(info.warnings.text[w], "did NOT converge") != NULL;
+  check_true("2 iterations at tol 1e-12: converged = 0 and a warning",
+             rc == 0 && !ii.converged && ii.iterations == 2 && said);
   mhf_history_destroy(h);
   mhf_linear_iteration bad = {0.65, 1e-4, 50, 1.5};
   check_true("relax 1.5 is MHF_EINPUT",
@@ -253,15 +263,15 @@ static void test_nmin_iteration(void) {
   mhf_model *m = sdof(1.0, om * om, MHF_LAW_MHF, 0.2, 10.0, 0.0, 0.0);
   m->dampers[0].n_min = 100.0;
   mhf_linear_options lo = {MHF_LINEARIZATION_HYSTERETIC, 1, 0, 0};
-  mhf_linear *L = mhf_linear_create_ex(m, &lo, NULL);
+  mhf_linear *L = mhf_linear_create(m, &lo, NULL);
   mhf_record *r = harmonic(50.0, W, 60.0, 10.0, 0.01);
-  mhf_response_options ro = {60.0, -1, 0};
+  mhf_response_options ro = {.duration = 60.0, .pad = -1, .dt = 0};
   mhf_linear_iteration it = {0.65, 1e-8, 200, 0.5};
   mhf_linear_iteration_info ii;
   mhf_history *h = NULL;
   int rc = mhf_linear_iterate(L, r, NULL, NULL, &ro, &it, &h, NULL, &ii, NULL);
   check_true("n_min: iteration converges", rc == 0 && ii.converged);
-  double a = 0.65 * peak_window(h, 0, 0, 1e9);
+  double a = 0.65 * peak_cont(h, 0);
   printf("  (d_eff %.4g: g d_eff = %.4g against n_min %.4g)\n", a, 10.0 * a, 100.0);
   check_true("n_min: the floor is what acts (g d_eff < n_min)", 10.0 * a < 100.0);
   double want = 4 * 0.2 * fmax(10.0 * a, 100.0) / (PI * a);
@@ -277,22 +287,21 @@ static void test_causal(void) {
   const double om = 2 * PI, alpha = 0.15, g = alpha * om * om / 0.2;
   mhf_model *m = sdof(1.0, om * om, MHF_LAW_MHF, 0.2, g, 0.0, 0.0);
   mhf_linear_options lo = {MHF_LINEARIZATION_CAUSAL, 0, 0, 0};
-  mhf_linear *Lc = mhf_linear_create_ex(m, &lo, NULL);
-  mhf_linear *Lh = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, NULL);
+  mhf_linear *Lc = mhf_linear_create(m, &lo, NULL);
+  mhf_linear *Lh = mhf_linear_create(m, NULL, NULL);
   check_rel("causal: reference frequency = the natural frequency", Lc->causal_wr, om, 1e-12);
   check_rel("causal: eps = 0.1 W_r by default", Lc->causal_eps, 0.1 * om, 1e-12);
   double complex Yc, Yh;
-  mhf_linear_ground(Lc, om, &Yc, NULL);
-  mhf_linear_ground(Lh, om, &Yh, NULL);
-  check_rel("causal = hysteretic at W_r (kappa(W_r) = j)", cabs(Yc - Yh) / cabs(Yh) + 1, 1,
-            1e-12);
+  mhf_linear_ground(Lc, NULL, om, &Yc, NULL);
+  mhf_linear_ground(Lh, NULL, om, &Yh, NULL);
+  check_rel("causal = hysteretic at W_r (kappa(W_r) = j)", cabs(Yc - Yh) / cabs(Yh) + 1, 1, 1e-12);
   /* the causal damper force is s kappa(W) Delta: harmonic steady state at
    * W = 2 pi / 0.8 (80 samples a period, 40 periods from t = 30 s, when
    * the ramp's transient has decayed to ~1e-5) */
   {
     double w = 2 * PI / 0.8;
     mhf_record *rh = harmonic(100.0, w, 80.0, 10.0, 0.01);
-    mhf_response_options rop = {80.0, -1, 0};
+    mhf_response_options rop = {.duration = 80.0, .pad = -1, .dt = 0};
     mhf_history *hh = NULL;
     mhf_linear_iterate(Lc, rh, NULL, NULL, &rop, NULL, &hh, NULL, NULL, NULL);
     double sk = 0, ck = 0, sd = 0, cd = 0;
@@ -318,7 +327,7 @@ static void test_causal(void) {
   /* causality on the structure: the response before a delayed record */
   mhf_record *r = harmonic(100.0, 0.8 * om, 20.0, 0.5, 0.01);
   double fh = 0, fc = 0, lead = 0;
-  mhf_response_options ro = {0, -1, 0};
+  mhf_response_options ro = {.duration = 0, .pad = -1, .dt = 0};
   mhf_linear_precursor(Lh, r, &ro, 0, &fh, &lead, NULL);
   mhf_linear_precursor(Lc, r, &ro, 0, &fc, NULL, NULL);
   printf("  (precursor over %.3g s: hysteretic %.3g, causal %.3g of the peak)\n", lead, fh, fc);
@@ -329,7 +338,7 @@ static void test_causal(void) {
   /* the static stiffness stays positive: with alpha = 0.5, S / K = 2 / pi
    * and beta(0.1) = 1.57 would cancel K; eps is raised */
   mhf_model *m5 = sdof(1.0, om * om, MHF_LAW_MHF, 0.2, 0.5 * om * om / 0.2, 0.0, 0.0);
-  mhf_linear *L5 = mhf_linear_create_ex(m5, &lo, NULL);
+  mhf_linear *L5 = mhf_linear_create(m5, &lo, NULL);
   double lam = L5->S[0] / L5->K[0];
   check_rel("causal alpha 0.5: eps raised so that K - beta S = K / 2", L5->causal_beta * lam, 0.5,
             1e-9);
@@ -351,7 +360,50 @@ static void test_causal(void) {
   mhf_model_destroy(m);
 }
 
+/* coulomb_off: the structure without its coulomb dampers, in a copy the
+ * plan owns; a free-floating structure is a detail of the error at W = 0 */
+static void test_plan_options(void) {
+  const double om = 2 * PI;
+  mhf_model *m = sdof(1.0, om * om, MHF_LAW_COULOMB, 0.2, 50.0, 0.0, 0.0);
+  mhf_model *off = sdof(1.0, om * om, MHF_LAW_OFF, 0.2, 50.0, 0.0, 0.0);
+  mhf_linear_options lo = {.coulomb_off = 1};
+  mhf_linear *L = mhf_linear_create(m, &lo, NULL), *Lo = mhf_linear_create(off, NULL, NULL);
+  check_true("coulomb_off: the plan is made, on its own copy with the damper off",
+             L && L->model != m && L->model->dampers[0].law == MHF_LAW_OFF &&
+                 m->dampers[0].law == MHF_LAW_COULOMB && L->s_damper[0] == 0 &&
+                 L->k_damper[0] == 0);
+  if (L && Lo) {
+    double complex y1, y2;
+    int rc = mhf_linear_ground(L, NULL, 0.9 * om, &y1, NULL);
+    rc |= mhf_linear_ground(Lo, NULL, 0.9 * om, &y2, NULL);
+    check_true("coulomb_off: the same response as the model with law off",
+               rc == 0 && y1 == y2);
+  }
+  mhf_linear_destroy(L);
+  mhf_linear_destroy(Lo);
+  mhf_model_destroy(m);
+  mhf_model_destroy(off);
+  /* two masses on a spring, not fixed: K singular */
+  mhf_model *ff = mhf_model_create(2, 0, NULL);
+  ff->M[0] = ff->M[3] = 1.0;
+  ff->K[0] = ff->K[3] = 100.0;
+  ff->K[1] = ff->K[2] = -100.0;
+  ff->r[0] = ff->r[1] = 1.0;
+  mhf_linear *Lf = mhf_linear_create(ff, NULL, NULL);
+  mhf_error err;
+  double complex y[2];
+  int rc0 = Lf ? mhf_linear_ground(Lf, NULL, 0.0, y, &err) : -99;
+  check_true("free-floating: W = 0 is MHF_ESINGULAR with detail MHF_DETAIL_FREE_FLOATING",
+             rc0 == MHF_ESINGULAR && err.detail == MHF_DETAIL_FREE_FLOATING);
+  int rc1 = Lf ? mhf_linear_ground(Lf, NULL, sqrt(200.0), y, &err) : -99;
+  check_true("... an undamped mode on the frequency is singular without that detail",
+             rc1 == MHF_ESINGULAR && err.detail == MHF_DETAIL_NONE);
+  mhf_linear_destroy(Lf);
+  mhf_model_destroy(ff);
+}
+
 int main(void) {
+  test_plan_options();
   test_brace_plan();
   test_lag_plan();
   test_brace_force();

@@ -163,7 +163,7 @@ static int run_one(const char *case_path, const rec_spec *rs, const char *recdir
     for (size_t j = 0; j < ml->nd; j++)
       ml->dampers[j].brace_stiffness = 0;
   mhf_linear_options lo = {v->lin, 1, 0, 0};
-  mhf_linear *L = mhf_linear_create_ex(ml, &lo, &err);
+  mhf_linear *L = mhf_linear_create(ml, &lo, &err);
   mhf_stepper *st = mhf_stepper_create(m, NULL, &err);
   if (!L || !st) {
     printf("plan failed: %s\n", err.message);
@@ -177,7 +177,7 @@ static int run_one(const char *case_path, const rec_spec *rs, const char *recdir
   mhf_stepper_stats ss;
   memset(&ss, 0, sizeof ss);
   int rc = mhf_stepper_run(st, &ex, NULL, NULL, duration, &hn, &ss, &err);
-  mhf_response_options rop = {duration, -1, rec->dt};
+  mhf_response_options rop = {.duration = duration, .pad = -1, .dt = rec->dt};
   mhf_linear_iteration it = {v->ratio, 1e-4, 100, 0.5};
   mhf_linear_iteration_info ii = {0, 1, 0, 0};
   if (!rc)
@@ -208,7 +208,7 @@ static int run_one(const char *case_path, const rec_spec *rs, const char *recdir
   res->converged = ii.converged;
   res->precursor = NAN;
   if (v->lin != V) {
-    mhf_response_options pop = {duration, -1, rec->dt};
+    mhf_response_options pop = {.duration = duration, .pad = -1, .dt = rec->dt};
     double fr;
     if (mhf_linear_precursor(L, rec, &pop, 0, &fr, NULL, &err) == MHF_OK)
       res->precursor = fr;

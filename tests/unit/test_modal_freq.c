@@ -112,7 +112,7 @@ static double worst_vs_direct(mhf_linear *L, const double *w, size_t nw,
   double complex *yd = malloc(n * sizeof(double complex));
   double worst = 0;
   for (size_t k = 0; k < nw; k++) {
-    if (mhf_linear_ground(L, w[k], yd, NULL) != 0) {
+    if (mhf_linear_ground(L, NULL, w[k], yd, NULL) != 0) {
       worst = INFINITY;
       break;
     }
@@ -132,7 +132,7 @@ static double worst_vs_direct(mhf_linear *L, const double *w, size_t nw,
 static void check_modal(const char *what, mhf_model *m, mhf_linearization kind,
                         mhf_modal_form want) {
   mhf_error err;
-  mhf_linear *L = mhf_linear_create(m, kind, &err);
+  mhf_linear *L = mhf_linear_create(m, &(mhf_linear_options){.kind = kind}, &err);
   if (!check_true(what, L != NULL))
     return;
   double defect = 0, cond = 0;
@@ -165,7 +165,7 @@ static void check_modal(const char *what, mhf_model *m, mhf_linearization kind,
   rc = mhf_freq_modal_ground(p, L, R, nd, wv, nw, D, &err);
   double worst = rc ? INFINITY : 0;
   for (size_t k = 0; k < nw && !rc; k++) {
-    mhf_linear_ground(L, wv[k], yd, NULL);
+    mhf_linear_ground(L, NULL, wv[k], yd, NULL);
     double dm = 0, dx = 0;
     for (size_t j = 0; j < nd; j++) {
       double complex s = 0;
@@ -228,7 +228,7 @@ enum { ACCEPTED, REFUSED, VERIFY_FAILS };
 static void check_fallback_near(const char *what, mhf_model *m, int expect, int near) {
   int expect_rejected = expect == REFUSED;
   mhf_error err;
-  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
+  mhf_linear *L = mhf_linear_create(m, NULL, &err);
   if (!check_true(what, L != NULL))
     return;
   double defect = 0, cond = 0;
@@ -260,25 +260,25 @@ static void check_fallback_near(const char *what, mhf_model *m, int expect, int 
   for (size_t k = 0; k < 20000; k++)
     wb[k] = wv[k % nw];
   mhf_solver_report rep;
-  size_t nw0 = L->warnings.n;
-  int rc = mhf_freq_response(L, MHF_SOLVER_AUTO, wb, 20000, Yb, &rep, &err);
+  mhf_warnings warn = {0};
+  size_t nw0 = warn.n;
+  int rc = mhf_freq_response(L, MHF_SOLVER_AUTO, wb, 20000, Yb, &rep, &warn, &err);
   snprintf(w, sizeof w, "%s: auto runs", what);
   check_true(w, rc == 0);
   if (rejected) {
     snprintf(w, sizeof w, "%s: auto fell back to direct", what);
     check_true(w, rep.used == MHF_SOLVER_DIRECT && rep.fell_back);
     snprintf(w, sizeof w, "%s: ... and says so in a warning", what);
-    check_true(w, L->warnings.n == nw0 + 1 &&
-                      strstr(L->warnings.text[nw0], "modal solver not used") != NULL);
-    if (L->warnings.n > nw0)
-      printf("  warning: %s\n", L->warnings.text[nw0]);
+    check_true(w, warn.n == nw0 + 1 && strstr(warn.text[nw0], "modal solver not used") != NULL);
+    if (warn.n > nw0)
+      printf("  warning: %s\n", warn.text[nw0]);
   } else {
     snprintf(w, sizeof w, "%s: auto used the modal solver", what);
     check_true(w, rep.used == MHF_SOLVER_MODAL);
   }
   snprintf(w, sizeof w, "%s: auto's answer vs direct", what);
   check_le(w, rc ? INFINITY : worst_vs_direct(L, wb, nw, Yb), TOL_AGREE);
-  rc = mhf_freq_response(L, MHF_SOLVER_MODAL, wv, nw, Y, &rep, &err);
+  rc = mhf_freq_response(L, MHF_SOLVER_MODAL, wv, nw, Y, &rep, NULL, &err);
   if (rejected) {
     snprintf(w, sizeof w, "%s: forced modal is an error, not an answer", what);
     check_true(w, rc == (expect == REFUSED ? MHF_ESINGULAR : MHF_ENUMERIC) &&
@@ -481,7 +481,7 @@ static double hist_diff(const double *a, const double *b, size_t nt, size_t m) {
 static void compare_solvers(const char *what, mhf_model *m, double dt, size_t npts,
                             int free_vib) {
   mhf_error err;
-  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
+  mhf_linear *L = mhf_linear_create(m, NULL, &err);
   double *ag = motion(npts, dt);
   mhf_record rec;
   memset(&rec, 0, sizeof rec);
@@ -490,16 +490,19 @@ static void compare_solvers(const char *what, mhf_model *m, double dt, size_t np
   rec.a = ag;
   double *y0 = calloc(m->n, sizeof(double));
   y0[m->n - 1] = 1.0;
-  mhf_response_options ro = {free_vib ? 8.0 : 0.0, -1, free_vib ? dt : 0.0};
-  mhf_response_request rq = {MHF_SOLVER_DIRECT, NULL, 0, NULL, 0};
+  mhf_response_options ro = {.duration = free_vib ? 8.0 : 0.0,
+                             .pad = -1,
+                             .dt = free_vib ? dt : 0.0,
+                             .solver = MHF_SOLVER_DIRECT};
   mhf_history *hd = NULL, *hm = NULL;
   mhf_response_info id, im;
-  mhf_solver_report rd, rm;
-  int rc = mhf_linear_response_request(L, free_vib ? NULL : &rec, free_vib ? y0 : NULL, NULL, &ro,
-                                       &rq, &hd, &id, &rd, &err);
-  rq.solver = MHF_SOLVER_MODAL;
-  rc |= mhf_linear_response_request(L, free_vib ? NULL : &rec, free_vib ? y0 : NULL, NULL, &ro,
-                                    &rq, &hm, &im, &rm, &err);
+  int rc = mhf_linear_response(L, free_vib ? NULL : &rec, free_vib ? y0 : NULL, NULL, &ro, &hd, &id,
+                               &err);
+  ro.solver = MHF_SOLVER_MODAL;
+  rc |= mhf_linear_response(L, free_vib ? NULL : &rec, free_vib ? y0 : NULL, NULL, &ro, &hm, &im,
+                            &err);
+  ro.solver = MHF_SOLVER_AUTO;
+  const mhf_solver_report rd = id.solver, rm = im.solver;
   char w[200];
   snprintf(w, sizeof w, "%s: both solvers run (modal %s, verified to %.2g at %zu frequencies)",
            what, rm.form == MHF_MODAL_CLASSICAL ? "classical" : "state space", rm.verify_rel,
@@ -521,9 +524,10 @@ static void compare_solvers(const char *what, mhf_model *m, double dt, size_t np
   if (!free_vib && hd) {
     /* outputs: the top DOF and two dampers */
     size_t dofs[1] = {m->n - 1}, dmp[2] = {0, m->nd - 1};
-    mhf_response_request sel = {MHF_SOLVER_AUTO, dofs, 1, dmp, 2};
+    mhf_response_options sel = ro;
+    sel.dofs = dofs, sel.ndofs = 1, sel.dampers = dmp, sel.ndampers = 2;
     mhf_history *hs = NULL;
-    rc = mhf_linear_response_request(L, &rec, NULL, NULL, &ro, &sel, &hs, NULL, NULL, &err);
+    rc = mhf_linear_response(L, &rec, NULL, NULL, &sel, &hs, NULL, &err);
     snprintf(w, sizeof w, "%s: selected outputs run", what);
     if (check_true(w, rc == 0)) {
       size_t nt = hd->nt, n = m->n, nd = m->nd;
@@ -579,28 +583,27 @@ static void test_response_fallback(void) {
   /* the time response with an ill-conditioned basis: auto falls back with
    * a warning, forced modal is an error */
   mhf_model *m = defective(0.0);
-  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, NULL);
+  mhf_linear *L = mhf_linear_create(m, NULL, NULL);
   double *ag = motion(400, 0.01);
   mhf_record rec;
   memset(&rec, 0, sizeof rec);
   rec.npts = 400;
   rec.dt = 0.01;
   rec.a = ag;
-  mhf_response_request rq = {MHF_SOLVER_AUTO, NULL, 0, NULL, 0};
+  mhf_response_options rq = {.pad = -1, .solver = MHF_SOLVER_AUTO};
   mhf_history *ha = NULL, *hd = NULL, *hm = NULL;
-  mhf_solver_report rep;
+  mhf_response_info ri;
   mhf_error err;
-  size_t nw0 = L->warnings.n;
-  int rc = mhf_linear_response_request(L, &rec, NULL, NULL, NULL, &rq, &ha, NULL, &rep, &err);
+  int rc = mhf_linear_response(L, &rec, NULL, NULL, &rq, &ha, &ri, &err);
   check_true("defective pencil, time response, auto: runs on the direct solver",
-             rc == 0 && rep.used == MHF_SOLVER_DIRECT && rep.fell_back);
-  check_true("... with a warning", L->warnings.n > nw0);
+             rc == 0 && ri.solver.used == MHF_SOLVER_DIRECT && ri.solver.fell_back);
+  check_true("... with a warning", ri.warnings.n > 0);
   rq.solver = MHF_SOLVER_DIRECT;
-  rc |= mhf_linear_response_request(L, &rec, NULL, NULL, NULL, &rq, &hd, NULL, NULL, &err);
+  rc |= mhf_linear_response(L, &rec, NULL, NULL, &rq, &hd, NULL, &err);
   if (rc == 0)
     check_le("... and its answer is the direct one", hist_diff(ha->y, hd->y, ha->nt, 2), 0.0);
   rq.solver = MHF_SOLVER_MODAL;
-  rc = mhf_linear_response_request(L, &rec, NULL, NULL, NULL, &rq, &hm, NULL, &rep, &err);
+  rc = mhf_linear_response(L, &rec, NULL, NULL, &rq, &hm, NULL, &err);
   check_true("defective pencil, time response, forced modal: an error, no history",
              rc == MHF_ESINGULAR && hm == NULL);
   mhf_history_destroy(ha);
@@ -685,7 +688,7 @@ static const char *product_name[] = {"ZGEMM", "DGEMM", "small product",
 static void check_variants(const char *what, int form, mhf_model *m, const double *wv,
                            size_t nw) {
   mhf_error err;
-  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
+  mhf_linear *L = mhf_linear_create(m, NULL, &err);
   mhf_freq_modal *p = L ? mhf_freq_modal_create(L, NULL, NULL, &err) : NULL;
   char w[256];
   snprintf(w, sizeof w, "%s: modal plan made", what);
@@ -730,7 +733,7 @@ static void check_variants(const char *what, int form, mhf_model *m, const doubl
         check_le(w, worst_vs_direct(L, wv, nw, Y[isa]), TOL_AGREE);
         double worst = 0;
         for (size_t k = 0; k < nw; k++) {
-          mhf_linear_ground(L, wv[k], yd, NULL);
+          mhf_linear_ground(L, NULL, wv[k], yd, NULL);
           double dm = 0, dx = 0;
           for (size_t j = 0; j < nd; j++) {
             double complex s = 0;
@@ -779,7 +782,7 @@ static void test_variants(void) {
     size_t n = form == 0 ? 9 : form == 1 ? 7 : 8;
     mhf_model *m = shear(n, form ? C_RAYLEIGH : C_NONE, form == 2);
     mhf_error err;
-    mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
+    mhf_linear *L = mhf_linear_create(m, NULL, &err);
     size_t nw = 617;
     double *wv = malloc(nw * sizeof(double));
     size_t k0 = freq_set(L, wv, nw);
@@ -804,7 +807,7 @@ static void test_variants(void) {
   for (size_t j = 0; j < m->nd; j++)
     m->dampers[j].mu = 0;
   mhf_error err;
-  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
+  mhf_linear *L = mhf_linear_create(m, NULL, &err);
   mhf_freq_modal *p = L ? mhf_freq_modal_create(L, NULL, NULL, &err) : NULL;
   if (check_true("undamped model: modal plan made", p != NULL)) {
     double wv[40];
@@ -852,8 +855,8 @@ static void twin_case(const char *what, mhf_model *m, const size_t *perm, const 
     own[j] = mp->dampers[j];
   for (size_t j = 0; j < nd; j++) /* (with m's L arrays) */
     mp->dampers[j] = m->dampers[perm[j]];
-  mhf_linear *La = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
-  mhf_linear *Lb = mhf_linear_create(mp, MHF_LINEARIZATION_HYSTERETIC, &err);
+  mhf_linear *La = mhf_linear_create(m, NULL, &err);
+  mhf_linear *Lb = mhf_linear_create(mp, NULL, &err);
   size_t npts = 600;
   double *ag = motion(npts, 0.02);
   mhf_record rec;
@@ -876,11 +879,12 @@ static void twin_case(const char *what, mhf_model *m, const size_t *perm, const 
     mhf_solver sv = solver ? MHF_SOLVER_MODAL : MHF_SOLVER_DIRECT;
     size_t none[1] = {0}; /* (a list of no DOFs: none of them) */
     const size_t *dofs = nodofs ? none : NULL;
-    mhf_response_request qa = {sv, dofs, 0, dsel, nsel}, qb = {sv, dofs, 0, selb, nsel};
+    mhf_response_options qa = {0, -1, 0, sv, dofs, 0, dsel, nsel},
+                         qb = {0, -1, 0, sv, dofs, 0, selb, nsel};
     mhf_history *ha = NULL, *hb = NULL;
     mhf_response_info ia, ib;
-    int rc = mhf_linear_response_request(La, &rec, NULL, NULL, NULL, &qa, &ha, &ia, NULL, &err);
-    rc |= mhf_linear_response_request(Lb, &rec, NULL, NULL, NULL, &qb, &hb, &ib, NULL, &err);
+    int rc = mhf_linear_response(La, &rec, NULL, NULL, &qa, &ha, &ia, &err);
+    rc |= mhf_linear_response(Lb, &rec, NULL, NULL, &qb, &hb, &ib, &err);
     char w[200];
     snprintf(w, sizeof w, "%s, %s: both run", what, solver ? "modal" : "direct");
     if (check_true(w, rc == 0)) {

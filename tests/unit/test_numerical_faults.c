@@ -32,23 +32,23 @@ static mhf_model *two_modes(size_t nd) {
 static void test_mode_on_bin(void) {
   mhf_model *m = two_modes(0);
   mhf_error err;
-  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &err);
+  mhf_linear *L = mhf_linear_create(m, NULL, &err);
   check_true("plan of an undamped 2-DOF structure", L != NULL);
   if (!L) {
     mhf_model_destroy(m);
     return;
   }
   double complex B[2];
-  int rc = mhf_linear_ground(L, 2 * M_PI * 2.0, B, &err);
+  int rc = mhf_linear_ground(L, NULL, 2 * M_PI * 2.0, B, &err);
   check_true("W on mode 2: MHF_ESINGULAR", rc == MHF_ESINGULAR);
   printf("  message: %s\n", err.message);
   check_true("the message names undamped mode 2", strstr(err.message, "undamped mode 2 ") != NULL);
   check_true("the message gives its frequency, 2 Hz", strstr(err.message, "(f = 2 Hz)") != NULL);
   check_true("the message gives the bin, f = 2 Hz", strstr(err.message, "at f = 2 Hz") != NULL);
-  rc = mhf_linear_ground(L, 2 * M_PI * 0.55, B, &err);
+  rc = mhf_linear_ground(L, NULL, 2 * M_PI * 0.55, B, &err);
   check_true("W on mode 1: the message names mode 1 at 0.55 Hz",
              rc == MHF_ESINGULAR && strstr(err.message, "undamped mode 1 (f = 0.55 Hz)") != NULL);
-  rc = mhf_linear_ground(L, 2 * M_PI * 1.0, B, &err);
+  rc = mhf_linear_ground(L, NULL, 2 * M_PI * 1.0, B, &err);
   check_true("W between the modes solves", rc == MHF_OK && isfinite(creal(B[0])));
   mhf_linear_destroy(L);
   mhf_model_destroy(m);

@@ -41,10 +41,9 @@ static mhf_model *ring4(void) {
   return m;
 }
 
-static int warned(const mhf_linear *L) {
-  for (size_t i = 0; i < L->warnings.n; i++)
-    if (strstr(L->warnings.text[i], "least damped mode (5.157") ||
-        strstr(L->warnings.text[i], "the mode at 5.157"))
+static int warned(const mhf_warnings *w) {
+  for (size_t i = 0; i < w->n; i++)
+    if (strstr(w->text[i], "least damped mode (5.157") || strstr(w->text[i], "the mode at 5.157"))
       return 1;
   return 0;
 }
@@ -63,7 +62,7 @@ int main(void) {
   for (size_t t = 0; t < sizeof angles / sizeof angles[0]; t++) {
     mhf_model *m = ring4();
     mhf_error e;
-    mhf_linear *L = m ? mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, &e) : NULL;
+    mhf_linear *L = m ? mhf_linear_create(m, NULL, &e) : NULL;
     if (!L) {
       check_true("ring of four: plan", 0);
       return mhf_test_summary();
@@ -78,7 +77,7 @@ int main(void) {
       p2[i] = -s * a + c * b;
     }
     int rc = mhf_linear_assemble(L, &e); /* the modal ratios in the rotated basis */
-    mhf_response_options o = {0.0, -1.0, 0.0};
+    mhf_response_options o = {.duration = 0.0, .pad = -1.0, .dt = 0.0};
     mhf_history *h = NULL;
     mhf_response_info info;
     rc = rc ? rc : mhf_linear_response(L, &rec, NULL, NULL, &o, &h, &info, &e);
@@ -87,7 +86,7 @@ int main(void) {
              "ring of four, basis rotated by %.3g rad inside the repeated pair: the undamped "
              "combination warned of, padding of the record's order (%.4g s)",
              angles[t], rc ? -1.0 : info.pad_s);
-    check_true(what, pair && rc == 0 && warned(L) && info.pad_s < 1000.0);
+    check_true(what, pair && rc == 0 && warned(&info.warnings) && info.pad_s < 1000.0);
     mhf_history_destroy(h);
     mhf_linear_destroy(L);
     mhf_model_destroy(m);
