@@ -32,12 +32,11 @@ static const char *rvt_help =
     "  --jobs N              threads for --check (default 1)\n"
     "  --plot                also draw the PSDs (and the peaks of --check) into DIR\n";
 
-/* the one place a linear plan of the case is made (the options API is
- * being folded into mhf_linear_create: one call to change) */
+/* the one place a linear plan of the case is made */
 static mhf_linear *rvt_plan(const mhf_case *cs, mhf_linear_options *lo, mhf_error *err) {
   mhf_linear_options_from_case(cs, lo);
   lo->amplitude_dependent = 0;
-  return mhf_linear_create_ex(cs->model, lo, err);
+  return mhf_linear_create(cs->model, lo, err);
 }
 
 static const char *lin_name(mhf_linearization k) {

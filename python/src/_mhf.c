@@ -85,17 +85,11 @@ static int lib_default_duration(const mhf_case *cs, mhf_linearization kind, doub
     *duration = cs->duration;
     return MHF_OK;
   }
-  mhf_model *m = mhf_model_copy(cs->model, err);
-  if (!m)
-    return err->code;
-  for (size_t j = 0; j < m->nd; j++)
-    if (m->dampers[j].law == MHF_LAW_COULOMB)
-      m->dampers[j].law = MHF_LAW_OFF;
-  mhf_linear *L = mhf_linear_create(m, kind, err);
+  mhf_linear_options lo = {.kind = kind, .coulomb_off = 1};
+  mhf_linear *L = mhf_linear_create(cs->model, &lo, err);
   if (L)
     *duration = mhf_default_duration(L, cs->record);
   mhf_linear_destroy(L);
-  mhf_model_destroy(m);
   return L ? MHF_OK : lib_place(err, cs, cs->line_dampers);
 }
 
@@ -177,7 +171,7 @@ static int lib_linear(const mhf_case *cs, const run_req *q, run_out *o, mhf_erro
   mhf_linear_options lo;
   mhf_linear_options_from_case(cs, &lo);
   lo.kind = q->kind;
-  mhf_linear *L = mhf_linear_create_ex(m, &lo, err);
+  mhf_linear *L = mhf_linear_create(m, &lo, err);
   if (!L) {
     if (err->code == MHF_EUNSUPPORTED && cs->path[0]) {
       char msg[MHF_ERROR_MESSAGE_MAX];
@@ -186,20 +180,26 @@ static int lib_linear(const mhf_case *cs, const run_req *q, run_out *o, mhf_erro
     }
     return err->code;
   }
-  mhf_response_options ro = {o->duration, cs->pad, dt_out};
-  mhf_response_request rq = {q->solver, q->has_sel ? q->dofs : NULL, q->ndofs,
-                             q->has_sel ? q->dmps : NULL, q->ndmps};
+  mhf_response_options ro = {.duration = o->duration,
+                             .pad = cs->pad,
+                             .dt = dt_out,
+                             .solver = q->solver,
+                             .dofs = q->has_sel ? q->dofs : NULL,
+                             .ndofs = q->ndofs,
+                             .dampers = q->has_sel ? q->dmps : NULL,
+                             .ndampers = q->ndmps};
   mhf_linear_iteration it;
   mhf_linear_iteration_from_case(cs, &it);
-  rc = mhf_linear_iterate_request(L, cs->record, cs->has_initial ? cs->y0 : NULL,
-                                  cs->has_initial ? cs->v0 : NULL, &ro, &rq, &it, &o->h, &o->info,
-                                  &o->rep, &o->ii, err);
+  rc = mhf_linear_iterate(L, cs->record, cs->has_initial ? cs->y0 : NULL,
+                          cs->has_initial ? cs->v0 : NULL, &ro, &it, &o->h, &o->info, &o->ii, err);
+  o->rep = o->info.solver;
+  int free_floating = rc == MHF_ESINGULAR && err->detail == MHF_DETAIL_FREE_FLOATING;
   if (rc) {
-    if (rc == MHF_ESINGULAR && strstr(err->message, "at W = 0 (") && cs->path[0]) {
+    if (free_floating && cs->path[0]) {
       char msg[MHF_ERROR_MESSAGE_MAX];
       snprintf(msg, sizeof msg, "%s", err->message);
       mhf_error_set(err, MHF_EINPUT, cs->path, cs->line_stiffness, 1, "%s", msg);
-    } else if (rc == MHF_ESINGULAR && strstr(err->message, "at W = 0 (")) {
+    } else if (free_floating) {
       err->code = MHF_EINPUT; /* a structure that is not fixed: the input's fault */
     }
     rc = lib_place(err, cs, cs->line_analysis);
@@ -209,8 +209,10 @@ static int lib_linear(const mhf_case *cs, const run_req *q, run_out *o, mhf_erro
                             "the linear response overflowed: its energy is not finite"))) {
     rc = err->code;
   }
-  for (size_t k = 0; k < L->warnings.n; k++)
+  for (size_t k = 0; k < L->warnings.n; k++) /* the plan's, then the responses' */
     mhf_warnings_add(&o->warn, "%s", L->warnings.text[k]);
+  for (size_t k = 0; k < o->info.warnings.n; k++)
+    mhf_warnings_add(&o->warn, "%s", o->info.warnings.text[k]);
   mhf_linear_destroy(L);
   if (rc) {
     mhf_history_destroy(o->h);
@@ -269,14 +271,15 @@ static int lib_frf(const mhf_case *cs, mhf_linearization kind, mhf_solver solver
   size_t n = m->n, nd = m->nd, ncol = n + (with_d ? nd : 0);
   if (!with_d)
     Y = R;
-  mhf_linear *L = mhf_linear_create(m, kind, err);
+  mhf_linear_options lo = {.kind = kind};
+  mhf_linear *L = mhf_linear_create(m, &lo, err);
   if (!L)
     return lib_place(err, cs, cs->line_dampers);
-  int rc = nw ? mhf_freq_response(L, solver, w, nw, Y, rep, err) : MHF_OK;
-  if (rc == MHF_ESINGULAR && strstr(err->message, "at W = 0 ("))
-    err->code = rc = MHF_EINPUT;
   for (size_t k = 0; k < L->warnings.n; k++)
     mhf_warnings_add(warn, "%s", L->warnings.text[k]);
+  int rc = nw ? mhf_freq_response(L, solver, w, nw, Y, rep, warn, err) : MHF_OK;
+  if (rc == MHF_ESINGULAR && err->detail == MHF_DETAIL_FREE_FLOATING)
+    err->code = rc = MHF_EINPUT;
   mhf_linear_destroy(L);
   if (rc)
     return rc;

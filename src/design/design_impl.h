@@ -5,9 +5,8 @@
  * dampers), the equivalent linear plan with amplitude-dependent dampers
  * and the amplitude iteration, the stepper with the case's step options.
  * The only place the design tools call the linear plan and response
- * functions (mhf_linear_create, mhf_linear_create_ex,
- * mhf_linear_iterate_request, the stepper's), so that a change of those
- * interfaces touches run.c alone. */
+ * functions (mhf_linear_create, mhf_linear_iterate, the stepper's), so
+ * that a change of those interfaces touches run.c alone. */
 #ifndef MHF_DESIGN_IMPL_H
 #define MHF_DESIGN_IMPL_H
 

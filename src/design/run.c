@@ -30,20 +30,12 @@ int mhf__run_duration(const mhf_model *m, const mhf_record *rec, const mhf__run_
     return MHF_OK;
   }
   /* the plan used for the default duration: coulomb dampers do not count */
-  mhf_model *mc = mhf_model_copy(m, err);
-  if (!mc)
+  mhf_linear_options lo = {.kind = s->lo.kind, .coulomb_off = 1};
+  mhf_linear *L = mhf_linear_create(m, &lo, err);
+  if (!L)
     return err->code;
-  for (size_t j = 0; j < mc->nd; j++)
-    if (mc->dampers[j].law == MHF_LAW_COULOMB)
-      mc->dampers[j].law = MHF_LAW_OFF;
-  mhf_linear *L = mhf_linear_create(mc, s->lo.kind, err);
-  if (!L) {
-    mhf_model_destroy(mc);
-    return err->code;
-  }
   *duration = mhf_default_duration(L, rec);
   mhf_linear_destroy(L);
-  mhf_model_destroy(mc);
   return MHF_OK;
 }
 
@@ -79,15 +71,18 @@ static int run_linear(const mhf_model *m, const mhf_record *rec, const mhf__run_
                       double duration, mhf_history **h, mhf_error *err) {
   mhf_linear_options lo = s->lo;
   lo.amplitude_dependent = 1;
-  mhf_linear *L = mhf_linear_create_ex(m, &lo, err);
+  mhf_linear *L = mhf_linear_create(m, &lo, err);
   if (!L)
     return err->code;
-  mhf_response_options ro = {duration, s->pad, rec ? rec->dt : 0.0};
-  mhf_response_request rq = {s->solver, NULL, 0, NULL, 0};
-  int rc =
-      mhf_linear_iterate_request(L, rec, s->y0, s->v0, &ro, &rq, &s->it, h, NULL, NULL, NULL, err);
-  for (size_t k = 0; !rc && k < L->warnings.n; k++)
-    add_unique(s->warn, L->warnings.text[k]);
+  mhf_response_options ro = {.duration = duration,
+                             .pad = s->pad,
+                             .dt = rec ? rec->dt : 0.0,
+                             .solver = s->solver};
+  mhf_response_info info;
+  memset(&info, 0, sizeof info);
+  int rc = mhf_linear_iterate(L, rec, s->y0, s->v0, &ro, &s->it, h, &info, NULL, err);
+  for (size_t k = 0; !rc && k < info.warnings.n; k++)
+    add_unique(s->warn, info.warnings.text[k]);
   mhf_linear_destroy(L);
   return rc;
 }
@@ -128,10 +123,8 @@ int mhf__run(const mhf_model *m, const mhf_record *rec, const mhf__run_settings 
 }
 
 int mhf__run_zeta(mhf_model *m, size_t r, double *zeta, mhf_error *err) {
-  for (size_t j = 0; j < m->nd; j++)
-    if (m->dampers[j].law == MHF_LAW_COULOMB)
-      m->dampers[j].law = MHF_LAW_OFF;
-  mhf_linear *L = mhf_linear_create(m, MHF_LINEARIZATION_HYSTERETIC, err);
+  mhf_linear_options lo = {.kind = MHF_LINEARIZATION_HYSTERETIC, .coulomb_off = 1};
+  mhf_linear *L = mhf_linear_create(m, &lo, err);
   if (!L)
     return err->code;
   *zeta = L->zeta_equivalent[r];

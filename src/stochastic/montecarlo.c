@@ -165,7 +165,7 @@ static int mc_one(mc_shared *s, size_t k, mhf_linear *L, mhf_stepper *st, mhf_er
   size_t no = mc->nout;
   double T = rec ? (double)rec->npts * rec->dt : 0.0;
   if (!rc && L) {
-    mhf_response_options ro = {T, -1.0, 0.0};
+    mhf_response_options ro = {.duration = T, .pad = -1.0};
     mhf_history *h = NULL;
     rc = mhf_linear_response(L, rec, NULL, NULL, &ro, &h, NULL, e);
     if (!rc) {
@@ -195,7 +195,7 @@ static void *mc_thread(void *arg) {
   mhf_error_clear(&e);
   mhf_linear *L = NULL;
   mhf_stepper *st = NULL;
-  if (s->opt->linear && !(L = mhf_linear_create_ex(s->m, &s->opt->linear_options, &e)))
+  if (s->opt->linear && !(L = mhf_linear_create(s->m, &s->opt->linear_options, &e)))
     mc_fail(s, &e, 0);
   mhf_stepper_options so = s->opt->stepper;
   so.progress = NULL;
@@ -255,7 +255,7 @@ void mhf_montecarlo_destroy(mhf_montecarlo *mc) {
 /* the automatic transient and step, from a plan of the equivalent system */
 static int mc_setup(const mhf_model *m, const mhf_psd *psd, const mhf_montecarlo_options *opt,
                     mhf_montecarlo *mc, mhf_error *err) {
-  mhf_linear *L = mhf_linear_create_ex(m, &opt->linear_options, err);
+  mhf_linear *L = mhf_linear_create(m, &opt->linear_options, err);
   if (!L)
     return err ? err->code : MHF_ENUMERIC;
   mc->dt = opt->dt > 0 ? opt->dt : auto_dt(L, psd);

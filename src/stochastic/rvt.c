@@ -61,6 +61,7 @@ typedef struct quad {
   size_t n, nd, nout, nc; /* nc = 3 (nout + 1): moments 0..2 of Phi and every output */
   double w_tail;
   double complex *Y, *R;
+  mhf_linear_work *work; /* the solves' workspace (the plan itself is only read) */
   double *Mr, *Minv;
   double *p;    /* nout + 1: the integrands at one node */
   double *gbuf; /* 15 x nc: the weighted integrands of one interval */
@@ -82,7 +83,7 @@ static int integrand(quad *q, double w, mhf_error *err) {
   p[0] = phi;
   if (!(phi > 0))
     return MHF_OK;
-  int rc = mhf_linear_ground(q->L, w, q->Y, err);
+  int rc = mhf_linear_ground(q->L, q->work, w, q->Y, err);
   if (rc)
     return rc;
   q->evaluations++;
@@ -432,6 +433,8 @@ static void statistics(mhf_rvt *r) {
 }
 
 static void quad_free(quad *q) {
+  mhf_linear_work_destroy(q->work);
+  q->work = NULL;
   free(q->Y);
   free(q->R);
   free(q->Minv);
@@ -483,6 +486,10 @@ int mhf_rvt_compute(mhf_linear *L, const mhf_psd *psd, const mhf_rvt_options *op
   r->duration = psd->duration;
   quad q = {0};
   q.L = L;
+  if (!(q.work = mhf_linear_work_create(L, err))) {
+    mhf_rvt_destroy(r);
+    return err ? err->code : MHF_ENOMEM;
+  }
   q.psd = psd;
   q.n = n;
   q.nd = nd;

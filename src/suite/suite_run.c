@@ -34,7 +34,6 @@ struct mhf_suite_plan {
   mhf_suite_layout lay;
   double *mr;          /* n: M r (base shear V = mr^T a) */
   double rmr;          /* r^T M r */
-  mhf_model *m_nocoul; /* the case without its coulomb dampers: the default duration */
   mhf_linear *lin_dur; /* its plan */
   mhf_model *m_off;    /* the case with every damper off: the uncontrolled baseline */
   solver_set set[3];   /* the case, the uncontrolled baseline, a baseline case */
@@ -107,7 +106,7 @@ static int set_create(solver_set *x, const mhf_case *cs, const mhf_model *m, int
   if (linear) {
     mhf_linear_options lo;
     mhf_linear_options_from_case(cs, &lo);
-    x->lin = mhf_linear_create_ex(m, &lo, &x->lin_err);
+    x->lin = mhf_linear_create(m, &lo, &x->lin_err);
     if (!x->lin && x->lin_err.code != MHF_EUNSUPPORTED)
       return mhf_error_set(err, x->lin_err.code, cs->path,
                            x->lin_err.line ? x->lin_err.line : cs->line_dampers, 1, "%s",
@@ -135,14 +134,13 @@ static int plan_models(mhf_suite_plan *p, mhf_error *err) {
       p->mr[i] += m->M[i + j * n] * m->r[j];
     p->rmr += m->r[i] * p->mr[i];
   }
-  if (!(p->m_nocoul = mhf_model_copy(m, err)) || !(p->m_off = mhf_model_copy(m, err)))
+  if (!(p->m_off = mhf_model_copy(m, err)))
     return err ? err->code : MHF_ENOMEM;
-  for (size_t j = 0; j < m->nd; j++) {
-    if (p->m_nocoul->dampers[j].law == MHF_LAW_COULOMB)
-      p->m_nocoul->dampers[j].law = MHF_LAW_OFF;
+  for (size_t j = 0; j < m->nd; j++)
     p->m_off->dampers[j].law = MHF_LAW_OFF;
-  }
-  p->lin_dur = mhf_linear_create(p->m_nocoul, p->cs->linearization, err);
+  /* the plan of the default duration: coulomb dampers do not count */
+  mhf_linear_options lo = {.kind = p->cs->linearization, .coulomb_off = 1};
+  p->lin_dur = mhf_linear_create(m, &lo, err);
   return p->lin_dur ? MHF_OK : (err ? err->code : MHF_EINPUT);
 }
 
@@ -184,7 +182,6 @@ void mhf_suite_plan_destroy(mhf_suite_plan *p) {
   for (int k = 0; k < 3; k++)
     set_destroy(&p->set[k]);
   mhf_linear_destroy(p->lin_dur);
-  mhf_model_destroy(p->m_nocoul);
   mhf_model_destroy(p->m_off);
   free(p->mr);
   free(p);
@@ -284,22 +281,25 @@ static int run_linear(solver_set *x, const mhf_record *rec, double duration, mhf
                          cs->line_dampers > 0 ? cs->line_dampers : 1, 1, "%s",
                          x->lin_err.code ? x->lin_err.message : "no linear plan");
   x->lin->warnings.n = x->lin_nwarn; /* this run's warnings only */
-  mhf_response_options ro = {duration, cs->pad, rec->dt};
   /* the uncontrolled baseline: its dampers are off, and their deformations
    * L y are cheaper from the rows than as channels of the response */
   static const size_t no_damper[1] = {0};
   int off = x->off;
-  mhf_response_request rq = {cs->solver, NULL, 0, off ? no_damper : NULL, 0};
+  mhf_response_options ro = {.duration = duration,
+                             .pad = cs->pad,
+                             .dt = rec->dt,
+                             .solver = cs->solver,
+                             .dampers = off ? no_damper : NULL,
+                             .ndampers = 0};
   mhf_linear_iteration it;
   mhf_linear_iteration_from_case(cs, &it);
   mhf_response_info ri;
-  mhf_solver_report rep;
+  memset(&ri, 0, sizeof ri);
   mhf_linear_iteration_info ii;
-  int rc = mhf_linear_iterate_request(x->lin, rec, cs->has_initial ? cs->y0 : NULL,
-                                      cs->has_initial ? cs->v0 : NULL, &ro, &rq, &it, h, &ri, &rep,
-                                      &ii, err);
+  int rc = mhf_linear_iterate(x->lin, rec, cs->has_initial ? cs->y0 : NULL,
+                              cs->has_initial ? cs->v0 : NULL, &ro, &it, h, &ri, &ii, err);
   if (rc) {
-    if (rc == MHF_ESINGULAR && strstr(err->message, "at W = 0 (")) {
+    if (rc == MHF_ESINGULAR && err->detail == MHF_DETAIL_FREE_FLOATING) {
       char msg[MHF_ERROR_MESSAGE_MAX];
       snprintf(msg, sizeof msg, "%s", err->message);
       mhf_error_set(err, MHF_EINPUT, cs->path, cs->line_stiffness, 1, "%s", msg);
@@ -309,8 +309,10 @@ static int run_linear(solver_set *x, const mhf_record *rec, double duration, mhf
   if (!isfinite(ri.padding_energy_fraction))
     return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
                          "the linear response overflowed: its energy is not finite");
-  for (size_t k = 0; warn && k < x->lin->warnings.n; k++)
+  for (size_t k = 0; warn && k < x->lin->warnings.n; k++) /* the plan's, then the responses' */
     mhf_warnings_add(warn, "%s", x->lin->warnings.text[k]);
+  for (size_t k = 0; warn && k < ri.warnings.n; k++)
+    mhf_warnings_add(warn, "%s", ri.warnings.text[k]);
   if (off)
     off_dampers(x->m, *h);
   return MHF_OK;

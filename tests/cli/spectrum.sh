@@ -4,7 +4,8 @@
 # point equal to `mhf run` on the equivalent SDOF case; MHF and coulomb
 # points, linear and nonlinear, against the independent SDOF references of
 # design_py/sdof_ref.py (1 %); the elastic oscillator's limits (short
-# period: sa -> PGA, psa -> PGA; long period: sd -> the peak ground
+# period, ten times below the record step, where the continuous response
+# follows the piecewise-linear record: sa -> PGA, psa -> PGA; long period: sd -> the peak ground
 # displacement of the piecewise-linear record from rest); bad SPEC files.
 set -eu
 : "${MHF:?}" "${SRC:?}" "${SCRATCH:?}"
@@ -31,7 +32,7 @@ printf '%s\n' "name: test-mhf" "$common" "spectrum:" "  periods: [0.5, 1.0, 2.0]
   "  damping: 0.05" "  alpha: [0, 0.15, 0.4]" >mhf.yaml
 printf '%s\n' "name: test-coulomb" "$common" "spectrum:" "  periods: [0.6, 1.5]" \
   "  damping: 0.05" "  law: coulomb" "  slip_ratio: [0.05, 0.2]" >coulomb.yaml
-printf '%s\n' "name: test-limits" "$common" "spectrum:" "  periods: [0.01, 2000]" \
+printf '%s\n' "name: test-limits" "$common" "spectrum:" "  periods: [0.001, 2000]" \
   "  damping: 0.02" "  alpha: [0]" "  duration: 10" >limits.yaml
 printf '%s\n' "name: test-lag-brace" "$common" "spectrum:" \
   "  periods: {from: 0.4, to: 1.6, count: 2}" "  alpha: [0.2]" "  brace_ratio: 2.0" \
@@ -148,11 +149,13 @@ for s, law in (("mhf", "mhf"), ("coulomb", "coulomb")):
                   % (law, T, p, m, key, a, b, 100 * (a - b) / b))
 
 # elastic limits
-w = 2 * math.pi / 0.01
+# (at T = dt the oscillator rings at every kink of the record: its true
+# peak exceeds the PGA, which only the sample maxima hid)
+w = 2 * math.pi / 0.001
 for m in ("linear", "nonlinear"):
-    r = rows[("limits", 0.01, 0.0, m)]
-    check(abs(float(r["sa"]) - pga) <= 0.01 * pga, "T = 0.01 s %s: sa %.6g -> PGA %.6g" % (m, float(r["sa"]), pga))
-    check(abs(float(r["psa"]) - pga) <= 0.02 * pga, "T = 0.01 s %s: psa %.6g -> PGA %.6g" % (m, float(r["psa"]), pga))
+    r = rows[("limits", 0.001, 0.0, m)]
+    check(abs(float(r["sa"]) - pga) <= 0.01 * pga, "T = 0.001 s %s: sa %.6g -> PGA %.6g" % (m, float(r["sa"]), pga))
+    check(abs(float(r["psa"]) - pga) <= 0.02 * pga, "T = 0.001 s %s: psa %.6g -> PGA %.6g" % (m, float(r["psa"]), pga))
 # peak ground displacement: a_g piecewise linear, from rest, over the 10 s
 v = u = 0.0
 pgd = 0.0

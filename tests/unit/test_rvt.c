@@ -51,7 +51,7 @@ static mhf_model *sdof(double w, double zeta, int law, double gain, double mu) {
 
 static mhf_rvt *run(mhf_model *m, const mhf_psd *p, mhf_linearization kind) {
   mhf_error err;
-  mhf_linear *L = mhf_linear_create(m, kind, &err);
+  mhf_linear *L = mhf_linear_create(m, &(mhf_linear_options){.kind = kind}, &err);
   if (!L) {
     printf("FAIL: plan: %s\n", err.message);
     exit(1);
@@ -281,7 +281,7 @@ static void test_bad(void) {
   check_true("zero duration refused", mhf_psd_validate(&p, &err) == MHF_EINPUT);
   /* an undamped mode: infinite variance */
   mhf_model *mu = sdof(2 * M_PI, 0.0, -1, 0, 0);
-  mhf_linear *Lu = mhf_linear_create(mu, MHF_LINEARIZATION_HYSTERETIC, &err);
+  mhf_linear *Lu = mhf_linear_create(mu, NULL, &err);
   mhf_rvt *ru = NULL;
   p = white(1.0, 100);
   check_true("an undamped mode is refused",
@@ -293,7 +293,7 @@ static void test_bad(void) {
   mhf_linear_options lo;
   memset(&lo, 0, sizeof lo);
   lo.amplitude_dependent = 1;
-  mhf_linear *L = mhf_linear_create_ex(m, &lo, &err);
+  mhf_linear *L = mhf_linear_create(m, &lo, &err);
   p = white(1.0, 100);
   mhf_rvt *r = NULL;
   check_true("amplitude-dependent dampers refused",
