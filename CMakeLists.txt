@@ -46,6 +46,7 @@ set(MHF_LIB_SOURCES
   src/outputs/history.c
   # case file -> model
   src/case/case.c
+  src/case/matrix_market.c
   src/model/model.c src/model/modal.c
   # model -> linearization -> frequency response -> time response
   src/linear/describe.c src/linear/linear.c src/linear/linear_iter.c
@@ -221,7 +222,7 @@ if(MHF_FUZZ)
   # most of this build's compile time
   target_compile_definitions(mhf_objects PRIVATE MHF_NO_STEP_COPIES)
   enable_testing()
-  set(MHF_FUZZ_TARGETS case run record_auto record_at2 record_single record_two_column record_csv)
+  set(MHF_FUZZ_TARGETS case run matrix_market record_auto record_at2 record_single record_two_column record_csv)
   foreach(t ${MHF_FUZZ_TARGETS})
     if(t MATCHES "^record_(.*)$")
       string(TOUPPER "${CMAKE_MATCH_1}" fmt)

@@ -2,8 +2,11 @@
  * the analysis settings. Every key is documented in docs/case-format.md.
  *
  * Unknown keys are errors (with a "did you mean" when one is close), and
- * every error names the file, line and column. Relative paths (records)
- * start at the case file's folder.
+ * every error names the file, line and column. Relative paths (records,
+ * Matrix Market files of `{matrix_market: FILE}` matrices) start at the
+ * case file's folder; an error inside a Matrix Market file names that
+ * file, its line and column. `structure: {chain: ...}` builds a shear
+ * chain's M and K.
  */
 #ifndef MHF_CASE_H
 #define MHF_CASE_H
@@ -90,7 +93,8 @@ typedef struct mhf_case_options {
 MHF_API int mhf_case_read(const char *path, const mhf_case_options *opt, mhf_case **out, mhf_error *err);
 
 /* The same from text in memory; `name` stands for the file in messages and
- * `dir` is where relative record paths start (NULL = current folder). */
+ * `dir` is where relative record and Matrix Market paths start (NULL =
+ * current folder). */
 MHF_API int mhf_case_parse(const char *name, const char *dir, const char *text, size_t len,
                    const mhf_case_options *opt, mhf_case **out, mhf_error *err);
 

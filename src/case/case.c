@@ -16,8 +16,9 @@
 #include <string.h>
 
 #include "base/la.h"
-#include "mhf/modal.h"
 #include "base/util.h"
+#include "case/matrix_market.h"
+#include "mhf/modal.h"
 
 /* ---------------------------------------------------------------------- */
 /* parse context and locations                                             */
@@ -244,6 +245,16 @@ static int get_vector(ctx *c, struct fy_node *n, loc at, const char *what, size_
   return MHF_OK;
 }
 
+/* the symmetric part of a square matrix, in place (the rounding of printed
+ * entries may leave the two triangles a little apart) */
+static void symmetrize(double *A, size_t dim) {
+  for (size_t j = 0; j < dim; j++)
+    for (size_t r = j + 1; r < dim; r++) {
+      double s = 0.5 * (A[r + j * dim] + A[j + r * dim]);
+      A[r + j * dim] = A[j + r * dim] = s;
+    }
+}
+
 /* Square symmetric matrix from a list of rows (n x n) into A (column-major). */
 static int get_matrix(ctx *c, struct fy_node *n, loc at, const char *what, size_t dim, double *A) {
   if (dim == 1 && n && fy_node_get_type(n) == FYNT_SCALAR)
@@ -302,12 +313,88 @@ static int get_matrix(ctx *c, struct fy_node *n, loc at, const char *what, size_
     }
     i++;
   }
-  for (size_t j = 0; j < dim; j++)
-    for (size_t r = j + 1; r < dim; r++) {
-      double s = 0.5 * (A[r + j * dim] + A[j + r * dim]);
-      A[r + j * dim] = A[j + r * dim] = s;
-    }
+  symmetrize(A, dim);
   return MHF_OK;
+}
+
+/* `what: {matrix_market: FILE}`: FILE (relative to the case's folder) read
+ * into mm, square and symmetric; its path in path[MHF_RECORD_PATH_MAX].
+ * Errors in the file name it, its line and column. */
+static int read_market(ctx *c, struct fy_node *n, loc at, const char *what, const char *dir,
+                       mhf__mm *mm, char *path) {
+  static const char *const keys[] = {"matrix_market", NULL};
+  /* a mapping none of whose keys is (close to) matrix_market is a matrix
+   * written wrongly, not a misspelt file reference */
+  void *it = NULL;
+  struct fy_node_pair *p;
+  int near = 0;
+  while (!near && (p = fy_node_mapping_iterate(n, &it))) {
+    struct fy_node *k = fy_node_pair_key(p);
+    size_t kl = 0;
+    const char *ks = k && fy_node_get_type(k) == FYNT_SCALAR ? fy_node_get_scalar(k, &kl) : NULL;
+    char key[128];
+    snprintf(key, sizeof key, "%.*s", (int)(kl < sizeof key ? kl : sizeof key - 1), ks ? ks : "");
+    near = mhf__closest(key, keys, 1) != NULL;
+  }
+  if (!near)
+    return FAIL(c, node_loc(n, at), "%s must be a list of rows or {matrix_market: FILE}", what);
+  keyval kv[1];
+  int rc = mapping(c, n, at, what, keys, kv);
+  if (rc || (rc = require(c, &kv[0], at, what)))
+    return rc;
+  char file[MHF_RECORD_PATH_MAX];
+  char w[160];
+  snprintf(w, sizeof w, "%s.matrix_market", what);
+  if ((rc = scalar_text(c, kv[0].val, kv[0].at, w, file, sizeof file)))
+    return rc;
+  loc fl = node_loc(kv[0].val, kv[0].at);
+  if (!file[0])
+    return FAIL(c, fl, "%s must name a Matrix Market file", w);
+  int len = file[0] == '/' || !dir || strcmp(dir, ".") == 0
+                ? snprintf(path, MHF_RECORD_PATH_MAX, "%s", file)
+                : snprintf(path, MHF_RECORD_PATH_MAX, "%s/%s", dir, file);
+  if (len < 0 || len >= MHF_RECORD_PATH_MAX)
+    return FAIL(c, fl, "%s: the path is too long", w);
+  mhf_error e2;
+  mhf_error_clear(&e2);
+  rc = mhf__mm_read(path, MHF__MAX_DOF, mm, &e2);
+  if (rc == MHF_EIO || (rc && e2.line == 0))
+    return mhf_error_set(c->err, rc, c->file, fl.line, fl.col,
+                         "%s: cannot read the Matrix Market file '%s': %s", w, path, e2.message);
+  if (rc)
+    return mhf_error_set(c->err, rc, path, e2.line, e2.col, "%s: %s", what, e2.message);
+  if (mm->rows != mm->cols)
+    rc = mhf_error_set(c->err, MHF_EINPUT, path, mm->size_line, 1,
+                       "%s: the matrix is %zu x %zu: it must be square", what, mm->rows, mm->cols);
+  else if ((rc = mhf__mm_check_symmetric(mm, path, 1e-9, &e2)))
+    rc = mhf_error_set(c->err, rc, path, e2.line, e2.col, "%s: %s", what, e2.message);
+  if (rc)
+    mhf__mm_free(mm);
+  return rc;
+}
+
+/* A square symmetric matrix: rows given inline (get_matrix) or
+ * {matrix_market: FILE} of dim x dim; path[MHF_RECORD_PATH_MAX] is then
+ * the file's path, else "". */
+static int get_square(ctx *c, struct fy_node *n, loc at, const char *what, const char *dir,
+                      size_t dim, double *A, char *path) {
+  path[0] = '\0';
+  if (!n || fy_node_get_type(n) != FYNT_MAPPING)
+    return get_matrix(c, n, at, what, dim, A);
+  mhf__mm mm;
+  int rc = read_market(c, n, at, what, dir, &mm, path);
+  if (rc)
+    return rc;
+  if (mm.rows != dim)
+    rc = mhf_error_set(c->err, MHF_EINPUT, path, mm.size_line, 1,
+                       "%s: the matrix is %zu x %zu but the structure has %zu degrees of freedom",
+                       what, mm.rows, mm.cols, dim);
+  else {
+    mhf__mm_to_dense(&mm, A);
+    symmetrize(A, dim);
+  }
+  mhf__mm_free(&mm);
+  return rc;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -336,7 +423,9 @@ static int parse_mass(ctx *c, struct fy_node *n, loc at, mhf_case *cs, size_t *d
   } else {
     int cnt = seq_count(n);
     if (cnt <= 0)
-      return FAIL(c, node_loc(n, at), "structure.mass must be a list of floor masses or a list of rows%s",
+      return FAIL(c, node_loc(n, at),
+                  "structure.mass must be a list of floor masses, a list of rows or "
+                  "{matrix_market: FILE}%s",
                   cnt == 0 ? " (it is empty)" : "");
     void *it = NULL;
     struct fy_node *first = fy_node_sequence_iterate(n, &it);
@@ -434,59 +523,180 @@ static int parse_damping(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
       m->C[k] = a0 * m->M[k] + a1 * m->K[k];
     return MHF_OK;
   }
-  if ((rc = get_matrix(c, kv[2].val, kv[2].at, "structure.damping.matrix", dim, m->C)))
+  char path[MHF_RECORD_PATH_MAX];
+  if ((rc = get_square(c, kv[2].val, kv[2].at, "structure.damping.matrix", cs->dir, dim, m->C,
+                       path)))
     return rc;
   int psd = is_semidefinite(m->C, dim, 1e-9);
   if (psd < 0)
     return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
   if (psd == 0)
-    return FAIL(c, kv[2].at, "structure.damping.matrix is not positive semidefinite");
+    return FAIL(c, kv[2].at, "structure.damping.matrix%s%s%s is not positive semidefinite",
+                path[0] ? " (" : "", path, path[0] ? ")" : "");
   return MHF_OK;
 }
 
-static int parse_structure(ctx *c, struct fy_node *n, loc at, mhf_case *cs, size_t nd,
-                           struct fy_node **damping, loc *damping_at) {
-  static const char *const keys[] = {"mass", "stiffness", "damping", NULL};
-  keyval kv[3];
-  int rc = mapping(c, n, at, "structure", keys, kv);
+/* structure.chain: {masses: [...], stiffnesses: [...]}: a shear chain, M
+ * diagonal and K tridiagonal; storey k's spring joins floors k-1 and k
+ * (floor 0 is the ground). */
+static int parse_chain(ctx *c, struct fy_node *n, loc at, mhf_case *cs, size_t nd) {
+  static const char *const keys[] = {"masses", "stiffnesses", NULL};
+  keyval kv[2];
+  int rc = mapping(c, n, at, "structure.chain", keys, kv);
+  if (rc || (rc = require(c, &kv[0], at, "structure.chain")) ||
+      (rc = require(c, &kv[1], at, "structure.chain")))
+    return rc;
+  int cnt = kv[0].val && fy_node_get_type(kv[0].val) == FYNT_SCALAR ? 1 : seq_count(kv[0].val);
+  if (cnt <= 0)
+    return FAIL(c, node_loc(kv[0].val, kv[0].at),
+                "structure.chain.masses must be a list of floor masses, one a storey%s",
+                cnt == 0 ? " (it is empty)" : "");
+  size_t dim = (size_t)cnt;
+  if (dim > MHF__MAX_DOF)
+    return FAIL(c, kv[0].at, "structure.chain has %zu storeys; at most %d are supported", dim,
+                MHF__MAX_DOF);
+  double *v = malloc(2 * dim * sizeof(double));
+  if (!v)
+    return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
+  double *k = v + dim;
+  rc = get_vector(c, kv[0].val, kv[0].at, "structure.chain.masses", dim, v);
+  if (!rc)
+    rc = get_vector(c, kv[1].val, kv[1].at, "structure.chain.stiffnesses", dim, k);
+  for (size_t i = 0; !rc && i < dim; i++)
+    if (!(v[i] > 0))
+      rc = FAIL(c, node_loc(kv[0].val, kv[0].at),
+                "structure.chain.masses entry %zu must be > 0, not %.17g", i + 1, v[i]);
+    else if (!(k[i] > 0))
+      rc = FAIL(c, node_loc(kv[1].val, kv[1].at),
+                "structure.chain.stiffnesses entry %zu must be > 0, not %.17g", i + 1, k[i]);
+  if (!rc && !(cs->model = mhf_model_create(dim, nd, c->err)))
+    rc = c->err ? c->err->code : MHF_ENOMEM;
+  if (!rc) {
+    mhf_model *m = cs->model;
+    for (size_t i = 0; i < dim; i++) {
+      m->M[i + i * dim] = v[i];
+      m->K[i + i * dim] = k[i] + (i + 1 < dim ? k[i + 1] : 0.0);
+      if (i + 1 < dim)
+        m->K[i + (i + 1) * dim] = m->K[(i + 1) + i * dim] = -k[i + 1];
+    }
+    cs->line_mass = kv[0].at.line;
+    cs->line_stiffness = kv[1].at.line;
+  }
+  free(v);
+  return rc;
+}
+
+/* structure.mass given as {matrix_market: FILE}: its size sets n; every
+ * diagonal entry must be positive (checked before anything of that size is
+ * allocated) */
+static int market_mass(ctx *c, struct fy_node *n, loc at, const char *dir, size_t nd,
+                       mhf_case *cs) {
+  mhf__mm mm;
+  char path[MHF_RECORD_PATH_MAX];
+  int rc = read_market(c, n, at, "structure.mass", dir, &mm, path);
   if (rc)
     return rc;
-  if ((rc = require(c, &kv[0], at, "structure")) || (rc = require(c, &kv[1], at, "structure")))
+  size_t dim = mm.rows, seen = 0;
+  for (size_t k = 0; !rc && k < mm.nnz; k++)
+    if (mm.e[k].row == mm.e[k].col) {
+      if (!(mm.e[k].val > 0))
+        rc = mhf_error_set(c->err, MHF_EINPUT, path, mm.e[k].line, 1,
+                           "structure.mass: the mass matrix is not positive definite: diagonal "
+                           "entry %zu is %.17g",
+                           mm.e[k].row + 1, mm.e[k].val);
+      seen++;
+    }
+  if (!rc && seen < dim)
+    rc = mhf_error_set(c->err, MHF_EINPUT, path, mm.size_line, 1,
+                       "structure.mass: the mass matrix is not positive definite: %zu of its %zu "
+                       "diagonal entries are missing (zero)",
+                       dim - seen, dim);
+  if (!rc && !(cs->model = mhf_model_create(dim, nd, c->err)))
+    rc = c->err ? c->err->code : MHF_ENOMEM;
+  if (!rc) {
+    mhf__mm_to_dense(&mm, cs->model->M);
+    symmetrize(cs->model->M, dim);
+  }
+  mhf__mm_free(&mm);
+  if (rc)
     return rc;
+  int pd = mhf__is_positive_definite(cs->model->M, dim);
+  if (pd < 0)
+    return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
+  if (!pd)
+    return FAIL(c, at, "the mass matrix (%s) is not positive definite", path);
+  return MHF_OK;
+}
+
+/* structure.mass inline: a number, a diagonal list or rows */
+static int inline_mass(ctx *c, struct fy_node *n, loc at, size_t nd, mhf_case *cs) {
   size_t dim = 0;
-  int diag = parse_mass(c, kv[0].val, kv[0].at, cs, &dim);
+  int diag = parse_mass(c, n, at, cs, &dim);
   if (diag < 0)
     return diag;
   cs->model = mhf_model_create(dim, nd, c->err);
   if (!cs->model)
     return c->err ? c->err->code : MHF_ENOMEM;
   mhf_model *m = cs->model;
-  cs->line_mass = kv[0].at.line;
-  cs->line_stiffness = kv[1].at.line;
+  int rc = MHF_OK;
   if (diag) {
     double *v = malloc(dim * sizeof(double));
     if (!v)
       return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
-    rc = get_vector(c, kv[0].val, kv[0].at, "structure.mass", dim, v);
+    rc = get_vector(c, n, at, "structure.mass", dim, v);
     for (size_t i = 0; !rc && i < dim; i++) {
       if (!(v[i] > 0))
-        rc = FAIL(c, node_loc(kv[0].val, kv[0].at),
+        rc = FAIL(c, node_loc(n, at),
                   "the mass matrix is not positive definite: mass %zu is %.17g", i + 1, v[i]);
       m->M[i + i * dim] = v[i];
     }
     free(v);
-    if (rc)
-      return rc;
-  } else {
-    if ((rc = get_matrix(c, kv[0].val, kv[0].at, "structure.mass", dim, m->M)))
-      return rc;
-    int pd = mhf__is_positive_definite(m->M, dim);
-    if (pd < 0)
-      return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
-    if (!pd)
-      return FAIL(c, kv[0].at, "the mass matrix is not positive definite");
+    return rc;
   }
-  if ((rc = get_matrix(c, kv[1].val, kv[1].at, "structure.stiffness", dim, m->K)))
+  if ((rc = get_matrix(c, n, at, "structure.mass", dim, m->M)))
+    return rc;
+  int pd = mhf__is_positive_definite(m->M, dim);
+  if (pd < 0)
+    return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
+  if (!pd)
+    return FAIL(c, at, "the mass matrix is not positive definite");
+  return MHF_OK;
+}
+
+static int parse_structure(ctx *c, struct fy_node *n, loc at, mhf_case *cs, size_t nd,
+                           struct fy_node **damping, loc *damping_at) {
+  static const char *const keys[] = {"mass", "stiffness", "damping", "chain", NULL};
+  enum { K_MASS, K_STIFF, K_DAMP, K_CHAIN };
+  keyval kv[4];
+  int rc = mapping(c, n, at, "structure", keys, kv);
+  if (rc)
+    return rc;
+  *damping = kv[K_DAMP].val;
+  *damping_at = kv[K_DAMP].at;
+  if (kv[K_CHAIN].val) {
+    for (int k = K_MASS; k <= K_STIFF; k++)
+      if (kv[k].val)
+        return FAIL(c, kv[k].at,
+                    "structure: 'chain' builds the mass and stiffness matrices; give either "
+                    "'chain' or 'mass' and 'stiffness', not both");
+    return parse_chain(c, kv[K_CHAIN].val, kv[K_CHAIN].at, cs, nd);
+  }
+  if ((rc = require(c, &kv[K_MASS], at, "structure")) ||
+      (rc = require(c, &kv[K_STIFF], at, "structure")))
+    return rc;
+  struct fy_node *mass = kv[K_MASS].val;
+  rc = mass && fy_node_get_type(mass) == FYNT_MAPPING
+           ? market_mass(c, mass, kv[K_MASS].at, cs->dir, nd, cs)
+           : inline_mass(c, mass, kv[K_MASS].at, nd, cs);
+  if (rc)
+    return rc;
+  mhf_model *m = cs->model;
+  size_t dim = m->n;
+  cs->line_mass = kv[K_MASS].at.line;
+  cs->line_stiffness = kv[K_STIFF].at.line;
+  char path[MHF_RECORD_PATH_MAX];
+  if ((rc = get_square(c, kv[K_STIFF].val, kv[K_STIFF].at, "structure.stiffness", cs->dir, dim,
+                       m->K, path)))
     return rc;
   /* K positive semidefinite (a fixed structure has it definite; a free one
    * may not, and a ground-excited analysis then fails at W = 0 with its own
@@ -495,9 +705,10 @@ static int parse_structure(ctx *c, struct fy_node *n, loc at, mhf_case *cs, size
   if (psd < 0)
     return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
   if (psd == 0)
-    return FAIL(c, kv[1].at, "the stiffness matrix is not positive semidefinite (it has a negative eigenvalue)");
-  *damping = kv[2].val;
-  *damping_at = kv[2].at;
+    return FAIL(c, kv[K_STIFF].at,
+                "the stiffness matrix%s%s%s is not positive semidefinite (it has a negative "
+                "eigenvalue)",
+                path[0] ? " (" : "", path, path[0] ? ")" : "");
   return MHF_OK;
 }
 

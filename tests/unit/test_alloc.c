@@ -6,7 +6,9 @@
  * makes goes through the wrappers below. For k = 1, 2, ... the k-th
  * allocation of a pipeline fails:
  *   mhf_case_parse (synthetic record) + mhf_case_read (a case file with a
- *   two-column record) + mhf_record_parse in every format + mhf_linear_create
+ *   two-column record) + mhf_case_read of a case whose M, K and C are
+ *   Matrix Market files and mhf_case_parse of a chain shorthand (parsed
+ *   only) + mhf_record_parse in every format + mhf_linear_create
  *   + mhf_linear_response (ground and free vibration) + mhf_stepper_create
  *   + mhf_stepper_run (rigid, braced and lagged dampers),
  * until a run completes with no failure injected. Each run with a failure
@@ -190,6 +192,26 @@ static const struct {
 };
 
 static char case_file[4096]; /* a case on disk with a ground record */
+static char case_mm[4096];   /* a case on disk whose matrices are .mtx files beside it */
+
+static const char *case_chain =
+    "structure:\n"
+    "  chain: {masses: [1, 2, 1.5], stiffnesses: [100, 200, 150]}\n"
+    "  damping: {rayleigh: {mass: 0.1}}\n"
+    "dampers:\n"
+    "  - {law: coulomb, mu: 1, gain: 2, L: {1: 1}}\n"
+    "initial: {displacement: [1, 0, 0]}\n";
+
+/* the matrix files of case_mm, written by write_case_file */
+static const struct {
+  const char *name, *text;
+} mm_files[] = {
+    {"M.mtx", "%%MatrixMarket matrix array real general\n2 2\n2\n0\n0\n1\n"},
+    {"K.mtx", "%%MatrixMarket matrix coordinate real symmetric\n2 2 3\n2 2 100\n1 1 300\n"
+              "2 1 -100\n"},
+    {"C.mtx", "%%MatrixMarket matrix coordinate real general\n2 2 4\n1 1 0.3\n1 2 -0.1\n"
+              "2 1 -0.1\n2 2 0.1\n"},
+};
 
 /* One linear + nonlinear analysis of cs, as `mhf run` does it. */
 static int analyse(const mhf_case *cs, mhf_error *err) {
@@ -260,6 +282,14 @@ static int pipeline(mhf_error *err) {
   mhf_case_destroy(cs);
   if (rc)
     return rc;
+  rc = mhf_case_read(case_mm, NULL, &cs, err);
+  mhf_case_destroy(cs);
+  if (rc)
+    return rc;
+  rc = mhf_case_parse("chain.yaml", NULL, case_chain, strlen(case_chain), NULL, &cs, err);
+  mhf_case_destroy(cs);
+  if (rc)
+    return rc;
   for (size_t k = 0; k < sizeof records / sizeof records[0]; k++) {
     mhf_record_options o = {records[k].fmt, records[k].dt, 1.0, records[k].column};
     mhf_record *r = NULL;
@@ -294,6 +324,23 @@ static int write_case_file(void) {
         "analysis: {duration: 0.5, pad: 0.5, linearization: viscous}\n",
         f);
   fclose(f);
+  for (size_t k = 0; k < sizeof mm_files / sizeof *mm_files; k++) {
+    char path[3072];
+    snprintf(path, sizeof path, "%s/%s", dir, mm_files[k].name);
+    if (!(f = fopen(path, "w")))
+      return -1;
+    fputs(mm_files[k].text, f);
+    fclose(f);
+  }
+  snprintf(case_mm, sizeof case_mm, "%s/case_mm.yaml", dir);
+  if (!(f = fopen(case_mm, "w")))
+    return -1;
+  fputs("structure:\n  mass: {matrix_market: M.mtx}\n  stiffness: {matrix_market: K.mtx}\n"
+        "  damping: {matrix: {matrix_market: C.mtx}}\n"
+        "dampers:\n  - {law: mhf, mu: 0.2, gain: 10, L: [1, 0]}\n"
+        "initial: {displacement: [1, 0]}\n",
+        f);
+  fclose(f);
   return 0;
 }
 
@@ -308,6 +355,11 @@ static void remove_case_file(void) {
   snprintf(rec, sizeof rec, "%s/rec.txt", d);
   remove(rec);
   remove(case_file);
+  remove(case_mm);
+  for (size_t k = 0; k < sizeof mm_files / sizeof *mm_files; k++) {
+    snprintf(rec, sizeof rec, "%s/%s", d, mm_files[k].name);
+    remove(rec);
+  }
   rmdir(d);
 }
 
