@@ -52,7 +52,8 @@ set(MHF_LIB_SOURCES
   src/frequency/freq_modal.c
   src/response/response.c
   # model -> stepper (and what is built on it)
-  src/stepper/stepper.c src/stepper/stepper_law.c src/stepper/stepper_reduce.c
+  src/stepper/stepper.c src/stepper/relay.c src/stepper/stepper_peaks.c
+  src/stepper/stepper_law.c src/stepper/stepper_reduce.c
   src/stepper/stepper_copies_hi.c src/stepper/stepper_copies_lo.c src/stepper/element.c
   src/steady/steady.c)
 list(TRANSFORM MHF_LIB_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)

@@ -132,7 +132,8 @@ MHF_API int mhf_stepper_basis(mhf_stepper *s, const mhf_excitation *ex, mhf_step
 
 /* Integration step the stepper will use with this excitation: opt->dt if
  * given (reduced to divide the output spacing), otherwise the largest
- * sub-multiple of the record step (or of output_dt) not above T_min / 100,
+ * sub-multiple of the record step not above T_min / 100 (of output_dt
+ * instead when output_dt is not a multiple of that step),
  * T_min the shortest period of (K + sum count k_b L^T L, M) - for a
  * reduced stepper, of the reduced model: the highest retained Ritz vector
  * (braces included) sets the step, not the stiffest mode of the full
@@ -143,7 +144,11 @@ MHF_API double mhf_stepper_step(const mhf_stepper *s, const mhf_excitation *ex);
 /* Run from initial displacement y0 and velocity v0 (length n each; NULL =
  * zero) for `duration` seconds. On success *out is a new history on the
  * output grid (destroy it) and stats (may be NULL) is filled; outputs are
- * at k * spacing for k = 0 .. floor(duration / spacing).
+ * at k * spacing for k = 0 .. floor(duration / spacing). (*out)->peaks
+ * holds the maxima of the continuous response over the duration and their
+ * times (continuous = 1), found between steps from each step's own
+ * polynomials (docs/stepper.md section 4a): they may exceed every row and
+ * do not depend on the output spacing (at a given step).
  * Reduced stepper: the history is in the full coordinates (y = Psi q,
  * a = Psi (q'' + r_r a_g) + (r - Psi r_r) a_g) and the initial state is
  * projected, q0 = Psi^T M y0 (the part outside the basis is dropped).

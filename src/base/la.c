@@ -85,17 +85,15 @@ static int has_nan(const double *a, size_t len) {
 static f_int dpotrf_upper(double *A, size_t n) {
   f_int ln = (f_int)n, info = 0;
   if (has_nan(A, n * n))
-    return -4;
+    return MHF__LA_NAN;
   dpotrf_("U", &ln, A, &ln, &info, 1);
   return info;
 }
 
 static f_int dposv_upper(double *A, size_t n, double *B, size_t nrhs) {
   f_int ln = (f_int)n, lr = (f_int)nrhs, info = 0;
-  if (has_nan(A, n * n))
-    return -5;
-  if (has_nan(B, n * nrhs))
-    return -7;
+  if (has_nan(A, n * n) || has_nan(B, n * nrhs))
+    return MHF__LA_NAN;
   dposv_("U", &ln, &lr, A, &ln, B, &ln, &info, 1);
   return info;
 }
@@ -123,6 +121,21 @@ int mhf__chol(size_t m, double *H, double rtol) {
   return 0;
 }
 
+void mhf__chol_solve(size_t m, const double *L, double *b) {
+  for (size_t i = 0; i < m; i++) {
+    double s = b[i];
+    for (size_t k = 0; k < i; k++)
+      s -= L[i + k * m] * b[k];
+    b[i] = s / L[i + i * m];
+  }
+  for (size_t i = m; i-- > 0;) {
+    double s = b[i];
+    for (size_t k = i + 1; k < m; k++)
+      s -= L[k + i * m] * b[k];
+    b[i] = s / L[i + i * m];
+  }
+}
+
 int mhf__is_positive_definite(const double *A, size_t n) {
   double *T = malloc((n ? n * n : 1) * sizeof(double));
   if (!T)
@@ -148,120 +161,9 @@ int mhf__diag_sqrt(const double *M, size_t n, double *d) {
   return 1;
 }
 
-int mhf__jacobi_small(size_t n, const double *K, const double *M, double *Lw, double *B,
-                      double *V) {
-  memcpy(Lw, M, n * n * sizeof(double));
-  if (mhf__chol(n, Lw, 1e-11))
-    return -1;
-  /* B = L^{-1} K L^{-T}: solve L X = K, then L B^T = X^T */
-  memcpy(B, K, n * n * sizeof(double));
-  for (size_t c = 0; c < n; c++) /* columns of X */
-    for (size_t i = 0; i < n; i++) {
-      double t = B[i + c * n];
-      for (size_t k = 0; k < i; k++)
-        t -= Lw[i + k * n] * B[k + c * n];
-      B[i + c * n] = t / Lw[i + i * n];
-    }
-  for (size_t r = 0; r < n; r++) /* rows of X become columns */
-    for (size_t i = 0; i < n; i++) {
-      double t = B[r + i * n];
-      for (size_t k = 0; k < i; k++)
-        t -= Lw[i + k * n] * B[r + k * n];
-      B[r + i * n] = t / Lw[i + i * n];
-    }
-  for (size_t i = 0; i < n; i++)
-    for (size_t j = i + 1; j < n; j++) {
-      double a = 0.5 * (B[i + j * n] + B[j + i * n]);
-      B[i + j * n] = B[j + i * n] = a;
-    }
-  for (size_t i = 0; V && i < n * n; i++)
-    V[i] = i % (n + 1) == 0 ? 1.0 : 0.0;
-  for (int sweep = 0; sweep < 100; sweep++) {
-    double off = 0, dia = 0;
-    for (size_t i = 0; i < n; i++) {
-      dia += B[i + i * n] * B[i + i * n];
-      for (size_t j = i + 1; j < n; j++)
-        off += B[i + j * n] * B[i + j * n];
-    }
-    if (off <= 1e-30 * dia)
-      return 0;
-    for (size_t p = 0; p < n; p++)
-      for (size_t q = p + 1; q < n; q++) {
-        double apq = B[p + q * n];
-        if (apq == 0.0)
-          continue;
-        double app = B[p + p * n], aqq = B[q + q * n];
-        double th = 0.5 * (aqq - app) / apq;
-        double t = (th >= 0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1.0));
-        double c = 1.0 / sqrt(t * t + 1.0), sn = t * c;
-        for (size_t k = 0; k < n; k++) { /* columns p, q */
-          double bkp = B[k + p * n], bkq = B[k + q * n];
-          B[k + p * n] = c * bkp - sn * bkq;
-          B[k + q * n] = sn * bkp + c * bkq;
-        }
-        for (size_t k = 0; k < n; k++) { /* rows p, q */
-          double bpk = B[p + k * n], bqk = B[q + k * n];
-          B[p + k * n] = c * bpk - sn * bqk;
-          B[q + k * n] = sn * bpk + c * bqk;
-        }
-        for (size_t k = 0; V && k < n; k++) { /* V J: columns p, q as B's */
-          double vkp = V[k + p * n], vkq = V[k + q * n];
-          V[k + p * n] = c * vkp - sn * vkq;
-          V[k + q * n] = sn * vkp + c * vkq;
-        }
-      }
-  }
-  return 1;
-}
-
-int mhf__eig_sym_small(const double *K, const double *M, size_t n, double *w2, double *Phi) {
-  double *Lw = malloc(3 * n * n * sizeof(double) + n * sizeof(size_t));
-  if (!Lw)
-    return -1;
-  double *B = Lw + n * n, *V = B + n * n;
-  size_t *ord = (size_t *)(V + n * n);
-  int rc = mhf__jacobi_small(n, K, M, Lw, B, V);
-  if (rc) {
-    free(Lw);
-    return rc < 0 ? 1 : 2;
-  }
-  for (size_t i = 0; i < n; i++) { /* ascending, by insertion (n is small) */
-    size_t a = i;
-    while (a > 0 && B[ord[a - 1] * (n + 1)] > B[i * (n + 1)]) {
-      ord[a] = ord[a - 1];
-      a--;
-    }
-    ord[a] = i;
-  }
-  for (size_t r = 0; r < n; r++) { /* phi_r = L^{-T} v: back substitution */
-    const double *v = V + ord[r] * n;
-    double *ph = Phi + r * n;
-    w2[r] = B[ord[r] * (n + 1)];
-    for (size_t i = n; i-- > 0;) {
-      double t = v[i];
-      for (size_t k = i + 1; k < n; k++)
-        t -= Lw[k + i * n] * ph[k];
-      ph[i] = t / Lw[i + i * n];
-    }
-    size_t big = 0;
-    for (size_t i = 1; i < n; i++)
-      if (fabs(ph[i]) > fabs(ph[big]))
-        big = i;
-    if (ph[big] < 0) /* signed as mhf__eig_sym's: the largest entry positive */
-      for (size_t i = 0; i < n; i++)
-        ph[i] = -ph[i];
-  }
-  free(Lw);
-  return 0;
-}
-
-/* With a diagonal M (lumped masses: the usual case) the pencil is scaled
- * to D^-1 K D^-1 (D = M^1/2) and solved by dsyevd, then Phi = D^-1 V: no
- * Cholesky factor, reduction or back-substitution (dsygvd's O(n^3) steps
- * beyond dsyevd's). */
 int mhf__eig_sym(const double *K, const double *M, size_t n, double *w2, double *Phi) {
   if (has_nan(K, n * n) || has_nan(M, n * n))
-    return -1;
+    return MHF__LA_NAN;
   f_int ln = (f_int)n, one = 1, info = 0, lwq = -1, liwq = -1, iwq = 0;
   double wq = 0;
   double *d = malloc((n ? n : 1) * sizeof(double));
@@ -908,7 +810,7 @@ static int zgeev_tridiagonal(size_t n, double complex *A, double complex *w, dou
 
 int mhf__zgeev(size_t n, double complex *A, double complex *w, double complex *V) {
   if (has_nan((const double *)A, 2 * n * n))
-    return -1;
+    return MHF__LA_NAN;
   int rc = 0;
   if (n > 2 && is_sym_tridiagonal(A, n) && zgeev_tridiagonal(n, A, w, V, &rc) == 0)
     return rc;
@@ -943,7 +845,7 @@ int mhf__chol_upper(const double *M, size_t n, double *U) {
 
 int mhf__sygst_upper(double *A, const double *U, size_t n) {
   if (has_nan(A, n * n) || has_nan(U, n * n))
-    return -1;
+    return MHF__LA_NAN;
   f_int ln = (f_int)n, one = 1, info = 0;
   dsygst_(&one, "U", &ln, A, &ln, U, &ln, &info, 1);
   if (info != 0)
@@ -998,7 +900,7 @@ void mhf__zsyrk_t(size_t n, size_t k, const double complex *A, size_t lda, doubl
 
 int mhf__zsysv(size_t n, double complex *A, double complex *B, size_t nrhs, int *ipiv) {
   if (has_nan((const double *)A, 2 * n * n) || has_nan((const double *)B, 2 * n * nrhs))
-    return -5;
+    return MHF__LA_NAN;
   f_int ln = (f_int)n, lr = (f_int)nrhs, lwq = -1, info = 0;
   double complex q = 0;
   zsysv_("U", &ln, &lr, A, &ln, ipiv, B, &ln, &q, &lwq, &info, 1);
@@ -1013,7 +915,7 @@ int mhf__zsysv(size_t n, double complex *A, double complex *B, size_t nrhs, int 
 
 int mhf__zgesv(size_t n, double complex *A, double complex *B, size_t nrhs, int *ipiv) {
   if (has_nan((const double *)A, 2 * n * n) || has_nan((const double *)B, 2 * n * nrhs))
-    return -4;
+    return MHF__LA_NAN;
   f_int ln = (f_int)n, lr = (f_int)nrhs, info = 0;
   zgesv_(&ln, &lr, A, &ln, ipiv, B, &ln, &info);
   return (int)info;

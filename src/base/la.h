@@ -1,7 +1,13 @@
 /* la.h - the thin internal layer over LAPACK and CBLAS (OpenBLAS). Only
- * la.c calls them. Matrices are column-major n x n. Functions return 0 on success,
- * > 0 for a numerical failure (LAPACK's info), < 0 for no memory, unless
- * documented otherwise. Internal: not part of the public API.
+ * la.c calls them. Matrices are column-major n x n. Functions that return
+ * an int return 0 on success, > 0 for a numerical failure (LAPACK's info),
+ * MHF__LA_NOMEM (-1) when memory ran out and MHF__LA_NAN (-2) when an
+ * input matrix holds a NaN, unless documented otherwise. Internal: not
+ * part of the public API.
+ *
+ * Thread safety: the functions keep no state; whether LAPACK and BLAS run
+ * threads is the caller's choice (the CLI pins OpenBLAS to one thread,
+ * mhf__blas_threads in tool.h: small problems are fastest that way).
  */
 #ifndef MHF_LA_H
 #define MHF_LA_H
@@ -10,6 +16,10 @@
 #include <stddef.h>
 
 #include "tool/tool.h"
+
+/* Negative returns (see above). */
+#define MHF__LA_NOMEM (-1)
+#define MHF__LA_NAN (-2)
 
 /* Largest model handled (dense n x n matrices). */
 #define MHF__MAX_DOF 20000
@@ -20,33 +30,23 @@
  * not positive definite, or has a NaN). O(m^3 / 3), for small m. */
 int mhf__chol(size_t m, double *H, double rtol);
 
+/* Solve L L^T x = b in place (b, m entries) with mhf__chol's factor L. */
+void mhf__chol_solve(size_t m, const double *L, double *b);
+
 /* Up to this size mhf__is_positive_definite uses mhf__chol. */
 #define MHF__CHOL_SMALL_N 64
 
 /* 1 if symmetric A (n x n) is positive definite, 0 if not, -1 no memory. */
 int mhf__is_positive_definite(const double *A, size_t n);
 
-/* Eigenvalues of K phi = w^2 M phi for small n, without LAPACK (a threaded
- * OpenBLAS woken for a 6 x 6 problem spins its workers through what the
- * caller does next): B = L^{-1} K L^{-T} (M = L L^T), then cyclic Jacobi
- * on B, its rotations accumulated in V (n*n) unless V is NULL. Lw (the
- * factor), B: n*n. On return B's diagonal holds the eigenvalues
- * (unsorted) and V the eigenvectors of B. Returns 0, -1 if M is not
- * positive definite, 1 if the sweeps did not converge. */
-int mhf__jacobi_small(size_t n, const double *K, const double *M, double *Lw, double *B,
-                      double *V);
-
-/* Every eigenpair of K phi = w^2 M phi (M positive definite) by
- * mhf__jacobi_small: w2 ascending, Phi M-orthonormal columns, each signed
- * as mhf__eig_sym's (its largest-magnitude entry positive). Returns 0, -1
- * out of memory, 1 if M is not positive definite, 2 if the sweeps did not
- * converge. O(n^3) a sweep: for small n. */
-int mhf__eig_sym_small(const double *K, const double *M, size_t n, double *w2, double *Phi);
-
-/* Generalized symmetric-definite eigenproblem K phi = w2 M phi.
- * w2[n] ascending; Phi (n x n, column-major) M-orthonormal (Phi^T M Phi = I),
- * each column signed so that its largest-magnitude entry is positive.
- * work may be NULL (allocated inside). */
+/* Generalized symmetric-definite eigenproblem K phi = w2 M phi (dsyevd
+ * for a diagonal M, else dsygvd). w2[n] ascending; Phi (n x n,
+ * column-major) M-orthonormal (Phi^T M Phi = I), each column signed so
+ * that its largest-magnitude entry is positive. Returns 0, LAPACK's info
+ * (> 0: no convergence, or M not positive definite when info > n),
+ * MHF__LA_NOMEM or MHF__LA_NAN (K or M holds a NaN). Its workspace is
+ * allocated inside. With one BLAS thread it is as fast as an inline
+ * Jacobi at n = 6 (bench/README.md): there is no small-size variant. */
 int mhf__eig_sym(const double *K, const double *M, size_t n, double *w2, double *Phi);
 
 /* Solve the real symmetric positive definite system A X = B (B n x nrhs,
@@ -80,17 +80,10 @@ int mhf__zsym_solve(mhf__zsym *w, double complex *B, size_t nrhs);
 /* y = A x for real column-major A (m x n). */
 void mhf__dgemv(size_t m, size_t n, const double *A, const double *x, double *y);
 
-/* ---- added for the time-stepper (src/stepper/stepper.c): no-allocation variant ---- */
-
 /* As mhf__solve_spd, but the factor is formed in caller workspace `work`
  * (n * n doubles) so nothing is allocated. A is not modified. */
 int mhf__solve_spd_work(const double *A, size_t n, double *B, size_t nrhs, double *work);
 
-/* mhf__blas_threads: src/tool/tool.h */
-
-#endif
-
-/* ---- added for the modal frequency solver (src/frequency/freq_modal.c) and bench/ ---- */
 
 /* Eigenvalues w[n] and right eigenvectors V (n x n, column-major, each of
  * unit 2-norm) of a general complex A (zgeev; A is destroyed). A complex
@@ -150,3 +143,7 @@ void mhf__zsyrk_t(size_t n, size_t k, const double complex *A, size_t lda, doubl
  * (zgesv). ipiv: n ints of caller workspace. Return LAPACK's info. */
 int mhf__zsysv(size_t n, double complex *A, double complex *B, size_t nrhs, int *ipiv);
 int mhf__zgesv(size_t n, double complex *A, double complex *B, size_t nrhs, int *ipiv);
+
+/* mhf__blas_threads: src/tool/tool.h */
+
+#endif

@@ -398,9 +398,10 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
       Id[i + i * n] = 1.0;
     int e = mhf__eig_sym(Kt, Id, n, w2, Phi);
     if (e != 0) {
-      rc = e < 0 ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory in the eigensolver")
-                 : mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
-                                 "the symmetric eigensolver failed (info %d)", e);
+      rc = e == MHF__LA_NOMEM
+               ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory in the eigensolver")
+               : mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                               "the symmetric eigensolver failed (info %d)", e);
       goto fail;
     }
     for (size_t k = 0; k < nn; k++)
@@ -419,9 +420,10 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
     free(A);
     A = NULL;
     if (e != 0) {
-      rc = e < 0 ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory in the eigensolver")
-                 : mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
-                                 "the eigensolver (zgeev) did not converge (info %d)", e);
+      rc = e == MHF__LA_NOMEM
+               ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory in the eigensolver")
+               : mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                               "the eigensolver (zgeev) did not converge (info %d)", e);
       goto fail;
     }
   }
@@ -517,11 +519,12 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
     }
     int e = mhf__zgeev(m2, A, lam, W);
     if (e != 0) {
-      rc = e < 0 ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory in the eigensolver")
-                 : mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
-                                 "the eigensolver (zgeev, first-order form) did not converge "
-                                 "(info %d)",
-                                 e);
+      rc = e == MHF__LA_NOMEM
+               ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory in the eigensolver")
+               : mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                               "the eigensolver (zgeev, first-order form) did not converge "
+                               "(info %d)",
+                               e);
       goto fail;
     }
     /* B x = [Ct u + w; u] for x = [u; w], built in A (2n x 2n) */

@@ -18,8 +18,14 @@ mhf_modes *mhf_modes_create(const double *K, const double *M, size_t n, mhf_erro
   if (!m->omega2 || !m->omega || !m->Phi)
     goto nomem;
   int rc = mhf__eig_sym(K, M, n, m->omega2, m->Phi);
-  if (rc < 0)
+  if (rc == MHF__LA_NOMEM)
     goto nomem;
+  if (rc == MHF__LA_NAN) {
+    mhf_modes_destroy(m);
+    mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                  "the eigenproblem K phi = omega^2 M phi: K or M is not finite");
+    return NULL;
+  }
   if (rc > 0) {
     mhf_modes_destroy(m);
     mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,

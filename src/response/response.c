@@ -74,7 +74,7 @@ static double cluster_sigma(const mhf_linear *L, size_t a0, size_t a1, double w)
   for (size_t b = 0; b < c; b++) /* symmetric to rounding: the mean */
     for (size_t a = 0; a < b; a++)
       Q[a + b * c] = Q[b + a * c] = 0.5 * (Q[a + b * c] + Q[b + a * c]);
-  double s = mhf__eig_sym_small(Q, Id, c, lam, Z) == 0 ? fmax(lam[0], 0.0) : INFINITY;
+  double s = mhf__eig_sym(Q, Id, c, lam, Z) == 0 ? fmax(lam[0], 0.0) : INFINITY;
   free(Q);
   return s;
 }
@@ -704,10 +704,11 @@ int mhf_linear_response_request(mhf_linear *L, const mhf_record *rec, const doub
   for (size_t i = 0; i < n; i++)
     Minv[i + i * n] = 1.0;
   int spd = mhf__solve_spd(m->M, n, Minv, n);
-  if (spd != 0) { /* -1: its workspace could not be allocated */
-    rc = spd < 0 ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory inverting M")
-                 : mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
-                                 "the mass matrix is not positive definite");
+  if (spd != 0) { /* MHF__LA_NOMEM: its workspace could not be allocated */
+    rc = spd == MHF__LA_NOMEM
+             ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory inverting M")
+             : mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                             "the mass matrix is not positive definite");
     goto done;
   }
   mhf__dgemv(n, n, L->K, m->r, tv);

@@ -40,6 +40,7 @@
 #include "stepper_impl.h"
 #include "stepper_law.h"
 #include "stepper_reduce.h"
+#include "relay.h"
 #include "stepper_step.h"
 
 /* Automatic step: at least this many steps per period of the highest mode
@@ -60,207 +61,16 @@
 /* up to this many DOFs the step matrix is factored inline (see setup_h) */
 #define MHF__SMALL_N 64
 
+/* A pivot of the inline Cholesky of M or of the step matrix at or below
+ * this times the largest diagonal entry: the matrix is taken as singular
+ * (with M and K positive definite by validation, only a badly scaled
+ * model comes near it). */
+#define MHF__CHOL_PIVOT_TOL 1e-11
+
 /* In-place Cholesky of an m x m column-major SPD matrix (lower factor).
- * Returns 0, or 1 if a pivot is not safely positive (singular block). */
+ * Returns 0, or 1 if a pivot is not safely positive. */
 static int chol(size_t m, double *H) {
-  return mhf__chol(m, H, 1e-11);
-}
-
-static void chol_solve(size_t m, const double *L, double *b) {
-  for (size_t i = 0; i < m; i++) {
-    double s = b[i];
-    for (size_t k = 0; k < i; k++)
-      s -= L[i + k * m] * b[k];
-    b[i] = s / L[i + i * m];
-  }
-  for (size_t i = m; i-- > 0;) {
-    double s = b[i];
-    for (size_t k = i + 1; k < m; k++)
-      s -= L[k + i * m] * b[k];
-    b[i] = s / L[i + i * m];
-  }
-}
-
-/* Largest eigenvalue of K phi = w^2 M phi for small n (mhf__jacobi_small; the
- * last sweep's estimate when they did not converge). Lw, B: n*n. Returns
- * -1 if M is not positive definite. */
-static double largest_eig_small(size_t n, const double *K, const double *M, double *Lw, double *B) {
-  if (mhf__jacobi_small(n, K, M, Lw, B, NULL) < 0)
-    return -1.0;
-  double w2 = -INFINITY;
-  for (size_t i = 0; i < n; i++)
-    if (B[i + i * n] > w2)
-      w2 = B[i + i * n];
-  return w2;
-}
-
-/* ------------------------------------------------------------------ */
-/* the relay (box-constrained QP)                                      */
-
-/* Solve, for m unknowns with H (m x m, column-major, symmetric positive
- * semidefinite, positive diagonal) and bounds b > 0:
- *     r = u - H x,   |x_i| <= b_i,   r_i >= 0 if x_i = b_i,  r_i <= 0 if
- *     x_i = -b_i,  r_i = 0 if |x_i| < b_i.
- * st[i] in {-1, 0, +1} is the guess on entry (at -b, free, at +b) and the
- * solution's classification on exit. Active set with Cholesky solves; when
- * the free block is singular (dependent damper rows) projected
- * Gauss-Seidel, which still converges in H x (the total forces).
- * Returns 0, or 1 if not converged (*worst = the unknown with the largest
- * residual). work: m*m + m doubles, iw: m. maxit_cap, sweep_cap: 0, or
- * limits lowered by a test (1 + active-set iterations, sweeps).
- * cache (or NULL) keeps the factor of the whole of H when every unknown is
- * free, under key (m entries naming H's rows; the same key must mean the
- * same H): the next solve with that key and every unknown free reuses it,
- * the same bits as factoring again. */
-int mhf__relay_solve(size_t m, const double *H, const double *u, const double *b, double *x,
-                     double *r, signed char *st, double *work, size_t *iw, size_t *worst,
-                     size_t maxit_cap, size_t sweep_cap, mhf__relay_cache *cache,
-                     const size_t *key) {
-  double *L = work, *rf = work + m * m;
-  size_t maxit = 4 * m + 10;
-  if (maxit_cap && maxit_cap < maxit) /* a test hook (stepper_impl.h) */
-    maxit = maxit_cap - 1;
-  *worst = 0;
-  if (m == 1) { /* closed form (relay_one, which the step also calls) */
-    x[0] = relay_one(u[0], H[0], b[0], &st[0]);
-    r[0] = st[0] == 0 ? 0.0 : u[0] - H[0] * x[0];
-    return 0;
-  }
-  for (size_t it = 0; it < maxit; it++) {
-    size_t nf = 0;
-    for (size_t i = 0; i < m; i++) {
-      if (st[i] == 0)
-        iw[nf++] = i;
-      else
-        x[i] = st[i] * b[i];
-    }
-    /* every unknown free, and H's factor kept under this key */
-    int cached = cache && nf == m && cache->m == m && !memcmp(cache->key, key, m * sizeof *key);
-    for (size_t a = 0; a < nf; a++) {
-      size_t i = iw[a];
-      double s = u[i];
-      for (size_t j = 0; j < m; j++)
-        if (st[j] != 0)
-          s -= H[i + j * m] * x[j];
-      rf[a] = s;
-      for (size_t c = 0; !cached && c < nf; c++)
-        L[a + c * nf] = H[i + iw[c] * m];
-    }
-    if (nf > 0) {
-      if (!cached && chol(nf, L))
-        goto pgs;
-      if (cache && nf == m && !cached) {
-        memcpy(cache->L, L, m * m * sizeof *L);
-        memcpy(cache->key, key, m * sizeof *key);
-        cache->m = m;
-      }
-      chol_solve(nf, cached ? cache->L : L, rf);
-      for (size_t a = 0; a < nf; a++)
-        x[iw[a]] = rf[a];
-    }
-    /* primal feasibility: clamp the most violating free unknown (a ratio
-     * above 1 + 1e-12 needs |x| > b: the division only then, same result) */
-    size_t wi = m;
-    double wv = 1.0 + 1e-12;
-    for (size_t a = 0; a < nf; a++) {
-      size_t i = iw[a];
-      if (!(fabs(x[i]) > b[i]))
-        continue;
-      double ratio = fabs(x[i]) / b[i];
-      if (ratio > wv) {
-        wv = ratio;
-        wi = i;
-      }
-    }
-    if (wi < m) {
-      st[wi] = x[wi] > 0 ? 1 : -1;
-      continue;
-    }
-    /* dual feasibility: release the most violating bound unknown (none
-     * when every unknown is free: no residual to form then) */
-    for (size_t i = 0; nf < m && i < m; i++) {
-      double s = u[i];
-      for (size_t j = 0; j < m; j++)
-        s -= H[i + j * m] * x[j];
-      r[i] = s;
-    }
-    wv = 0.0;
-    for (size_t i = 0; nf < m && i < m; i++) {
-      if (st[i] == 0)
-        continue;
-      double viol = -st[i] * r[i];
-      double tol = 1e-13 * (fabs(u[i]) + H[i + i * m] * b[i]);
-      if (viol > tol && viol / H[i + i * m] > wv) {
-        wv = viol / H[i + i * m];
-        wi = i;
-      }
-    }
-    if (wi < m) {
-      st[wi] = 0;
-      continue;
-    }
-    for (size_t i = 0; i < m; i++) {
-      if (st[i] == 0) {
-        r[i] = 0.0;
-        if (x[i] > b[i])
-          x[i] = b[i];
-        if (x[i] < -b[i])
-          x[i] = -b[i];
-      }
-    }
-    return 0;
-  }
-pgs:
-  /* Projected Gauss-Seidel = coordinate descent on the convex QP. */
-  {
-    double scale = 0.0;
-    for (size_t i = 0; i < m; i++) {
-      if (x[i] > b[i])
-        x[i] = b[i];
-      if (x[i] < -b[i])
-        x[i] = -b[i];
-      if (!isfinite(x[i]))
-        x[i] = 0.0;
-      scale += fabs(u[i]) + H[i + i * m] * b[i];
-    }
-    size_t maxsweep = 200000;
-    if (sweep_cap && sweep_cap < maxsweep)
-      maxsweep = sweep_cap;
-    double maxd = 0.0;
-    int converged = 0;
-    for (size_t sw = 0; sw < maxsweep && !converged; sw++) {
-      maxd = 0.0;
-      for (size_t i = 0; i < m; i++) {
-        double s = u[i];
-        for (size_t j = 0; j < m; j++)
-          s -= H[i + j * m] * x[j];
-        double xn = x[i] + s / H[i + i * m];
-        if (xn > b[i])
-          xn = b[i];
-        if (xn < -b[i])
-          xn = -b[i];
-        double d = fabs(xn - x[i]) * H[i + i * m];
-        if (d > maxd) {
-          maxd = d;
-          *worst = i;
-        }
-        x[i] = xn;
-      }
-      converged = maxd <= 1e-15 * scale;
-    }
-    if (!converged)
-      return 1;
-    for (size_t i = 0; i < m; i++) {
-      double s = u[i];
-      for (size_t j = 0; j < m; j++)
-        s -= H[i + j * m] * x[j];
-      r[i] = s;
-      st[i] = fabs(x[i]) < b[i] * (1 - 1e-12) ? 0 : (x[i] > 0 ? 1 : -1);
-      if (st[i] == 0)
-        r[i] = 0.0;
-    }
-    return 0;
-  }
+  return mhf__chol(m, H, MHF__CHOL_PIVOT_TOL);
 }
 
 /* ------------------------------------------------------------------ */
@@ -311,16 +121,6 @@ static int twins(const mhf_damper *a, const mhf_damper *b, size_t n) {
 }
 
 /* the state of each twin from the member it repeats (see rstart) */
-void mhf__sync_twins(mhf_stepper *s) {
-  for (size_t t = 0; t < s->ntwin; t++) {
-    size_t k = s->twin[t], r = s->twin_of[t];
-    s->P[k] = s->P[r];
-    s->N[k] = s->N[r];
-    s->cw[k] = s->cw[r];
-    s->edis[k] = s->edis[r];
-    s->stk[k] = s->stk[r];
-  }
-}
 
 /* rstart, rmem, rmul and the twins of the groups; merge = 0: every member
  * on its own (the test hook's generic step) */
@@ -382,34 +182,15 @@ static int check_create(const mhf_model *m, const mhf_stepper_options *opt, mhf_
   return MHF_OK;
 }
 
-/* The stepper proper, on model m (already checked). With rz (not NULL) m
- * is rz->red: the stepper takes the basis over (rz is left empty), projects
- * initial states with it and writes histories in the coordinates of mfull. */
-static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *opt, mhf__ritz *rz,
-                                const mhf_model *mfull, mhf_error *err) {
-  size_t n = m->n, nd = m->nd, nn = n * n;
-  mhf_stepper *s = calloc(1, sizeof *s);
-  if (!s) {
-    mhf__ritz_free(rz);
-    goto nomem;
-  }
-  if (rz) {
-    s->rz = *rz;
-    memset(rz, 0, sizeof *rz);
-  }
-  s->m = m;
-  s->mfull = mfull;
-  s->nfull = mfull->n;
-  if (opt)
-    s->opt = *opt;
-  s->opt.reduced = 0;
-  s->n = n;
-  s->nd = nd;
+/* Every array of a stepper of n DOFs and nd dampers (at most one unit a
+ * damper), zeroed (sal). Returns 0, or -1 out of memory. */
+static int alloc_arrays(mhf_stepper *s, size_t n, size_t nd) {
+  size_t nn = n * n;
   size_t U = nd ? nd : 1; /* at most one unit per damper */
-#define AL(ptr, cnt, type)                                                                         \
-  do {                                                                                             \
-    if (!((ptr) = (type *)sal(s, (cnt), sizeof(type))))                                            \
-      goto nomem;                                                                                  \
+#define AL(ptr, cnt, type)                              \
+  do {                                                  \
+    if (!((ptr) = (type *)sal(s, (cnt), sizeof(type)))) \
+      return -1;                                        \
   } while (0)
   AL(s->Lu, U * n, double);
   AL(s->kbt, U, double);
@@ -417,8 +198,8 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
   AL(s->beta, U, double);
   AL(s->gstart, U + 1, size_t);
   AL(s->rstart, U + 1, size_t);
-  size_t **svec[] = {&s->ubr,  &s->gmem, &s->rmem, &s->rmul, &s->twin, &s->twin_of,
-                     &s->vis,  &s->stk,  &s->lulo, &s->luhi, &s->vidx, &s->qiw};
+  size_t **svec[] = {&s->ubr, &s->gmem, &s->rmem, &s->rmul, &s->twin, &s->twin_of,
+                     &s->vis, &s->stk,  &s->lulo, &s->luhi, &s->vidx, &s->qiw};
   for (size_t i = 0; i < sizeof svec / sizeof svec[0]; i++)
     AL(*svec[i], U, size_t);
   AL(s->gF, n, double);
@@ -440,15 +221,35 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
   double **nvec[] = {&s->y, &s->v, &s->y1, &s->v1, &s->vf, &s->acc};
   for (size_t i = 0; i < sizeof nvec / sizeof nvec[0]; i++)
     AL(*nvec[i], n, double);
-  double **uvec[] = {&s->vb,  &s->dl,  &s->dr, &s->dl1, &s->F0, &s->bnd, &s->x,    &s->uu,
-                     &s->Dg,  &s->ext, &s->th, &s->pk,  &s->Ft, &s->Fin, &s->epre, &s->zt,
-                     &s->cin, &s->cg,  &s->uq, &s->bq,  &s->xq, &s->rq,  &s->wF};
+  double **uvec[] = {&s->vb,
+                     &s->unit_def,
+                     &s->unit_rate,
+                     &s->unit_rate_end,
+                     &s->force_known,
+                     &s->force_bound,
+                     &s->relay_force,
+                     &s->rate_known,
+                     &s->brace_compliance,
+                     &s->brace_rate,
+                     &s->peak_theta,
+                     &s->peak_value,
+                     &s->Ft,
+                     &s->Fin,
+                     &s->epre,
+                     &s->zt,
+                     &s->cin,
+                     &s->cg,
+                     &s->uq,
+                     &s->bq,
+                     &s->xq,
+                     &s->rq,
+                     &s->wF};
   for (size_t i = 0; i < sizeof uvec / sizeof uvec[0]; i++)
     AL(*uvec[i], U, double);
   signed char **cvec[] = {&s->mode, &s->dir, &s->st, &s->ev, &s->sq};
   for (size_t i = 0; i < sizeof cvec / sizeof cvec[0]; i++)
     AL(*cvec[i], U, signed char);
-  double **dvec[] = {&s->P,  &s->N,  &s->Nn, &s->z,      &s->f,      &s->cw,    &s->edis, &s->wfr,
+  double **dvec[] = {&s->P,  &s->N,  &s->Nn, &s->z,  &s->f,      &s->cw,     &s->edis, &s->wfr,
                      &s->vr, &s->la, &s->lg, &s->lc, &s->o_rate, &s->o_favg, &s->o_cap};
   for (size_t i = 0; i < sizeof dvec / sizeof dvec[0]; i++)
     AL(*dvec[i], U, double);
@@ -463,15 +264,15 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
   AL(s->tmpn, s->nfull, double);
   AL(s->rres, s->nfull, double);
 #undef AL
-  if (s->rz.red) {
-    size_t nf = s->nfull;
-    memcpy(s->rres, mfull->r, nf * sizeof(double));
-    for (size_t a = 0; a < n; a++)
-      for (size_t i = 0; i < nf; i++)
-        s->rres[i] -= s->rz.Psi[i + a * nf] * m->r[a];
-  }
+  return 0;
+}
 
-  /* ---- units: groups of rigid friction dampers with parallel rows ---- */
+/* The units: groups of rigid friction dampers with parallel rows (twins
+ * merged), then the braced dampers; the viscous ones; the rows' bands.
+ * Returns 0, or -1 out of memory. */
+static int build_units(mhf_stepper *s) {
+  const mhf_model *m = s->m;
+  size_t n = s->n, nd = s->nd;
   for (size_t k = 0; k < nd; k++)
     s->unit_of[k] = -1;
   size_t ng = 0, nmem = 0;
@@ -527,7 +328,7 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
   set_quick(s, 1);
   size_t nu = s->nu;
   if (lu_dense(n, nu) && !(s->LuC = (double *)sal(s, nu * n, sizeof(double))))
-    goto nomem;
+    return -1;
   for (size_t j = 0; j < nu; j++) { /* storey dampers touch two DOFs: skip the zeros */
     const double *row = s->Lu + j * n;
     size_t lo = 0, hi = n;
@@ -541,7 +342,13 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
       s->LuC[j + i * nu] = row[i];
   }
 
-  /* ---- h-independent matrices ---- */
+  return 0;
+}
+
+/* The h-independent matrices: Ce, M r, M^-1 [Ce K Lu^T] and W0 = Lu M^-1 Lu^T. */
+static int static_matrices(mhf_stepper *s, mhf_error *err) {
+  const mhf_model *m = s->m;
+  size_t n = s->n, nn = n * n, nu = s->nu;
   mhf_model_damping_total(m, s->Ce);
   for (size_t i = 0; i < n; i++) {
     double t = 0;
@@ -561,14 +368,14 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
       info = chol(n, s->lawork);
       if (!info)
         for (size_t c = 0; c < 2 * n + nu; c++)
-          chol_solve(n, s->lawork, R + c * n);
+          mhf__chol_solve(n, s->lawork, R + c * n);
     } else {
       info = mhf__solve_spd_work(m->M, n, R, 2 * n + nu, s->lawork);
     }
     if (info) {
-      mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ESINGULAR, NULL, 0, 0,
+      mhf_error_set(err, info == MHF__LA_NOMEM ? MHF_ENOMEM : MHF_ESINGULAR, NULL, 0, 0,
                     "the mass matrix could not be factored (LAPACK info %d)", info);
-      goto fail;
+      return err->code;
     }
     memcpy(s->MinvCe, R, nn * sizeof(double));
     memcpy(s->MinvK, R + nn, nn * sizeof(double));
@@ -578,6 +385,14 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
         s->W0[a + b * nu] = 0.5 * (dot(n, s->Lu + a * n, s->MinvLu + b * n) +
                                    dot(n, s->Lu + b * n, s->MinvLu + a * n));
   }
+  return 0;
+}
+
+/* The highest natural frequency of K + sum k_b L^T L (the braces) and the
+ * automatic step's bound hmax. */
+static int highest_frequency(mhf_stepper *s, mhf_error *err) {
+  const mhf_model *m = s->m;
+  size_t n = s->n, nn = n * n, ng = s->ng, nu = s->nu;
   { /* highest natural frequency of K + sum k_b L^T L (the braces) */
     double *Kb = s->A, *Phi = s->lawork, *w2 = s->RHS;
     memcpy(Kb, m->K, nn * sizeof(double));
@@ -585,26 +400,58 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
       for (size_t c = 0; c < n; c++)
         for (size_t r = 0; r < n; r++)
           Kb[r + c * n] += s->kbt[j] * s->Lu[j * n + r] * s->Lu[j * n + c];
-    double w2max;
-    if (n <= MHF__SMALL_N) {
-      w2max = largest_eig_small(n, Kb, m->M, Phi, s->B1);
-    } else {
-      int info = mhf__eig_sym(Kb, m->M, n, w2, Phi);
-      if (info) {
-        mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ENUMERIC, NULL, 0, 0,
-                      "the eigenvalue problem (K + braces) phi = w^2 M phi failed (LAPACK info "
-                      "%d)",
-                      info);
-        goto fail;
-      }
-      w2max = w2[n - 1];
-    }
+    int info = mhf__eig_sym(Kb, m->M, n, w2, Phi);
+    if (info == MHF__LA_NOMEM)
+      return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
+                           "out of memory in the eigenvalue problem (K + braces) phi = w^2 M phi");
+    if (info)
+      return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                           "the eigenvalue problem (K + braces) phi = w^2 M phi failed (%s %d)",
+                           info == MHF__LA_NAN ? "a matrix is not finite:" : "LAPACK info", info);
+    double w2max = w2[n - 1];
     if (!(w2max > 0))
       w2max = 0.0;
     s->omega_max = sqrt(w2max);
     s->hmax =
         s->omega_max > 0 ? 2 * MHF__PI / s->omega_max / MHF__STEPS_PER_PERIOD : (double)INFINITY;
   }
+  return 0;
+}
+
+/* The stepper proper, on model m (already checked). With rz (not NULL) m
+ * is rz->red: the stepper takes the basis over (rz is left empty), projects
+ * initial states with it and writes histories in the coordinates of mfull. */
+static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *opt, mhf__ritz *rz,
+                                const mhf_model *mfull, mhf_error *err) {
+  size_t n = m->n, nd = m->nd;
+  mhf_stepper *s = calloc(1, sizeof *s);
+  if (!s) {
+    mhf__ritz_free(rz);
+    goto nomem;
+  }
+  if (rz) {
+    s->rz = *rz;
+    memset(rz, 0, sizeof *rz);
+  }
+  s->m = m;
+  s->mfull = mfull;
+  s->nfull = mfull->n;
+  if (opt)
+    s->opt = *opt;
+  s->opt.reduced = 0;
+  s->n = n;
+  s->nd = nd;
+  if (alloc_arrays(s, n, nd) || build_units(s))
+    goto nomem;
+  if (s->rz.red) {
+    size_t nf = s->nfull;
+    memcpy(s->rres, mfull->r, nf * sizeof(double));
+    for (size_t a = 0; a < n; a++)
+      for (size_t i = 0; i < nf; i++)
+        s->rres[i] -= s->rz.Psi[i + a * nf] * m->r[a];
+  }
+  if (static_matrices(s, err) || highest_frequency(s, err))
+    goto fail;
   s->h = 0.0;
   return s;
 nomem:
@@ -731,8 +578,8 @@ static mhf_stepper *modal_form_create(mhf_stepper *phys, const mhf_model *m, mhf
   int diagonal = 1; /* M, C and K diagonal already (then the step is) */
   for (size_t j = 0; j < n; j++)
     for (size_t i = 0; i < n; i++)
-      if (i != j && (m->M[i + j * n] != 0.0 || phys->Ce[i + j * n] != 0.0 ||
-                     m->K[i + j * n] != 0.0))
+      if (i != j &&
+          (m->M[i + j * n] != 0.0 || phys->Ce[i + j * n] != 0.0 || m->K[i + j * n] != 0.0))
         diagonal = 0;
   if (diagonal)
     return phys;
@@ -801,10 +648,15 @@ static double choose_step(const mhf_stepper *s, const mhf_excitation *ex, double
     out = h;
   } else {
     /* Prefer steps that divide the record step too, so that the
-     * breakpoints of a_g fall on step boundaries. */
+     * breakpoints of a_g fall on step boundaries: the record step's own
+     * division (the step of the default output spacing) whenever out is a
+     * multiple of it, so that the step, and with it the response and its
+     * peaks, does not depend on the output spacing. */
     double base = out;
     if (rec && (s->opt.dt <= 0 || s->opt.dt <= ex->dt * (1 + 1e-9))) {
-      double ratio = out / ex->dt, rr = floor(ratio + 0.5);
+      double kr = isfinite(target) ? ceil(ex->dt / target - 1e-9) : 1.0;
+      kr = kr < 1 ? 1 : kr;
+      double ratio = out / (ex->dt / kr), rr = floor(ratio + 0.5);
       if (rr >= 1 && fabs(ratio - rr) < 1e-9 * rr)
         base = ex->dt;
     }
@@ -867,12 +719,12 @@ static int setup_h(mhf_stepper *s, double h, mhf_error *err) {
     info = chol(n, s->lawork);
     if (!info)
       for (size_t c = 0; c < 2 * n + 1 + nu; c++)
-        chol_solve(n, s->lawork, R + c * n);
+        mhf__chol_solve(n, s->lawork, R + c * n);
   } else {
     info = mhf__solve_spd_work(s->A, n, R, 2 * n + 1 + nu, s->lawork);
   }
   if (info)
-    return mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ESINGULAR, NULL, 0, 0,
+    return mhf_error_set(err, info == MHF__LA_NOMEM ? MHF_ENOMEM : MHF_ESINGULAR, NULL, 0, 0,
                          "the step matrix M + h/2 C + h^2/4 K (h = %g) could not be factored "
                          "(LAPACK info %d)",
                          h, info);
@@ -915,9 +767,8 @@ static int setup_h(mhf_stepper *s, double h, mhf_error *err) {
  * counts let the compiler unroll and vectorise their loops (a quarter less
  * time per step for the frame). */
 static size_t copy_size(const mhf_stepper *s) {
-  return !s->generic && s->gone && s->nu == s->n && s->ng == s->n && s->n <= MHF__COPY_N_MAX
-             ? s->n
-             : 0;
+  return !s->generic && s->gone && s->nu == s->n && s->ng == s->n && s->n <= MHF__COPY_N_MAX ? s->n
+                                                                                             : 0;
 }
 
 /* CALL(c) for the constant c = copy_size(s), when there is a copy. With
@@ -964,6 +815,94 @@ static int run_steps(mhf_stepper *s, const mhf_excitation *ex, size_t nsteps, si
 /* ------------------------------------------------------------------ */
 /* run                                                                  */
 
+/* The state at t = 0 from y0, v0 (NULL: zero; reduced: the M-orthogonal
+ * projection q = Psi^T M y), the dampers' P, N, z, f there (E4, E7).
+ * Returns the initial energy (kinetic, strain, braces). */
+static double initial_state(mhf_stepper *s, const double *y0, const double *v0) {
+  const mhf_model *m = s->m;
+  size_t n = s->n, nd = s->nd, nu = s->nu, ng = s->ng;
+  if (s->rz.red) {
+    const double *src[2] = {y0, v0};
+    double *dst[2] = {s->y, s->v};
+    size_t nf = s->nfull;
+    const double *Mf = s->mfull->M;
+    for (int w = 0; w < 2; w++) {
+      for (size_t a = 0; a < n; a++)
+        dst[w][a] = 0.0;
+      if (!src[w])
+        continue;
+      for (size_t i = 0; i < nf; i++)
+        s->tmpn[i] = 0.0;
+      gemv_acc(nf, Mf, src[w], 1.0, s->tmpn);
+      for (size_t a = 0; a < n; a++)
+        dst[w][a] = dot(nf, s->rz.Psi + a * nf, s->tmpn);
+    }
+  } else {
+    for (size_t i = 0; i < n; i++) {
+      s->y[i] = y0 ? y0[i] : 0.0;
+      s->v[i] = v0 ? v0[i] : 0.0;
+    }
+  }
+  for (size_t j = 0; j < nu; j++) {
+    s->unit_def[j] = dot(n, s->Lu + j * n, s->y);
+    s->unit_rate[j] = dot(n, s->Lu + j * n, s->v);
+    s->dir[j] = (signed char)sgn(s->unit_rate[j]);
+    s->st[j] = 0;
+  }
+  double e0 = 0.5 * quad_sym(n, m->M, s->v) + 0.5 * quad_sym(n, m->K, s->y);
+  for (size_t k = 0; k < nd; k++) {
+    const mhf_damper *d = &m->dampers[k];
+    double dk = dot(n, d->L, s->y), rk = dot(n, d->L, s->v);
+    /* E4 at t = 0: a zero initial rate makes t = 0 the latest zero of the
+     * rate, so P = delta(0); otherwise the structure was at rest: P = 0. */
+    s->P[k] = rk == 0.0 ? dk : 0.0;
+    s->N[k] = mhf__law_command(d, s->P[k], dk); /* actuator at its command */
+    s->z[k] = 0.0;
+    s->f[k] = 0.0;
+    s->edis[k] = 0.0;
+    s->stk[k] = 0;
+    s->vr[k] = rk;
+    long j = s->unit_of[k];
+    if (j >= (long)ng) {
+      /* a braced device deformed monotonically from 0 to delta(0) */
+      s->f[k] = mhf__brace_return(s->kbt[j], d->count * d->mu * s->N[k], dk, &s->z[k], NULL);
+      e0 += 0.5 * s->f[k] * s->f[k] / s->kbt[j];
+    }
+  }
+  return e0;
+}
+
+/* The run's statistics: step, steps, energies and their balance (e0 the
+ * initial energy), per damper the energy dissipated and the stuck share. */
+static void fill_stats(const mhf_stepper *s, mhf_stepper_stats *stats, const energy_acc *en,
+                       double e0, double h, size_t nsteps) {
+  const mhf_model *m = s->m;
+  size_t n = s->n, nd = s->nd, nu = s->nu, ng = s->ng;
+  stats->dt_step = h;
+  stats->steps = nsteps;
+  double ed = 0.0;
+  for (size_t k = 0; k < nd; k++) {
+    ed += s->edis[k];
+    if (stats->energy_dissipated)
+      stats->energy_dissipated[k] = s->edis[k];
+    if (stats->stick_fraction)
+      stats->stick_fraction[k] = nsteps ? (double)s->stk[k] / (double)nsteps : 0.0;
+  }
+  double es = 0.5 * quad_sym(n, m->K, s->y);
+  for (size_t j = ng; j < nu; j++) {
+    double fk = s->f[s->ubr[j]];
+    es += 0.5 * fk * fk / s->kbt[j];
+  }
+  stats->energy_input = en->in + e0;
+  stats->energy_kinetic = 0.5 * quad_sym(n, m->M, s->v);
+  stats->energy_strain = es;
+  stats->energy_inherent = en->inherent;
+  stats->energy_dampers = ed;
+  double bal = stats->energy_kinetic + es + en->inherent + ed;
+  double in = stats->energy_input;
+  stats->energy_balance_error = in != 0 ? fabs(in - bal) / fabs(in) : fabs(bal);
+}
+
 int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, const double *v0,
                     double duration, mhf_history **out, mhf_stepper_stats *stats, mhf_error *err) {
   if (!s || !out)
@@ -986,7 +925,7 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
         return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
                              "the ground acceleration is not finite at sample %zu", k);
   const mhf_model *m = s->m;
-  size_t n = s->n, nd = s->nd, nu = s->nu, ng = s->ng;
+  size_t n = s->n, nd = s->nd, ng = s->ng;
   for (size_t i = 0; i < s->nfull; i++)
     if ((y0 && !isfinite(y0[i])) || (v0 && !isfinite(v0[i])))
       return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "the initial state is not finite");
@@ -1019,55 +958,7 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
   if (!hs)
     return MHF_ENOMEM;
 
-  /* initial state (reduced: the M-orthogonal projection q = Psi^T M y) */
-  if (s->rz.red) {
-    const double *src[2] = {y0, v0};
-    double *dst[2] = {s->y, s->v};
-    size_t nf = s->nfull;
-    const double *Mf = s->mfull->M;
-    for (int w = 0; w < 2; w++) {
-      for (size_t a = 0; a < n; a++)
-        dst[w][a] = 0.0;
-      if (!src[w])
-        continue;
-      for (size_t i = 0; i < nf; i++)
-        s->tmpn[i] = 0.0;
-      gemv_acc(nf, Mf, src[w], 1.0, s->tmpn);
-      for (size_t a = 0; a < n; a++)
-        dst[w][a] = dot(nf, s->rz.Psi + a * nf, s->tmpn);
-    }
-  } else {
-    for (size_t i = 0; i < n; i++) {
-      s->y[i] = y0 ? y0[i] : 0.0;
-      s->v[i] = v0 ? v0[i] : 0.0;
-    }
-  }
-  for (size_t j = 0; j < nu; j++) {
-    s->dl[j] = dot(n, s->Lu + j * n, s->y);
-    s->dr[j] = dot(n, s->Lu + j * n, s->v);
-    s->dir[j] = (signed char)sgn(s->dr[j]);
-    s->st[j] = 0;
-  }
-  double e0 = 0.5 * quad_sym(n, m->M, s->v) + 0.5 * quad_sym(n, m->K, s->y);
-  for (size_t k = 0; k < nd; k++) {
-    const mhf_damper *d = &m->dampers[k];
-    double dk = dot(n, d->L, s->y), rk = dot(n, d->L, s->v);
-    /* E4 at t = 0: a zero initial rate makes t = 0 the latest zero of the
-     * rate, so P = delta(0); otherwise the structure was at rest: P = 0. */
-    s->P[k] = rk == 0.0 ? dk : 0.0;
-    s->N[k] = mhf__law_command(d, s->P[k], dk); /* actuator at its command */
-    s->z[k] = 0.0;
-    s->f[k] = 0.0;
-    s->edis[k] = 0.0;
-    s->stk[k] = 0;
-    s->vr[k] = rk;
-    long j = s->unit_of[k];
-    if (j >= (long)ng) {
-      /* a braced device deformed monotonically from 0 to delta(0) */
-      s->f[k] = mhf__brace_return(s->kbt[j], d->count * d->mu * s->N[k], dk, &s->z[k], NULL);
-      e0 += 0.5 * s->f[k] * s->f[k] / s->kbt[j];
-    }
-  }
+  double e0 = initial_state(s, y0, v0);
   energy_acc en = {0};
   en.ag_prev = ag_at(ex, 0.0);
   ag_cursor_init(&en.agc, ex);
@@ -1075,41 +966,25 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
   en.mrv_prev = dot(n, s->Mr, s->v);
 
   s->steady = 0; /* (the quick step needs a full one before it) */
+  s->full_steps = 0;
   memset(s->pchg, 1, ng); /* no bounds formed yet */
   s->wf_ok = 0;
-  rc = output_sample(s, ex, 0.0, hs, 0, err);
+  mhf__peak_track pt;
+  rc = mhf__peaks_begin(&pt, s, ex, err);
+  en.pt = &pt;
+  if (!rc)
+    rc = output_sample(s, ex, 0.0, hs, 0, err);
   if (!rc)
     rc = run_steps(s, ex, nsteps, msub, hs, &en, err);
   if (rc) {
+    mhf__peaks_free(&pt);
     mhf_history_destroy(hs);
     return rc;
   }
   mhf__sync_twins(s);
-  if (stats) {
-    stats->dt_step = h;
-    stats->steps = nsteps;
-    double ed = 0.0;
-    for (size_t k = 0; k < nd; k++) {
-      ed += s->edis[k];
-      if (stats->energy_dissipated)
-        stats->energy_dissipated[k] = s->edis[k];
-      if (stats->stick_fraction)
-        stats->stick_fraction[k] = nsteps ? (double)s->stk[k] / (double)nsteps : 0.0;
-    }
-    double es = 0.5 * quad_sym(n, m->K, s->y);
-    for (size_t j = ng; j < nu; j++) {
-      double fk = s->f[s->ubr[j]];
-      es += 0.5 * fk * fk / s->kbt[j];
-    }
-    stats->energy_input = en.in + e0;
-    stats->energy_kinetic = 0.5 * quad_sym(n, m->M, s->v);
-    stats->energy_strain = es;
-    stats->energy_inherent = en.inherent;
-    stats->energy_dampers = ed;
-    double bal = stats->energy_kinetic + es + en.inherent + ed;
-    double in = stats->energy_input;
-    stats->energy_balance_error = in != 0 ? fabs(in - bal) / fabs(in) : fabs(bal);
-  }
+  mhf__peaks_end(&pt, s, hs);
+  if (stats)
+    fill_stats(s, stats, &en, e0, h, nsteps);
   *out = hs;
   return MHF_OK;
 }

@@ -66,13 +66,17 @@ void mhf__modal_free(mhf__modal *md) {
  * filled (what: which eigenproblem, for the message). */
 static int modes_of(const double *K, const double *M, size_t n, double *w2, double *Phi,
                     const char *what, mhf_error *err) {
-  int small = n <= MHF__JACOBI_N_MAX;
-  int info = small ? mhf__eig_sym_small(K, M, n, w2, Phi) : mhf__eig_sym(K, M, n, w2, Phi);
+  int info = mhf__eig_sym(K, M, n, w2, Phi);
   if (!info)
     return MHF_OK;
-  return mhf_error_set(err, info < 0 ? MHF_ENOMEM : MHF_ENUMERIC, NULL, 0, 0,
-                       "reduced stepper: the %s failed (%s %d)", what,
-                       small ? "Jacobi status" : "LAPACK info", info);
+  if (info == MHF__LA_NOMEM)
+    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "reduced stepper: out of memory in the %s",
+                         what);
+  if (info == MHF__LA_NAN)
+    return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                         "reduced stepper: the %s failed (a matrix is not finite)", what);
+  return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                       "reduced stepper: the %s failed (LAPACK info %d)", what, info);
 }
 
 int mhf__modal_compute(const mhf_model *m, mhf__modal *md, mhf_error *err) {

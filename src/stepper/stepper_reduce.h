@@ -46,12 +46,7 @@ typedef struct mhf__modal {
   double total; /* r^T M r */
 } mhf__modal;
 
-/* mhf__modal_compute and the Ritz eigenproblem take mhf__eig_sym_small
- * (la.h: Jacobi, no LAPACK) up to this size */
-#define MHF__JACOBI_N_MAX 64
-
-/* The undamped modes (mhf__eig_sym_small up to MHF__JACOBI_N_MAX DOFs,
- * LAPACK above). MHF_OK, or MHF_ENOMEM / MHF_ENUMERIC with err filled (md
+/* The undamped modes (mhf__eig_sym, LAPACK). MHF_OK, or MHF_ENOMEM / MHF_ENUMERIC with err filled (md
  * then empty). O(n^3). */
 int mhf__modal_compute(const mhf_model *m, mhf__modal *md, mhf_error *err);
 void mhf__modal_free(mhf__modal *md);

@@ -1,12 +1,13 @@
-/* stepper_step.h - the step of the time-stepper (stepper.c): the stepper's
- * state and the hot code of a step and of an output sample, as inline
- * functions of the sizes n (DOFs), nu (units) and ng (groups). stepper.c
- * compiles them for any size (the generic body) and declares the copies
- * for small constant sizes (copy_size), which stepper_copies_lo.c and
+/* stepper_step.h - the step of the time-stepper: the hot code of a step
+ * and of an output sample, as inline functions of the sizes n (DOFs), nu
+ * (units) and ng (groups), on the state of stepper_state.h. stepper.c
+ * compiles them for any size (the generic body) and calls the copies for
+ * small constant sizes (copy_size), which stepper_copies_lo.c and
  * stepper_copies_hi.c compile: in files of their own, so that a parallel
- * build compiles them side by side (they are most of the stepper's
- * compile time: 30 of 40 s with gcc -O3 on the Zen 1 host). Private to
- * the library. */
+ * build compiles them side by side (they are most of the stepper's compile
+ * time). Nothing here calls back into stepper.c: the relay solver
+ * (relay.h), the laws (stepper_law.h) and the peaks (stepper_peaks.h) sit
+ * below. Private to the library. */
 #ifndef MHF_STEPPER_STEP_H
 #define MHF_STEPPER_STEP_H
 
@@ -23,128 +24,9 @@
  * (see copy_size), so that their loops see constant bounds. */
 #define HOT_INLINE static inline __attribute__((always_inline))
 
-enum { MODE_FIXED = 0, MODE_VAR = 1, MODE_SPLIT = 2 };
+#include "stepper_peaks.h"
+#include "stepper_state.h"
 
-/* The Cholesky factor of a step's relay matrix with every unknown free,
- * kept for the next step with the same units in the relay problem (the
- * matrix depends on them and on h only): a stuck set lasts many steps.
- * m = 0: none kept (and after every change of h). */
-typedef struct mhf__relay_cache {
-  size_t m;
-  size_t *key; /* the units (vidx) */
-  double *L;   /* m x m */
-} mhf__relay_cache;
-
-struct mhf_stepper {
-  const mhf_model *m;
-  mhf_stepper_options opt;
-  size_t n, nd, ng, nb, nu, nvis;
-  double omega_max, hmax;
-
-  /* units: groups of rigid friction dampers (0 .. ng-1), then braces */
-  double *Lu;     /* nu x n, row j contiguous */
-  double *LuC;    /* the same, column-major (nu x n), when lu_dense(n, nu); else NULL */
-  double *kbt;    /* nu: total brace stiffness count * k_b (0 for groups) */
-  size_t *ubr;    /* nu: damper index of a brace unit */
-  long *unit_of;  /* nd: unit of a damper, -1 for viscous / off */
-  double *beta;   /* nd: delta_k = beta_k * delta_unit */
-  size_t *gstart; /* ng + 1: members of group j are gmem[gstart[j] .. gstart[j+1]) */
-  size_t *gmem;
-  /* the hot loops see each run of identical members of a group (twins: the
-   * same law, parameters and L, so always the same state) once: group j's
-   * distinct members are rmem[rstart[j] .. rstart[j+1]), rmem[a] standing
-   * for rmul[a] members in a row; a twin's state is copied from the member
-   * it repeats (twin_of) by sync_twins before anything reads it */
-  size_t *rstart, *rmem, *rmul;
-  size_t *twin, *twin_of, ntwin;
-  int gone; /* every group has one distinct member (rstart[j] = j) */
-  /* the quick step (step_core): while every group slides on, a step with
-   * no reversal keeps the bounds and forces of the step before, so it
-   * reuses their products wF = W F0 (nu) and gF = G Ft (n) */
-  int quick_ok; /* every group's N is the peak form (gfast), no braces */
-  int steady;   /* the latest step had every group sliding throughout */
-  double *wF, *gF;
-  /* a full step reuses what does not change (the same bits; not in the
-   * test hook's generic step, reuse_ok = 0): a gfast group whose P has not
-   * changed since its bounds were formed (pchg[j] = 0) keeps them (cg,
-   * cw, and N for Nn), and W F0 is formed again only when F0 differs, bit
-   * for bit, from F0w, the forces wF was formed with (wf_ok) */
-  int reuse_ok, wf_ok;
-  signed char *pchg;
-  double *F0w;
-  size_t *vis; /* viscous damper indices */
-
-  /* independent of h */
-  double *Ce; /* C + viscous dampers */
-  double *MinvCe, *MinvK, *MinvLu, *W0, *Mr;
-
-  /* depends on h */
-  double h;
-  double *B1, *B2, *q, *G, *W;
-  /* diag: M, C, Ce, K and so B1, B2 are diagonal (the modal form, or a
-   * model given so): dg holds the diagonals of B1, B2, C, M^-1 Ce, M^-1 K,
-   * n each, and the step and the outputs use them instead of the n x n
-   * products (the same bits: the products only add zeros) */
-  int diag;
-  double *dg;
-  double *A, *RHS, *lawork;
-
-  /* run state */
-  double *y, *v, *y1, *v1, *vf, *acc;
-  double *vb;           /* nu: Lu vf, the rates of the motion without damper forces */
-  size_t *lulo, *luhi;  /* nu: row j of Lu is zero outside [lulo[j], luhi[j]) */
-  signed char *gfast;   /* ng: every member's N is max(lg |P|, lc) (mhf__law_peak_form) */
-  double *la, *lg, *lc; /* nd: |beta| count mu, and g, c of that form */
-  double *dl, *dr, *dl1, *F0, *bnd, *x, *uu, *Dg, *ext, *th, *pk, *Ft, *Fin, *epre, *zt;
-  signed char *mode, *dir, *st, *ev;
-  double *P, *N, *Nn, *z, *f, *cw, *edis, *vr;
-  size_t *stk;
-
-  /* relay workspace */
-  size_t *vidx, *qiw;
-  double *Hq, *uq, *bq, *xq, *rq, *qwork;
-  mhf__relay_cache rcache;
-  signed char *sq;
-
-  double *wfr; /* nd: a distinct member's share in its group's work (share_work) */
-  double *cin; /* nu: instantaneous capacity of a group (outputs) */
-  double *cg;  /* nu: capacity of a group over the step (the sum of its cw) */
-
-  /* reduced option: m above is rz.red (n = rz.m coordinates q, y = Psi q) */
-  mhf__ritz rz; /* rz.red == NULL for the full model */
-  size_t nfull; /* DOFs of the user's model (= n for the full model) */
-  const mhf_model *mfull;
-  double *tmpn; /* nfull: M y0 for the projection of the initial state */
-  double *rres; /* nfull: r - Psi r_r, the part of r outside the basis */
-
-  /* the public handle of a reduced stepper is a shell: it keeps the modes
-   * of the full model and the stepper on the reduced model for the basis
-   * of the latest run (rebuilt when an excitation needs another basis) */
-  int shell;
-  /* modal_form: the shell runs a full model in its modal coordinates (all
-   * n undamped modes, no static vectors; stepper.c, modal_form_create):
-   * asked for as the full model, and described as it (mhf_stepper_basis) */
-  int modal_form;
-  mhf__modal *modal;
-  mhf_stepper *inner;
-  size_t inner_p;
-  /* a basis that spans the whole model (p modes plus static vectors, n in
-   * all) gives the full model's answer: inner is then the full model's
-   * stepper (inner->rz.red NULL), without the reduced coordinates' dense
-   * matrices, and span_info the basis as planned, for mhf_stepper_basis */
-  mhf_stepper_basis_info span_info;
-  int keep_reduced; /* test hook (stepper_impl.h): the reduced stepper even then */
-
-  mhf__stepper_observer obs; /* test hook (stepper_impl.h) */
-  void *obs_ctx;
-  size_t relay_maxit, relay_maxsweep; /* test caps (stepper_impl.h); 0 = none */
-  int generic; /* test hook (stepper_impl.h): never the per-size copies of the step */
-  double *o_rate, *o_favg, *o_cap;
-  signed char *o_stuck;
-
-  void *allocs[96]; /* every array above; freed by destroy */
-  size_t nalloc;
-};
 /* ------------------------------------------------------------------ */
 /* small dense helpers                                                 */
 
@@ -243,8 +125,7 @@ HOT_INLINE void free_motion_diag(size_t n, const double *restrict b1, const doub
 HOT_INLINE void end_state_diag(size_t n, const double *restrict vf, const double *restrict gF,
                                const double *restrict y, const double *restrict v, double h,
                                const double *restrict Mr, const double *restrict cd,
-                               double *restrict v1, double *restrict y1, double *mrv,
-                               double *vcv) {
+                               double *restrict v1, double *restrict y1, double *mrv, double *vcv) {
   double sm = 0.0, sc = 0.0;
   const v2d hh = {0.5 * h, 0.5 * h};
   size_t i = 0;
@@ -304,33 +185,6 @@ HOT_INLINE double dot_band(const double *a, const double *x, size_t lo, size_t h
 static inline double sgn(double x) {
   return x > 0 ? 1.0 : x < 0 ? -1.0 : 0.0;
 }
-
-/* The relay problem of one unknown in closed form: x in [-b, b] with
- * u - H x = 0 when |x| < b; st as mhf__relay_solve's. The same rounding
- * allowance as its active-set test: a demand equal to the capacity (to
- * rounding) stays stuck. */
-HOT_INLINE double relay_one(double u, double H, double b, signed char *st) {
-  double xx = u / H;
-  if (xx > b * (1 + 1e-12)) {
-    *st = 1;
-    return b;
-  }
-  if (xx < -b * (1 + 1e-12)) {
-    *st = -1;
-    return -b;
-  }
-  *st = 0;
-  return xx > b ? b : xx < -b ? -b : xx;
-}
-
-/* the relay problem of a step (stepper.c) */
-int mhf__relay_solve(size_t m, const double *H, const double *u, const double *b, double *x,
-                     double *r, signed char *st, double *work, size_t *iw, size_t *worst,
-                     size_t maxit_cap, size_t sweep_cap, mhf__relay_cache *cache,
-                     const size_t *key);
-
-/* the state of each twin from the member it repeats (stepper.c) */
-void mhf__sync_twins(mhf_stepper *s);
 
 /* ------------------------------------------------------------------ */
 /* ground acceleration: piecewise linear, zero after the last sample     */
@@ -417,8 +271,8 @@ HOT_INLINE double ag_avg(const mhf_excitation *ex, double t0, double t1, double 
 /* ag_at(ex, t1) and, in *avg, ag_avg(ex, t0, t1, a0, ag_at(ex, t1)) for a
  * step, bit for bit, with t0's position from the step before (*c, updated
  * for the next step): one division a step instead of three */
-HOT_INLINE double ag_step(const mhf_excitation *ex, double t0, double t1, double a0,
-                          double *avg, ag_cursor *c) {
+HOT_INLINE double ag_step(const mhf_excitation *ex, double t0, double t1, double a0, double *avg,
+                          ag_cursor *c) {
   if (!c->ok) {
     *avg = 0.0;
     return 0.0;
@@ -481,7 +335,7 @@ HOT_INLINE double group_bounds(mhf_stepper *s, size_t j, int split, double theta
     size_t k = rmem[a];
     const mhf_damper *d = &m->dampers[k];
     double bt = s->beta[k], ab = fabs(bt), cm = d->count * d->mu;
-    double d0 = bt * s->dl[j], d1 = bt * dend;
+    double d0 = bt * s->unit_def[j], d1 = bt * dend;
     if (!split) {
       double na;
       Nn[k] = mhf__law_interval(d, P[k], s->N[k], d0, d1, h, &na);
@@ -507,8 +361,8 @@ HOT_INLINE double group_bounds(mhf_stepper *s, size_t j, int split, double theta
  * in proportion to their capacities cw (wsum: the group's), equal among
  * its nmem members without capacity (the work is +-0 then, and +-0 / nmem
  * = +-0 (1 / nmem), bit for bit) */
-HOT_INLINE void work_shares(double *wfr, const double *cw, const size_t *rmem, size_t a0,
-                            size_t a1, double wsum, size_t nmem) {
+HOT_INLINE void work_shares(double *wfr, const double *cw, const size_t *rmem, size_t a0, size_t a1,
+                            double wsum, size_t nmem) {
   for (size_t a = a0; a < a1; a++)
     wfr[rmem[a]] = wsum > 0 ? cw[rmem[a]] / wsum : 1.0 / (double)nmem;
 }
@@ -523,6 +377,7 @@ HOT_INLINE void share_work(double *edis, const double *wfr, const size_t *rmem, 
 typedef struct energy_acc {
   double in, inherent, vcv_prev, ag_prev, mrv_prev; /* ag(t0), (M r)^T v(t0) */
   ag_cursor agc;
+  mhf__peak_track *pt; /* the run's continuous peaks (stepper_peaks.h) */
 } energy_acc;
 
 /* The end of a step (every step): v1 = v_free - G Ft, y1, and the energy
@@ -562,8 +417,10 @@ HOT_INLINE void commit_end(mhf_stepper *s, energy_acc *en, double ag1, const siz
  * capacities, so the shares of the step before. */
 HOT_INLINE void commit_steady(mhf_stepper *s, const size_t ng, const int one, const int quick) {
   const double h = s->h;
-  double *const dl = s->dl, *const dr = s->dr, *const edis = s->edis, *const wfr = s->wfr;
-  const double *const dl1 = s->dl1, *const Ft = s->Ft, *const cw = s->cw, *const cg = s->cg;
+  double *const dl = s->unit_def, *const dr = s->unit_rate, *const edis = s->edis,
+                *const wfr = s->wfr;
+  const double *const dl1 = s->unit_rate_end, *const Ft = s->Ft, *const cw = s->cw,
+                      *const cg = s->cg;
   const size_t *const rstart = s->rstart, *const rmem = s->rmem, *const gstart = s->gstart;
   for (size_t j = 0; j < ng; j++) {
     double dd = 0.5 * h * (dr[j] + dl1[j]);
@@ -605,8 +462,8 @@ HOT_INLINE void commit_swap(mhf_stepper *s, const int quick, const int steady) {
  * and the full step gives the same bits). */
 HOT_INLINE int quick_step(mhf_stepper *s, energy_acc *en, double ag1, const size_t n,
                           const size_t ng, const int one) {
-  const double *const vb = s->vb, *const wF = s->wF, *const F0 = s->F0;
-  double *const dl1 = s->dl1;
+  const double *const vb = s->vb, *const wF = s->wF, *const F0 = s->force_known;
+  double *const dl1 = s->unit_rate_end;
   v2l ok = {-1, -1};
   size_t j = 0;
   for (; j + 2 <= ng; j += 2) {
@@ -631,48 +488,37 @@ HOT_INLINE int quick_step(mhf_stepper *s, energy_acc *en, double ag1, const size
  * into locals first: a store through one of the signed char arrays (mode,
  * dir, st, ev) may alias any object, so a field read through s would be
  * loaded again after every such store. */
-HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep, energy_acc *en,
-                         mhf_error *err, const size_t n, const size_t nu, const size_t ng,
-                         const int one) {
-  const double h = s->h, t0 = (double)istep * h, t1 = (double)(istep + 1) * h;
-  double aavg, ag1 = ag_step(ex, t0, t1, en->ag_prev, &aavg, &en->agc);
-  double *const vb = s->vb, *const vf = s->vf;
-
-  if (s->diag) /* the modal form: n products instead of 2 n^2 */
-    free_motion_diag(n, s->dg, s->v, s->dg + n, s->y, s->q, aavg, vf);
-  else
-    free_motion(n, s->B1, s->v, s->B2, s->y, s->q, aavg, vf);
-  if (lu_dense(n, nu)) { /* rates of the free motion, Lu vf: dense for small models, */
-    gemv_set(nu, n, s->LuC, vf, vb, 0); /* the same bits as by rows (see gemv_set) */
-  } else {
-    const double *const Lu = s->Lu;
-    const size_t *const lulo = s->lulo, *const luhi = s->luhi;
-    for (size_t j = 0; j < nu; j++)
-      vb[j] = dot_band(Lu + j * n, vf, lulo[j], luhi[j]);
-  }
-  /* (with an observer every step is full: the same bits, and the observer
-   * sees every group) */
-  if (s->steady && !s->obs && quick_step(s, en, ag1, n, ng, one))
-    return MHF_OK;
-
-  /* the full step; what it needs is read into locals here, not above, so
-   * that a quick step does not load (and spill) it */
+/* The full step's start: each group's capacity over the step (its force
+ * if it slides on, its bound if it is stuck), each brace's contact force,
+ * bound, compliance and elastic rate. */
+HOT_INLINE void step_setup(mhf_stepper *s, const size_t nu, const size_t ng, const int one) {
+  const double h = s->h;
   const mhf_model *m = s->m;
   const mhf_damper *const dam = m->dampers;
-  double *const x = s->x, *const F0 = s->F0, *const bnd = s->bnd, *const Dg = s->Dg;
-  double *const ext = s->ext, *const uu = s->uu;
-  double *const dl = s->dl, *const dr = s->dr, *const dl1 = s->dl1;
-  double *const th = s->th, *const pk = s->pk, *const zt = s->zt, *const epre = s->epre;
-  double *const P = s->P, *const N = s->N, *const Nn = s->Nn, *const z = s->z, *const f = s->f;
-  double *const cw = s->cw, *const edis = s->edis, *const cg = s->cg, *const wfr = s->wfr;
-  const double *const W = s->W, *const beta = s->beta, *const kbt = s->kbt;
-  signed char *const mode = s->mode, *const dir = s->dir, *const st = s->st, *const ev = s->ev;
+  double *const x = s->relay_force;
+  double *const F0 = s->force_known;
+  double *const bnd = s->force_bound;
+  double *const Dg = s->brace_compliance;
+  double *const ext = s->brace_rate;
+  double *const dl = s->unit_def;
+  double *const dr = s->unit_rate;
+  double *const zt = s->zt;
+  double *const epre = s->epre;
+  double *const P = s->P;
+  double *const N = s->N;
+  double *const Nn = s->Nn;
+  double *const z = s->z;
+  double *const f = s->f;
+  double *const cg = s->cg;
+  const double *const kbt = s->kbt;
+  signed char *const mode = s->mode;
+  signed char *const dir = s->dir;
+  signed char *const st = s->st;
+  signed char *const ev = s->ev;
   signed char *const pchg = s->pchg;
-  const size_t *const gstart = s->gstart, *const gmem = s->gmem, *const ubr = s->ubr;
-  const size_t *const rstart = s->rstart, *const rmem = s->rmem, *const rmul = s->rmul;
-  size_t *const vidx = s->vidx, *const stk = s->stk;
-  const mhf__stepper_observer obs = s->obs;
-
+  const size_t *const ubr = s->ubr;
+  const size_t *const rstart = s->rstart;
+  const size_t *const rmem = s->rmem;
   for (size_t j = 0; j < ng; j++) {
     /* (Dg and ext of a group stay 0, ev is for braces only) */
     double C;
@@ -713,7 +559,45 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
     ext[j] = 2.0 / h * (dl[j] - zt[j]) + dr[j];
     x[j] = 0.0;
   }
+}
 
+/* The relay passes of a full step: the rates with the known forces, the
+ * relay problem of the units that can stick, then the events (a sliding
+ * group or a brace whose rate reverses inside the step: the peak located,
+ * the impulse split there) and again, until no new event. */
+HOT_INLINE int step_relay(mhf_stepper *s, double t1, mhf_error *err, const size_t nu,
+                          const size_t ng, const int one) {
+  const double *const vb = s->vb;
+  const double h = s->h;
+  const mhf_model *m = s->m;
+  const mhf_damper *const dam = m->dampers;
+  double *const x = s->relay_force;
+  double *const F0 = s->force_known;
+  double *const bnd = s->force_bound;
+  double *const Dg = s->brace_compliance;
+  double *const ext = s->brace_rate;
+  double *const uu = s->rate_known;
+  double *const dl = s->unit_def;
+  double *const dr = s->unit_rate;
+  double *const dl1 = s->unit_rate_end;
+  double *const th = s->peak_theta;
+  double *const pk = s->peak_value;
+  double *const zt = s->zt;
+  double *const epre = s->epre;
+  double *const P = s->P;
+  double *const N = s->N;
+  double *const Nn = s->Nn;
+  double *const z = s->z;
+  const double *const W = s->W;
+  const double *const kbt = s->kbt;
+  signed char *const mode = s->mode;
+  signed char *const dir = s->dir;
+  signed char *const st = s->st;
+  signed char *const ev = s->ev;
+  const size_t *const gstart = s->gstart;
+  const size_t *const gmem = s->gmem;
+  const size_t *const ubr = s->ubr;
+  size_t *const vidx = s->vidx;
   size_t nv = 0;
   for (size_t pass = 0; pass <= nu + 1; pass++) {
     /* rates with the known forces F0: Lu (vf - G F0) = Lu vf - W F0
@@ -738,7 +622,7 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
     }
     if (nv == 1) { /* one unit: mhf__relay_solve's closed form, without the copies */
       size_t ja = vidx[0];
-      x[ja] = relay_one(uu[ja] + ext[ja], W[ja + ja * nu] + Dg[ja], bnd[ja], &st[ja]);
+      x[ja] = mhf__relay_one(uu[ja] + ext[ja], W[ja + ja * nu] + Dg[ja], bnd[ja], &st[ja]);
       const double xa = x[ja], *const wa = W + ja * nu;
       for (size_t j = 0; j < nu; j++)
         dl1[j] = uu[j] - wa[j] * xa;
@@ -756,8 +640,8 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
         sq[a] = st[ja];
       }
       size_t worst;
-      if (mhf__relay_solve(nv, Hq, uq, bq, xq, s->rq, sq, s->qwork, s->qiw, &worst,
-                           s->relay_maxit, s->relay_maxsweep, &s->rcache, vidx)) {
+      if (mhf__relay_solve(nv, Hq, uq, bq, xq, s->rq, sq, s->qwork, s->qiw, &worst, s->relay_maxit,
+                           s->relay_maxsweep, &s->rcache, vidx)) {
         size_t ju = vidx[worst];
         size_t kd = ju < ng ? gmem[gstart[ju]] : ubr[ju];
         return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
@@ -827,7 +711,48 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
     if (!newev)
       break;
   }
+  return MHF_OK;
+}
 
+/* The end of a full step: the units' average forces, the end state and
+ * energy, then each group's and brace's work, P, stuck count, direction,
+ * deformation and rate (and the observer's view). */
+HOT_INLINE void step_commit(mhf_stepper *s, energy_acc *en, double ag1, double t1, const size_t n,
+                            const size_t nu, const size_t ng, const int one) {
+  const double h = s->h;
+  const mhf_model *m = s->m;
+  const mhf_damper *const dam = m->dampers;
+  double *const x = s->relay_force;
+  double *const F0 = s->force_known;
+  double *const bnd = s->force_bound;
+  double *const dl = s->unit_def;
+  double *const dr = s->unit_rate;
+  double *const dl1 = s->unit_rate_end;
+  double *const pk = s->peak_value;
+  double *const zt = s->zt;
+  double *const epre = s->epre;
+  double *const P = s->P;
+  double *const z = s->z;
+  double *const f = s->f;
+  double *const cw = s->cw;
+  double *const edis = s->edis;
+  double *const cg = s->cg;
+  double *const wfr = s->wfr;
+  const double *const beta = s->beta;
+  const double *const kbt = s->kbt;
+  signed char *const mode = s->mode;
+  signed char *const dir = s->dir;
+  signed char *const st = s->st;
+  signed char *const ev = s->ev;
+  signed char *const pchg = s->pchg;
+  const size_t *const gstart = s->gstart;
+  const size_t *const gmem = s->gmem;
+  const size_t *const ubr = s->ubr;
+  const size_t *const rstart = s->rstart;
+  const size_t *const rmem = s->rmem;
+  const size_t *const rmul = s->rmul;
+  size_t *const stk = s->stk;
+  const mhf__stepper_observer obs = s->obs;
   /* commit the step */
   double *const Ft = s->Ft; /* the units' average forces over the step */
   int steady = s->quick_ok;
@@ -927,6 +852,40 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
     obs(s->obs_ctx, t1, s->o_rate, s->o_favg, s->o_cap, s->o_stuck);
   }
   commit_swap(s, 0, steady);
+}
+
+HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep, energy_acc *en,
+                         mhf_error *err, const size_t n, const size_t nu, const size_t ng,
+                         const int one) {
+  const double h = s->h, t0 = (double)istep * h, t1 = (double)(istep + 1) * h;
+  double aavg, ag1 = ag_step(ex, t0, t1, en->ag_prev, &aavg, &en->agc);
+  double *const vb = s->vb, *const vf = s->vf;
+
+  if (s->diag) /* the modal form: n products instead of 2 n^2 */
+    free_motion_diag(n, s->dg, s->v, s->dg + n, s->y, s->q, aavg, vf);
+  else
+    free_motion(n, s->B1, s->v, s->B2, s->y, s->q, aavg, vf);
+  if (lu_dense(n, nu)) { /* rates of the free motion, Lu vf: dense for small models, */
+    gemv_set(nu, n, s->LuC, vf, vb, 0); /* the same bits as by rows (see gemv_set) */
+  } else {
+    const double *const Lu = s->Lu;
+    const size_t *const lulo = s->lulo, *const luhi = s->luhi;
+    for (size_t j = 0; j < nu; j++)
+      vb[j] = dot_band(Lu + j * n, vf, lulo[j], luhi[j]);
+  }
+  /* (with an observer every step is full: the same bits, and the observer
+   * sees every group) */
+  if (s->steady && !s->obs && quick_step(s, en, ag1, n, ng, one))
+    return MHF_OK;
+  s->full_steps++; /* (the peaks look at the forces after a full step only) */
+
+  /* the full step; what it needs is read into locals here, not above, so
+   * that a quick step does not load (and spill) it */
+  step_setup(s, nu, ng, one);
+  int rc = step_relay(s, t1, err, nu, ng, one);
+  if (rc)
+    return rc;
+  step_commit(s, en, ag1, t1, n, nu, ng, one);
   return MHF_OK;
 }
 
@@ -996,8 +955,8 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
       s->sq[a] = 0;
     }
     size_t worst;
-    if (mhf__relay_solve(ns, s->Hq, s->uq, s->bq, s->xq, s->rq, s->sq, s->qwork, s->qiw,
-                         &worst, s->relay_maxit, s->relay_maxsweep, NULL, NULL)) {
+    if (mhf__relay_solve(ns, s->Hq, s->uq, s->bq, s->xq, s->rq, s->sq, s->qwork, s->qiw, &worst,
+                         s->relay_maxit, s->relay_maxsweep, NULL, NULL)) {
       size_t kd = s->gmem[s->gstart[s->vidx[worst]]];
       return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
                            "friction reaction solve did not converge at t = %.9g s (damper %s)", t,
@@ -1066,14 +1025,15 @@ typedef int (*mhf__output_fn)(mhf_stepper *s, const mhf_excitation *ex, double t
  * the per-size choice is made once a run. */
 HOT_INLINE int run_core(mhf_stepper *s, const mhf_excitation *ex, size_t nsteps, size_t msub,
                         mhf_history *hs, energy_acc *en, mhf_error *err, const size_t n,
-                        const size_t nu, const size_t ng, const int one,
-                        mhf__output_fn out) {
+                        const size_t nu, const size_t ng, const int one, mhf__output_fn out) {
   const double h = s->h;
   int rc = 0;
   for (size_t it = 0, next = msub; !rc && it < nsteps; it++) {
     if (s->opt.progress && (it & 4095) == 0)
       s->opt.progress(s->opt.progress_user, (double)it / (double)nsteps);
     rc = step_core(s, ex, it, en, err, n, nu, ng, one);
+    if (!rc)
+      mhf__peaks_step(en->pt, s, ex, (double)it * h, en->ag_prev, n);
     if (!rc && it + 1 == next) {
       rc = out(s, ex, (double)(it + 1) * h, hs, (it + 1) / msub, err);
       next += msub;
@@ -1087,10 +1047,10 @@ HOT_INLINE int run_core(mhf_stepper *s, const mhf_excitation *ex, size_t nsteps,
  * defined by MHF__STEP_COPY(c) in stepper_copies_lo.c (1-4) and
  * stepper_copies_hi.c (5-8); none with MHF_NO_STEP_COPIES. */
 #define MHF__COPY_N_MAX 8
-#define MHF__STEP_COPY_PROTOS(c)                                                                   \
-  int mhf__stepper_output_c##c(mhf_stepper *s, const mhf_excitation *ex, double t,                 \
-                               mhf_history *hs, size_t idx, mhf_error *err);                       \
-  int mhf__stepper_run_c##c(mhf_stepper *s, const mhf_excitation *ex, size_t nsteps, size_t msub,  \
+#define MHF__STEP_COPY_PROTOS(c)                                                                  \
+  int mhf__stepper_output_c##c(mhf_stepper *s, const mhf_excitation *ex, double t,                \
+                               mhf_history *hs, size_t idx, mhf_error *err);                      \
+  int mhf__stepper_run_c##c(mhf_stepper *s, const mhf_excitation *ex, size_t nsteps, size_t msub, \
                             mhf_history *hs, energy_acc *en, mhf_error *err);
 MHF__STEP_COPY_PROTOS(1)
 MHF__STEP_COPY_PROTOS(2)
@@ -1100,14 +1060,14 @@ MHF__STEP_COPY_PROTOS(5)
 MHF__STEP_COPY_PROTOS(6)
 MHF__STEP_COPY_PROTOS(7)
 MHF__STEP_COPY_PROTOS(8)
-#define MHF__STEP_COPY(c)                                                                          \
-  int mhf__stepper_output_c##c(mhf_stepper *s, const mhf_excitation *ex, double t,                 \
-                               mhf_history *hs, size_t idx, mhf_error *err) {                      \
-    return output_core(s, ex, t, hs, idx, err, c, c, c);                                           \
-  }                                                                                                \
-  int mhf__stepper_run_c##c(mhf_stepper *s, const mhf_excitation *ex, size_t nsteps, size_t msub,  \
-                            mhf_history *hs, energy_acc *en, mhf_error *err) {                     \
-    return run_core(s, ex, nsteps, msub, hs, en, err, c, c, c, 1, mhf__stepper_output_c##c);       \
+#define MHF__STEP_COPY(c)                                                                         \
+  int mhf__stepper_output_c##c(mhf_stepper *s, const mhf_excitation *ex, double t,                \
+                               mhf_history *hs, size_t idx, mhf_error *err) {                     \
+    return output_core(s, ex, t, hs, idx, err, c, c, c);                                          \
+  }                                                                                               \
+  int mhf__stepper_run_c##c(mhf_stepper *s, const mhf_excitation *ex, size_t nsteps, size_t msub, \
+                            mhf_history *hs, energy_acc *en, mhf_error *err) {                    \
+    return run_core(s, ex, nsteps, msub, hs, en, err, c, c, c, 1, mhf__stepper_output_c##c);      \
   }
 
 #endif

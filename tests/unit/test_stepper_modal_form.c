@@ -7,8 +7,9 @@
  * (mhf__stepper_create_original), on models that take the modal form and
  * on ones that must not (non-classical C, a viscous damper, one DOF, too
  * many damper rows), which must then be the original stepper bit for bit.
- * Also the Jacobi eigensolver of small models (mhf__eig_sym_small) against
- * LAPACK's and against its own residuals, repeated eigenvalues included. */
+ * Also the eigensolver the modal form takes (mhf__eig_sym, LAPACK, for
+ * every size since the small models' Jacobi went: bench/README.md) against
+ * its own residuals, repeated eigenvalues included. */
 #include "stepper/stepper_impl.h"
 #include "stepper/stepper_reduce.h"
 #include "test_stepper_util.h"
@@ -128,18 +129,14 @@ static void rayleigh(mhf_model *m, double a, double b) {
     m->C[k] = a * m->M[k] + b * m->K[k];
 }
 
-/* K phi = w^2 M phi by mhf__eig_sym_small: residual, M-orthonormality and
- * (with LAPACK's eigenvalues) agreement */
+/* K phi = w^2 M phi by mhf__eig_sym: residual, M-orthonormality, order */
 static void eig_case(const char *name, const double *K, const double *M, size_t n) {
-  double w2[16], Phi[256], w2l[16], Phil[256];
-  int rc = mhf__eig_sym_small(K, M, n, w2, Phi);
-  int rl = mhf__eig_sym(K, M, n, w2l, Phil);
-  double kn = 0.0, res = 0.0, orth = 0.0, dw = 0.0, wmax = 0.0;
+  double w2[16], Phi[256];
+  int rc = mhf__eig_sym(K, M, n, w2, Phi);
+  double kn = 0.0, res = 0.0, orth = 0.0;
   for (size_t i = 0; i < n * n; i++)
     kn = fmax(kn, fabs(K[i]));
   for (size_t r = 0; r < n; r++) {
-    wmax = fmax(wmax, fabs(w2l[r]));
-    dw = fmax(dw, fabs(w2[r] - w2l[r]));
     for (size_t i = 0; i < n; i++) {
       double kp = 0.0, mp = 0.0;
       for (size_t j = 0; j < n; j++) {
@@ -161,11 +158,9 @@ static void eig_case(const char *name, const double *K, const double *M, size_t 
     asc &= w2[r - 1] <= w2[r];
   char what[200];
   snprintf(what, sizeof what,
-           "%s: Jacobi eigenpairs (residual %.1e, Phi^T M Phi - I %.1e, vs LAPACK %.1e; "
-           "all <= 1e-13 relative)",
-           name, res / kn, orth, dw / wmax);
-  check_true(what, rc == 0 && rl == 0 && asc && res <= 1e-13 * kn && orth <= 1e-13 &&
-                       dw <= 1e-13 * wmax);
+           "%s: eigenpairs (residual %.1e, Phi^T M Phi - I %.1e; both <= 1e-13 relative)",
+           name, res / kn, orth);
+  check_true(what, rc == 0 && asc && res <= 1e-13 * kn && orth <= 1e-13);
 }
 
 static void test_eig_small(void) {
