@@ -55,18 +55,38 @@ static const char *lin_name(mhf_linearization k) {
   }
 }
 
+/* The peaks of a history (h->peaks: the solver's continuous maxima,
+ * else the rows') and the times of the maxima, s. */
 typedef struct peaks {
-  double *disp, *acc, *def, *force; /* n, n, nd, nd */
+  double *disp, *acc, *def, *force;         /* n, n, nd, nd */
+  double *t_disp, *t_acc, *t_def, *t_force; /* the same */
 } peaks;
 
 static int peaks_alloc(peaks *p, size_t n, size_t nd) {
-  p->disp = calloc(2 * n + 2 * nd + 2, sizeof(double));
+  p->disp = calloc(4 * n + 4 * nd + 2, sizeof(double));
   if (!p->disp)
     return -1;
   p->acc = p->disp + n;
   p->def = p->acc + n;
   p->force = p->def + nd;
+  p->t_disp = p->force + nd;
+  p->t_acc = p->t_disp + n;
+  p->t_def = p->t_acc + n;
+  p->t_force = p->t_def + nd;
   return 0;
+}
+
+/* The peaks of h and their times. A solver that did not find its
+ * continuous maxima leaves h->peaks to the rows' (mhf_history_sample_peaks). */
+static void peaks_get(peaks *p, mhf_history *h) {
+  if (!h->peaks.continuous)
+    mhf_history_sample_peaks(h, NULL);
+  mhf_history_peaks(h, p->disp, p->acc, p->def, p->force);
+  size_t n = h->n, nd = h->nd;
+  memcpy(p->t_disp, h->peaks.t_y, n * sizeof(double));
+  memcpy(p->t_acc, h->peaks.t_a, n * sizeof(double));
+  memcpy(p->t_def, h->peaks.t_d, nd * sizeof(double));
+  memcpy(p->t_force, h->peaks.t_f, nd * sizeof(double));
 }
 
 /* The columns written: analysis.outputs, or every DOF and damper. */
@@ -104,15 +124,16 @@ static void json_sel(FILE *fp, const double *v, const size_t *idx, size_t m) {
   fputc(']', fp);
 }
 
-static void json_peaks(FILE *fp, const peaks *p, const colsel *s) {
+/* "peaks" (times = 0) or "peak_times" (times = 1): the same keys */
+static void json_peaks(FILE *fp, const peaks *p, const colsel *s, int times) {
   fputs("{\"displacement\": ", fp);
-  json_sel(fp, p->disp, s->dof, s->ny);
+  json_sel(fp, times ? p->t_disp : p->disp, s->dof, s->ny);
   fputs(", \"absolute_acceleration\": ", fp);
-  json_sel(fp, p->acc, s->dof, s->ny);
+  json_sel(fp, times ? p->t_acc : p->acc, s->dof, s->ny);
   fputs(", \"damper_deformation\": ", fp);
-  json_sel(fp, p->def, s->dmp, s->nds);
+  json_sel(fp, times ? p->t_def : p->def, s->dmp, s->nds);
   fputs(", \"damper_force\": ", fp);
-  json_sel(fp, p->force, s->dmp, s->nds);
+  json_sel(fp, times ? p->t_force : p->force, s->dmp, s->nds);
   fputs("}", fp);
 }
 
@@ -390,32 +411,56 @@ static int check_finite(const mhf_history *h, const char *which, const mhf_case 
   return MHF_OK;
 }
 
-int cmd_run(int argc, char **argv) {
+/* Everything one `mhf run` holds, from the arguments to the cleanup. */
+typedef struct run_ctx {
   cli_common c;
-  memset(&c, 0, sizeof c);
-  int method = M_BOTH, plot = 0, solver = -1;
-  const char *outputs = NULL;
+  int method, plot, solver;
+  const char *outputs;
+  char outbuf[4096];
+  mhf_case *cs;
+  mhf_error err;
+  mhf_warnings warn;
+  mhf_linear *lin, *lin_dur;
+  mhf_model *m_nocoul;
+  mhf_history *hl, *hn;
+  mhf_stepper *st;
+  mhf_response_info rinfo;
+  mhf_stepper_stats stats;
+  peaks pl, pn;
+  char lin_missing[MHF_ERROR_MESSAGE_MAX];
+  double *nl_stats;
+  mhf__afile files[3];
+  colsel sel;
+  cli_progress_bar bar;
+  mhf_linear_iteration_info iinfo;
+  mhf_solver_report srep;
+  double duration, dt_out;
+  mhf_excitation ex;
+} run_ctx;
+
+/* The arguments into r: -1 to go on, else the exit code (0 for --help). */
+static int run_args(run_ctx *r, int argc, char **argv) {
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
       fputs(run_help, stdout);
       return 0;
     } else if (strcmp(a, "--plot") == 0) {
-      plot = 1;
+      r->plot = 1;
     } else if (strcmp(a, "--outputs") == 0) {
       if (++i >= argc)
         return cli_usage_error("run: --outputs needs a list (y6,f_s1a)");
-      outputs = argv[i];
+      r->outputs = argv[i];
     } else if (strcmp(a, "--solver") == 0 || strncmp(a, "--solver=", 9) == 0) {
       const char *v = a[8] == '=' ? a + 9 : (++i < argc ? argv[i] : NULL);
       if (!v)
         return cli_usage_error("run: --solver needs auto, direct or modal");
       if (strcmp(v, "auto") == 0)
-        solver = MHF_SOLVER_AUTO;
+        r->solver = MHF_SOLVER_AUTO;
       else if (strcmp(v, "direct") == 0)
-        solver = MHF_SOLVER_DIRECT;
+        r->solver = MHF_SOLVER_DIRECT;
       else if (strcmp(v, "modal") == 0)
-        solver = MHF_SOLVER_MODAL;
+        r->solver = MHF_SOLVER_MODAL;
       else
         return cli_usage_error("run: unknown solver '%s' (auto, direct or modal)", v);
     } else if (strcmp(a, "--method") == 0 || strncmp(a, "--method=", 9) == 0) {
@@ -423,210 +468,205 @@ int cmd_run(int argc, char **argv) {
       if (!v)
         return cli_usage_error("run: --method needs linear, nonlinear or both");
       if (strcmp(v, "linear") == 0)
-        method = M_LINEAR;
+        r->method = M_LINEAR;
       else if (strcmp(v, "nonlinear") == 0)
-        method = M_NONLINEAR;
+        r->method = M_NONLINEAR;
       else if (strcmp(v, "both") == 0)
-        method = M_BOTH;
+        r->method = M_BOTH;
       else
         return cli_usage_error("run: unknown method '%s' (linear, nonlinear or both)", v);
-    } else if (cli_common_arg(&c, "run", 1, argc, argv, &i))
+    } else if (cli_common_arg(&r->c, "run", 1, argc, argv, &i))
       return 2;
   }
-  if (cli_common_need_case(&c, "run"))
+  if (cli_common_need_case(&r->c, "run"))
     return 2;
+  return -1;
+}
 
-  mhf_case *cs = NULL;
-  int code = cli_read_case(&c, &cs);
-  if (code) {
-    free(c.env_dirs);
-    return code;
-  }
-  char outbuf[4096];
-  if (!c.out_dir) {
-    cli_default_out(c.case_path, outbuf, sizeof outbuf);
-    c.out_dir = outbuf;
-  }
+/* The work buffers, the duration (from the plan without coulomb dampers),
+ * the excitation, and the stepper (for a nonlinear run, or to choose the
+ * output spacing of a case without a record). */
+static int run_prepare(run_ctx *r) {
+  mhf_case *cs = r->cs;
   const mhf_model *m = cs->model;
   size_t n = m->n, nd = m->nd;
-  mhf_error err;
-  mhf_error_clear(&err);
-  mhf_warnings warn = {0};
-  mhf_linear *lin = NULL, *lin_dur = NULL;
-  mhf_model *m_nocoul = NULL;
-  mhf_history *hl = NULL, *hn = NULL;
-  mhf_stepper *st = NULL;
-  mhf_response_info rinfo = {0};
-  mhf_stepper_stats stats;
-  memset(&stats, 0, sizeof stats);
-  peaks pl = {0}, pn = {0};
-  char lin_missing[MHF_ERROR_MESSAGE_MAX] = "";
-  double *nl_stats = NULL;
-  mhf__afile files[3];
-  memset(files, 0, sizeof files);
-  code = 0;
-  colsel sel = {0, 0, NULL, NULL, NULL};
-  cli_progress_bar bar;
-  memset(&bar, 0, sizeof bar);
-  mhf_linear_iteration_info iinfo;
-  memset(&iinfo, 0, sizeof iinfo);
-  mhf_solver_report srep;
-  memset(&srep, 0, sizeof srep);
-
-  if (colsel_make(&sel, cs) || peaks_alloc(&pl, n, nd) || peaks_alloc(&pn, n, nd) ||
-      !(nl_stats = calloc(2 * nd + 1, sizeof(double)))) {
-    mhf_error_set(&err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
-    code = cli_fail(&err);
-    goto done;
+  if (colsel_make(&r->sel, cs) || peaks_alloc(&r->pl, n, nd) || peaks_alloc(&r->pn, n, nd) ||
+      !(r->nl_stats = calloc(2 * nd + 1, sizeof(double)))) {
+    mhf_error_set(&r->err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
+    return cli_fail(&r->err);
   }
-  stats.energy_dissipated = nl_stats;
-  stats.stick_fraction = nl_stats + nd;
+  r->stats.energy_dissipated = r->nl_stats;
+  r->stats.stick_fraction = r->nl_stats + nd;
 
   /* the plan used for the default duration: coulomb dampers do not count */
-  m_nocoul = mhf_model_copy(m, &err);
-  if (!m_nocoul) {
-    code = cli_fail(&err);
-    goto done;
-  }
+  r->m_nocoul = mhf_model_copy(m, &r->err);
+  if (!r->m_nocoul)
+    return cli_fail(&r->err);
   for (size_t j = 0; j < nd; j++)
-    if (m_nocoul->dampers[j].law == MHF_LAW_COULOMB)
-      m_nocoul->dampers[j].law = MHF_LAW_OFF;
-  lin_dur = mhf_linear_create(m_nocoul, cs->linearization, &err);
-  if (!lin_dur) {
-    code = fail_at(&err, cs, cs->line_dampers);
-    goto done;
-  }
-  double duration = cs->duration > 0 ? cs->duration : mhf_default_duration(lin_dur, cs->record);
+    if (r->m_nocoul->dampers[j].law == MHF_LAW_COULOMB)
+      r->m_nocoul->dampers[j].law = MHF_LAW_OFF;
+  r->lin_dur = mhf_linear_create(r->m_nocoul, cs->linearization, &r->err);
+  if (!r->lin_dur)
+    return fail_at(&r->err, cs, cs->line_dampers);
+  r->duration = cs->duration > 0 ? cs->duration : mhf_default_duration(r->lin_dur, cs->record);
 
   mhf_excitation ex = {cs->record ? cs->record->a : NULL, cs->record ? cs->record->npts : 0,
                        cs->record ? cs->record->dt : 0.0};
-  double dt_out = cs->record ? cs->record->dt : 0.0;
-  if (method & M_NONLINEAR || !cs->record) {
+  r->ex = ex;
+  r->dt_out = cs->record ? cs->record->dt : 0.0;
+  if (r->method & M_NONLINEAR || !cs->record) {
     mhf_stepper_options so = {.dt = cs->dt,
                               .output_dt = cs->output_dt,
                               .reduced = cs->stepper_reduced,
                               .progress = run_progress,
-                              .progress_user = &bar};
-    st = mhf_stepper_create(m, &so, &err);
-    if (!st) {
-      code = fail_at(&err, cs, cs->line_dampers);
-      goto done;
-    }
+                              .progress_user = &r->bar};
+    r->st = mhf_stepper_create(m, &so, &r->err);
+    if (!r->st)
+      return fail_at(&r->err, cs, cs->line_dampers);
     if (!cs->record)
-      dt_out = cs->output_dt > 0 ? cs->output_dt : mhf_stepper_step(st, &ex);
+      r->dt_out = cs->output_dt > 0 ? cs->output_dt : mhf_stepper_step(r->st, &r->ex);
   }
+  return 0;
+}
 
-  if (method & M_LINEAR) {
+/* The linear response (FFT, E10) into r->hl and its peaks; a case the
+ * linearization does not cover leaves the reason in r->lin_missing when
+ * the nonlinear method runs too. */
+static int run_linear(run_ctx *r) {
+  mhf_case *cs = r->cs;
+  const mhf_model *m = cs->model;
+  mhf_error *err = &r->err;
+  if (r->method & M_LINEAR) {
     mhf_linear_options lo;
     mhf_linear_options_from_case(cs, &lo);
-    lin = mhf_linear_create_ex(m, &lo, &err);
-    if (!lin) {
-      if (err.code == MHF_EUNSUPPORTED && method == M_BOTH) {
-        snprintf(lin_missing, sizeof lin_missing, "%s", err.message);
-        mhf_error_clear(&err);
+    r->lin = mhf_linear_create_ex(m, &lo, err);
+    if (!r->lin) {
+      if (err->code == MHF_EUNSUPPORTED && r->method == M_BOTH) {
+        snprintf(r->lin_missing, sizeof r->lin_missing, "%s", err->message);
+        mhf_error_clear(err);
       } else {
-        if (err.code == MHF_EUNSUPPORTED) {
+        if (err->code == MHF_EUNSUPPORTED) {
           char msg[MHF_ERROR_MESSAGE_MAX];
-          snprintf(msg, sizeof msg, "%s", err.message);
-          mhf_error_set(&err, MHF_EUNSUPPORTED, cs->path, cs->line_dampers, 1, "%s", msg);
+          snprintf(msg, sizeof msg, "%s", err->message);
+          mhf_error_set(err, MHF_EUNSUPPORTED, cs->path, cs->line_dampers, 1, "%s", msg);
         }
-        code = cli_fail(&err);
-        goto done;
+        return cli_fail(err);
       }
     } else {
-      mhf_response_options ro = {duration, cs->pad, dt_out};
-      mhf_response_request rq = {solver >= 0 ? (mhf_solver)solver : cs->solver, sel.dof, sel.ny,
-                                 sel.dmp, sel.nds};
+      mhf_response_options ro = {r->duration, cs->pad, r->dt_out};
+      mhf_response_request rq = {r->solver >= 0 ? (mhf_solver)r->solver : cs->solver, r->sel.dof,
+                                 r->sel.ny, r->sel.dmp, r->sel.nds};
       /* coulomb and n_min dampers: their equivalents depend on the amplitude,
        * found by iterating the response (a no-op for amplitude-free models) */
       mhf_linear_iteration it;
       mhf_linear_iteration_from_case(cs, &it);
-      int rc = mhf_linear_iterate_request(lin, cs->record, cs->has_initial ? cs->y0 : NULL,
-                                          cs->has_initial ? cs->v0 : NULL, &ro, &rq, &it, &hl,
-                                          &rinfo, &srep, &iinfo, &err);
+      int rc = mhf_linear_iterate_request(r->lin, cs->record, cs->has_initial ? cs->y0 : NULL,
+                                          cs->has_initial ? cs->v0 : NULL, &ro, &rq, &it, &r->hl,
+                                          &r->rinfo, &r->srep, &r->iinfo, err);
       if (rc) {
-        if (rc == MHF_ESINGULAR && strstr(err.message, "at W = 0 (")) {
+        if (rc == MHF_ESINGULAR && strstr(err->message, "at W = 0 (")) {
           /* a structure that is not fixed: the case is at fault */
           char msg[MHF_ERROR_MESSAGE_MAX];
-          snprintf(msg, sizeof msg, "%s", err.message);
-          mhf_error_set(&err, MHF_EINPUT, cs->path, cs->line_stiffness, 1, "%s", msg);
+          snprintf(msg, sizeof msg, "%s", err->message);
+          mhf_error_set(err, MHF_EINPUT, cs->path, cs->line_stiffness, 1, "%s", msg);
         }
-        code = fail_at(&err, cs, cs->line_analysis);
-        goto done;
+        return fail_at(err, cs, cs->line_analysis);
       }
-      if (check_finite(hl, "linear", cs, &sel, &err) ||
-          (!isfinite(rinfo.padding_energy_fraction) &&
-           mhf_error_set(&err, MHF_ENUMERIC, NULL, 0, 0,
+      if (check_finite(r->hl, "linear", cs, &r->sel, err) ||
+          (!isfinite(r->rinfo.padding_energy_fraction) &&
+           mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
                          "the linear response overflowed: its energy is not finite"))) {
-        code = cli_fail(&err);
-        goto done;
+        return cli_fail(err);
       }
-      for (size_t k = 0; k < lin->warnings.n; k++)
-        mhf_warnings_add(&warn, "%s", lin->warnings.text[k]);
-      mhf_history_peaks(hl, pl.disp, pl.acc, pl.def, pl.force);
+      for (size_t k = 0; k < r->lin->warnings.n; k++)
+        mhf_warnings_add(&r->warn, "%s", r->lin->warnings.text[k]);
+      peaks_get(&r->pl, r->hl);
     }
   }
-  if (method & M_NONLINEAR) {
+  return 0;
+}
+
+/* The nonlinear response (the stepper) into r->hn and its peaks. */
+static int run_nonlinear(run_ctx *r) {
+  mhf_case *cs = r->cs;
+  mhf_error *err = &r->err;
+  if (r->method & M_NONLINEAR) {
     /* a bar only for runs that take a while: a few seconds of response */
-    cli_progress_start(&bar, "nonlinear", duration > 5.0 ? 1.0 : 0.0);
-    int rc = mhf_stepper_run(st, &ex, cs->has_initial ? cs->y0 : NULL,
-                             cs->has_initial ? cs->v0 : NULL, duration, &hn, &stats, &err);
-    cli_progress(&bar, 1.0);
-    cli_progress_end(&bar);
+    cli_progress_start(&r->bar, "nonlinear", r->duration > 5.0 ? 1.0 : 0.0);
+    int rc = mhf_stepper_run(r->st, &r->ex, cs->has_initial ? cs->y0 : NULL,
+                             cs->has_initial ? cs->v0 : NULL, r->duration, &r->hn, &r->stats, err);
+    cli_progress(&r->bar, 1.0);
+    cli_progress_end(&r->bar);
     if (rc) {
-      code = fail_at(&err, cs, cs->line_analysis);
-      goto done;
+      return fail_at(err, cs, cs->line_analysis);
     }
-    double en[] = {stats.energy_input,    stats.energy_kinetic, stats.energy_strain,
-                   stats.energy_inherent, stats.energy_dampers, stats.energy_balance_error};
-    static const char *const en_name[] = {"input energy",     "kinetic energy",
-                                          "strain energy",    "energy dissipated by C",
+    double en[] = {r->stats.energy_input,   r->stats.energy_kinetic,
+                   r->stats.energy_strain,  r->stats.energy_inherent,
+                   r->stats.energy_dampers, r->stats.energy_balance_error};
+    static const char *const en_name[] = {"input energy",
+                                          "kinetic energy",
+                                          "strain energy",
+                                          "energy dissipated by C",
                                           "energy dissipated by the dampers",
                                           "energy balance error"};
     size_t bad_en = 0;
     while (bad_en < 6 && isfinite(en[bad_en]))
       bad_en++;
-    if (check_finite(hn, "nonlinear", cs, &sel, &err) ||
-        (bad_en < 6 && mhf_error_set(&err, MHF_ENUMERIC, NULL, 0, 0,
+    if (check_finite(r->hn, "nonlinear", cs, &r->sel, err) ||
+        (bad_en < 6 && mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
                                      "the nonlinear response overflowed: the %s is %g",
                                      en_name[bad_en], en[bad_en]))) {
-      code = cli_fail(&err);
-      goto done;
+      return cli_fail(err);
     }
-    mhf_history_peaks(hn, pn.disp, pn.acc, pn.def, pn.force);
-    if (stats.energy_balance_error > 1e-3)
-      mhf_warnings_add(&warn,
+    peaks_get(&r->pn, r->hn);
+    if (r->stats.energy_balance_error > 1e-3)
+      mhf_warnings_add(&r->warn,
                        "the nonlinear energy balance error is %.3g (above 1e-3): try a smaller "
                        "analysis.dt",
-                       stats.energy_balance_error);
+                       r->stats.energy_balance_error);
   }
 
+  return 0;
+}
+
+/* The output folder, the three files opened (temporary names until
+ * run_commit) and the CSV histories written. */
+static int run_open_files(run_ctx *r) {
+  mhf_case *cs = r->cs;
+  mhf_error *err = &r->err;
+  int code;
   /* ---- outputs: temporary files first, renamed when all are complete ---- */
-  if ((code = cli_make_dir(c.out_dir)))
-    goto done;
+  if ((code = cli_make_dir(r->c.out_dir)))
+    return code;
   char path[3][4200];
-  snprintf(path[0], sizeof path[0], "%s/summary.json", c.out_dir);
-  snprintf(path[1], sizeof path[1], "%s/linear.csv", c.out_dir);
-  snprintf(path[2], sizeof path[2], "%s/nonlinear.csv", c.out_dir);
+  snprintf(path[0], sizeof path[0], "%s/summary.json", r->c.out_dir);
+  snprintf(path[1], sizeof path[1], "%s/linear.csv", r->c.out_dir);
+  snprintf(path[2], sizeof path[2], "%s/nonlinear.csv", r->c.out_dir);
   for (int k = 0; k < 3; k++)
     if (cli_is_input(cs, path[k])) {
-      code = cli_usage_error("%s: refusing to overwrite an input file", path[k]);
-      goto done;
+      return cli_usage_error("%s: refusing to overwrite an input file", path[k]);
     }
   for (int k = 0; k < 3; k++) {
-    if ((k == 1 && !hl) || (k == 2 && !hn))
+    if ((k == 1 && !r->hl) || (k == 2 && !r->hn))
       continue;
-    if (mhf__atomic_open(&files[k], path[k], &err)) {
-      code = cli_fail(&err);
-      goto done;
+    if (mhf__atomic_open(&r->files[k], path[k], err)) {
+      return cli_fail(err);
     }
   }
-  if ((hl && write_csv(files[1].fp, hl, cs, &sel)) || (hn && write_csv(files[2].fp, hn, cs, &sel))) {
-    mhf_error_set(&err, MHF_ENOMEM, NULL, 0, 0, "out of memory writing the history CSV");
-    code = cli_fail(&err);
-    goto done;
+  if ((r->hl && write_csv(r->files[1].fp, r->hl, cs, &r->sel)) ||
+      (r->hn && write_csv(r->files[2].fp, r->hn, cs, &r->sel))) {
+    mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory writing the history CSV");
+    return cli_fail(err);
   }
-  FILE *js = files[0].fp;
+  return 0;
+}
+
+/* summary.json: the case, its dampers, outputs, dt, duration, units */
+static void json_head(const run_ctx *r) {
+  const mhf_case *cs = r->cs;
+  const mhf_model *m = cs->model;
+  FILE *js = r->files[0].fp;
+  size_t n = m->n, nd = m->nd;
   fputs("{\n  \"case\": ", js);
   cli_json_str(js, cs->name);
   fprintf(js, ",\n  \"n\": %zu,\n  \"dampers\": [", n);
@@ -638,19 +678,19 @@ int cmd_run(int argc, char **argv) {
   fputs("]", js);
   if (cs->has_outputs) {
     fputs(",\n  \"outputs\": {\"dofs\": [", js);
-    for (size_t q = 0; q < sel.ny; q++)
-      fprintf(js, "%s%zu", q ? ", " : "", sel.dof[q] + 1);
+    for (size_t q = 0; q < r->sel.ny; q++)
+      fprintf(js, "%s%zu", q ? ", " : "", r->sel.dof[q] + 1);
     fputs("], \"dampers\": [", js);
-    for (size_t q = 0; q < sel.nds; q++) {
+    for (size_t q = 0; q < r->sel.nds; q++) {
       fputs(q ? ", " : "", js);
-      cli_json_str(js, m->dampers[sel.dmp[q]].name);
+      cli_json_str(js, m->dampers[r->sel.dmp[q]].name);
     }
     fputs("]}", js);
   }
   fputs(",\n  \"dt\": ", js);
-  cli_json_num(js, hl ? hl->dt : hn ? hn->dt : dt_out);
+  cli_json_num(js, r->hl ? r->hl->dt : r->hn ? r->hn->dt : r->dt_out);
   fputs(",\n  \"duration\": ", js);
-  cli_json_num(js, duration);
+  cli_json_num(js, r->duration);
   fputs(",\n  \"units\": {\"force\": ", js);
   cli_json_str(js, cs->unit_force);
   fputs(", \"length\": ", js);
@@ -658,89 +698,124 @@ int cmd_run(int argc, char **argv) {
   fputs(", \"time\": ", js);
   cli_json_str(js, cs->unit_time);
   fputs("}", js);
-  if (method & M_LINEAR) {
+}
+
+/* summary.json: the linear part */
+static void json_linear(const run_ctx *r) {
+  const mhf_case *cs = r->cs;
+  FILE *js = r->files[0].fp;
+  if (r->method & M_LINEAR) {
     fputs(",\n  \"linear\": ", js);
-    if (hl) {
+    if (r->hl) {
       fputs("{\"linearization\": ", js);
       cli_json_str(js, lin_name(cs->linearization));
       fputs(", \"pad_s\": ", js);
-      cli_json_num(js, rinfo.pad_s);
+      cli_json_num(js, r->rinfo.pad_s);
       fputs(", \"padding_energy_fraction\": ", js);
-      cli_json_num(js, rinfo.padding_energy_fraction);
-      fprintf(js, ", \"nfft\": %zu", rinfo.nfft);
-      if (iinfo.iterations > 0) {
-        fprintf(js, ",\n    \"amplitude_iteration\": {\"iterations\": %d, \"converged\": %s, "
-                    "\"change\": ",
-                iinfo.iterations, iinfo.converged ? "true" : "false");
-        cli_json_num(js, iinfo.change);
-        fprintf(js, ", \"locked_dampers\": %zu}", iinfo.locked);
+      cli_json_num(js, r->rinfo.padding_energy_fraction);
+      fprintf(js, ", \"nfft\": %zu", r->rinfo.nfft);
+      if (r->iinfo.iterations > 0) {
+        fprintf(js,
+                ",\n    \"amplitude_iteration\": {\"iterations\": %d, \"converged\": %s, "
+                "\"change\": ",
+                r->iinfo.iterations, r->iinfo.converged ? "true" : "false");
+        cli_json_num(js, r->iinfo.change);
+        fprintf(js, ", \"locked_dampers\": %zu}", r->iinfo.locked);
       }
       fputs(",\n    \"solver\": ", js);
-      cli_json_str(js, srep.used == MHF_SOLVER_MODAL ? "modal" : "direct");
-      if (srep.used == MHF_SOLVER_MODAL) {
+      cli_json_str(js, r->srep.used == MHF_SOLVER_MODAL ? "modal" : "direct");
+      if (r->srep.used == MHF_SOLVER_MODAL) {
         fputs(", \"modal_form\": ", js);
-        cli_json_str(js, srep.form == MHF_MODAL_CLASSICAL ? "classical" : "state-space");
-        cli_json_field(js, ", \"modal_verified_rel\": ", srep.verify_rel);
-        cli_json_field(js, ", \"modal_basis\": {\"defect\": ", srep.basis_defect);
-        cli_json_field(js, ", \"condition\": ", srep.condition);
-        cli_json_field(js, ", \"near_error\": ", srep.near_error);
+        cli_json_str(js, r->srep.form == MHF_MODAL_CLASSICAL ? "classical" : "state-space");
+        cli_json_field(js, ", \"modal_verified_rel\": ", r->srep.verify_rel);
+        cli_json_field(js, ", \"modal_basis\": {\"defect\": ", r->srep.basis_defect);
+        cli_json_field(js, ", \"condition\": ", r->srep.condition);
+        cli_json_field(js, ", \"near_error\": ", r->srep.near_error);
         fputs("}", js);
       }
       fputs(",\n    \"peaks\": ", js);
-      json_peaks(js, &pl, &sel);
+      json_peaks(js, &r->pl, &r->sel, 0);
+      fputs(",\n    \"peak_times\": ", js);
+      json_peaks(js, &r->pl, &r->sel, 1);
       fputs("}", js);
     } else {
       fputs("{\"available\": false, \"reason\": ", js);
-      cli_json_str(js, lin_missing);
+      cli_json_str(js, r->lin_missing);
       fputs("}", js);
     }
   }
-  if (hn) {
+}
+
+/* summary.json: the nonlinear part */
+static void json_nonlinear(const run_ctx *r) {
+  FILE *js = r->files[0].fp;
+  size_t nd = r->cs->model->nd;
+  if (r->hn) {
     fputs(",\n  \"nonlinear\": {\"dt_step\": ", js);
-    cli_json_num(js, stats.dt_step);
-    fprintf(js, ", \"steps\": %zu", stats.steps);
+    cli_json_num(js, r->stats.dt_step);
+    fprintf(js, ", \"steps\": %zu", r->stats.steps);
     fputs(",\n    \"peaks\": ", js);
-    json_peaks(js, &pn, &sel);
+    json_peaks(js, &r->pn, &r->sel, 0);
+    fputs(",\n    \"peak_times\": ", js);
+    json_peaks(js, &r->pn, &r->sel, 1);
     fputs(",\n    \"energy_dissipated\": ", js);
-    cli_json_vec(js, stats.energy_dissipated, nd);
+    cli_json_vec(js, r->stats.energy_dissipated, nd);
     fputs(",\n    \"stick_fraction\": ", js);
-    cli_json_vec(js, stats.stick_fraction, nd);
+    cli_json_vec(js, r->stats.stick_fraction, nd);
     fputs(",\n    \"energy_balance_error\": ", js);
-    cli_json_num(js, stats.energy_balance_error);
-    cli_json_field(js, ",\n    \"energy\": {\"input\": ", stats.energy_input);
-    cli_json_field(js, ", \"kinetic\": ", stats.energy_kinetic);
-    cli_json_field(js, ", \"strain\": ", stats.energy_strain);
-    cli_json_field(js, ", \"inherent_damping\": ", stats.energy_inherent);
-    cli_json_field(js, ", \"dampers\": ", stats.energy_dampers);
+    cli_json_num(js, r->stats.energy_balance_error);
+    cli_json_field(js, ",\n    \"energy\": {\"input\": ", r->stats.energy_input);
+    cli_json_field(js, ", \"kinetic\": ", r->stats.energy_kinetic);
+    cli_json_field(js, ", \"strain\": ", r->stats.energy_strain);
+    cli_json_field(js, ", \"inherent_damping\": ", r->stats.energy_inherent);
+    cli_json_field(js, ", \"dampers\": ", r->stats.energy_dampers);
     fputs("}}", js);
   }
-  if (method == M_BOTH) {
+}
+
+/* summary.json: the comparison of the peaks (ratios) and of the histories */
+static void json_comparison(const run_ctx *r) {
+  const mhf_case *cs = r->cs;
+  FILE *js = r->files[0].fp;
+  if (r->method == M_BOTH) {
     fputs(",\n  \"comparison\": ", js);
-    if (hl && hn) {
+    if (r->hl && r->hn) {
       fputs("{\"peaks\": {\"displacement\": ", js);
-      json_cmp_list(js, pl.disp, pn.disp, sel.dof, sel.ny);
+      json_cmp_list(js, r->pl.disp, r->pn.disp, r->sel.dof, r->sel.ny);
       fputs(", \"absolute_acceleration\": ", js);
-      json_cmp_list(js, pl.acc, pn.acc, sel.dof, sel.ny);
+      json_cmp_list(js, r->pl.acc, r->pn.acc, r->sel.dof, r->sel.ny);
       fputs(", \"damper_deformation\": ", js);
-      json_cmp_list(js, pl.def, pn.def, sel.dmp, sel.nds);
+      json_cmp_list(js, r->pl.def, r->pn.def, r->sel.dmp, r->sel.nds);
       fputs(", \"damper_force\": ", js);
-      json_cmp_list(js, pl.force, pn.force, sel.dmp, sel.nds);
+      json_cmp_list(js, r->pl.force, r->pn.force, r->sel.dmp, r->sel.nds);
       fputs("},\n    \"histories\": ", js);
-      json_history_cmp(js, hl, hn, cs, &sel);
+      json_history_cmp(js, r->hl, r->hn, cs, &r->sel);
       fputs("}", js);
     } else {
       fputs("{\"available\": false, \"reason\": ", js);
-      cli_json_str(js, lin_missing[0] ? lin_missing : "the linear part is missing");
+      cli_json_str(js, r->lin_missing[0] ? r->lin_missing : "the linear part is missing");
       fputs("}", js);
     }
   }
+}
+
+/* summary.json: the warnings, and the end */
+static void json_warnings(const run_ctx *r) {
+  FILE *js = r->files[0].fp;
   fputs(",\n  \"warnings\": [", js);
-  for (size_t k = 0; k < warn.n; k++) {
+  for (size_t k = 0; k < r->warn.n; k++) {
     if (k)
       fputs(", ", js);
-    cli_json_str(js, warn.text[k]);
+    cli_json_str(js, r->warn.text[k]);
   }
   fputs("]\n}\n", js);
+}
+
+/* The three files renamed into place at once (a signal waits until the
+ * set is complete). */
+static int run_commit(run_ctx *r) {
+  mhf_error *err = &r->err;
+  int code = 0;
   /* the renames as one step: a signal waits until the set is complete */
   sigset_t block, old_mask;
   sigemptyset(&block);
@@ -749,65 +824,119 @@ int cmd_run(int argc, char **argv) {
   sigaddset(&block, SIGHUP);
   sigprocmask(SIG_BLOCK, &block, &old_mask);
   for (int k = 0; k < 3 && !code; k++)
-    if (files[k].fp && mhf__atomic_commit(&files[k], &err))
-      code = cli_fail(&err);
+    if (r->files[k].fp && mhf__atomic_commit(&r->files[k], err))
+      code = cli_fail(err);
   sigprocmask(SIG_SETMASK, &old_mask, NULL);
-  if (code)
-    goto done;
 
+  return code;
+}
+
+/* The warnings and the peak table on stdout; the pictures. */
+static int run_table(run_ctx *r) {
+  mhf_case *cs = r->cs;
+  const mhf_model *m = cs->model;
+  size_t n = m->n, nd = m->nd;
+  int code = 0;
   /* ---- the table ---- */
-  for (size_t k = 0; k < warn.n; k++)
-    fprintf(stderr, "mhf: warning: %s\n", warn.text[k]);
-  printf("%s: n = %zu, %zu dampers, duration %.6g %s, dt %.6g %s\n", cs->name, n, nd, duration,
-         cs->unit_time, hl ? hl->dt : hn ? hn->dt : dt_out, cs->unit_time);
-  if (hl)
+  for (size_t k = 0; k < r->warn.n; k++)
+    fprintf(stderr, "mhf: warning: %s\n", r->warn.text[k]);
+  printf("%s: n = %zu, %zu dampers, duration %.6g %s, dt %.6g %s\n", cs->name, n, nd, r->duration,
+         cs->unit_time,
+         r->hl   ? r->hl->dt
+         : r->hn ? r->hn->dt
+                 : r->dt_out,
+         cs->unit_time);
+  if (r->hl)
     printf("linear (%s, %s solver): zero padding %.6g s, energy in the padding %.3g\n",
-           lin_name(cs->linearization),
-           srep.used == MHF_SOLVER_MODAL ? "modal" : "direct", rinfo.pad_s,
-           rinfo.padding_energy_fraction);
-  if ((method & M_LINEAR) && !hl)
-    printf("linear: not computed: %s\n", lin_missing);
-  if (hn)
-    printf("nonlinear: step %.6g s, energy balance error %.3g\n", stats.dt_step,
-           stats.energy_balance_error);
+           lin_name(cs->linearization), r->srep.used == MHF_SOLVER_MODAL ? "modal" : "direct",
+           r->rinfo.pad_s, r->rinfo.padding_energy_fraction);
+  if ((r->method & M_LINEAR) && !r->hl)
+    printf("linear: not computed: %s\n", r->lin_missing);
+  if (r->hn)
+    printf("nonlinear: step %.6g s, energy balance error %.3g\n", r->stats.dt_step,
+           r->stats.energy_balance_error);
   printf("\n  %-28s %-10s %14s %14s %12s\n", "peak", "unit", "linear", "nonlinear", "difference");
   char ua[2 * MHF_UNIT_MAX + 8], label[96];
   snprintf(ua, sizeof ua, "%s/%s^2", cs->unit_length, cs->unit_time);
-  int hvl = hl != NULL, hvn = hn != NULL;
-  for (size_t q = 0, i; q < sel.ny && (i = sel.dof[q], 1); q++) {
+  int hvl = r->hl != NULL, hvn = r->hn != NULL;
+  for (size_t q = 0, i; q < r->sel.ny && (i = r->sel.dof[q], 1); q++) {
     snprintf(label, sizeof label, "displacement y%zu", i + 1);
-    print_row(label, cs->unit_length, pl.disp[i], pn.disp[i], hvl, hvn);
+    print_row(label, cs->unit_length, r->pl.disp[i], r->pn.disp[i], hvl, hvn);
   }
-  for (size_t q = 0, i; q < sel.ny && (i = sel.dof[q], 1); q++) {
+  for (size_t q = 0, i; q < r->sel.ny && (i = r->sel.dof[q], 1); q++) {
     snprintf(label, sizeof label, "abs. acceleration a%zu", i + 1);
-    print_row(label, ua, pl.acc[i], pn.acc[i], hvl, hvn);
+    print_row(label, ua, r->pl.acc[i], r->pn.acc[i], hvl, hvn);
   }
-  for (size_t q = 0, j; q < sel.nds && (j = sel.dmp[q], 1); q++) {
+  for (size_t q = 0, j; q < r->sel.nds && (j = r->sel.dmp[q], 1); q++) {
     snprintf(label, sizeof label, "deformation %s", m->dampers[j].name);
-    print_row(label, cs->unit_length, pl.def[j], pn.def[j], hvl, hvn);
+    print_row(label, cs->unit_length, r->pl.def[j], r->pn.def[j], hvl, hvn);
   }
-  for (size_t q = 0, j; q < sel.nds && (j = sel.dmp[q], 1); q++) {
+  for (size_t q = 0, j; q < r->sel.nds && (j = r->sel.dmp[q], 1); q++) {
     snprintf(label, sizeof label, "force %s", m->dampers[j].name);
-    print_row(label, cs->unit_force, pl.force[j], pn.force[j], hvl, hvn);
+    print_row(label, cs->unit_force, r->pl.force[j], r->pn.force[j], hvl, hvn);
   }
-  printf("\nwrote %s\n", c.out_dir);
-  if (plot && plot_dir(c.out_dir, outputs))
+  printf("\nwrote %s\n", r->c.out_dir);
+  if (r->plot && plot_dir(r->c.out_dir, r->outputs))
     code = 1;
 
-done:
+  return code;
+}
+
+/* Everything r holds, and r. */
+static void run_free(run_ctx *r) {
   for (int k = 0; k < 3; k++)
-    mhf__atomic_abort(&files[k]);
-  free(sel.own);
-  free(pl.disp);
-  free(pn.disp);
-  free(nl_stats);
-  mhf_history_destroy(hl);
-  mhf_history_destroy(hn);
-  mhf_stepper_destroy(st);
-  mhf_linear_destroy(lin);
-  mhf_linear_destroy(lin_dur);
-  mhf_model_destroy(m_nocoul);
-  mhf_case_destroy(cs);
-  free(c.env_dirs);
+    mhf__atomic_abort(&r->files[k]);
+  free(r->sel.own);
+  free(r->pl.disp);
+  free(r->pn.disp);
+  free(r->nl_stats);
+  mhf_history_destroy(r->hl);
+  mhf_history_destroy(r->hn);
+  mhf_stepper_destroy(r->st);
+  mhf_linear_destroy(r->lin);
+  mhf_linear_destroy(r->lin_dur);
+  mhf_model_destroy(r->m_nocoul);
+  mhf_case_destroy(r->cs);
+  free(r->c.env_dirs);
+  free(r);
+}
+
+int cmd_run(int argc, char **argv) {
+  run_ctx *r = calloc(1, sizeof *r);
+  if (!r) {
+    mhf_error e;
+    mhf_error_set(&e, MHF_ENOMEM, NULL, 0, 0, "out of memory");
+    return cli_fail(&e);
+  }
+  r->method = M_BOTH;
+  r->solver = -1;
+  int code = run_args(r, argc, argv);
+  if (code >= 0) {
+    free(r->c.env_dirs);
+    free(r);
+    return code;
+  }
+  code = cli_read_case(&r->c, &r->cs);
+  if (code) {
+    free(r->c.env_dirs);
+    free(r);
+    return code;
+  }
+  if (!r->c.out_dir) {
+    cli_default_out(r->c.case_path, r->outbuf, sizeof r->outbuf);
+    r->c.out_dir = r->outbuf;
+  }
+  mhf_error_clear(&r->err);
+  if (!(code = run_prepare(r)) && !(code = run_linear(r)) && !(code = run_nonlinear(r)) &&
+      !(code = run_open_files(r))) {
+    json_head(r);
+    json_linear(r);
+    json_nonlinear(r);
+    json_comparison(r);
+    json_warnings(r);
+    if (!(code = run_commit(r)))
+      code = run_table(r);
+  }
+  run_free(r);
   return code;
 }
