@@ -53,7 +53,8 @@ set(MHF_LIB_SOURCES
   src/frequency/freq_modal.c
   src/response/response.c src/response/peaks.c
   # model -> stepper (and what is built on it)
-  src/stepper/stepper.c src/stepper/stepper_law.c src/stepper/stepper_reduce.c
+  src/stepper/stepper.c src/stepper/relay.c src/stepper/stepper_peaks.c
+  src/stepper/stepper_law.c src/stepper/stepper_reduce.c
   src/stepper/stepper_copies_hi.c src/stepper/stepper_copies_lo.c src/stepper/element.c
   src/steady/steady.c
   # on top: response spectra and gain design (issue 21)

@@ -348,8 +348,9 @@ static int mb_nomem(const mbuild *b, mhf_error *err) {
 }
 
 static int eig_failed(int e, const char *what, mhf_error *err) {
-  return e < 0 ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory in the eigensolver")
-               : mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0, "%s (info %d)", what, e);
+  return e == MHF__LA_NOMEM
+             ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory in the eigensolver")
+             : mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0, "%s (info %d)", what, e);
 }
 
 /* the mass normalisation: a lumped mass U = diag(sqrt m_i); otherwise (a
