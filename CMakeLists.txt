@@ -136,7 +136,7 @@ file(RELATIVE_PATH MHF_PLOT_MODULE_REL "${CMAKE_INSTALL_FULL_BINDIR}"
 
 # ---- the tool: cli/, a client of include/ plus src/tool/tool.h ------------
 set(MHF_CLI_SOURCES main.c common.c progress.c run.c show.c frf.c rvt.c element.c gallery.c
-  plot_cmd.c plot.c plot_rvt.c spectrum.c design.c suite.c suite_io.c plot_suite.c compare.c)
+  plot_cmd.c plot.c plot_run.c plot_rvt.c spectrum.c design.c suite.c suite_io.c plot_suite.c compare.c)
 list(TRANSFORM MHF_CLI_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/cli/)
 add_executable(mhf_cli ${MHF_CLI_SOURCES})
 set_target_properties(mhf_cli PROPERTIES OUTPUT_NAME mhf)

@@ -80,3 +80,12 @@ if(MHF_SANITIZE)
   set_property(TEST ${mhf_all_tests} APPEND PROPERTY ENVIRONMENT
     "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/lsan.supp")
 endif()
+
+# The architecture's rules (docs/architecture.md): no include or call
+# cycle, the tool includes nothing internal but src/tool/tool.h, no library
+# function over 150 lines.
+find_program(MHF_PYTHON3_ANY NAMES python3)
+if(MHF_PYTHON3_ANY)
+  add_test(NAME arch.rules COMMAND ${MHF_PYTHON3_ANY} ${CMAKE_SOURCE_DIR}/tools/arch_check.py
+    ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+endif()
