@@ -86,8 +86,8 @@ static int blas_threads_default = 0;
 
 /* OpenBLAS (linked statically) starts its worker threads in its own
  * constructor, before main, and main stops them again at once: a thread,
- * its 128 MB buffer and the join, 2-4 ms of a 20-ms linear run of the
- * frame on the 2-vCPU hosts. This constructor runs first (a priority:
+ * its 128 MB buffer and the join, a noticeable share of a short linear
+ * run (bench/README.md). This constructor runs first (a priority:
  * before the default-priority constructors of a static link) and, when
  * the environment does not choose OpenBLAS's threads, has it start with
  * one; the cores it would have taken are kept for the models big enough

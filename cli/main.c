@@ -77,9 +77,9 @@ static void catch_signals(void) {
 }
 
 /* Memory policy of the process (the CLI's to set, not the library's).
- * Every fresh 4 kB page costs a fault when first touched, and on the
- * virtual machines most runs happen on a fault costs ~10 us: a six-storey
- * linear run touches ~4 MB, 1000 faults, a quarter of its time. So big
+ * Every fresh 4 kB page costs a fault when first touched, and on virtual
+ * machines faults are dear: a six-storey linear run touches ~4 MB, a
+ * thousand faults, a large share of its time (bench/README.md). So big
  * blocks stay on the heap (not one mmap each, faulted afresh every time),
  * freed memory is kept for reuse, and the first 32 MB of heap is offered to
  * transparent huge pages (one fault per 2 MB; a no-op where THP is off). */

@@ -216,7 +216,7 @@ static void *csv_chunks(void *arg) {
 
 /* The history CSV (t, y<i>, a<i>, then d_<name>, f_<name> per damper), the
  * selected columns only. Formatting is most of the cost of a short run
- * (mhf__dtoa, ~40-70 ns a number), so blocks of up to CSV_BLOCK_BYTES are
+ * (mhf__dtoa), so blocks of up to CSV_BLOCK_BYTES are
  * formatted by two threads sharing CSV_CHUNKS chunks of rows (one thread
  * when a thread cannot be made; one thread made per block: a thread made
  * per 1 MB block cost a third of the formatting time), and written in

@@ -70,7 +70,7 @@ MHF_API int mhf_describe_flags(const mhf_damper *d);
  * Errors: MHF_EINPUT (freq or amplitude not finite and > 0, damper
  * parameters invalid, or tau so long against the period that settling
  * would take more than 1e5 cycles), MHF_EUNSUPPORTED (viscous with a
- * brace). Cost O(samples + 256 (3 + 40 tau freq)) element steps (~10 ms). */
+ * brace). Cost O(samples + 256 (3 + 40 tau freq)) element steps. */
 MHF_API int mhf_describe(const mhf_damper *d, double freq_hz, double amplitude, double complex *k,
                  mhf_error *err);
 MHF_API int mhf_describe_n(const mhf_damper *d, double freq_hz, double amplitude, size_t samples,

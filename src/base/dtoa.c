@@ -1,8 +1,8 @@
 /* dtoa.c - the shortest decimal that reads back as the same double, fast.
  *
  * The CSV outputs hold hundreds of thousands of numbers; glibc's "%.17g"
- * prints each exactly with multi-precision arithmetic (about 250 ns a
- * number, most of a linear run's time). This prints the same style
+ * prints each exactly with multi-precision arithmetic (most of a linear
+ * run's time; bench/README.md). This prints the same style
  * (%.17g's choice of fixed or exponent notation) with the fewest digits
  * that round-trip, in fixed-width integer arithmetic:
  *
@@ -24,7 +24,6 @@
  *    strtod, so the result is the shortest that round-trips.
  * 4. The digits are made eight, then two at a time, and placed with
  *    fixed-size copies (hence MHF__DTOA_SIZE > the longest output).
- * About 40 ns a number.
  *
  * Verified in tests/unit/test_dtoa.c: round trip for millions of random
  * bit patterns, subnormals, powers of two and ten, and length against a

@@ -269,8 +269,8 @@ static inline double zabs(double complex z) {
 
 /* Up to this order the symmetric system is solved by inline code: LU with
  * partial pivoting of the full matrix, and the exact 1-norm of the inverse
- * (n solves) for rcond. LAPACK's zsytrf + zsycon + zsytrs cost about 8 us
- * at n = 6, mostly in call and query overheads, against 1 us. */
+ * (n solves) for rcond: at these sizes LAPACK's zsytrf + zsycon + zsytrs
+ * are mostly call and workspace-query overheads. */
 #define ZSYM_SMALL 8
 
 /* 1 / p without overflow in the intermediate (Smith) */
@@ -370,8 +370,8 @@ static int upper_bidiagonal(const double complex *A, size_t n) {
 
 /* A tridiagonal A (a chain model: lumped mass, springs between neighbours)
  * by LU with partial pivoting of its three diagonals (zgttrf, zgtcon's
- * 1-norm estimate), O(n) instead of O(n^3): a 1000-DOF shear building's
- * solve takes 0.1 ms instead of 80. The factor lives in w->work
+ * 1-norm estimate), O(n) instead of O(n^3) for a shear building. The
+ * factor lives in w->work
  * (dl, d, du, du2) and w->ipiv. */
 static int zsym_tri_factor(mhf__zsym *w, double *rcond) {
   size_t n = w->n;

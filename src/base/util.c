@@ -218,7 +218,7 @@ int mhf__atomic_open(mhf__afile *f, const char *path, mhf_error *err) {
 
 /* rename(tmp, path), atomically replacing path. Over an existing file,
  * ext4 (auto_da_alloc) makes rename allocate and write out the new file's
- * blocks there and then, ~0.5 ms a megabyte; exchanging the two names
+ * blocks there and then, a cost proportional to its size; exchanging the two names
  * (also atomic: a reader sees the old file or the new one) and removing
  * the old one does not. Plain rename where exchange is not supported or
  * there is nothing to replace. */

@@ -14,7 +14,7 @@
 /* malloc for big work arrays (matrices of large models, spectra): the
  * 2 MB-aligned interior of a block of 4 MB or more is offered to
  * transparent huge pages (madvise), one page fault per 2 MB instead of
- * 512 (each fault is ~5-10 us on a virtual machine). Free with free(). */
+ * 512 (faults are dear on virtual machines). Free with free(). */
 void *mhf__malloc_big(size_t size);
 
 #endif

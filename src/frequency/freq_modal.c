@@ -1437,8 +1437,8 @@ size_t mhf_freq_modal_sample(const mhf_freq_modal *p, const double *w, double dw
 }
 
 int mhf_freq_modal_preferred(size_t n, size_t nsolve) {
-  /* rough costs in flops: zsytrf+zsytrs ~ (4/3) n^3 plus ~1 us of call
-   * overhead per solve; zgeev of the state-space form (2n) ~ 8 * 25 * 4 n^3
+  /* rough costs in flops: zsytrf+zsytrs ~ (4/3) n^3 plus a fixed call
+   * overhead per solve (taken as 2000 flops); zgeev of the state-space form (2n) ~ 8 * 25 * 4 n^3
    * (the worst case, as the form is not known yet), then per frequency
    * ~ 8 n^2 for the modal factors and the ZGEMM */
   double dn = (double)n;
