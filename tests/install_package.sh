@@ -52,7 +52,13 @@ import sys, mhf
 assert mhf.__file__.startswith(sys.argv[2]), mhf.__file__
 r = mhf.read_case(sys.argv[1]).linear()
 assert r.y.shape[1] == 6 and r.peaks['displacement'][5] > 0
-" "$src/cases/frame6/demo.yaml" "$pydir"
-  pymsg="; the Python package imports from $(basename "$(dirname "$(dirname "$pydir")")")/site-packages and runs"
+# mhf.design & co. run the installed mhf (PREFIX/bin/mhf, relative to the package)
+import os
+exe = os.path.realpath(mhf.executable())
+assert exe == os.path.realpath(sys.argv[3]), (exe, sys.argv[3])
+d = mhf.design(sys.argv[1], 'y6=8')
+assert d['feasible'] and d['target'] == {'key': 'y6', 'value': 8}, d
+" "$src/cases/frame6/demo.yaml" "$pydir" "$scratch/prefix/bin/mhf"
+  pymsg="; the Python package imports from $(basename "$(dirname "$(dirname "$pydir")")")/site-packages, runs, and runs the installed mhf"
 fi
 echo "PASS: the installed CLI draws; find_package(mhf), pkg-config (shared and static) consumers build and run; libmhf.so.0 exports no mhf__ symbol$pymsg"

@@ -12,7 +12,9 @@ linear.csv and nonlinear.csv.
     >>> lin, nl = case.linear(), case.nonlinear()
     >>> lin.peaks["displacement"][5], nl.peaks["displacement"][5]
 
-Contents: read_case, Case, Damper, Response, describe, Error, ComputeError.
+Contents: read_case, Case, Damper, Response, describe, Error, ComputeError;
+suite, spectrum, design, rvt and compare, which run the package's own mhf
+executable and return the JSON document it writes as a dict.
 Every solve and time-stepping loop runs with the GIL released, and cases and
 responses are independent objects (no global state): threads may run cases
 side by side. Arrays are float64 (complex128 for frequency responses);
@@ -24,10 +26,11 @@ import os as _os
 
 import numpy as _np
 
-from . import _mhf
+from . import _cli, _mhf
 from ._mhf import ComputeError, Error
 
-__all__ = ["read_case", "Case", "Damper", "Response", "describe", "Error", "ComputeError"]
+__all__ = ["read_case", "Case", "Damper", "Response", "describe", "Error", "ComputeError",
+           "suite", "spectrum", "design", "rvt", "compare", "executable"]
 __version__ = _mhf.__version__
 
 _LAWS = ("mhf", "reid", "coulomb", "viscous", "off")
@@ -150,7 +153,9 @@ class Case(_mhf._Case):
     of the case's memory.
     """
 
-    __slots__ = ()
+    # _source: (cwd, path, record folders) of a case read from a file, for
+    # the functions that run the mhf executable on it (design, rvt)
+    __slots__ = ("_source",)
 
     def __new__(cls, M, K, C=None, dampers=(), record=None, dt=None, direction=None, name=None,
                 units=None, zeta=None, y0=None, v0=None):
@@ -261,7 +266,9 @@ def read_case(path, records=None):
     dirs = [_os.fspath(d) for d in records]
     env = _os.environ.get("MHF_RECORDS", "")
     dirs += [d for d in env.split(":") if d]
-    return Case._read(_os.fspath(path), dirs)
+    case = Case._read(_os.fspath(path), dirs)
+    case._source = (_os.getcwd(), _os.fspath(path), [_os.fspath(d) for d in records])
+    return case
 
 
 def describe(law, freq_hz, amplitude, mu=None, gain=None, tau=0.0, brace_stiffness=None,
@@ -285,3 +292,210 @@ def describe(law, freq_hz, amplitude, mu=None, gain=None, tau=0.0, brace_stiffne
     k = _mhf._describe(law, _np.ravel(f), _np.ravel(a), mu, gain, tau, brace_stiffness, n_min,
                        count)
     return k.reshape(f.shape)
+
+
+# ---- the CLI's documents: suite, spectrum, design, rvt, compare ------------
+# These run the mhf executable of this package (mhf.executable()) into a
+# temporary folder and return the JSON it writes, so that the dicts are the
+# CLI's documents by construction (docs/python.md says why).
+
+
+def executable():
+    """executable() -> str
+
+    The mhf executable that suite, spectrum, design, rvt and compare run:
+    build/mhf of the build tree this package was built in, or PREFIX/bin/mhf
+    of an installed package (relative to the package, then the configured
+    prefix). Raises mhf.ComputeError when it is missing.
+    """
+    return _cli.executable()
+
+
+def _file_arg(path, what):
+    if isinstance(path, Case):
+        raise _cli.bad("%s: a file name, not an mhf.Case" % what)
+    try:
+        p = _os.fsdecode(_os.fspath(path))
+    except TypeError:
+        raise _cli.bad("%s: a file name (str or os.PathLike), not %r" % (what, path))
+    if not p:
+        raise _cli.bad("%s: an empty file name" % what)
+    return "./" + p if p.startswith("-") else p
+
+
+def _case_args(case, records):
+    """The CASE argument and --records of a case given as a path or as an
+    mhf.Case read from a file (its file, and the folders it was read with)."""
+    if not isinstance(case, Case):
+        return [_file_arg(case, "case")] + _cli.records_args(records)
+    src = getattr(case, "_source", None)
+    if src is None:
+        raise _cli.bad("this mhf.Case was built from arrays and has no case file: mhf design "
+                       "and mhf rvt read one (write it as YAML, docs/case-format.md, and pass "
+                       "its path or mhf.read_case(path))")
+    cwd, path, dirs = src
+    if _os.getcwd() != cwd:  # the file and folders as they were found when it was read
+        path = _os.path.join(cwd, path)
+        dirs = [_os.path.join(cwd, d) for d in dirs]
+    return [_file_arg(path, "case")] + _cli.records_args(dirs) + _cli.records_args(records)
+
+
+def suite(path, method="both", jobs=None, *, records=None, output=None, resume=False,
+          histories=False):
+    """suite(path, method="both", jobs=None, *, records=None, output=None,
+    resume=False, histories=False) -> dict
+
+    `mhf suite PATH`: the suite file's case under each of its records and
+    intensities (docs/suites.md); returns suite.json as a dict (keys suite,
+    case, n, dampers, units, methods, intensities, runs, statistics,
+    accuracy, criteria, failed, warnings).
+
+    method: "linear", "nonlinear" or "both" (--method). jobs: worker threads
+    (--jobs; None = the CLI's default, the number of cores). records: a
+    folder or a list of folders searched for record files (--records; then
+    MHF_RECORDS). output: a folder to keep every file the CLI writes
+    (suite.csv, criteria.csv, runs/; with resume=True, --resume reuses its
+    finished runs; histories=True, --histories); None = a temporary folder,
+    removed.
+    A suite whose runs partly failed (a missing record, a run that did not
+    converge: the CLI's exit status 1) returns its dict, the failed runs
+    listed in d["failed"] ({"record", "intensity", "method", "error"}); a
+    bad suite file raises mhf.Error with file, line and column.
+    """
+    args = [_file_arg(path, "suite"), "--method", str(method)] + _cli.records_args(records)
+    if jobs is not None:
+        args += ["--jobs", _cli.whole("jobs", jobs, 1, 1024)]
+    if resume:
+        args.append("--resume")
+    if histories:
+        args.append("--histories")
+    return _cli.run("suite", args, "suite.json", output, partial_ok=True)
+
+
+def spectrum(path, *, records=None, jobs=None, output=None):
+    """spectrum(path, *, records=None, jobs=None, output=None) -> dict
+
+    `mhf spectrum PATH`: response spectra of the friction-damped oscillator
+    over the SPEC file's periods and parameters (docs/design.md); returns
+    spectrum.json as a dict. records, output: as in mhf.suite (output keeps
+    spectrum.csv). jobs: threads (--jobs). Errors raise mhf.Error (bad
+    input, with file, line and column) or mhf.ComputeError.
+    """
+    args = [_file_arg(path, "spectrum")] + _cli.records_args(records)
+    if jobs is not None:
+        args += ["--jobs", _cli.whole("jobs", jobs, 1, 256)]
+    return _cli.run("spectrum", args, "spectrum.json", output)
+
+
+def _target_arg(target):
+    if isinstance(target, str):
+        return target
+    if isinstance(target, (tuple, list)) and len(target) == 2 and isinstance(target[0], str):
+        return "%s=%s" % (target[0], _cli.number("target value", target[1]))
+    raise _cli.bad("design: target is \"KEY=VALUE\" or a (key, value) pair, not %r" % (target,))
+
+
+def _list_arg(name, v, sep):
+    if isinstance(v, str):
+        return v
+    try:
+        return sep.join(_cli.number(name, x) if not isinstance(x, int) or isinstance(x, bool)
+                        else str(x) for x in v)
+    except TypeError:
+        raise _cli.bad("design: %s is a text or a sequence of numbers, not %r" % (name, v))
+
+
+def design(case, target, *, distribution=None, method=None, storey_heights=None, sweep=None,
+           suite=None, records=None, output=None):
+    """design(case, target, *, distribution=None, method=None,
+    storey_heights=None, sweep=None, suite=None, records=None, output=None)
+    -> dict
+
+    `mhf design CASE --target KEY=VALUE`: the smallest factor on the gains
+    of the case's MHF dampers that meets the target (docs/design.md);
+    returns design.json as a dict (target, method, distribution, scale,
+    gains, achieved, feasible, reachable, evaluations).
+
+    case: a case file's path, or an mhf.Case read by mhf.read_case (its file
+       is used, with the record folders it was read with; a Case built from
+       arrays has no file and is refused).
+    target: "drift=0.005", or a pair ("y6", 8.0).
+    distribution: "as-given", "uniform" or "stiffness"; method: "linear" or
+       "nonlinear"; storey_heights: n heights (a sequence, or "H1,H2,...");
+       sweep: (from, to, count) or "F:T:N" (design_sweep.csv, kept only with
+       output); suite: a suite file (--suite); None = the CLI's default.
+    records, output: as in mhf.suite (output keeps design.yaml, the case
+       with the designed gains).
+    An unreachable target returns the dict with "feasible": false (the CLI
+    writes it and exits with 1); bad input raises mhf.Error.
+    """
+    args = _case_args(case, records) + ["--target", _target_arg(target)]
+    if distribution is not None:
+        args += ["--distribution", str(distribution)]
+    if method is not None:
+        args += ["--method", str(method)]
+    if storey_heights is not None:
+        args += ["--storey-heights", _list_arg("storey_heights", storey_heights, ",")]
+    if sweep is not None:
+        args += ["--sweep", _list_arg("sweep", sweep, ":")]
+    if suite is not None:
+        args += ["--suite", _file_arg(suite, "suite")]
+    return _cli.run("design", args, "design.json", output, partial_ok=True)
+
+
+def rvt(case, *, peak_factor=None, check=None, jobs=None, records=None, output=None):
+    """rvt(case, *, peak_factor=None, check=None, jobs=None, records=None,
+    output=None) -> dict
+
+    `mhf rvt CASE`: RMS responses and expected peaks of the equivalent
+    linear system under the stationary ground motion of the case's
+    excitation.psd (docs/stochastic.md); returns rvt.json as a dict (case,
+    psd, linearization, peak_factor_method, duration, responses,
+    quadrature, warnings, and check with check=N).
+
+    case: a path or an mhf.Case read from a file (as in mhf.design).
+    peak_factor: "der-kiureghian" (the CLI's default), "vanmarcke" or
+       "davenport". check: N Monte Carlo motions (--check N) through the
+       linear and nonlinear analyses. jobs: threads for the check.
+    records, output: as in mhf.suite (output keeps rvt.csv, the PSDs).
+    """
+    args = _case_args(case, records)
+    if peak_factor is not None:
+        args += ["--peak-factor", str(peak_factor)]
+    if check is not None:
+        args += ["--check", _cli.whole("check", check, 1, 1000000)]
+    if jobs is not None:
+        args += ["--jobs", _cli.whole("jobs", jobs, 1, 1024)]
+    return _cli.run("rvt", args, "rvt.json", output)
+
+
+def compare(run_dir, other, *, format=None, columns=None, time_column=None, scale=None,
+            source=None, output=None):
+    """compare(run_dir, other, *, format=None, columns=None, time_column=None,
+    scale=None, source=None, output=None) -> dict
+
+    `mhf compare RUN_DIR OTHER`: an mhf run's history (RUN_DIR/linear.csv,
+    or nonlinear.csv with source="nonlinear") against a history from
+    another program (docs/compare.md); returns comparison.json as a dict
+    (run, other, source, overlap, columns). RUN_DIR is left untouched: the
+    document goes to a temporary folder, or to `output`.
+
+    format: "auto", "csv" or "opensees". columns: {"y1": 2, "y6": 7} or
+    "y1=2,y6=7" (mhf names to OTHER's 1-based columns or header names).
+    time_column: a column number or name, or "none". scale: multiplies
+    OTHER's values. Bad files raise mhf.Error with file, line and column.
+    """
+    args = [_file_arg(run_dir, "run_dir"), _file_arg(other, "other")]
+    if format is not None:
+        args += ["--format", str(format)]
+    if columns is not None:
+        if isinstance(columns, dict):
+            columns = ",".join("%s=%s" % (k, v) for k, v in columns.items())
+        args += ["--columns", str(columns)]
+    if time_column is not None:
+        args += ["--time-column", str(time_column)]
+    if scale is not None:
+        args += ["--scale", _cli.number("scale", scale)]
+    if source is not None:
+        args += ["--source", str(source)]
+    return _cli.run("compare", args, "comparison.json", output)
