@@ -182,8 +182,8 @@ static void essential_once(const essential_work *l, double *te, double *tz) {
   size_t bk = ((size_t)1 << 15) / (n * nm);
   bk = bk < 1 ? 1 : bk;
   for (size_t k0 = 0; k0 < nb; k0 += bk)
-    mhf__zgemm('T', 'N', n, nb - k0 < bk ? nb - k0 : bk, nm, 1.0, l->P, nm, l->G + k0 * nm, nm,
-               0.0, l->Ym + k0 * n, n);
+    mhf__zgemm('T', 'N', n, nb - k0 < bk ? nb - k0 : bk, nm, 1.0, l->P, nm, l->G + k0 * nm, nm, 0.0,
+               l->Ym + k0 * n, n);
   double t3 = now();
   /* and by the 3M method (the modal solver's product for large models) */
   mhf__zgemm_alg(1, 'T', 'N', n, nb, nm, 1.0, l->P, nm, l->G, nm, 0.0, l->Ym, n);
@@ -420,7 +420,8 @@ static int bench_case(const char *path, const char *recdir, int reps, const char
     med[s] = median(t + (size_t)s * (size_t)reps, (size_t)reps);
   size_t nt = h[0]->nt, n = h[0]->n, nd = h[0]->nd;
   double e = 0, pk = 0;
-  const double *a[4] = {h[1]->y, h[1]->a, h[1]->d, h[1]->f}, *b[4] = {h[0]->y, h[0]->a, h[0]->d, h[0]->f};
+  const double *a[4] = {h[1]->y, h[1]->a, h[1]->d, h[1]->f},
+               *b[4] = {h[0]->y, h[0]->a, h[0]->d, h[0]->f};
   for (int q = 0; q < 4; q++) {
     size_t mm = q < 2 ? n : nd;
     double eq = 0, pq = 0;
@@ -547,8 +548,9 @@ int main(int argc, char **argv) {
     }
     return bench_proc(atoi(argv[2]) > 0 ? atoi(argv[2]) : 5, a, b);
   }
-  fprintf(stderr, "usage: bench_linear freq N NBINS REPEATS DIRECT_BINS [rayleigh] [noalone]\n"
-                  "       bench_linear frame6 CASE RECORDS_DIR REPEATS [CSV]\n"
-                  "       bench_linear proc REPEATS -- CMD ARGS... [-- CMD2 ARGS...]\n");
+  fprintf(stderr,
+          "usage: bench_linear freq N NBINS REPEATS DIRECT_BINS [rayleigh] [noalone]\n"
+          "       bench_linear frame6 CASE RECORDS_DIR REPEATS [CSV]\n"
+          "       bench_linear proc REPEATS -- CMD ARGS... [-- CMD2 ARGS...]\n");
   return 2;
 }

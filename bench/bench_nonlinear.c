@@ -353,8 +353,9 @@ int main(int argc, char **argv) {
     else if (!strcmp(argv[i], "--dump") && i + 1 < argc)
       dump = argv[++i];
     else {
-      fprintf(stderr, "usage: bench_nonlinear [--quick] [--only-frame6 | --no-n200] --case FILE "
-                      "--records DIR [--dump FILE]\n");
+      fprintf(stderr,
+              "usage: bench_nonlinear [--quick] [--only-frame6 | --no-n200] --case FILE "
+              "--records DIR [--dump FILE]\n");
       return 2;
     }
   }

@@ -122,9 +122,9 @@ static const struct {
   const char *name;
   xop op;
   int nargs;
-} x_funcs[] = {{"sin", X_SIN, 1},   {"cos", X_COS, 1},   {"tan", X_TAN, 1},   {"exp", X_EXP, 1},
-               {"log", X_LOG, 1},   {"sqrt", X_SQRT, 1}, {"abs", X_ABS, 1},   {"sinh", X_SINH, 1},
-               {"cosh", X_COSH, 1}, {"tanh", X_TANH, 1}, {"min", X_MIN, 2},   {"max", X_MAX, 2},
+} x_funcs[] = {{"sin", X_SIN, 1},   {"cos", X_COS, 1},   {"tan", X_TAN, 1}, {"exp", X_EXP, 1},
+               {"log", X_LOG, 1},   {"sqrt", X_SQRT, 1}, {"abs", X_ABS, 1}, {"sinh", X_SINH, 1},
+               {"cosh", X_COSH, 1}, {"tanh", X_TANH, 1}, {"min", X_MIN, 2}, {"max", X_MAX, 2},
                {"pow", X_POW, 2}};
 
 static int x_primary(xparser *p) {
@@ -525,7 +525,8 @@ static int read_csv(const char *path, series *s) {
     }
     if (s->n == cap) {
       cap *= 2;
-      double *a = realloc(s->t, cap * sizeof(double)), *b = a ? realloc(s->d, cap * sizeof(double)) : NULL;
+      double *a = realloc(s->t, cap * sizeof(double)),
+             *b = a ? realloc(s->d, cap * sizeof(double)) : NULL;
       if (a)
         s->t = a;
       if (!a || !b) {
@@ -653,8 +654,9 @@ int cmd_element(int argc, char **argv) {
       return rc;
   }
   if (!law_s)
-    return cli_usage_error("element: which law? (mhf element mhf --delta 'sin(2*pi*t)'; mhf "
-                           "element --help)");
+    return cli_usage_error(
+        "element: which law? (mhf element mhf --delta 'sin(2*pi*t)'; mhf "
+        "element --help)");
   mhf_damper d;
   memset(&d, 0, sizeof d);
   snprintf(d.name, sizeof d.name, "element");
@@ -675,8 +677,9 @@ int cmd_element(int argc, char **argv) {
 
   if (describe) {
     if (expr || csv)
-      return cli_usage_error("element: --describe drives the element itself (d0 sin(W t)); "
-                             "drop --delta / --csv");
+      return cli_usage_error(
+          "element: --describe drives the element itself (d0 sin(W t)); "
+          "drop --delta / --csv");
     if (plot || out_dir)
       return cli_usage_error("element: --describe prints to stdout; -o and --plot do not apply");
     if (nf == 0)
@@ -697,11 +700,13 @@ int cmd_element(int argc, char **argv) {
   if (nf || na)
     return cli_usage_error("element: --freq and --amplitude go with --describe");
   if (!expr == !csv)
-    return cli_usage_error("element: give the deformation with --delta EXPR or --csv FILE (one "
-                           "of them)");
+    return cli_usage_error(
+        "element: give the deformation with --delta EXPR or --csv FILE (one "
+        "of them)");
   if (csv && (!isnan(duration) || !isnan(dt)))
-    return cli_usage_error("element: --duration and --dt go with --delta (the CSV has its own "
-                           "times)");
+    return cli_usage_error(
+        "element: --duration and --dt go with --delta (the CSV has its own "
+        "times)");
   static xprog prog;
   series sr;
   memset(&sr, 0, sizeof sr);
@@ -773,9 +778,10 @@ int cmd_element(int argc, char **argv) {
       double t = k == nstep ? duration : (double)k * dt;
       dual v = x_eval(prog.nodes, prog.root, t);
       if (!isfinite(v.v) || !isfinite(v.d)) {
-        code = cli_usage_error("element: --delta '%s' is not finite (or not differentiable) at t "
-                               "= %.17g",
-                               expr, t);
+        code = cli_usage_error(
+            "element: --delta '%s' is not finite (or not differentiable) at t "
+            "= %.17g",
+            expr, t);
         goto done;
       }
       if (mhf_element_step_cubic(e, t, v.v, v.d, &st)) {
@@ -791,8 +797,8 @@ int cmd_element(int argc, char **argv) {
     write_row(f.fp, t0, &st);
     for (size_t k = 1; k < sr.n; k++) {
       if (mhf_element_step_cubic(e, sr.t[k] - t0, sr.d[k], csv_rate(&sr, k), &st)) {
-        code = cli_usage_error("element: %s: the element rejected the row at t = %.17g", csv,
-                               sr.t[k]);
+        code =
+            cli_usage_error("element: %s: the element rejected the row at t = %.17g", csv, sr.t[k]);
         goto done;
       }
       write_row(f.fp, sr.t[k], &st);

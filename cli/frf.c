@@ -190,16 +190,17 @@ int cmd_frf(int argc, char **argv) {
         exact = 0;
     }
     if (!exact)
-      fprintf(stderr, "mhf: note: exact_abs_y1 is left empty: MODEL.md 4 covers a SDOF with ideal "
-                      "MHF dampers (alpha < 1/2) and no inherent damping only\n");
+      fprintf(stderr,
+              "mhf: note: exact_abs_y1 is left empty: MODEL.md 4 covers a SDOF with ideal "
+              "MHF dampers (alpha < 1/2) and no inherent damping only\n");
   }
   if (isnan(fhi))
     fhi = fn > 0 ? 2 * fn : 10.0;
   if (isnan(flo))
     flo = logsp ? f1 / 20 : 0.0;
   if (flo < 0 || fhi <= flo || (logsp && flo <= 0)) {
-    code = cli_usage_error("frf: need 0 %s fmin < fmax (got fmin %g, fmax %g)", logsp ? "<" : "<=",
-                           flo, fhi);
+    code = cli_usage_error("frf: need 0 %s fmin < fmax (got fmin %g, fmax %g)",
+                           logsp ? "<" : "<=", flo, fhi);
     goto done;
   }
   Y = malloc(n * sizeof(double complex));
@@ -285,8 +286,8 @@ int cmd_frf(int argc, char **argv) {
     for (size_t i = 0; L && i < n; i++)
       if (!isfinite(creal(Y[i])) || !isfinite(cimag(Y[i]))) {
         mhf_error_set(&err, MHF_ENUMERIC, NULL, 0, 0,
-                      "the frequency response overflowed: y%zu is not finite at f = %.9g Hz",
-                      i + 1, fr);
+                      "the frequency response overflowed: y%zu is not finite at f = %.9g Hz", i + 1,
+                      fr);
         code = cli_fail(&err);
         goto done;
       }
@@ -352,8 +353,9 @@ int cmd_frf(int argc, char **argv) {
   }
   cli_progress_end(&bar);
   if (unsettled)
-    fprintf(stderr, "mhf: warning: %zu nonlinear point%s did not settle (peak change >= 1e-4 "
-                    "after 3000 cycles): left empty\n",
+    fprintf(stderr,
+            "mhf: warning: %zu nonlinear point%s did not settle (peak change >= 1e-4 "
+            "after 3000 cycles): left empty\n",
             unsettled, unsettled > 1 ? "s" : "");
   if (mhf__atomic_commit(&f, &err)) {
     code = cli_fail(&err);

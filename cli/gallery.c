@@ -115,8 +115,11 @@ static mhf_model *sdof(double alpha) {
     return NULL;
   m->M[0] = 1;
   m->K[0] = 4 * M_PI * M_PI;
-  m->dampers[0] = (mhf_damper){.law = MHF_LAW_MHF, .mu = 0.2, .gain = alpha * m->K[0] / 0.2,
-                               .L = m->dampers[0].L, .count = 1};
+  m->dampers[0] = (mhf_damper){.law = MHF_LAW_MHF,
+                               .mu = 0.2,
+                               .gain = alpha * m->K[0] / 0.2,
+                               .L = m->dampers[0].L,
+                               .count = 1};
   snprintf(m->dampers[0].name, sizeof m->dampers[0].name, "d1");
   m->dampers[0].L[0] = 1;
   return m;
@@ -156,8 +159,8 @@ static int g_element_pictures(const char *dir) {
   {
     plot_series s[2] = {{t, d, n, "delta(t)", 2, PLOT_LINE},
                         {t, P, n, "P[delta](t), the prior local peak (E4)", 3, PLOT_LINE}};
-    plot_chart c = {"the prior-local-peak operator on an irregular signal", "time (s)",
-                    "deformation", 0, 0, 0};
+    plot_chart c = {
+        "the prior-local-peak operator on an irregular signal", "time (s)", "deformation", 0, 0, 0};
     snprintf(base, sizeof base, "%s/peak_operator", dir);
     rc |= plot_chart_write(base, &c, s, 2);
   }
@@ -170,11 +173,11 @@ static int g_element_pictures(const char *dir) {
     f2[k] /= 0.2;
   }
   {
-    plot_series s[2] = {{d, f, n, "delta = sin(2 pi t): the rectangle of height 2 mu g d0", 2,
-                         PLOT_LINE},
-                        {d2, f2, n, "delta = sin(2 pi t) exp(-0.2 t)", 3, PLOT_LINE}};
-    plot_chart c = {"MHF loops (f / (mu g) against delta)", "deformation delta",
-                    "f / (mu g)", 0, 0, 1};
+    plot_series s[2] = {
+        {d, f, n, "delta = sin(2 pi t): the rectangle of height 2 mu g d0", 2, PLOT_LINE},
+        {d2, f2, n, "delta = sin(2 pi t) exp(-0.2 t)", 3, PLOT_LINE}};
+    plot_chart c = {
+        "MHF loops (f / (mu g) against delta)", "deformation delta", "f / (mu g)", 0, 0, 1};
     snprintf(base, sizeof base, "%s/mhf_loops", dir);
     rc |= plot_chart_write(base, &c, s, 2);
   }
@@ -190,11 +193,15 @@ static int g_element_pictures(const char *dir) {
     f2[k] /= 0.1;
   }
   {
-    plot_series s[2] = {{d, f, n, "lag: tau 0.05 s, mu 0.2, rigid connector", 2, PLOT_LINE},
-                        {d2, f2, n, "lag + connector: k_b / g = 1, mu 0.1, tau 0.05 s", 3,
-                         PLOT_LINE}};
-    plot_chart c = {"MODEL.md 6.3: delta = sin(2 pi t) exp(-0.2 t)", "deformation delta",
-                    "f / (mu g)", 0, 0, 1};
+    plot_series s[2] = {
+        {d, f, n, "lag: tau 0.05 s, mu 0.2, rigid connector", 2, PLOT_LINE},
+        {d2, f2, n, "lag + connector: k_b / g = 1, mu 0.1, tau 0.05 s", 3, PLOT_LINE}};
+    plot_chart c = {"MODEL.md 6.3: delta = sin(2 pi t) exp(-0.2 t)",
+                    "deformation delta",
+                    "f / (mu g)",
+                    0,
+                    0,
+                    1};
     snprintf(base, sizeof base, "%s/lag_loops", dir);
     rc |= plot_chart_write(base, &c, s, 2);
   }
@@ -249,13 +256,18 @@ static int g_sdof_pictures(const char *dir) {
     tt[k] = (double)k * hs[0]->dt;
   for (int i = 0; i < 4; i++) {
     snprintf(lab[i], sizeof lab[i], "alpha = %.2f", al[i]);
-    s[i] = (plot_series){tt, hs[i]->y, hs[0]->nt < hs[i]->nt ? hs[0]->nt : hs[i]->nt, lab[i],
-                         2 + i, PLOT_LINE};
+    s[i] = (plot_series){tt,     hs[i]->y, hs[0]->nt < hs[i]->nt ? hs[0]->nt : hs[i]->nt,
+                         lab[i], 2 + i,    PLOT_LINE};
   }
   {
-    plot_chart c = {"SDOF free vibration from y0 = 1 (T = 1 s): each cycle multiplies the peak "
-                    "by (1 - 2 alpha)^2",
-                    "time (s)", "y / y0", 0, 0, 0};
+    plot_chart c = {
+        "SDOF free vibration from y0 = 1 (T = 1 s): each cycle multiplies the peak "
+        "by (1 - 2 alpha)^2",
+        "time (s)",
+        "y / y0",
+        0,
+        0,
+        0};
     snprintf(base, sizeof base, "%s/sdof_free", dir);
     rc |= plot_chart_write(base, &c, s, 4);
   }
@@ -296,8 +308,7 @@ static int g_sdof_pictures(const char *dir) {
     rc |= plot_chart_write(base, &c1, s1, 2);
     plot_series s2[2] = {{a_l, z_l, NL, "E12 from E11", 2, PLOT_LINE},
                          {a_pts, z_pts, np, "stepper", 3, PLOT_POINTS}};
-    plot_chart c2 = {"equivalent damping ratio", "alpha = mu g / (m omega^2)", "zeta_e", 0, 0,
-                     1};
+    plot_chart c2 = {"equivalent damping ratio", "alpha = mu g / (m omega^2)", "zeta_e", 0, 0, 1};
     snprintf(base, sizeof base, "%s/equivalent_damping", dir);
     rc |= plot_chart_write(base, &c2, s2, 2);
   }
@@ -346,15 +357,19 @@ static int g_sdof_pictures(const char *dir) {
       nss++;
     }
     for (int i = 0; i < 4; i++) {
-      ss[nss] = (plot_series){fp, ys[i], NP, i == 0 ? "stepped nonlinear steady state" : NULL,
-                              2 + i, PLOT_POINTS};
+      ss[nss] = (plot_series){
+          fp, ys[i], NP, i == 0 ? "stepped nonlinear steady state" : NULL, 2 + i, PLOT_POINTS};
       nss++;
-      ss[nss] = (plot_series){fp, ye[i], NP, i == 0 ? "exact steady state (MODEL.md 4)" : NULL, 1,
-                              PLOT_CROSSES};
+      ss[nss] = (plot_series){
+          fp, ye[i], NP, i == 0 ? "exact steady state (MODEL.md 4)" : NULL, 1, PLOT_CROSSES};
       nss++;
     }
-    plot_chart c = {"SDOF frequency response (T = 1 s): |Y / A_g|", "frequency (Hz)",
-                    "|Y / A_g| (s^2)", 0, 1, 0};
+    plot_chart c = {"SDOF frequency response (T = 1 s): |Y / A_g|",
+                    "frequency (Hz)",
+                    "|Y / A_g| (s^2)",
+                    0,
+                    1,
+                    0};
     snprintf(base, sizeof base, "%s/sdof_frf", dir);
     rc |= plot_chart_write(base, &c, ss, nss);
   }
@@ -420,7 +435,11 @@ static int g_frame_pictures(const char *dir, const char *cases, const char *cons
                         {tt, roof[1], nt, "Case II: g = 98.1 kN/cm", 2, PLOT_LINE},
                         {tt, roof[2], nt, "Case III: g = 490.5 kN/cm", 3, PLOT_LINE}};
     plot_chart c = {"six-storey frame, El Centro 1940: roof displacement (nonlinear)",
-                    "time (s)", "roof displacement y6 (cm)", 0, 0, 0};
+                    "time (s)",
+                    "roof displacement y6 (cm)",
+                    0,
+                    0,
+                    0};
     snprintf(base, sizeof base, "%s/frame6_roof_cases", dir);
     rc |= plot_chart_write(base, &c, s, 3);
   }
@@ -428,7 +447,11 @@ static int g_frame_pictures(const char *dir, const char *cases, const char *cons
     plot_series s[2] = {{tt, roof[3], nt, "equivalent linear (E10, FFT)", 2, PLOT_LINE},
                         {tt, roof[2], nt, "nonlinear stepper", 3, PLOT_DASHED}};
     plot_chart c = {"six-storey frame, Case III: roof displacement, linear against nonlinear",
-                    "time (s)", "roof displacement y6 (cm)", 0, 0, 0};
+                    "time (s)",
+                    "roof displacement y6 (cm)",
+                    0,
+                    0,
+                    0};
     snprintf(base, sizeof base, "%s/frame6_case3_roof", dir);
     rc |= plot_chart_write(base, &c, s, 2);
   }

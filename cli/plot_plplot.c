@@ -11,7 +11,7 @@
 #include "plot.h"
 
 /* white, black, then a colour-blind-friendly set */
-static const int palette[][3] = {{255, 255, 255}, {0, 0, 0},       {31, 119, 180}, {214, 39, 40},
+static const int palette[][3] = {{255, 255, 255}, {0, 0, 0},       {31, 119, 180},  {214, 39, 40},
                                  {44, 160, 44},   {255, 127, 14},  {148, 103, 189}, {127, 127, 127},
                                  {140, 86, 75},   {227, 119, 194}, {23, 190, 207}};
 _Static_assert(sizeof palette / sizeof *palette == 2 + PLOT_NCOLORS, "plot.h's colour count");
@@ -125,9 +125,10 @@ static int draw(const char *dev, const char *file, const plot_chart *c, const pl
     PLFLT lw_out, lh_out;
     plwidth(1.0);
     pllegend(&lw_out, &lh_out, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-             PL_POSITION_INSIDE | PL_POSITION_TOP | (c->legend_left ? PL_POSITION_LEFT : PL_POSITION_RIGHT),
-             0.01, 0.01, 0.06, 0, 1, 1, 0, 0, nl, opts, 0.8, 0.9, 1.6, 0.0, tcol, text, NULL,
-             NULL, NULL, NULL, lcol, lsty, lw, scol, ss, snum, sym);
+             PL_POSITION_INSIDE | PL_POSITION_TOP |
+                 (c->legend_left ? PL_POSITION_LEFT : PL_POSITION_RIGHT),
+             0.01, 0.01, 0.06, 0, 1, 1, 0, 0, nl, opts, 0.8, 0.9, 1.6, 0.0, tcol, text, NULL, NULL,
+             NULL, NULL, lcol, lsty, lw, scol, ss, snum, sym);
   }
   plend1();
   free(x);
@@ -138,7 +139,8 @@ static int draw(const char *dev, const char *file, const plot_chart *c, const pl
 /* the module's entry point (plot.c resolves it by this name) */
 int mhf_plot_chart_write_plplot(const char *base, const plot_chart *c, const plot_series *s,
                                 size_t ns);
-int mhf_plot_chart_write_plplot(const char *base, const plot_chart *c, const plot_series *s, size_t ns) {
+int mhf_plot_chart_write_plplot(const char *base, const plot_chart *c, const plot_series *s,
+                                size_t ns) {
   char file[4200];
   snprintf(file, sizeof file, "%s.png", base);
   if (draw("pngcairo", file, c, s, ns))
@@ -146,4 +148,3 @@ int mhf_plot_chart_write_plplot(const char *base, const plot_chart *c, const plo
   snprintf(file, sizeof file, "%s.svg", base);
   return draw("svgcairo", file, c, s, ns);
 }
-

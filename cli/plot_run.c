@@ -104,12 +104,14 @@ static int plot_histories(const char *dir, const char *outputs, const units *u) 
   for (char *col = strtok_r(list, ",", &save); col; col = strtok_r(NULL, ",", &save)) {
     plot_series s[2];
     size_t ns = 0;
-    const double *tl = lin ? plot_csv_col(lin, "t") : NULL, *yl = lin ? plot_csv_col(lin, col) : NULL;
+    const double *tl = lin ? plot_csv_col(lin, "t") : NULL,
+                 *yl = lin ? plot_csv_col(lin, col) : NULL;
     const double *tn = nl ? plot_csv_col(nl, "t") : NULL, *yn = nl ? plot_csv_col(nl, col) : NULL;
     if (tl && yl)
       s[ns++] = (plot_series){tl, yl, lin->nrow, "linear (equivalent)", 2, PLOT_LINE};
     if (tn && yn)
-      s[ns++] = (plot_series){tn, yn, nl->nrow, "nonlinear", 3, nl && lin ? PLOT_DASHED : PLOT_LINE};
+      s[ns++] =
+          (plot_series){tn, yn, nl->nrow, "nonlinear", 3, nl && lin ? PLOT_DASHED : PLOT_LINE};
     if (!ns) {
       fprintf(stderr, "mhf: plot: no column '%s' in %s\n", col, dir);
       rc = 2;
@@ -136,11 +138,15 @@ static int plot_histories(const char *dir, const char *outputs, const units *u) 
     plot_series s[2];
     size_t ns = 0;
     if (lin && plot_csv_col(lin, nm) && plot_csv_col(lin, fcol))
-      s[ns++] = (plot_series){plot_csv_col(lin, nm), plot_csv_col(lin, fcol), lin->nrow,
-                              "linear (equivalent)", 2, PLOT_LINE};
+      s[ns++] = (plot_series){plot_csv_col(lin, nm),
+                              plot_csv_col(lin, fcol),
+                              lin->nrow,
+                              "linear (equivalent)",
+                              2,
+                              PLOT_LINE};
     if (nl && plot_csv_col(nl, nm) && plot_csv_col(nl, fcol))
-      s[ns++] = (plot_series){plot_csv_col(nl, nm), plot_csv_col(nl, fcol), nl->nrow, "nonlinear",
-                              3, PLOT_LINE};
+      s[ns++] = (plot_series){
+          plot_csv_col(nl, nm), plot_csv_col(nl, fcol), nl->nrow, "nonlinear", 3, PLOT_LINE};
     if (!ns)
       continue;
     char xl[120], yl_txt[120], title[160], base[4300];
@@ -196,7 +202,11 @@ static int plot_frf(const char *dir) {
   }
   int logx = f && t->nrow > 2 && f[0] > 0 && f[t->nrow - 1] / f[0] > 50;
   plot_chart ch = {"frequency response: relative displacement per unit ground acceleration",
-                   "frequency (Hz)", "|Y / A_g| (s^2)", logx, 1, 0};
+                   "frequency (Hz)",
+                   "|Y / A_g| (s^2)",
+                   logx,
+                   1,
+                   0};
   snprintf(path, sizeof path, "%s/frf", dir);
   int rc = plot_chart_write(path, &ch, s, ns) ? 1 : 0;
   plot_csv_free(t);
@@ -211,13 +221,12 @@ static int plot_element(const char *dir) {
   plot_csv *t = plot_csv_read(path);
   if (!t)
     return 1;
-  const double *tt = plot_csv_col(t, "t"), *d = plot_csv_col(t, "delta"),
-               *P = plot_csv_col(t, "P"), *N = plot_csv_col(t, "N"), *f = plot_csv_col(t, "f");
+  const double *tt = plot_csv_col(t, "t"), *d = plot_csv_col(t, "delta"), *P = plot_csv_col(t, "P"),
+               *N = plot_csv_col(t, "N"), *f = plot_csv_col(t, "f");
   int rc = 0;
   if (d && f) {
     plot_series s = {d, f, t->nrow, NULL, 2, PLOT_LINE};
-    plot_chart ch = {"element: force against deformation", "deformation delta", "force f", 0, 0,
-                     0};
+    plot_chart ch = {"element: force against deformation", "deformation delta", "force f", 0, 0, 0};
     snprintf(path, sizeof path, "%s/element_loop", dir);
     rc |= plot_chart_write(path, &ch, &s, 1) ? 1 : 0;
   }
@@ -283,21 +292,21 @@ int plot_frf_compare(const char *const *dirs, size_t ndirs, const char *out_base
     b = b && b[1] ? b + 1 : dirs[i];
     if (fz && plot_csv_col(t, col) && ns < 62) {
       snprintf(labels[ns], sizeof labels[ns], "%s: y%d linear", b, ny);
-      s[ns] = (plot_series){fz, plot_csv_col(t, col), t->nrow, labels[ns], plot_series_color((int)i),
-                            PLOT_LINE};
+      s[ns] = (plot_series){fz,         plot_csv_col(t, col),      t->nrow,
+                            labels[ns], plot_series_color((int)i), PLOT_LINE};
       ns++;
     }
     if (fz && plot_csv_col(t, nlcol) && ns < 62) {
       snprintf(labels[ns], sizeof labels[ns], "%s: nonlinear", b);
-      s[ns] = (plot_series){fz, plot_csv_col(t, nlcol), t->nrow, labels[ns], plot_series_color((int)i),
-                            PLOT_POINTS};
+      s[ns] = (plot_series){fz,         plot_csv_col(t, nlcol),    t->nrow,
+                            labels[ns], plot_series_color((int)i), PLOT_POINTS};
       ns++;
     }
   }
   int rc = 0;
   if (ns) {
-    plot_chart ch = {"frequency response of the top DOF", "frequency (Hz)", "|Y / A_g| (s^2)", 0,
-                     1, 0};
+    plot_chart ch = {
+        "frequency response of the top DOF", "frequency (Hz)", "|Y / A_g| (s^2)", 0, 1, 0};
     rc = plot_chart_write(out_base, &ch, s, ns) ? 1 : 0;
   } else
     rc = 2;

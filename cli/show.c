@@ -114,8 +114,8 @@ int cmd_show(int argc, char **argv) {
              L->warnings.n ? ", " : "");
     printf("]}\n");
   } else {
-    printf("%s: n = %zu, %zu dampers (units: force %s, length %s, time %s)\n", cs->name, n,
-           mc->nd, cs->unit_force, cs->unit_length, cs->unit_time);
+    printf("%s: n = %zu, %zu dampers (units: force %s, length %s, time %s)\n", cs->name, n, mc->nd,
+           cs->unit_force, cs->unit_length, cs->unit_time);
     printf("\n  %-5s %14s %14s %14s %14s %14s\n", "mode", "period", "frequency", "zeta_inherent",
            "zeta_equiv", "alpha");
     for (size_t r = 0; r < n; r++)

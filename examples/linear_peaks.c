@@ -28,8 +28,8 @@ int main(int argc, char **argv) {
   mhf_history *h = NULL;
   mhf_response_options opt = {.duration = cs->duration, .pad = cs->pad, .dt = cs->output_dt};
   mhf_response_info info;
-  int rc = lin ? mhf_linear_response(lin, cs->record, cs->y0, cs->v0, &opt, &h, &info, &err)
-               : err.code;
+  int rc =
+      lin ? mhf_linear_response(lin, cs->record, cs->y0, cs->v0, &opt, &h, &info, &err) : err.code;
   if (rc == MHF_OK) {
     /* the maxima of the continuous response (they may exceed every sample) */
     double *peak = malloc(cs->model->n * sizeof(double));

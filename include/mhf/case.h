@@ -28,8 +28,8 @@ extern "C" {
 #endif
 
 typedef enum mhf_excitation_kind {
-  MHF_EXCITATION_NONE = 0, /* free vibration from `initial`   */
-  MHF_EXCITATION_GROUND,   /* a record file                   */
+  MHF_EXCITATION_NONE = 0,  /* free vibration from `initial`   */
+  MHF_EXCITATION_GROUND,    /* a record file                   */
   MHF_EXCITATION_SYNTHETIC, /* generated (mhf_record_synthetic) */
   MHF_EXCITATION_PSD        /* a stationary process given by its PSD (mhf/psd.h; `mhf rvt`) */
 } mhf_excitation_kind;
@@ -44,15 +44,15 @@ typedef struct mhf_case {
   mhf_model *model; /* owned */
 
   mhf_excitation_kind excitation;
-  mhf_record *record;   /* ground acceleration in case units (owned); NULL for free vibration */
+  mhf_record *record;      /* ground acceleration in case units (owned); NULL for free vibration */
   mhf_synthetic synthetic; /* the parameters, when excitation is synthetic */
-  mhf_psd psd; /* excitation psd (its table owned; a record PSD's record is cs->record);
+  mhf_psd psd;             /* excitation psd (its table owned; a record PSD's record is cs->record);
                   a synthetic table model's table lives here too */
 
   int has_initial;
   double *y0, *v0; /* n each, zero when absent (owned) */
 
-  double duration;  /* analysis.duration; 0 = default (mhf_case_default_duration) */
+  double duration; /* analysis.duration; 0 = default (mhf_case_default_duration) */
   mhf_linearization linearization;
   double pad;       /* seconds of zero padding; < 0 = auto */
   double dt;        /* analysis.dt (stepper step); 0 = auto */
@@ -70,8 +70,8 @@ typedef struct mhf_case {
   double coulomb_max_iter;        /* whole number (50) */
   double coulomb_relax;           /* in (0, 1] (0.5) */
   /* analysis.causal: the causal linearization (mhf/linear.h) */
-  double causal_reference_hz;     /* 0 = the fundamental frequency */
-  double causal_cutoff_ratio;     /* eps / W_r (0.1) */
+  double causal_reference_hz; /* 0 = the fundamental frequency */
+  double causal_cutoff_ratio; /* eps / W_r (0.1) */
   /* analysis.stepper: 1 = reduced (Ritz) nonlinear stepper, 0 = full (default) */
   int stepper_reduced;
   /* analysis.outputs: the outputs to compute and write; has_outputs 0 =
@@ -82,7 +82,8 @@ typedef struct mhf_case {
 } mhf_case;
 
 typedef struct mhf_case_options {
-  const char *const *record_dirs; /* extra record folders, searched in order after the case folder */
+  const char *const
+      *record_dirs; /* extra record folders, searched in order after the case folder */
   size_t nrecord_dirs;
   /* 1: the excitation is checked (keys, values, direction) but its record
    * is neither looked for nor read or generated: cs->record stays NULL. For
@@ -93,13 +94,14 @@ typedef struct mhf_case_options {
 /* Read and validate a case file. On success *out owns a new case.
  * Errors: MHF_EIO (cannot open the case or a record), MHF_EINPUT (with
  * file:line:col), MHF_ENOMEM. */
-MHF_API int mhf_case_read(const char *path, const mhf_case_options *opt, mhf_case **out, mhf_error *err);
+MHF_API int mhf_case_read(const char *path, const mhf_case_options *opt, mhf_case **out,
+                          mhf_error *err);
 
 /* The same from text in memory; `name` stands for the file in messages and
  * `dir` is where relative record and Matrix Market paths start (NULL =
  * current folder). */
 MHF_API int mhf_case_parse(const char *name, const char *dir, const char *text, size_t len,
-                   const mhf_case_options *opt, mhf_case **out, mhf_error *err);
+                           const mhf_case_options *opt, mhf_case **out, mhf_error *err);
 
 /* NULL is harmless. */
 MHF_API void mhf_case_destroy(mhf_case *c);

@@ -72,16 +72,16 @@ MHF_API int mhf_describe_flags(const mhf_damper *d);
  * would take more than 1e5 cycles), MHF_EUNSUPPORTED (viscous with a
  * brace). Cost O(samples + 256 (3 + 40 tau freq)) element steps. */
 MHF_API int mhf_describe(const mhf_damper *d, double freq_hz, double amplitude, double complex *k,
-                 mhf_error *err);
+                         mhf_error *err);
 MHF_API int mhf_describe_n(const mhf_damper *d, double freq_hz, double amplitude, size_t samples,
-                   double complex *k, mhf_error *err);
+                           double complex *k, mhf_error *err);
 
 /* Closed-form steady-state describing function (the list above).
  * MHF_EUNSUPPORTED when there is none (see mhf_describe_flags), MHF_EINPUT
  * for a non-positive amplitude or frequency (the frequency matters only
  * for viscous dampers). Cost O(1). */
 MHF_API int mhf_describe_closed(const mhf_damper *d, double freq_hz, double amplitude,
-                        double complex *k, mhf_error *err);
+                                double complex *k, mhf_error *err);
 
 /* The elastic-perfectly-plastic element under delta = d0 sin(W t) in
  * steady state: stiffness kb (0 = rigid), yield force c >= 0, d0 > 0. */

@@ -70,7 +70,7 @@ MHF_API int mhf_element_step(mhf_element *e, double t, double delta, mhf_element
  * current (delta, rate) and (delta, rate) given here: peaks inside the
  * interval are located on the cubic and P takes the located value. */
 MHF_API int mhf_element_step_cubic(mhf_element *e, double t, double delta, double rate,
-                           mhf_element_state *out);
+                                   mhf_element_state *out);
 
 /* The current state. */
 MHF_API void mhf_element_get(const mhf_element *e, mhf_element_state *out);

@@ -17,15 +17,15 @@ extern "C" {
 #endif
 
 /* X-macro list: name, value, short description. */
-#define MHF_STATUS_LIST(X)                                                                         \
-  X(MHF_OK, 0, "success")                                                                          \
-  X(MHF_EINPUT, -1, "invalid input")                                                               \
-  X(MHF_EUSAGE, -2, "invalid usage")                                                               \
-  X(MHF_ENOMEM, -3, "out of memory")                                                               \
-  X(MHF_EIO, -4, "input/output error")                                                             \
-  X(MHF_ESINGULAR, -5, "singular or ill-conditioned system")                                       \
-  X(MHF_ENUMERIC, -6, "numerical failure")                                                         \
-  X(MHF_EUNSUPPORTED, -7, "not supported")                                                         \
+#define MHF_STATUS_LIST(X)                                   \
+  X(MHF_OK, 0, "success")                                    \
+  X(MHF_EINPUT, -1, "invalid input")                         \
+  X(MHF_EUSAGE, -2, "invalid usage")                         \
+  X(MHF_ENOMEM, -3, "out of memory")                         \
+  X(MHF_EIO, -4, "input/output error")                       \
+  X(MHF_ESINGULAR, -5, "singular or ill-conditioned system") \
+  X(MHF_ENUMERIC, -6, "numerical failure")                   \
+  X(MHF_EUNSUPPORTED, -7, "not supported")                   \
   X(MHF_EINTERNAL, -8, "internal error")
 
 typedef enum mhf_status {

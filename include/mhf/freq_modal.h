@@ -62,9 +62,9 @@ extern "C" {
 typedef enum mhf_solver { MHF_SOLVER_AUTO = 0, MHF_SOLVER_DIRECT, MHF_SOLVER_MODAL } mhf_solver;
 
 typedef enum mhf_modal_form {
-  MHF_MODAL_NONE = 0,    /* not modal (the direct solver was used) */
-  MHF_MODAL_CLASSICAL,   /* n modes of (K + jS, M), C diagonal in them */
-  MHF_MODAL_STATE_SPACE  /* 2n poles of the first-order form */
+  MHF_MODAL_NONE = 0,   /* not modal (the direct solver was used) */
+  MHF_MODAL_CLASSICAL,  /* n modes of (K + jS, M), C diagonal in them */
+  MHF_MODAL_STATE_SPACE /* 2n poles of the first-order form */
 } mhf_modal_form;
 
 /* Limits of the plan and of the verification (their reasons in freq_modal.c). */
@@ -74,17 +74,17 @@ typedef enum mhf_modal_form {
 #define MHF_MODAL_VERIFY_TOL 1e-8     /* modal vs direct, relative, at the sampled frequencies */
 
 typedef struct mhf_freq_modal {
-  size_t n;              /* degrees of freedom */
-  size_t nm;             /* modes: n (classical) or 2n (state space) */
+  size_t n;  /* degrees of freedom */
+  size_t nm; /* modes: n (classical) or 2n (state space) */
   mhf_modal_form form;
-  double complex *pole;  /* nm: lambda_r (classical) or s_r (state space) */
-  double complex *c;     /* nm: psi_r^T C psi_r (classical; zero otherwise) */
-  double complex *Psi;   /* n x nm: modal vectors in physical coordinates */
-  double complex *beta;  /* nm: psi_r^T (-M r), the modal ground load */
-  double basis_defect;   /* max |(X^T B X - I)_rs| in mass-normalised coordinates */
-  double condition;      /* max_r of the eigenvalue condition number ||x|| ||B x|| / |x^T B x| */
-  double coupling;       /* classical test: max_{r != s} |c_rs| / sqrt|c_r c_s| (0 when C = 0) */
-  double near_error;     /* estimated relative error of near-repeated modes re-orthogonalised
+  double complex *pole; /* nm: lambda_r (classical) or s_r (state space) */
+  double complex *c;    /* nm: psi_r^T C psi_r (classical; zero otherwise) */
+  double complex *Psi;  /* n x nm: modal vectors in physical coordinates */
+  double complex *beta; /* nm: psi_r^T (-M r), the modal ground load */
+  double basis_defect;  /* max |(X^T B X - I)_rs| in mass-normalised coordinates */
+  double condition;     /* max_r of the eigenvalue condition number ||x|| ||B x|| / |x^T B x| */
+  double coupling;      /* classical test: max_{r != s} |c_rs| / sqrt|c_r c_s| (0 when C = 0) */
+  double near_error;    /* estimated relative error of near-repeated modes re-orthogonalised
                             (0 when none was; limit MHF_MODAL_DEFECT_MAX) */
   void *impl;
 } mhf_freq_modal;
@@ -95,8 +95,8 @@ typedef struct mhf_freq_modal {
  * above MHF_MODAL_CONDITION_MAX) is MHF_ESINGULAR with a message saying
  * which; the measured values are still reported in *defect and *condition
  * when those are not NULL. Cost O(n^3); allocates. */
-MHF_API mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, double *condition,
-                                      mhf_error *err);
+MHF_API mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect,
+                                              double *condition, mhf_error *err);
 
 /* NULL is harmless. */
 MHF_API void mhf_freq_modal_destroy(mhf_freq_modal *p);
@@ -106,7 +106,8 @@ MHF_API void mhf_freq_modal_destroy(mhf_freq_modal *p);
  * MHF_ESINGULAR (err filled, naming the frequency) when some |d_r| is below
  * 1e-13 of its scale: an undamped natural frequency on w. O(nm), no
  * allocation. */
-MHF_API int mhf_freq_modal_inverse(const mhf_freq_modal *p, double w, double complex *h, mhf_error *err);
+MHF_API int mhf_freq_modal_inverse(const mhf_freq_modal *p, double w, double complex *h,
+                                   mhf_error *err);
 
 /* beta_r = psi_r^T b for a real load b (n): nm entries. O(n nm). */
 MHF_API void mhf_freq_modal_load(const mhf_freq_modal *p, const double *b, double complex *beta);
@@ -115,7 +116,7 @@ MHF_API void mhf_freq_modal_load(const mhf_freq_modal *p, const double *b, doubl
  * output is R y): P = (R Psi)^T, nm x nr column-major (P[r + i nm]). Zero
  * entries of R are skipped (output rows are usually sparse). */
 MHF_API void mhf_freq_modal_project(const mhf_freq_modal *p, const double *R, size_t nr,
-                            double complex *P);
+                                    double complex *P);
 
 /* Ground responses of the outputs R (NULL: every DOF, nr = n) at nw
  * frequencies w (any sign; 0 solved directly with K through L): Y is
@@ -142,19 +143,19 @@ MHF_API int mhf_freq_modal_verify(const mhf_freq_modal *p, const mhf_linear *L, 
  * w[0..nw) or, when w is NULL, the grid k dw, k = 1..nw-1. Writes the
  * chosen frequencies to out and returns how many. */
 MHF_API size_t mhf_freq_modal_sample(const mhf_freq_modal *p, const double *w, double dw, size_t nw,
-                             double *out, size_t max);
+                                     double *out, size_t max);
 
 /* ---- choosing the solver ---- */
 
 typedef struct mhf_solver_report {
-  mhf_solver requested;  /* as asked */
-  mhf_solver used;       /* MHF_SOLVER_DIRECT or MHF_SOLVER_MODAL */
-  mhf_modal_form form;   /* of the modal plan (NONE when direct) */
-  int fell_back;         /* auto tried the modal solver and rejected it (a warning says why) */
+  mhf_solver requested; /* as asked */
+  mhf_solver used;      /* MHF_SOLVER_DIRECT or MHF_SOLVER_MODAL */
+  mhf_modal_form form;  /* of the modal plan (NONE when direct) */
+  int fell_back;        /* auto tried the modal solver and rejected it (a warning says why) */
   double basis_defect, condition, coupling; /* of the plan, when one was made (else 0) */
-  double near_error;     /* of the plan (mhf_freq_modal.near_error), when one was made */
-  double verify_rel;     /* modal vs direct at the sampled frequencies (0 when not checked) */
-  size_t verify_count;   /* how many frequencies were checked */
+  double near_error;   /* of the plan (mhf_freq_modal.near_error), when one was made */
+  double verify_rel;   /* modal vs direct at the sampled frequencies (0 when not checked) */
+  size_t verify_count; /* how many frequencies were checked */
 } mhf_solver_report;
 
 /* Auto's choice by size: 1 when the modal solver is expected to be cheaper

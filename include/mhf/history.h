@@ -35,12 +35,12 @@ typedef struct mhf_history {
   size_t n, nd, nt;
   double dt;
   mhf_peaks peaks; /* allocated with the history; filled by the solver (see mhf_peaks) */
-  double *y; /* relative displacement, nt x n            */
-  double *a; /* absolute acceleration y'' + r a_g, nt x n */
-  double *d; /* damper deformation L_i y, nt x nd         */
-  double *f; /* damper force (all `count` devices), nt x nd */
-  double *N; /* contact force per device, nt x nd (nonlinear only; zero otherwise) */
-  double *P; /* prior local peak P[delta], nt x nd (nonlinear only; zero otherwise) */
+  double *y;       /* relative displacement, nt x n            */
+  double *a;       /* absolute acceleration y'' + r a_g, nt x n */
+  double *d;       /* damper deformation L_i y, nt x nd         */
+  double *f;       /* damper force (all `count` devices), nt x nd */
+  double *N;       /* contact force per device, nt x nd (nonlinear only; zero otherwise) */
+  double *P;       /* prior local peak P[delta], nt x nd (nonlinear only; zero otherwise) */
 } mhf_history;
 
 /* Allocate with every array zeroed; NULL on failure. Cost O(nt (n + nd)). */

@@ -97,14 +97,14 @@ typedef struct mhf_linear {
   const mhf_model *model; /* borrowed (or the plan's own copy, with coulomb_off) */
   size_t n, nd;
   mhf_linearization kind;
-  double *K;         /* stiffness used in E10: the structure's K plus sum k_i L_i^T L_i */
-  double *S;         /* hysteretic matrix used in E10 (zero for the viscous linearization) */
-  double *S_full;    /* E9 whatever the linearization */
-  double *C;         /* viscous matrix used in E10 */
-  double *s_damper;  /* nd: s_i used for the hysteretic force j sgn(W) s_i Delta_i */
-  double *k_damper;  /* nd: in-phase equivalent stiffness k_i (0 for the ideal device) */
-  double *c_damper;  /* nd: viscous coefficient (count included) of viscous dampers */
-  mhf_modes *modes;  /* undamped modes of (K, M) */
+  double *K;               /* stiffness used in E10: the structure's K plus sum k_i L_i^T L_i */
+  double *S;               /* hysteretic matrix used in E10 (zero for the viscous linearization) */
+  double *S_full;          /* E9 whatever the linearization */
+  double *C;               /* viscous matrix used in E10 */
+  double *s_damper;        /* nd: s_i used for the hysteretic force j sgn(W) s_i Delta_i */
+  double *k_damper;        /* nd: in-phase equivalent stiffness k_i (0 for the ideal device) */
+  double *c_damper;        /* nd: viscous coefficient (count included) of viscous dampers */
+  mhf_modes *modes;        /* undamped modes of (K, M) */
   double *zeta_inherent;   /* n: phi_r^T C phi_r / (2 omega_r) */
   double *zeta_equivalent; /* n: phi_r^T S phi_r / (2 omega_r^2) */
   double *alpha_modal;     /* n: E14 with D = (pi/4) S */

@@ -45,10 +45,10 @@ typedef struct mhf_linear_iteration {
 } mhf_linear_iteration;
 
 typedef struct mhf_linear_iteration_info {
-  int iterations;  /* responses after the start (0: nothing depended on the amplitude) */
-  int converged;   /* 1 when the change fell to tol (or nothing to iterate) */
-  double change;   /* last change */
-  size_t locked;   /* dampers whose equivalent sits at the lock cap */
+  int iterations; /* responses after the start (0: nothing depended on the amplitude) */
+  int converged;  /* 1 when the change fell to tol (or nothing to iterate) */
+  double change;  /* last change */
+  size_t locked;  /* dampers whose equivalent sits at the lock cap */
 } mhf_linear_iteration_info;
 
 /* The linear time response of plan L (mhf_linear_response's arguments),

@@ -32,8 +32,8 @@ MHF_API mhf_modes *mhf_modes_create(const double *K, const double *M, size_t n, 
 MHF_API void mhf_modes_destroy(mhf_modes *m);
 
 /* out = M Phi diag(2 zeta_r omega_r) Phi^T M (n x n). zeta has n entries. */
-MHF_API int mhf_modes_damping(const mhf_modes *modes, const double *M, const double *zeta, double *out,
-                      mhf_error *err);
+MHF_API int mhf_modes_damping(const mhf_modes *modes, const double *M, const double *zeta,
+                              double *out, mhf_error *err);
 
 /* Modal damping ratios of a symmetric C, taking only the diagonal of
  * Phi^T C Phi: zeta_r = phi_r^T C phi_r / (2 omega_r). out has n entries.
@@ -43,7 +43,8 @@ MHF_API int mhf_modes_ratios(const mhf_modes *modes, const double *C, double *ou
 /* out_r = phi_r^T A phi_r for the n columns of Phi (n x n) and an n x n
  * column-major A: blocks of A Phi by DGEMM (O(n^3) at BLAS-3 speed).
  * MHF_ENOMEM when its workspace (up to 16 MB) cannot be had. */
-MHF_API int mhf_modes_quads(const double *A, const double *Phi, size_t n, double *out, mhf_error *err);
+MHF_API int mhf_modes_quads(const double *A, const double *Phi, size_t n, double *out,
+                            mhf_error *err);
 
 /* x^T A y for n-vectors and an n x n column-major matrix. */
 MHF_API double mhf_quad(const double *A, const double *x, const double *y, size_t n);

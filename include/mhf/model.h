@@ -46,11 +46,11 @@ typedef struct mhf_damper {
 } mhf_damper;
 
 typedef struct mhf_model {
-  size_t n;              /* degrees of freedom                    */
-  double *M, *K, *C;     /* n x n column-major; C may be all zero */
-  double *r;             /* influence vector of the ground motion */
-  size_t nd;             /* number of dampers                     */
-  mhf_damper *dampers;   /* nd entries                            */
+  size_t n;            /* degrees of freedom                    */
+  double *M, *K, *C;   /* n x n column-major; C may be all zero */
+  double *r;           /* influence vector of the ground motion */
+  size_t nd;           /* number of dampers                     */
+  mhf_damper *dampers; /* nd entries                            */
 } mhf_model;
 
 /* Allocate a model with n DOFs and nd dampers; matrices and vectors zeroed,

@@ -64,12 +64,12 @@ typedef enum mhf_record_dt_source {
 typedef struct mhf_record {
   size_t npts;
   double dt;
-  double *a;                       /* npts samples, case units */
-  char path[MHF_RECORD_PATH_MAX];  /* file it came from, "" if synthetic */
-  mhf_record_format format;        /* format actually read; MHF_RECORD_AUTO when not
+  double *a;                      /* npts samples, case units */
+  char path[MHF_RECORD_PATH_MAX]; /* file it came from, "" if synthetic */
+  mhf_record_format format;       /* format actually read; MHF_RECORD_AUTO when not
                                       read from a file (created, synthetic) */
-  mhf_record_dt_source dt_source;  /* where dt came from */
-  double t0;                       /* time of the first sample in the file's time column
+  mhf_record_dt_source dt_source; /* where dt came from */
+  double t0;                      /* time of the first sample in the file's time column
                                       (0 without one); a[0] is still taken at t = 0 */
 } mhf_record;
 
@@ -90,11 +90,11 @@ typedef struct mhf_record_options {
  * line and col point at the offending token or line), MHF_EUSAGE (bad
  * options), MHF_ENOMEM. */
 MHF_API int mhf_record_read(const char *path, const mhf_record_options *opt, mhf_record **out,
-                    mhf_error *err);
+                            mhf_error *err);
 
 /* Parse a record held in memory (same rules; `name` is used in messages). */
-MHF_API int mhf_record_parse(const char *name, const char *text, size_t len, const mhf_record_options *opt,
-                     mhf_record **out, mhf_error *err);
+MHF_API int mhf_record_parse(const char *name, const char *text, size_t len,
+                             const mhf_record_options *opt, mhf_record **out, mhf_error *err);
 
 /* Resolve a record path: tried as given when absolute, else relative to
  * base_dir (the case folder; NULL = current folder), then in each of
@@ -104,7 +104,7 @@ MHF_API int mhf_record_parse(const char *name, const char *text, size_t len, con
  * every place that was tried; MHF_EUSAGE for an empty name or when the
  * resolved path does not fit in len. */
 MHF_API int mhf_record_resolve(const char *name, const char *base_dir, const char *const *dirs,
-                       size_t ndirs, char *resolved, size_t len, mhf_error *err);
+                               size_t ndirs, char *resolved, size_t len, mhf_error *err);
 
 typedef enum mhf_synthetic_model {
   MHF_SYNTH_KANAI_TAJIMI = 0,
@@ -126,20 +126,20 @@ typedef enum mhf_synthetic_envelope {
  * cutoff); otherwise it is scaled so that max |a_g| equals pga exactly. */
 typedef struct mhf_synthetic {
   mhf_synthetic_model model;
-  double pga;       /* target peak ground acceleration, case units      */
-  double duration;  /* seconds                                          */
-  double dt;        /* sample step                                      */
+  double pga;      /* target peak ground acceleration, case units      */
+  double duration; /* seconds                                          */
+  double dt;       /* sample step                                      */
   uint64_t seed;
   double omega_g, zeta_g; /* ground filter (Kanai-Tajimi), rad/s and ratio */
   double omega_f, zeta_f; /* Clough-Penzien high-pass filter              */
-  double t_rise;    /* envelope: quadratic rise to 1 over [0, t_rise]   */
-  double t_strong;  /* end of the strong phase                          */
-  double decay;     /* exponential decay rate after t_strong, 1/s       */
-  double S0;        /* > 0: two-sided intensity of the white noise (sets the level; pga
+  double t_rise;          /* envelope: quadratic rise to 1 over [0, t_rise]   */
+  double t_strong;        /* end of the strong phase                          */
+  double decay;           /* exponential decay rate after t_strong, 1/s       */
+  double S0;              /* > 0: two-sided intensity of the white noise (sets the level; pga
                        unused); 0 = scale to pga                         */
   mhf_synthetic_envelope envelope;
-  double cutoff;    /* white: W_max, rad/s (required, at most pi / dt)  */
-  size_t ntab;      /* table: Phi(tab_w[k]) = tab_phi[k], tab_w rad/s increasing (borrowed;
+  double cutoff; /* white: W_max, rad/s (required, at most pi / dt)  */
+  size_t ntab;   /* table: Phi(tab_w[k]) = tab_phi[k], tab_w rad/s increasing (borrowed;
                        S0 unused: the table is the level unless pga > 0 is given) */
   const double *tab_w, *tab_phi;
 } mhf_synthetic;

@@ -116,7 +116,8 @@ typedef struct mhf_stepper_stats {
  * viscous damper with a connector (a Maxwell element), MHF_EINPUT for a
  * negative or non-finite criterion of the reduced option. Cost O(n^3 + nd n)
  * (reduced: one full eigenproblem, O(n^3), plus O(n^2 m)). */
-MHF_API mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *opt, mhf_error *err);
+MHF_API mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_options *opt,
+                                        mhf_error *err);
 
 /* NULL is harmless. */
 MHF_API void mhf_stepper_destroy(mhf_stepper *s);
@@ -127,8 +128,8 @@ MHF_API void mhf_stepper_destroy(mhf_stepper *s);
  * here if it has not yet (what the next run with ex would do). Full model:
  * size = modes = n, statics = 0, omega_mode = 0 (modes not computed).
  * MHF_OK, MHF_EUSAGE for NULL arguments, or an error of planning the basis. */
-MHF_API int mhf_stepper_basis(mhf_stepper *s, const mhf_excitation *ex, mhf_stepper_basis_info *info,
-                      mhf_error *err);
+MHF_API int mhf_stepper_basis(mhf_stepper *s, const mhf_excitation *ex,
+                              mhf_stepper_basis_info *info, mhf_error *err);
 
 /* Integration step the stepper will use with this excitation: opt->dt if
  * given (reduced to divide the output spacing), otherwise the largest
@@ -161,8 +162,9 @@ MHF_API double mhf_stepper_step(const mhf_stepper *s, const mhf_excitation *ex);
  * did not converge: names time and damper), MHF_ENOMEM. On error *out is
  * NULL. Not thread-safe on one stepper (it holds the run state); use one
  * stepper per thread. */
-MHF_API int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, const double *v0,
-                    double duration, mhf_history **out, mhf_stepper_stats *stats, mhf_error *err);
+MHF_API int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0,
+                            const double *v0, double duration, mhf_history **out,
+                            mhf_stepper_stats *stats, mhf_error *err);
 
 #ifdef __cplusplus
 }

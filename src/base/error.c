@@ -7,8 +7,8 @@
 
 const char *mhf_status_string(int code) {
   switch (code) {
-#define MHF__CASE(name, value, text)                                                               \
-  case value:                                                                                      \
+#define MHF__CASE(name, value, text) \
+  case value:                        \
     return text;
     MHF_STATUS_LIST(MHF__CASE)
 #undef MHF__CASE

@@ -115,8 +115,8 @@ void mhf__fft_inverse_pair(mhf__fft *f, const double complex *X1, const double c
   z[0] = CMPLX(creal(X1[0]), creal(X2[0]));
   for (size_t k = 1; k < h; k++) {
     double ar = creal(X1[k]), ai = cimag(X1[k]), br = creal(X2[k]), bi = cimag(X2[k]);
-    z[k] = CMPLX(ar - bi, ai + br);         /* X1 + j X2 */
-    z[n - k] = CMPLX(ar + bi, br - ai);     /* conj(X1) + j conj(X2) */
+    z[k] = CMPLX(ar - bi, ai + br);     /* X1 + j X2 */
+    z[n - k] = CMPLX(ar + bi, br - ai); /* conj(X1) + j conj(X2) */
   }
   z[h] = CMPLX(creal(X1[h]), creal(X2[h]));
   fftw_execute_dft(f->inv, (fftw_complex *)f->z, (fftw_complex *)f->z);

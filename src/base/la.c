@@ -55,10 +55,9 @@ void zgeev_(const char *jobvl, const char *jobvr, const f_int *n, double complex
             double complex *vr, const f_int *ldvr, double complex *work, const f_int *lwork,
             double *rwork, f_int *info, f_len, f_len);
 
-void zhseqr_(const char *job, const char *compz, const f_int *n, const f_int *ilo,
-             const f_int *ihi, double complex *h, const f_int *ldh, double complex *w,
-             double complex *z, const f_int *ldz, double complex *work, const f_int *lwork,
-             f_int *info, f_len, f_len);
+void zhseqr_(const char *job, const char *compz, const f_int *n, const f_int *ilo, const f_int *ihi,
+             double complex *h, const f_int *ldh, double complex *w, double complex *z,
+             const f_int *ldz, double complex *work, const f_int *lwork, f_int *info, f_len, f_len);
 void ztrevc3_(const char *side, const char *howmny, const f_int *select, const f_int *n,
               double complex *t, const f_int *ldt, double complex *vl, const f_int *ldvl,
               double complex *vr, const f_int *ldvr, const f_int *mm, f_int *m,
@@ -575,8 +574,8 @@ static int csym_tql(double complex *d, double complex *e, size_t m) {
  * max_i |T x - lam x|_1 (cabs1), or INFINITY when the factorisation
  * failed. w: 5 m complex + m f_int of scratch. */
 static double csym_vector(const double complex *d, const double complex *e, size_t m,
-                          double complex *lam, double tnorm, double complex *x,
-                          double complex *w, f_int *ipiv) {
+                          double complex *lam, double tnorm, double complex *x, double complex *w,
+                          f_int *ipiv) {
   if (m == 1) {
     x[0] = 1;
     *lam = d[0];
@@ -667,8 +666,8 @@ static double csym_vector(const double complex *d, const double complex *e, size
  * find one vector for both), or eigenvalues that do not sum to the trace
  * (one lost or doubled); the caller then takes the QR path. -1: out of
  * memory. */
-static int csym_tridiagonal_eig(size_t n, const double complex *A, double tnorm,
-                                double complex *w, double complex *V) {
+static int csym_tridiagonal_eig(size_t n, const double complex *A, double tnorm, double complex *w,
+                                double complex *V) {
   if (n == 0)
     return 0;
   double complex *d = malloc(n * sizeof(double complex)), *e = malloc(n * sizeof(double complex));
@@ -758,7 +757,7 @@ int mhf__zeig_csym_tridiagonal(size_t n, const double complex *A, double complex
  * of accuracy. Returns 1 when A's norm is outside the range where zgeev
  * would scale it first: the caller then takes zgeev. */
 static int zgeev_tridiagonal(size_t n, double complex *A, double complex *w, double complex *V,
-                            int *info_out) {
+                             int *info_out) {
   double amax = tridiagonal_max(A, n);
   if (!(amax > 1e-100 && amax < 1e100))
     return 1;
@@ -790,8 +789,8 @@ static int zgeev_tridiagonal(size_t n, double complex *A, double complex *w, dou
   zhseqr_("S", "I", &ln, &ilo, &ihi, A, &ln, w, V, &ln, work, &lw, &info, 1, 1);
   if (info == 0) {
     f_int lrw = ln;
-    ztrevc3_("R", "B", NULL, &ln, A, &ln, NULL, &ln, V, &ln, &ln, &m, work, &lw, rwork, &lrw,
-             &info, 1, 1);
+    ztrevc3_("R", "B", NULL, &ln, A, &ln, NULL, &ln, V, &ln, &ln, &m, work, &lw, rwork, &lrw, &info,
+             1, 1);
   }
   free(work);
   free(rwork);
@@ -818,7 +817,8 @@ int mhf__zgeev(size_t n, double complex *A, double complex *w, double complex *V
   double complex q = 0, vl = 0;
   double rq[2] = {0, 0};
   zgeev_("N", "V", &ln, A, &ln, w, &vl, &one, V, &ln, &q, &lwq, rq, &info, 1, 1);
-  f_int lw = info == 0 && creal(q) >= (double)(2 * n) ? (f_int)creal(q) : (f_int)(2 * n > 1 ? 2 * n : 1);
+  f_int lw =
+      info == 0 && creal(q) >= (double)(2 * n) ? (f_int)creal(q) : (f_int)(2 * n > 1 ? 2 * n : 1);
   double complex *work = malloc(((size_t)lw + WORK_SLACK(n)) * sizeof(double complex));
   double *rwork = malloc((2 * n + WORK_SLACK(n)) * sizeof(double));
   if (!work || !rwork) {

@@ -56,7 +56,7 @@ int mhf__solve_spd(const double *A, size_t n, double *B, size_t nrhs);
 /* Complex symmetric (not Hermitian) factor-and-solve workspace (zsytrf/zsytrs). */
 typedef struct mhf__zsym {
   size_t n;
-  double complex *A;  /* n x n factor storage */
+  double complex *A; /* n x n factor storage */
   int *ipiv;
   double complex *work;
   size_t lwork;
@@ -83,7 +83,6 @@ void mhf__dgemv(size_t m, size_t n, const double *A, const double *x, double *y)
 /* As mhf__solve_spd, but the factor is formed in caller workspace `work`
  * (n * n doubles) so nothing is allocated. A is not modified. */
 int mhf__solve_spd_work(const double *A, size_t n, double *B, size_t nrhs, double *work);
-
 
 /* Eigenvalues w[n] and right eigenvectors V (n x n, column-major, each of
  * unit 2-norm) of a general complex A (zgeev; A is destroyed). A complex

@@ -250,8 +250,7 @@ int mhf__atomic_commit(mhf__afile *f, mhf_error *err) {
     int e = errno;
     remove(f->tmp);
     afile_untrack(f);
-    return mhf_error_set(err, MHF_EIO, f->path, 0, 0, "cannot rename into place: %s",
-                         strerror(e));
+    return mhf_error_set(err, MHF_EIO, f->path, 0, 0, "cannot rename into place: %s", strerror(e));
   }
   afile_untrack(f);
   return MHF_OK;

@@ -55,13 +55,13 @@ static loc node_loc(struct fy_node *n, loc fallback) {
   return p ? node_loc(fy_node_pair_key(p), fallback) : fallback;
 }
 
-#define FAIL(c, l, ...) mhf_error_set((c)->err, MHF_EINPUT, (c)->file, (l).line, (l).col, __VA_ARGS__)
+#define FAIL(c, l, ...) \
+  mhf_error_set((c)->err, MHF_EINPUT, (c)->file, (l).line, (l).col, __VA_ARGS__)
 
 /* ---------------------------------------------------------------------- */
 /* scalars                                                                 */
 
-static int scalar_text(ctx *c, struct fy_node *n, loc at, const char *what, char *buf,
-                       size_t len) {
+static int scalar_text(ctx *c, struct fy_node *n, loc at, const char *what, char *buf, size_t len) {
   if (!n || fy_node_get_type(n) != FYNT_SCALAR)
     return FAIL(c, node_loc(n, at), "%s must be a single value, not a %s", what,
                 n && fy_node_get_type(n) == FYNT_SEQUENCE ? "list" : "mapping");
@@ -86,9 +86,9 @@ static int get_number(ctx *c, struct fy_node *n, loc at, const char *what, doubl
   const char *s = buf;
   while (isspace((unsigned char)*s))
     s++;
-  const char *lower_inf[] = {".inf", "+.inf", "-.inf", ".Inf", "+.Inf", "-.Inf", ".INF",
-                             "+.INF", "-.INF", ".nan", ".NaN", ".NAN", "inf",  "-inf",
-                             "+inf",  "nan",   "NaN",  "Inf",  "-Inf", "+Inf", "infinity"};
+  const char *lower_inf[] = {".inf",  "+.inf", "-.inf", ".Inf", "+.Inf", "-.Inf", ".INF",
+                             "+.INF", "-.INF", ".nan",  ".NaN", ".NAN",  "inf",   "-inf",
+                             "+inf",  "nan",   "NaN",   "Inf",  "-Inf",  "+Inf",  "infinity"};
   for (size_t k = 0; k < sizeof lower_inf / sizeof *lower_inf; k++)
     if (strcmp(s, lower_inf[k]) == 0)
       return FAIL(c, l, "%s must be a finite number, not '%s'", what, s);
@@ -134,8 +134,8 @@ static int get_integer(ctx *c, struct fy_node *n, loc at, const char *what, doub
   if (rc)
     return rc;
   if (*out != floor(*out) || *out < lo || *out > hi)
-    return FAIL(c, node_loc(n, at), "%s must be a whole number from %.0f to %.0f, not %.17g",
-                what, lo, hi, *out);
+    return FAIL(c, node_loc(n, at), "%s must be a whole number from %.0f to %.0f, not %.17g", what,
+                lo, hi, *out);
   return MHF_OK;
 }
 
@@ -230,8 +230,8 @@ static int get_vector(ctx *c, struct fy_node *n, loc at, const char *what, size_
   if (cnt < 0)
     return FAIL(c, node_loc(n, at), "%s must be a list of %zu numbers", what, len);
   if ((size_t)cnt != len)
-    return FAIL(c, node_loc(n, at), "%s has %d entries but the structure has %zu degrees of freedom",
-                what, cnt, len);
+    return FAIL(c, node_loc(n, at),
+                "%s has %d entries but the structure has %zu degrees of freedom", what, cnt, len);
   void *it = NULL;
   struct fy_node *item;
   size_t k = 0;
@@ -434,8 +434,9 @@ static int parse_mass(ctx *c, struct fy_node *n, loc at, mhf_case *cs, size_t *d
     dim = (size_t)cnt;
   }
   if (dim > MHF__MAX_DOF)
-    return FAIL(c, node_loc(n, at), "structure.mass has %zu degrees of freedom; at most %d are supported",
-                dim, MHF__MAX_DOF);
+    return FAIL(c, node_loc(n, at),
+                "structure.mass has %zu degrees of freedom; at most %d are supported", dim,
+                MHF__MAX_DOF);
   *dim_out = dim;
   return diag ? 1 : 0;
   (void)cs;
@@ -467,8 +468,10 @@ static int parse_damping(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
     return rc;
   int given = (kv[0].val != NULL) + (kv[1].val != NULL) + (kv[2].val != NULL);
   if (given != 1)
-    return FAIL(c, at, "structure.damping must have exactly one of 'modal', 'rayleigh' or 'matrix' (%d given)",
-                given);
+    return FAIL(
+        c, at,
+        "structure.damping must have exactly one of 'modal', 'rayleigh' or 'matrix' (%d given)",
+        given);
   mhf_model *m = cs->model;
   size_t dim = m->n;
   if (kv[0].val) {
@@ -484,21 +487,21 @@ static int parse_damping(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
       rc = get_vector(c, kv[0].val, kv[0].at, "structure.damping.modal", dim, zeta);
       for (size_t r = 0; !rc && r < dim; r++)
         if (zeta[r] < 0)
-          rc = FAIL(c, node_loc(kv[0].val, kv[0].at), "structure.damping.modal ratio %zu is negative",
-                    r + 1);
+          rc = FAIL(c, node_loc(kv[0].val, kv[0].at),
+                    "structure.damping.modal ratio %zu is negative", r + 1);
     }
     if (!rc) {
       mhf_error e2;
       mhf_modes *modes = mhf_modes_create(m->K, m->M, dim, &e2);
       if (!modes)
-        rc = mhf_error_set(c->err, e2.code, c->file, kv[0].at.line, kv[0].at.col, "%s",
-                           e2.message);
+        rc = mhf_error_set(c->err, e2.code, c->file, kv[0].at.line, kv[0].at.col, "%s", e2.message);
       else {
         for (size_t r = 0; !rc && r < dim; r++)
           if (zeta[r] > 0 && !(modes->omega2[r] > 0))
-            rc = FAIL(c, kv[0].at,
-                      "modal damping needs a positive natural frequency, but mode %zu has omega^2 = %.3g",
-                      r + 1, modes->omega2[r]);
+            rc = FAIL(
+                c, kv[0].at,
+                "modal damping needs a positive natural frequency, but mode %zu has omega^2 = %.3g",
+                r + 1, modes->omega2[r]);
         if (!rc && (rc = mhf_modes_damping(modes, m->M, zeta, m->C, &e2)))
           rc = mhf_error_set(c->err, e2.code, c->file, kv[0].at.line, kv[0].at.col, "%s",
                              e2.message);
@@ -647,8 +650,8 @@ static int inline_mass(ctx *c, struct fy_node *n, loc at, size_t nd, mhf_case *c
     rc = get_vector(c, n, at, "structure.mass", dim, v);
     for (size_t i = 0; !rc && i < dim; i++) {
       if (!(v[i] > 0))
-        rc = FAIL(c, node_loc(n, at),
-                  "the mass matrix is not positive definite: mass %zu is %.17g", i + 1, v[i]);
+        rc = FAIL(c, node_loc(n, at), "the mass matrix is not positive definite: mass %zu is %.17g",
+                  i + 1, v[i]);
       m->M[i + i * dim] = v[i];
     }
     free(v);
@@ -723,8 +726,8 @@ static int valid_name(const char *s) {
 }
 
 static int parse_damper(ctx *c, struct fy_node *n, loc at, mhf_case *cs, size_t idx) {
-  static const char *const keys[] = {"name", "law",  "mu",  "gain", "L", "count",
-                                     "tau",  "brace_stiffness", "n_min", NULL};
+  static const char *const keys[] = {
+      "name", "law", "mu", "gain", "L", "count", "tau", "brace_stiffness", "n_min", NULL};
   enum { K_NAME, K_LAW, K_MU, K_GAIN, K_L, K_COUNT, K_TAU, K_BRACE, K_NMIN };
   keyval kv[9];
   char what[96];
@@ -758,8 +761,9 @@ static int parse_damper(ctx *c, struct fy_node *n, loc at, mhf_case *cs, size_t 
         break;
     if (k == 5) {
       const char *best = mhf__closest(law, laws, 5);
-      return FAIL(c, node_loc(kv[K_LAW].val, at), "%s: unknown law '%s'%s%s%s (one of mhf, reid, coulomb, viscous, off)",
-                  what, law, best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
+      return FAIL(c, node_loc(kv[K_LAW].val, at),
+                  "%s: unknown law '%s'%s%s%s (one of mhf, reid, coulomb, viscous, off)", what, law,
+                  best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
     }
     d->law = (mhf_law)k;
   }
@@ -861,7 +865,8 @@ static const char *subkey(char *buf, size_t len, const char *what, const char *k
 static int parse_ground(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const char *case_dir,
                         const char *what) {
   char w[96];
-  static const char *const keys[] = {"record", "format", "dt", "scale", "direction", "column", NULL};
+  static const char *const keys[] = {"record",    "format", "dt", "scale",
+                                     "direction", "column", NULL};
   keyval kv[6];
   int rc = mapping(c, n, at, what, keys, kv);
   if (rc)
@@ -869,23 +874,27 @@ static int parse_ground(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const c
   if ((rc = require(c, &kv[0], at, what)))
     return rc;
   char name[MHF_RECORD_PATH_MAX];
-  if ((rc = scalar_text(c, kv[0].val, kv[0].at, subkey(w, sizeof w, what, "record"), name, sizeof name)))
+  if ((rc = scalar_text(c, kv[0].val, kv[0].at, subkey(w, sizeof w, what, "record"), name,
+                        sizeof name)))
     return rc;
   mhf_record_options ro = {MHF_RECORD_AUTO, 0.0, 1.0, 0};
   if (kv[1].val) {
     char f[32];
-    if ((rc = scalar_text(c, kv[1].val, kv[1].at, subkey(w, sizeof w, what, "format"), f, sizeof f)))
+    if ((rc =
+             scalar_text(c, kv[1].val, kv[1].at, subkey(w, sizeof w, what, "format"), f, sizeof f)))
       return rc;
     int fmt = mhf_record_format_parse(f);
     if (fmt < 0) {
       static const char *const fmts[] = {"auto", "at2", "single", "two-column", "csv"};
       const char *best = mhf__closest(f, fmts, 5);
-      return FAIL(c, node_loc(kv[1].val, at), "unknown record format '%s'%s%s%s (one of auto, at2, single, two-column, csv)",
-                  f, best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
+      return FAIL(c, node_loc(kv[1].val, at),
+                  "unknown record format '%s'%s%s%s (one of auto, at2, single, two-column, csv)", f,
+                  best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
     }
     ro.format = (mhf_record_format)fmt;
   }
-  if (kv[2].val && (rc = get_positive(c, kv[2].val, kv[2].at, subkey(w, sizeof w, what, "dt"), &ro.dt)))
+  if (kv[2].val &&
+      (rc = get_positive(c, kv[2].val, kv[2].at, subkey(w, sizeof w, what, "dt"), &ro.dt)))
     return rc;
   if (kv[3].val) {
     if ((rc = get_number(c, kv[3].val, kv[3].at, subkey(w, sizeof w, what, "scale"), &ro.scale)))
@@ -895,7 +904,8 @@ static int parse_ground(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const c
   }
   if (kv[5].val) {
     double col;
-    if ((rc = get_integer(c, kv[5].val, kv[5].at, subkey(w, sizeof w, what, "column"), 1, 1000, &col)))
+    if ((rc = get_integer(c, kv[5].val, kv[5].at, subkey(w, sizeof w, what, "column"), 1, 1000,
+                          &col)))
       return rc;
     ro.column = (int)col;
   }
@@ -957,22 +967,24 @@ static int parse_synthetic_level(ctx *c, keyval *kv, loc at, mhf_case *cs, const
     if (p->model == MHF_SYNTH_TABLE)
       return FAIL(c, kv[S_S0].at, "excitation.synthetic.S0 is not a parameter of the table model");
     if (kv[S_PGA].val)
-      return FAIL(c, kv[S_S0].at, "excitation.synthetic: give S0 or pga, not both (each sets the level)");
+      return FAIL(c, kv[S_S0].at,
+                  "excitation.synthetic: give S0 or pga, not both (each sets the level)");
     if ((rc = get_positive(c, kv[S_S0].val, kv[S_S0].at, "excitation.synthetic.S0", &p->S0)))
       return rc;
   } else if (p->model == MHF_SYNTH_WHITE)
     return FAIL(c, at, "excitation.synthetic: the white model needs 'S0'");
   if (p->model == MHF_SYNTH_TABLE && !kv[S_PGA].val)
     p->pga = 0; /* the table is the level */
-  if (kv[S_CUT].val &&
-      (rc = get_positive(c, kv[S_CUT].val, kv[S_CUT].at, "excitation.synthetic.cutoff", &p->cutoff)))
+  if (kv[S_CUT].val && (rc = get_positive(c, kv[S_CUT].val, kv[S_CUT].at,
+                                          "excitation.synthetic.cutoff", &p->cutoff)))
     return rc;
   if ((p->model == MHF_SYNTH_WHITE) != (kv[S_CUT].val != NULL))
     return FAIL(c, kv[S_CUT].val ? kv[S_CUT].at : at, "excitation.synthetic: 'cutoff' is %s",
                 kv[S_CUT].val ? "only for the white model" : "required by the white model (rad/s)");
   if ((p->model == MHF_SYNTH_TABLE) != (kv[S_TABLE].val != NULL))
-    return FAIL(c, kv[S_TABLE].val ? kv[S_TABLE].at : at, "excitation.synthetic: 'table' is %s",
-                kv[S_TABLE].val ? "only for the table model" : "required by the table model (f_hz,G)");
+    return FAIL(
+        c, kv[S_TABLE].val ? kv[S_TABLE].at : at, "excitation.synthetic: 'table' is %s",
+        kv[S_TABLE].val ? "only for the table model" : "required by the table model (f_hz,G)");
   if (kv[S_TABLE].val) {
     char name[MHF_RECORD_PATH_MAX], resolved[MHF_RECORD_PATH_MAX];
     if ((rc = scalar_text(c, kv[S_TABLE].val, kv[S_TABLE].at, "excitation.synthetic.table", name,
@@ -981,8 +993,8 @@ static int parse_synthetic_level(ctx *c, keyval *kv, loc at, mhf_case *cs, const
     mhf_error e2;
     mhf_error_clear(&e2);
     const mhf_case_options *o = c->opt;
-    rc = mhf_record_resolve(name, dir, o ? o->record_dirs : NULL, o ? o->nrecord_dirs : 0,
-                            resolved, sizeof resolved, &e2);
+    rc = mhf_record_resolve(name, dir, o ? o->record_dirs : NULL, o ? o->nrecord_dirs : 0, resolved,
+                            sizeof resolved, &e2);
     if (!rc)
       rc = mhf_psd_table_read(resolved, &cs->psd, &e2);
     if (rc)
@@ -996,8 +1008,8 @@ static int parse_synthetic_level(ctx *c, keyval *kv, loc at, mhf_case *cs, const
 }
 
 static int parse_synthetic(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const char *dir) {
-  static const char *const keys[] = {"model",    "pga",    "duration", "dt",       "seed",
-                                     "omega_g",  "zeta_g", "omega_f",  "zeta_f",   "t_rise",
+  static const char *const keys[] = {"model",    "pga",    "duration",  "dt",       "seed",
+                                     "omega_g",  "zeta_g", "omega_f",   "zeta_f",   "t_rise",
                                      "t_strong", "decay",  "direction", "envelope", "S0",
                                      "cutoff",   "table",  NULL};
   keyval kv[17];
@@ -1008,8 +1020,8 @@ static int parse_synthetic(ctx *c, struct fy_node *n, loc at, mhf_case *cs, cons
   mhf_synthetic_defaults(p);
   if (kv[0].val && (rc = parse_synthetic_model(c, &kv[0], at, p)))
     return rc;
-  double *pos[] = {&p->pga, &p->duration, &p->dt, NULL, &p->omega_g, &p->zeta_g,
-                   &p->omega_f, &p->zeta_f, &p->t_rise, &p->t_strong, &p->decay};
+  double *pos[] = {&p->pga,     &p->duration, &p->dt,     NULL,         &p->omega_g, &p->zeta_g,
+                   &p->omega_f, &p->zeta_f,   &p->t_rise, &p->t_strong, &p->decay};
   for (int k = 1; k <= 11; k++) {
     if (!kv[k].val || k == 4)
       continue;
@@ -1023,12 +1035,14 @@ static int parse_synthetic(ctx *c, struct fy_node *n, loc at, mhf_case *cs, cons
   }
   if (kv[4].val) {
     double s;
-    if ((rc = get_integer(c, kv[4].val, kv[4].at, "excitation.synthetic.seed", 0, 9007199254740991.0, &s)))
+    if ((rc = get_integer(c, kv[4].val, kv[4].at, "excitation.synthetic.seed", 0,
+                          9007199254740991.0, &s)))
       return rc;
     p->seed = (uint64_t)s;
   }
   if (p->duration / p->dt > 1e8)
-    return FAIL(c, at, "excitation.synthetic: duration / dt = %.3g samples is too many (at most 1e8)",
+    return FAIL(c, at,
+                "excitation.synthetic: duration / dt = %.3g samples is too many (at most 1e8)",
                 p->duration / p->dt);
   if ((rc = parse_direction(c, &kv[12], cs)) || (rc = parse_synthetic_level(c, kv, at, cs, dir)))
     return rc;
@@ -1047,9 +1061,9 @@ static int parse_synthetic(ctx *c, struct fy_node *n, loc at, mhf_case *cs, cons
 
 /* excitation.psd (mhf/psd.h): a closed-form model, a table file or a record */
 static int parse_psd(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const char *dir) {
-  static const char *const keys[] = {"model",  "S0",     "omega_g", "zeta_g",   "omega_f",
-                                     "zeta_f", "cutoff", "table",   "record",   "duration",
-                                     "direction", NULL};
+  static const char *const keys[] = {"model",   "S0",       "omega_g",   "zeta_g",
+                                     "omega_f", "zeta_f",   "cutoff",    "table",
+                                     "record",  "duration", "direction", NULL};
   enum { P_MODEL, P_S0, P_WG, P_ZG, P_WF, P_ZF, P_CUT, P_TABLE, P_REC, P_DUR, P_DIR };
   keyval kv[11];
   int rc = mapping(c, n, at, "excitation.psd", keys, kv);
@@ -1067,9 +1081,10 @@ static int parse_psd(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const char
   if (model < 0) {
     static const char *const ms[] = {"kanai-tajimi", "clough-penzien", "white", "table", "record"};
     const char *best = mhf__closest(mname, ms, 5);
-    return FAIL(c, node_loc(kv[P_MODEL].val, at),
-                "unknown psd model '%s'%s%s%s (kanai-tajimi, clough-penzien, white, table or record)",
-                mname, best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
+    return FAIL(
+        c, node_loc(kv[P_MODEL].val, at),
+        "unknown psd model '%s'%s%s%s (kanai-tajimi, clough-penzien, white, table or record)",
+        mname, best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
   }
   p->model = (mhf_psd_model)model;
   /* which keys each model takes: S0 wg zg wf zf */
@@ -1087,20 +1102,24 @@ static int parse_psd(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const char
     if (e->val && (rc = get_positive(c, e->val, e->at, w, dst[k])))
       return rc;
   }
-  if (kv[P_CUT].val && (rc = get_positive(c, kv[P_CUT].val, kv[P_CUT].at, "excitation.psd.cutoff",
-                                          &p->cutoff)))
+  if (kv[P_CUT].val &&
+      (rc = get_positive(c, kv[P_CUT].val, kv[P_CUT].at, "excitation.psd.cutoff", &p->cutoff)))
     return rc;
   if (model == MHF_PSD_WHITE && !kv[P_CUT].val)
-    return FAIL(c, at, "excitation.psd: the white model needs 'cutoff' (rad/s): its variance is "
-                       "infinite without one");
+    return FAIL(c, at,
+                "excitation.psd: the white model needs 'cutoff' (rad/s): its variance is "
+                "infinite without one");
   if ((kv[P_TABLE].val != NULL) != (model == MHF_PSD_TABLE))
     return FAIL(c, kv[P_TABLE].val ? kv[P_TABLE].at : at,
-                kv[P_TABLE].val ? "excitation.psd.table is only for the table model"
-                                : "excitation.psd: the table model needs 'table' (a CSV file f_hz,G)");
+                kv[P_TABLE].val
+                    ? "excitation.psd.table is only for the table model"
+                    : "excitation.psd: the table model needs 'table' (a CSV file f_hz,G)");
   if ((kv[P_REC].val != NULL) != (model == MHF_PSD_RECORD))
-    return FAIL(c, kv[P_REC].val ? kv[P_REC].at : at,
-                kv[P_REC].val ? "excitation.psd.record is only for the record model"
-                              : "excitation.psd: the record model needs 'record' (record, format, dt, scale)");
+    return FAIL(
+        c, kv[P_REC].val ? kv[P_REC].at : at,
+        kv[P_REC].val
+            ? "excitation.psd.record is only for the record model"
+            : "excitation.psd: the record model needs 'record' (record, format, dt, scale)");
   if (kv[P_DUR].val &&
       (rc = get_positive(c, kv[P_DUR].val, kv[P_DUR].at, "excitation.psd.duration", &p->duration)))
     return rc;
@@ -1120,8 +1139,8 @@ static int parse_psd(ctx *c, struct fy_node *n, loc at, mhf_case *cs, const char
       return rc;
     loc tl = node_loc(kv[P_TABLE].val, kv[P_TABLE].at);
     const mhf_case_options *o = c->opt;
-    rc = mhf_record_resolve(name, dir, o ? o->record_dirs : NULL, o ? o->nrecord_dirs : 0,
-                            resolved, sizeof resolved, &e2);
+    rc = mhf_record_resolve(name, dir, o ? o->record_dirs : NULL, o ? o->nrecord_dirs : 0, resolved,
+                            sizeof resolved, &e2);
     if (!rc)
       rc = mhf_psd_table_read(resolved, p, &e2);
     if (rc)
@@ -1245,8 +1264,9 @@ static int parse_outputs(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
               names[j] = m->dampers[j].name;
             best = mhf__closest(name, names, nd);
           }
-          rc = FAIL(c, node_loc(item, kv[kind].at), "analysis.outputs.dampers: no damper is named '%s'%s%s%s",
-                    name, best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
+          rc = FAIL(c, node_loc(item, kv[kind].at),
+                    "analysis.outputs.dampers: no damper is named '%s'%s%s%s", name,
+                    best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
           free(names);
           free(want);
           return rc;
@@ -1271,14 +1291,15 @@ static int parse_outputs(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
       cs->out_dampers[cs->nout_dampers++] = j;
   free(want);
   if (cs->nout_dofs + cs->nout_dampers == 0)
-    return FAIL(c, node_loc(n, at), "analysis.outputs names no outputs (list dofs, dampers or both)");
+    return FAIL(c, node_loc(n, at),
+                "analysis.outputs names no outputs (list dofs, dampers or both)");
   return MHF_OK;
 }
 
 static int parse_analysis(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
-  static const char *const keys[] = {"duration", "linearization", "pad",    "dt",      "output_dt",
-                                     "solver",   "coulomb",       "causal", "stepper", "outputs",
-                                     NULL};
+  static const char *const keys[] = {"duration",  "linearization", "pad",     "dt",
+                                     "output_dt", "solver",        "coulomb", "causal",
+                                     "stepper",   "outputs",       NULL};
   keyval kv[10];
   int rc = mapping(c, n, at, "analysis", keys, kv);
   if (rc)
@@ -1299,7 +1320,8 @@ static int parse_analysis(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
     else {
       static const char *const ls[] = {"hysteretic", "viscous", "causal"};
       const char *best = mhf__closest(s, ls, 3);
-      return FAIL(c, node_loc(kv[1].val, at), "unknown linearization '%s'%s%s%s (hysteretic, viscous or causal)", s,
+      return FAIL(c, node_loc(kv[1].val, at),
+                  "unknown linearization '%s'%s%s%s (hysteretic, viscous or causal)", s,
                   best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
     }
   }
@@ -1314,7 +1336,8 @@ static int parse_analysis(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
   }
   if (kv[3].val && (rc = get_positive(c, kv[3].val, kv[3].at, "analysis.dt", &cs->dt)))
     return rc;
-  if (kv[4].val && (rc = get_positive(c, kv[4].val, kv[4].at, "analysis.output_dt", &cs->output_dt)))
+  if (kv[4].val &&
+      (rc = get_positive(c, kv[4].val, kv[4].at, "analysis.output_dt", &cs->output_dt)))
     return rc;
   if (kv[5].val) {
     char s[32];
@@ -1327,8 +1350,8 @@ static int parse_analysis(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
         break;
     if (k == 3) {
       const char *best = mhf__closest(s, ss, 3);
-      return FAIL(c, node_loc(kv[5].val, at), "unknown solver '%s'%s%s%s (auto, direct or modal)", s,
-                  best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
+      return FAIL(c, node_loc(kv[5].val, at), "unknown solver '%s'%s%s%s (auto, direct or modal)",
+                  s, best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
     }
     cs->solver = (mhf_solver)k;
   }
@@ -1395,7 +1418,7 @@ static int build(ctx *c, struct fy_document *doc, const char *dir, mhf_case *cs)
   loc top = {1, 1};
   if (!root)
     return FAIL(c, top, "the case file is empty");
-  static const char *const keys[] = {"name",    "units",   "structure", "dampers",
+  static const char *const keys[] = {"name",       "units",   "structure", "dampers",
                                      "excitation", "initial", "analysis",  NULL};
   enum { K_NAME, K_UNITS, K_STRUCT, K_DAMPERS, K_EXC, K_INIT, K_AN };
   keyval kv[7];
@@ -1451,7 +1474,8 @@ static int build(ctx *c, struct fy_document *doc, const char *dir, mhf_case *cs)
   if (kv[K_EXC].val && (rc = parse_excitation(c, kv[K_EXC].val, kv[K_EXC].at, cs, dir)))
     return rc;
   if (cs->excitation == MHF_EXCITATION_NONE && !cs->has_initial)
-    return FAIL(c, top, "the case has neither an 'excitation' nor an 'initial' state: nothing would move");
+    return FAIL(c, top,
+                "the case has neither an 'excitation' nor an 'initial' state: nothing would move");
   if (!cs->name[0]) {
     /* the file stem */
     const char *b = strrchr(c->file, '/');
@@ -1558,8 +1582,11 @@ static int check_text(const char *name, const char *t, size_t len, mhf_error *er
       flow--;
     /* an escaped backslash does not escape the quote after it */
     prev = quote == '"' && c == '\\' && prev == '\\' ? 'x' : (char)c;
-    size_t k = c < 0x80 ? 1 : c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3
-             : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+    size_t k = c < 0x80                 ? 1
+               : c >= 0xC2 && c <= 0xDF ? 2
+               : c >= 0xE0 && c <= 0xEF ? 3
+               : c >= 0xF0 && c <= 0xF4 ? 4
+                                        : 0;
     int ok = k > 0 && i + k <= len;
     for (size_t j = 1; ok && j < k; j++)
       ok = ((unsigned char)t[i + j] & 0xC0) == 0x80;
@@ -1581,11 +1608,11 @@ static int check_text(const char *name, const char *t, size_t len, mhf_error *er
 }
 
 typedef struct scan_level {
-  int seq;      /* a sequence (else a mapping) */
-  int want_key; /* mapping: the next node is a key */
-  size_t count; /* sequence: items so far */
+  int seq;        /* a sequence (else a mapping) */
+  int want_key;   /* mapping: the next node is a key */
+  size_t count;   /* sequence: items so far */
   long line, col; /* where it starts */
-  char key[40]; /* mapping: the key whose value is being read */
+  char key[40];   /* mapping: the key whose value is being read */
 } scan_level;
 
 /* "structure.mass", "dampers[2].L": where level `upto` sits */
@@ -1631,8 +1658,8 @@ static int prescan(const char *name, const char *text, size_t len, mhf_error *er
     const struct fy_mark *mk = fy_event_start_mark(ev);
     long line = mk ? mk->line + 1 : 1, col = mk ? mk->column + 1 : 1;
     enum fy_event_type t = ev->type;
-    int node = t == FYET_SCALAR || t == FYET_ALIAS || t == FYET_SEQUENCE_START ||
-               t == FYET_MAPPING_START;
+    int node =
+        t == FYET_SCALAR || t == FYET_ALIAS || t == FYET_SEQUENCE_START || t == FYET_MAPPING_START;
     if (t == FYET_DOCUMENT_START && ++docs > 1)
       rc = mhf_error_set(err, MHF_EINPUT, name, line, col,
                          "the case file holds more than one YAML document (a second one starts "
@@ -1642,8 +1669,8 @@ static int prescan(const char *name, const char *text, size_t len, mhf_error *er
       if (p->seq && ++p->count > CASE_MAX_LIST) {
         scan_path(lv, depth - 1, path, sizeof path);
         rc = mhf_error_set(err, MHF_EINPUT, name, p->line, p->col,
-                           "%s is a list of more than %d entries (at most %d are supported)",
-                           path, CASE_MAX_LIST, CASE_MAX_LIST);
+                           "%s is a list of more than %d entries (at most %d are supported)", path,
+                           CASE_MAX_LIST, CASE_MAX_LIST);
       } else if (!p->seq && p->want_key) {
         size_t kl = 0;
         const char *ks = t == FYET_SCALAR ? fy_token_get_text(ev->scalar.value, &kl) : NULL;

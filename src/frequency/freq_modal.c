@@ -205,9 +205,9 @@ static int near_pair(const double complex *lam, const double *bw, size_t r, size
   return cabs(lam[r] - lam[s]) <= fmin(bw[r], bw[s]);
 }
 
-static double orthonormalise_near(double complex *X, double complex *BX, size_t len,
-                                  size_t ncol, const double complex *G,
-                                  const double complex *lam, const double *bw, long *worst) {
+static double orthonormalise_near(double complex *X, double complex *BX, size_t len, size_t ncol,
+                                  const double complex *G, const double complex *lam,
+                                  const double *bw, long *worst) {
   size_t *up = malloc(ncol * sizeof(size_t)), *mem = malloc(ncol * sizeof(size_t));
   *worst = -1;
   if (!up || !mem) {
@@ -311,8 +311,8 @@ static double mode_frequency(const double complex *lam, size_t r, int classical)
  * in *defect, the frequency of the mode of the error in *w. Returns the
  * error estimate, -1 when out of memory. */
 static double near_pass(double complex *X, double complex *BX, size_t len, double complex *T,
-                        const double complex *lam, const double *bw, double *kappa,
-                        double *defect, double *w) {
+                        const double complex *lam, const double *bw, double *kappa, double *defect,
+                        double *w) {
   long worst;
   double err = orthonormalise_near(X, BX, len, len, T, lam, bw, &worst);
   if (err < 0 || worst < 0)
@@ -704,8 +704,8 @@ mhf_freq_modal *mhf_freq_modal_create(const mhf_linear *L, double *defect, doubl
 
 /* d_r(w) = lambda_r - w^2 + j w c_r (classical) or j w - s_r (state space),
  * and the scale of its singularity test */
-static inline void denominator(const mhf_freq_modal *p, size_t r, double w, double *dr,
-                               double *di, double *sc) {
+static inline void denominator(const mhf_freq_modal *p, size_t r, double w, double *dr, double *di,
+                               double *sc) {
   const double *pl = (const double *)p->pole, *c = (const double *)p->c;
   double ap = ((const impl *)p->impl)->absp[r];
   if (p->form == MHF_MODAL_CLASSICAL) {
@@ -774,34 +774,34 @@ static int factors(const mhf_freq_modal *p, double w, double complex *h) {
 #define ZIP_LO_8 0, 8, 1, 9, 2, 10, 3, 11
 #define ZIP_HI_8 4, 12, 5, 13, 6, 14, 7, 15
 #define ZIP(V, VL, a, b, half, LANES) SHUFFLE(V, VL, a, b, ZIP_##half##_##LANES)
-#define FACTORS_STORE(V, VL, LANES)                                                              \
-  if (split) {                                                                                   \
-    memcpy(gre + q, &orr, sizeof orr);                                                           \
-    memcpy(gim + q, &oi, sizeof oi);                                                             \
-  } else {                                                                                       \
-    V z0 = ZIP(V, VL, orr, oi, LO, LANES), z1 = ZIP(V, VL, orr, oi, HI, LANES);                  \
-    memcpy(gz + 2 * q, &z0, sizeof z0);                                                          \
-    memcpy(gz + 2 * q + (LANES), &z1, sizeof z1);                                                \
+#define FACTORS_STORE(V, VL, LANES)                                             \
+  if (split) {                                                                  \
+    memcpy(gre + q, &orr, sizeof orr);                                          \
+    memcpy(gim + q, &oi, sizeof oi);                                            \
+  } else {                                                                      \
+    V z0 = ZIP(V, VL, orr, oi, LO, LANES), z1 = ZIP(V, VL, orr, oi, HI, LANES); \
+    memcpy(gz + 2 * q, &z0, sizeof z0);                                         \
+    memcpy(gz + 2 * q + (LANES), &z1, sizeof z1);                               \
   }
 
 /* one pass over the bins for mode r: DR and ND (-Im d_r) give d_r, A2 its
  * |d_r|^2; CHECK: whether the singularity test is made */
-#define FACTORS_LOOP(V, VL, LANES, DR, ND, A2, CHECK)                                            \
-  for (size_t q = 0; q < nk; q += LANES) {                                                       \
-    V w, w2, lq;                                                                                 \
-    memcpy(&w, aw + q, sizeof w);                                                                \
-    memcpy(&w2, u + q, sizeof w2);                                                               \
-    (void)w;                                                                                     \
-    (void)w2;                                                                                    \
-    V dr = DR, nd = ND;                                                                          \
-    V a2 = A2;                                                                                   \
-    if (CHECK) {                                                                                 \
-      memcpy(&lq, lim + q, sizeof lq);                                                           \
-      good &= (a2 > lq) & (a2 > th);                                                             \
-    }                                                                                            \
-    V inv = 1.0 / a2;                                                                            \
-    V orr = dr * inv, oi = nd * inv;                                                             \
-    FACTORS_STORE(V, VL, LANES)                                                                  \
+#define FACTORS_LOOP(V, VL, LANES, DR, ND, A2, CHECK) \
+  for (size_t q = 0; q < nk; q += LANES) {            \
+    V w, w2, lq;                                      \
+    memcpy(&w, aw + q, sizeof w);                     \
+    memcpy(&w2, u + q, sizeof w2);                    \
+    (void)w;                                          \
+    (void)w2;                                         \
+    V dr = DR, nd = ND;                               \
+    V a2 = A2;                                        \
+    if (CHECK) {                                      \
+      memcpy(&lq, lim + q, sizeof lq);                \
+      good &= (a2 > lq) & (a2 > th);                  \
+    }                                                 \
+    V inv = 1.0 / a2;                                 \
+    V orr = dr * inv, oi = nd * inv;                  \
+    FACTORS_STORE(V, VL, LANES)                       \
   }
 
 /* A mode with C = 0 in the classical form (the common case: c_r = 0)
@@ -810,65 +810,66 @@ static int factors(const mhf_freq_modal *p, double w, double complex *h) {
  * fail: |d_r|^2 >= (Im d_r)^2 or (Re d_r)^2 when that part is constant
  * (classical with c_r = 0; state space), so a mode whose constant part
  * passes the test at the block's largest frequency passes at every bin. */
-#define FACTORS_BLOCK_BODY(V, VL, LANES)                                                         \
-  const double *pl = (const double *)p->pole, *c = (const double *)p->c,                         \
-               *absp = ((const impl *)p->impl)->absp;                                            \
-  const double tol2 = SINGULAR_TOL * SINGULAR_TOL;                                               \
-  const int cl = p->form == MHF_MODAL_CLASSICAL;                                                 \
-  double *u = sw, *lim = sw + nk; /* u = W^2 (classical) or W; lim = tol2 u^2 */                 \
-  V umax = {0};                                                                                  \
-  VL fin = ~(VL){0};                                                                             \
-  for (size_t q = 0; q < nk; q += LANES) {                                                       \
-    V w, uq, lq;                                                                                 \
-    memcpy(&w, aw + q, sizeof w);                                                                \
-    uq = cl ? w * w : w;                                                                         \
-    lq = tol2 * uq * uq;                                                                         \
-    memcpy(u + q, &uq, sizeof uq);                                                               \
-    memcpy(lim + q, &lq, sizeof lq);                                                             \
-    VL gt = uq > umax;                                                                           \
-    umax = (V)(((VL)uq & gt) | ((VL)umax & ~gt));                                                \
-    fin &= uq - uq == 0; /* no NaN or infinity */                                                \
-  }                                                                                              \
-  double um = 0;                                                                                 \
-  long long fall = -1;                                                                           \
-  for (int j = 0; j < (LANES); j++) {                                                            \
-    um = umax[j] > um ? umax[j] : um;                                                            \
-    fall &= fin[j];                                                                              \
-  }                                                                                              \
-  const double lmax = fall == -1 ? tol2 * um * um : INFINITY;                                    \
-  VL good = ~(VL){0};                                                                            \
-  for (size_t r = 0; r < p->nm; r++) {                                                           \
+#define FACTORS_BLOCK_BODY(V, VL, LANES)                                                          \
+  const double *pl = (const double *)p->pole, *c = (const double *)p->c,                          \
+               *absp = ((const impl *)p->impl)->absp;                                             \
+  const double tol2 = SINGULAR_TOL * SINGULAR_TOL;                                                \
+  const int cl = p->form == MHF_MODAL_CLASSICAL;                                                  \
+  double *u = sw, *lim = sw + nk; /* u = W^2 (classical) or W; lim = tol2 u^2 */                  \
+  V umax = {0};                                                                                   \
+  VL fin = ~(VL){0};                                                                              \
+  for (size_t q = 0; q < nk; q += LANES) {                                                        \
+    V w, uq, lq;                                                                                  \
+    memcpy(&w, aw + q, sizeof w);                                                                 \
+    uq = cl ? w * w : w;                                                                          \
+    lq = tol2 * uq * uq;                                                                          \
+    memcpy(u + q, &uq, sizeof uq);                                                                \
+    memcpy(lim + q, &lq, sizeof lq);                                                              \
+    VL gt = uq > umax;                                                                            \
+    umax = (V)(((VL)uq & gt) | ((VL)umax & ~gt));                                                 \
+    fin &= uq - uq == 0; /* no NaN or infinity */                                                 \
+  }                                                                                               \
+  double um = 0;                                                                                  \
+  long long fall = -1;                                                                            \
+  for (int j = 0; j < (LANES); j++) {                                                             \
+    um = umax[j] > um ? umax[j] : um;                                                             \
+    fall &= fin[j];                                                                               \
+  }                                                                                               \
+  const double lmax = fall == -1 ? tol2 * um * um : INFINITY;                                     \
+  VL good = ~(VL){0};                                                                             \
+  for (size_t r = 0; r < p->nm; r++) {                                                            \
     const double pr = pl[2 * r], pi = pl[2 * r + 1], npi = -pi, cr = c[2 * r], ci = c[2 * r + 1]; \
-    const double th = tol2 * absp[r] * absp[r];                                                  \
-    double *gre = gs + 2 * r * ld, *gim = gre + ld, *gz = gre;                                   \
-    if (cl && cr == 0 && ci == 0) {                                                              \
-      const double n2 = npi * npi;                                                               \
-      if (n2 > th && n2 > lmax)                                                                  \
+    const double th = tol2 * absp[r] * absp[r];                                                   \
+    double *gre = gs + 2 * r * ld, *gim = gre + ld, *gz = gre;                                    \
+    if (cl && cr == 0 && ci == 0) {                                                               \
+      const double n2 = npi * npi;                                                                \
+      if (n2 > th && n2 > lmax)                                                                   \
         FACTORS_LOOP(V, VL, LANES, pr - w2, npi - (V){0}, dr * dr + n2, 0)                        \
-      else                                                                                       \
+      else                                                                                        \
         FACTORS_LOOP(V, VL, LANES, pr - w2, npi - (V){0}, dr * dr + n2, 1)                        \
-    } else if (cl) {                                                                             \
-      FACTORS_LOOP(V, VL, LANES, pr - w2 - w * ci, npi - w * cr, dr * dr + nd * nd, 1)           \
-    } else { /* d_r = -Re s_r + j (W - Im s_r): its real part is the mode's */                   \
-      const double dr0 = -pr, d2 = dr0 * dr0;                                                    \
-      if (d2 > th && d2 > lmax)                                                                  \
-        FACTORS_LOOP(V, VL, LANES, dr0 - (V){0}, pi - w, d2 + nd * nd, 0)                        \
-      else                                                                                       \
-        FACTORS_LOOP(V, VL, LANES, dr0 - (V){0}, pi - w, d2 + nd * nd, 1)                        \
-    }                                                                                            \
-  }                                                                                              \
-  long long all = -1;                                                                            \
-  for (int j = 0; j < (LANES); j++)                                                              \
-    all &= good[j];                                                                              \
+    } else if (cl) {                                                                              \
+      FACTORS_LOOP(V, VL, LANES, pr - w2 - w * ci, npi - w * cr, dr * dr + nd * nd, 1)            \
+    } else { /* d_r = -Re s_r + j (W - Im s_r): its real part is the mode's */                    \
+      const double dr0 = -pr, d2 = dr0 * dr0;                                                     \
+      if (d2 > th && d2 > lmax)                                                                   \
+        FACTORS_LOOP(V, VL, LANES, dr0 - (V){0}, pi - w, d2 + nd * nd, 0)                         \
+      else                                                                                        \
+        FACTORS_LOOP(V, VL, LANES, dr0 - (V){0}, pi - w, d2 + nd * nd, 1)                         \
+    }                                                                                             \
+  }                                                                                               \
+  long long all = -1;                                                                             \
+  for (int j = 0; j < (LANES); j++)                                                               \
+    all &= good[j];                                                                               \
   return all != -1;
 
-#define FACTORS_BLOCK_ARGS                                                                       \
-  const mhf_freq_modal *p, const double *aw, size_t nk, double *gs, size_t ld, int split,        \
-      double *sw
+#define FACTORS_BLOCK_ARGS \
+  const mhf_freq_modal *p, const double *aw, size_t nk, double *gs, size_t ld, int split, double *sw
 
 typedef double v4d __attribute__((vector_size(32)));
 typedef long long v4l __attribute__((vector_size(32)));
-static int factors_block_base(FACTORS_BLOCK_ARGS) { FACTORS_BLOCK_BODY(v4d, v4l, 4) }
+static int factors_block_base(FACTORS_BLOCK_ARGS) {
+  FACTORS_BLOCK_BODY(v4d, v4l, 4)
+}
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define HAVE_WIDE_VARIANTS 1
@@ -925,9 +926,8 @@ static int factors_block(FACTORS_BLOCK_ARGS) {
  * registers; otherwise plain loops. The two differ in rounding only (the
  * factors' variants, which must agree bit for bit, use the same product
  * whatever the factors' instruction set). */
-static void small_product_base(size_t nr, size_t nm, const double *ar, const double *ai,
-                               size_t nrp, const double *gs, size_t ld, size_t nk,
-                               double complex *Y) {
+static void small_product_base(size_t nr, size_t nm, const double *ar, const double *ai, size_t nrp,
+                               const double *gs, size_t ld, size_t nk, double complex *Y) {
   for (size_t q = 0; q < nk; q++)
     for (size_t i = 0; i < nr; i++) {
       double yr = 0, yi = 0;
@@ -946,27 +946,29 @@ static void small_product_base(size_t nr, size_t nm, const double *ar, const dou
 /* three outputs at a time, in named accumulators re<u>, im<u> (arrays of
  * vectors were stored back to the stack at every step) */
 #define SP_ROWS 3
-#define SP_ACC(u)                                                                                \
-  {                                                                                              \
-    __m256d a = _mm256_broadcast_sd(pa + (u)), b = _mm256_broadcast_sd(pb + (u));               \
-    re##u = _mm256_fnmadd_pd(b, gi, _mm256_fmadd_pd(a, gr, re##u));                            \
-    im##u = _mm256_fmadd_pd(b, gr, _mm256_fmadd_pd(a, gi, im##u));                             \
+#define SP_ACC(u)                                                                 \
+  {                                                                               \
+    __m256d a = _mm256_broadcast_sd(pa + (u)), b = _mm256_broadcast_sd(pb + (u)); \
+    re##u = _mm256_fnmadd_pd(b, gi, _mm256_fmadd_pd(a, gr, re##u));               \
+    im##u = _mm256_fmadd_pd(b, gr, _mm256_fmadd_pd(a, gi, im##u));                \
   }
-#define SP_STORE(u)                                                                              \
-  if ((u) < nu) { /* (re, im) of bins q, q+2 and q+1, q+3 */                                     \
-    __m256d lo = _mm256_unpacklo_pd(re##u, im##u), hi = _mm256_unpackhi_pd(re##u, im##u);       \
-    double *y = (double *)(Y + q * nr + row + (u));                                              \
-    _mm_storeu_pd(y, _mm256_castpd256_pd128(lo));                                                \
-    if (nl > 1)                                                                                  \
-      _mm_storeu_pd(y + 2 * nr, _mm256_castpd256_pd128(hi));                                     \
-    if (nl > 2)                                                                                  \
-      _mm_storeu_pd(y + 4 * nr, _mm256_extractf128_pd(lo, 1));                                   \
-    if (nl > 3)                                                                                  \
-      _mm_storeu_pd(y + 6 * nr, _mm256_extractf128_pd(hi, 1));                                   \
+#define SP_STORE(u)                                                                       \
+  if ((u) < nu) { /* (re, im) of bins q, q+2 and q+1, q+3 */                              \
+    __m256d lo = _mm256_unpacklo_pd(re##u, im##u), hi = _mm256_unpackhi_pd(re##u, im##u); \
+    double *y = (double *)(Y + q * nr + row + (u));                                       \
+    _mm_storeu_pd(y, _mm256_castpd256_pd128(lo));                                         \
+    if (nl > 1)                                                                           \
+      _mm_storeu_pd(y + 2 * nr, _mm256_castpd256_pd128(hi));                              \
+    if (nl > 2)                                                                           \
+      _mm_storeu_pd(y + 4 * nr, _mm256_extractf128_pd(lo, 1));                            \
+    if (nl > 3)                                                                           \
+      _mm_storeu_pd(y + 6 * nr, _mm256_extractf128_pd(hi, 1));                            \
   }
-__attribute__((target("avx2,fma"))) static void
-small_product_avx2(size_t nr, size_t nm, const double *ar, const double *ai, size_t nrp,
-                   const double *gs, size_t ld, size_t nk, double complex *Y) {
+__attribute__((target("avx2,fma"))) static void small_product_avx2(size_t nr, size_t nm,
+                                                                   const double *ar,
+                                                                   const double *ai, size_t nrp,
+                                                                   const double *gs, size_t ld,
+                                                                   size_t nk, double complex *Y) {
   for (size_t q = 0; q < nk; q += 4) {
     size_t nl = nk - q < 4 ? nk - q : 4; /* bins stored */
     for (size_t row = 0; row < nr; row += SP_ROWS) {
@@ -1084,10 +1086,10 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, const mhf_linear *L, const do
   int three_m = nr >= THREE_M_MIN && nm >= THREE_M_MIN;
   /* 2: small_product (3: its plain loops, a test's); 1: DGEMM; 0: ZGEMM
    * (split: factors apart) */
-  int mode = mhf__modal_split >= 0                           ? mhf__modal_split
+  int mode = mhf__modal_split >= 0                                ? mhf__modal_split
              : nr <= SMALL_PRODUCT_MAX && nm <= SMALL_PRODUCT_MAX ? 2
-             : 4 * nr * nm * nw <= GEMM_THREADED_MIN             ? 1
-                                                                 : 0;
+             : 4 * nr * nm * nw <= GEMM_THREADED_MIN              ? 1
+                                                                  : 0;
   int split = mode >= 1;
   size_t nrp = (nr + SP_ROWS - 1) / SP_ROWS * SP_ROWS;
   size_t nbk = BLOCK_ENTRIES / nm;
@@ -1119,7 +1121,7 @@ int mhf_freq_modal_ground(const mhf_freq_modal *p, const mhf_linear *L, const do
   }
   if (R)
     mhf_freq_modal_project(p, R, nr, P); /* A = P^T */
-  for (size_t i = 0; i < nr; i++) /* P[r + i nm] = a_ir beta_r */
+  for (size_t i = 0; i < nr; i++)        /* P[r + i nm] = a_ir beta_r */
     for (size_t r = 0; r < nm; r++)
       P[r + i * nm] = (R ? P[r + i * nm] : p->Psi[i + r * n]) * p->beta[r];
   for (size_t r = 0; split && r < nm; r++) {
@@ -1228,8 +1230,7 @@ int mhf_freq_modal_verify(const mhf_freq_modal *p, const mhf_linear *L, const do
     mhf_linear_work_destroy(work);
     return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory verifying the modal solver");
   }
-  double complex *be0 = buf, *be1 = buf + nm, *h = buf + 2 * nm, *ym = buf + 3 * nm,
-                 *yd = ym + n;
+  double complex *be0 = buf, *be1 = buf + nm, *h = buf + 2 * nm, *ym = buf + 3 * nm, *yd = ym + n;
   const mhf_model *m = L->model;
   if (!b0) {
     for (size_t i = 0; i < n; i++) {
@@ -1312,8 +1313,8 @@ static int ascending(const double *w, size_t nw) {
 
 /* the sample of mhf_freq_modal_sample around the frequencies wn and wc
  * (when positive: first), lo1, lo2, hi */
-static size_t sample_near(double wn, double wc, double lo1, double lo2, double hi,
-                          const double *w, double dw, size_t nw, double *out, size_t max) {
+static size_t sample_near(double wn, double wc, double lo1, double lo2, double hi, const double *w,
+                          double dw, size_t nw, double *out, size_t max) {
   if (max == 0 || nw == 0)
     return 0;
   double target[8];
@@ -1495,8 +1496,8 @@ int mhf_freq_solver_setup(const mhf_linear *L, mhf_solver solver, size_t nsolve,
   rr.coupling = p->coupling;
   rr.near_error = p->near_error;
   double wv[SAMPLE_MAX + 2 + EXTRA_MAX];
-  size_t nv = mhf_freq_modal_sample(p, w, dw, nw, wv,
-                                     p->n >= SAMPLE_LARGE_N ? SAMPLE_LARGE : SAMPLE_MAX);
+  size_t nv =
+      mhf_freq_modal_sample(p, w, dw, nw, wv, p->n >= SAMPLE_LARGE_N ? SAMPLE_LARGE : SAMPLE_MAX);
   for (size_t k = 0; k < nextra && k < EXTRA_MAX; k++)
     wv[nv++] = extra[k];
   double rel = 0, worst = 0;

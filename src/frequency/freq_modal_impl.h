@@ -8,7 +8,7 @@
  * the same bits and both products the right answer, whatever this machine
  * would choose). Not thread-safe; the library never sets them. */
 enum { MHF__ISA_AUTO = -1, MHF__ISA_BASE, MHF__ISA_AVX2, MHF__ISA_AVX512 };
-extern int mhf__modal_isa;   /* MHF__ISA_*; a variant this CPU lacks: the base */
+extern int mhf__modal_isa; /* MHF__ISA_*; a variant this CPU lacks: the base */
 /* -1: by size; 0: ZGEMM; 1: DGEMM of split factors; 2: the small product's
  * own loop (fused multiply-adds where the CPU has them); 3: the same, plain
  * loops */

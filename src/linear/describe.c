@@ -75,13 +75,12 @@ static int check_drive(double freq_hz, double amplitude, mhf_error *err) {
                          "describe: the frequency must be a finite number > 0, not %g", freq_hz);
   if (!(amplitude > 0) || !isfinite(amplitude))
     return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
-                         "describe: the amplitude must be a finite number > 0, not %g",
-                         amplitude);
+                         "describe: the amplitude must be a finite number > 0, not %g", amplitude);
   return MHF_OK;
 }
 
-int mhf_describe_closed(const mhf_damper *d, double freq_hz, double amplitude,
-                        double complex *k, mhf_error *err) {
+int mhf_describe_closed(const mhf_damper *d, double freq_hz, double amplitude, double complex *k,
+                        mhf_error *err) {
   int rc = check_damper(d, err);
   if (rc)
     return rc;

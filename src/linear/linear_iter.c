@@ -175,7 +175,8 @@ int mhf_linear_precursor(const mhf_linear *L, const mhf_record *rec,
   mhf_response_options o = {0, -1, 0, MHF_SOLVER_AUTO, NULL, 0, NULL, 0};
   if (opt)
     o = *opt;
-  o.duration = (o.duration > 0 ? o.duration : mhf_default_duration(L, rec)) + (double)nlead * rec->dt;
+  o.duration =
+      (o.duration > 0 ? o.duration : mhf_default_duration(L, rec)) + (double)nlead * rec->dt;
   mhf_history *h = NULL;
   int rc = mhf_linear_response(L, r2, NULL, NULL, &o, &h, NULL, err);
   mhf_record_destroy(r2);

@@ -29,8 +29,8 @@ mhf_model *mhf_model_create(size_t n, size_t nd, mhf_error *err) {
     return NULL;
   }
   if (n > MHF__MAX_DOF) {
-    mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "%zu degrees of freedom is more than the %d supported",
-                  n, MHF__MAX_DOF);
+    mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                  "%zu degrees of freedom is more than the %d supported", n, MHF__MAX_DOF);
     return NULL;
   }
   mhf_model *m = calloc(1, sizeof *m);
@@ -125,7 +125,8 @@ int mhf_model_validate(const mhf_model *m, mhf_error *err) {
     return rc;
   for (size_t i = 0; i < n; i++)
     if (!isfinite(m->r[i]))
-      return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "the influence vector has a non-finite entry");
+      return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                           "the influence vector has a non-finite entry");
   int pd = mhf__is_positive_definite(m->M, n);
   if (pd < 0)
     return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory checking the mass matrix");
@@ -135,7 +136,8 @@ int mhf_model_validate(const mhf_model *m, mhf_error *err) {
     const mhf_damper *d = &m->dampers[j];
     const char *nm = d->name;
     if (!isfinite(d->mu) || d->mu < 0)
-      return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "damper %s: mu must be finite and >= 0", nm);
+      return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "damper %s: mu must be finite and >= 0",
+                           nm);
     if (!isfinite(d->gain) || d->gain < 0)
       return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "damper %s: gain must be finite and >= 0",
                            nm);
@@ -154,7 +156,8 @@ int mhf_model_validate(const mhf_model *m, mhf_error *err) {
     double l2 = 0;
     for (size_t i = 0; i < n; i++) {
       if (!isfinite(d->L[i]))
-        return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "damper %s: L has a non-finite entry", nm);
+        return mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "damper %s: L has a non-finite entry",
+                             nm);
       l2 += d->L[i] * d->L[i];
     }
     if (l2 == 0 && d->law != MHF_LAW_OFF)

@@ -70,8 +70,7 @@ void mhf_history_destroy(mhf_history *h) {
 }
 
 /* out[i] = max_k |x[k m + i]| (NaN wins), at[i] = k dt of the first maximum */
-static void row_peaks(const double *x, size_t nt, size_t m, double dt, double *out,
-                      double *at) {
+static void row_peaks(const double *x, size_t nt, size_t m, double dt, double *out, double *at) {
   if (!out)
     return;
   for (size_t i = 0; i < m; i++) {

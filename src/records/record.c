@@ -342,8 +342,8 @@ static int rd_bad_token(rd_ctx *c, int why, long line, long col, const char *s, 
   rd_show(s, n, show, sizeof show);
   switch (why) {
   case RD_NUM_NONFINITE:
-    return rd_fail(c, MHF_EINPUT, line, col, "'%s' is not a finite number (NaN and Inf are refused)",
-                   show);
+    return rd_fail(c, MHF_EINPUT, line, col,
+                   "'%s' is not a finite number (NaN and Inf are refused)", show);
   case RD_NUM_RANGE:
     return rd_fail(c, MHF_EINPUT, line, col, "'%s' is out of the range of a double", show);
   case RD_NUM_LONG:
@@ -691,8 +691,8 @@ static int rd_read_at2(rd_ctx *c, const char *text, size_t len, const rd_line *h
     return rd_fail(c, MHF_EINPUT, h.line, h.dt_col, "DT %.17g must be positive", h.dt);
   size_t npts = (size_t)h.npts_d;
   if (c->opt->dt > 0 && !rd_dt_agree(c->opt->dt, h.dt))
-    return rd_fail(c, MHF_EINPUT, h.line, h.dt_col, "dt %.17g was given but the header has DT %.17g",
-                   c->opt->dt, h.dt);
+    return rd_fail(c, MHF_EINPUT, h.line, h.dt_col,
+                   "dt %.17g was given but the header has DT %.17g", c->opt->dt, h.dt);
   if (c->opt->column > 1)
     return rd_fail(c, MHF_EUSAGE, 0, 0, "column %d: an AT2 file has a single series",
                    c->opt->column);
@@ -806,8 +806,8 @@ static int rd_read_columns(rd_ctx *c, const char *text, size_t len, mhf_record *
           hint.col = col;
         } else if (!rd_dt_agree(dt, hint.dt)) {
           return rd_fail(c, MHF_EINPUT, l.no, col,
-                         "this comment states dt %.17g but line %ld states dt %.17g", dt,
-                         hint.line, hint.dt);
+                         "this comment states dt %.17g but line %ld states dt %.17g", dt, hint.line,
+                         hint.dt);
         }
       }
       continue;
@@ -1054,9 +1054,12 @@ int mhf_record_format_parse(const char *s) {
   static const struct {
     const char *name;
     mhf_record_format f;
-  } names[] = {{"auto", MHF_RECORD_AUTO},         {"at2", MHF_RECORD_AT2},
-               {"single", MHF_RECORD_SINGLE},     {"two-column", MHF_RECORD_TWO_COLUMN},
-               {"two_column", MHF_RECORD_TWO_COLUMN}, {"csv", MHF_RECORD_CSV}};
+  } names[] = {{"auto", MHF_RECORD_AUTO},
+               {"at2", MHF_RECORD_AT2},
+               {"single", MHF_RECORD_SINGLE},
+               {"two-column", MHF_RECORD_TWO_COLUMN},
+               {"two_column", MHF_RECORD_TWO_COLUMN},
+               {"csv", MHF_RECORD_CSV}};
   if (!s)
     return -1;
   for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {

@@ -132,8 +132,8 @@ static double sy_log(double x) {
 /* ---- Gaussians: the ziggurat ------------------------------------------------- */
 
 #define SY_ZIG_C 128
-#define SY_ZIG_R 3.442619855899           /* start of the tail            */
-#define SY_ZIG_V 9.91256303526217e-3      /* area of each layer           */
+#define SY_ZIG_R 3.442619855899      /* start of the tail            */
+#define SY_ZIG_V 9.91256303526217e-3 /* area of each layer           */
 
 typedef struct sy_zig {
   double x[SY_ZIG_C + 1]; /* layer edges; x[0] = V / f(R) is the base layer's virtual width */
@@ -266,11 +266,11 @@ static void sy_chol(size_t n, const sy_mat *p, sy_mat *l) {
 /* ---- the filter ------------------------------------------------------------------- */
 
 typedef struct sy_filter {
-  size_t n;        /* state size: 2 (KT) or 4 (CP)          */
-  sy_mat phi;      /* state transition over dt              */
-  sy_mat lq;       /* Cholesky factor of the step noise Q   */
-  sy_mat lp;       /* Cholesky factor of the stationary P   */
-  double c[4];     /* output row: a = c . z                 */
+  size_t n;    /* state size: 2 (KT) or 4 (CP)          */
+  sy_mat phi;  /* state transition over dt              */
+  sy_mat lq;   /* Cholesky factor of the step noise Q   */
+  sy_mat lp;   /* Cholesky factor of the stationary P   */
+  double c[4]; /* output row: a = c . z                 */
 } sy_filter;
 
 static int sy_filter_plan(const mhf_synthetic *p, sy_filter *f, mhf_error *err) {
@@ -385,7 +385,8 @@ static double sy_envelope(const mhf_synthetic *p, double t) {
   return sy_exp(-p->decay * (t - p->t_strong));
 }
 
-#define SY_BAD(what, ...) mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "synthetic: " what, __VA_ARGS__)
+#define SY_BAD(what, ...) \
+  mhf_error_set(err, MHF_EINPUT, NULL, 0, 0, "synthetic: " what, __VA_ARGS__)
 
 /* 1 when the level is the spectrum's own (S0, or a table without pga) */
 static int sy_spectral_level(const mhf_synthetic *p) {

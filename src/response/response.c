@@ -751,8 +751,8 @@ static int plan_matrices(mhf_response_plan *P, mhf_error *err) {
   if (spd != 0) /* MHF__LA_NOMEM: its workspace could not be allocated */
     return spd == MHF__LA_NOMEM
                ? mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory inverting M")
-                   : mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
-                                   "the mass matrix is not positive definite");
+               : mhf_error_set(err, MHF_EINPUT, NULL, 0, 0,
+                               "the mass matrix is not positive definite");
   mhf__dgemv(n, n, L->K, m->r, tv);
   mhf__dgemv(n, n, P->Minv, tv, P->qK);
   mhf__dgemv(n, n, L->C, m->r, tv);

@@ -35,7 +35,6 @@ void mhf__put_double(FILE *fp, double x);
 #define MHF__HUGE_PAGE ((size_t)2 << 20)
 void mhf__advise_huge(void *p, size_t len);
 
-
 /* The candidate closest to `word` by edit distance when close enough to be
  * a likely typo (distance <= max(1, len/3)), else NULL. */
 const char *mhf__closest(const char *word, const char *const *cands, size_t n);

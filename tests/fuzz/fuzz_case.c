@@ -17,11 +17,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   mhf_case *cs = NULL;
   mhf_error err;
-  int rc = mhf_case_parse("fuzz.yaml", "/nonexistent-mhf-fuzz", (const char *)data, size, NULL,
-                          &cs, &err);
+  int rc = mhf_case_parse("fuzz.yaml", "/nonexistent-mhf-fuzz", (const char *)data, size, NULL, &cs,
+                          &err);
   if (rc != MHF_OK) {
-    if (cs != NULL || err.code != rc || strchr(err.message, '\n') ||
-        err.message[0] == '\0')
+    if (cs != NULL || err.code != rc || strchr(err.message, '\n') || err.message[0] == '\0')
       __builtin_trap(); /* the error contract: *out NULL, code set, one non-empty line */
     return 0;
   }

@@ -35,8 +35,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   mhf_error err;
   int rc = mhf_record_parse("fuzz.rec", (const char *)data, size, &o, &r, &err);
   if (rc != MHF_OK) {
-    if (r != NULL || err.code != rc || err.message[0] == '\0' ||
-        strchr(err.message, '\n'))
+    if (r != NULL || err.code != rc || err.message[0] == '\0' || strchr(err.message, '\n'))
       __builtin_trap();
     return 0;
   }

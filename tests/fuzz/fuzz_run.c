@@ -37,8 +37,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     return 0;
   mhf_case *cs = NULL;
   mhf_error err;
-  int rc = mhf_case_parse("fuzz.yaml", "/nonexistent-mhf-fuzz", (const char *)data, size, NULL,
-                          &cs, &err);
+  int rc = mhf_case_parse("fuzz.yaml", "/nonexistent-mhf-fuzz", (const char *)data, size, NULL, &cs,
+                          &err);
   if (rc != MHF_OK)
     return 0;
   const mhf_model *m = cs->model;

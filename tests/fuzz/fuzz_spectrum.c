@@ -19,8 +19,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   mhf_spectrum_spec *s = NULL;
   mhf_error err;
-  int rc = mhf_spectrum_parse("fuzz.yaml", "/nonexistent-mhf-fuzz", (const char *)data, size,
-                              NULL, &s, &err);
+  int rc = mhf_spectrum_parse("fuzz.yaml", "/nonexistent-mhf-fuzz", (const char *)data, size, NULL,
+                              &s, &err);
   if (rc != MHF_OK) {
     if (s != NULL || err.code != rc || strchr(err.message, '\n') || err.message[0] == '\0')
       __builtin_trap(); /* the error contract: *out NULL, code set, one non-empty line */

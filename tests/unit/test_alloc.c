@@ -50,10 +50,10 @@ void __wrap_free(void *p);
 void *__wrap_fftw_malloc(size_t n);
 void __wrap_fftw_free(void *p);
 
-static long alloc_count;    /* allocations seen in this run */
-static long fail_at;        /* the one to fail (1-based); 0 = none */
-static int injected;        /* a failure was injected in this run */
-static int tracking;        /* count and track (only inside a run) */
+static long alloc_count; /* allocations seen in this run */
+static long fail_at;     /* the one to fail (1-based); 0 = none */
+static int injected;     /* a failure was injected in this run */
+static int tracking;     /* count and track (only inside a run) */
 
 /* live blocks: open addressing on the pointer (the pipeline holds a few
  * hundred at most) */
@@ -221,10 +221,12 @@ static const struct {
   const char *name, *text;
 } mm_files[] = {
     {"M.mtx", "%%MatrixMarket matrix array real general\n2 2\n2\n0\n0\n1\n"},
-    {"K.mtx", "%%MatrixMarket matrix coordinate real symmetric\n2 2 3\n2 2 100\n1 1 300\n"
-              "2 1 -100\n"},
-    {"C.mtx", "%%MatrixMarket matrix coordinate real general\n2 2 4\n1 1 0.3\n1 2 -0.1\n"
-              "2 1 -0.1\n2 2 0.1\n"},
+    {"K.mtx",
+     "%%MatrixMarket matrix coordinate real symmetric\n2 2 3\n2 2 100\n1 1 300\n"
+     "2 1 -100\n"},
+    {"C.mtx",
+     "%%MatrixMarket matrix coordinate real general\n2 2 4\n1 1 0.3\n1 2 -0.1\n"
+     "2 1 -0.1\n2 2 0.1\n"},
 };
 
 /* One linear + nonlinear analysis of cs, as `mhf run` does it. */
@@ -375,11 +377,12 @@ static int write_case_file(void) {
   f = fopen(case_file, "w");
   if (!f)
     return -1;
-  fputs("structure: {mass: 1.0, stiffness: 39.478, damping: {modal: 0.05}}\n"
-        "dampers:\n  - {law: mhf, mu: 0.2, gain: 10, L: [1]}\n"
-        "excitation:\n  ground: {record: rec.txt, scale: 2}\n"
-        "analysis: {duration: 0.5, pad: 0.5, linearization: viscous}\n",
-        f);
+  fputs(
+      "structure: {mass: 1.0, stiffness: 39.478, damping: {modal: 0.05}}\n"
+      "dampers:\n  - {law: mhf, mu: 0.2, gain: 10, L: [1]}\n"
+      "excitation:\n  ground: {record: rec.txt, scale: 2}\n"
+      "analysis: {duration: 0.5, pad: 0.5, linearization: viscous}\n",
+      f);
   fclose(f);
   for (size_t k = 0; k < sizeof mm_files / sizeof *mm_files; k++) {
     char path[3072];
@@ -392,11 +395,12 @@ static int write_case_file(void) {
   snprintf(case_mm, sizeof case_mm, "%s/case_mm.yaml", dir);
   if (!(f = fopen(case_mm, "w")))
     return -1;
-  fputs("structure:\n  mass: {matrix_market: M.mtx}\n  stiffness: {matrix_market: K.mtx}\n"
-        "  damping: {matrix: {matrix_market: C.mtx}}\n"
-        "dampers:\n  - {law: mhf, mu: 0.2, gain: 10, L: [1, 0]}\n"
-        "initial: {displacement: [1, 0]}\n",
-        f);
+  fputs(
+      "structure:\n  mass: {matrix_market: M.mtx}\n  stiffness: {matrix_market: K.mtx}\n"
+      "  damping: {matrix: {matrix_market: C.mtx}}\n"
+      "dampers:\n  - {law: mhf, mu: 0.2, gain: 10, L: [1, 0]}\n"
+      "initial: {displacement: [1, 0]}\n",
+      f);
   fclose(f);
   return 0;
 }

@@ -146,8 +146,7 @@ static void test_closed_vs_numeric(void) {
     int rn = mhf_describe(&cases[i].d, 1.3, cases[i].A, &kn, NULL);
     int rcl = mhf_describe_closed(&cases[i].d, 1.3, cases[i].A, &kc, NULL);
     double scale = cabs(kc) > 0 ? cabs(kc) : 1.0;
-    snprintf(what, sizeof what, "%s: numerical describing function = closed form",
-             cases[i].name);
+    snprintf(what, sizeof what, "%s: numerical describing function = closed form", cases[i].name);
     check_true(what, rn == MHF_OK && rcl == MHF_OK);
     /* 1e-7: the kink at the start of slip, h^2 |jump of f'| / (8 pi d0)
      * with 32766 steps, largest for the stiffest brace (k_b = 1000 mu g) */

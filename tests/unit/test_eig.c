@@ -216,10 +216,10 @@ static void test_random_tridiagonal(void) {
     int kind = t % 4;
     for (size_t i = 0; i < n; i++) {
       double a = rnd() - 0.5, b = rnd() - 0.5;
-      A[i + i * n] = kind == 0 ? a + I * b
-                   : kind == 1 ? (double)(1 + i) * (1 + 0.1 * I * b)
-                   : kind == 2 ? I * a
-                               : a;
+      A[i + i * n] = kind == 0   ? a + I * b
+                     : kind == 1 ? (double)(1 + i) * (1 + 0.1 * I * b)
+                     : kind == 2 ? I * a
+                                 : a;
       if (i + 1 < n) {
         double complex e = kind == 3 ? I * (rnd() - 0.5) : (rnd() - 0.5) + I * (rnd() - 0.5);
         if (t % 5 == 0 && rnd() > 0.7)
@@ -275,8 +275,7 @@ static void test_random_tridiagonal(void) {
  * diagonal) or by dsygvd (any other M): residuals ||K phi - w2 M phi|| <=
  * 1e-12 ||K|| ||phi|| n, Phi^T M Phi = I to 1e-12, ascending w2, each
  * vector's largest entry positive (w2out: the eigenvalues, or NULL) */
-static void check_sym(const char *what, const double *K, const double *M, size_t n,
-                      double *w2out) {
+static void check_sym(const char *what, const double *K, const double *M, size_t n, double *w2out) {
   double *w2 = malloc(n * sizeof(double)), *Phi = malloc(n * n * sizeof(double));
   char w[200];
   snprintf(w, sizeof w, "%s (n=%zu): mhf__eig_sym succeeds", what, n);
@@ -346,7 +345,8 @@ static void test_sym(size_t n) {
   for (size_t i = 0; i < n; i++) {
     Mc[i + i * n] = M[i + i * n];
     if (i > 0)
-      Mc[(i - 1) + i * n] = Mc[i + (i - 1) * n] = 0.2 * fmin(M[i + i * n], M[(i - 1) + (i - 1) * n]);
+      Mc[(i - 1) + i * n] = Mc[i + (i - 1) * n] =
+          0.2 * fmin(M[i + i * n], M[(i - 1) + (i - 1) * n]);
   }
   check_sym("consistent M (dsygvd)", K, Mc, n, NULL);
   /* the lumped path against the general one: the scaled pencil by hand
@@ -365,7 +365,8 @@ static void test_sym(size_t n) {
   for (size_t r = 0; r < n; r++)
     d = fmax(d, fabs(a[r] - b[r]));
   char w[200];
-  snprintf(w, sizeof w, "lumped M (n=%zu): dsyevd's eigenvalues = dsygvd's of the scaled pencil", n);
+  snprintf(w, sizeof w, "lumped M (n=%zu): dsyevd's eigenvalues = dsygvd's of the scaled pencil",
+           n);
   check_le(w, d / fabs(b[n - 1]), 1e-13);
   free(K);
   free(M);
@@ -401,8 +402,8 @@ int main(void) {
     /* not the shortcut's (no symmetry): zgeev on both sides */
     for (size_t j = 0; j < n; j++)
       for (size_t i = 0; i <= j + 1 && i < n; i++)
-        A[i + j * n] = i == j ? (double)(j + 1) * (1.0 + 0.3 * I)
-                              : 0.5 * ((rnd() - 0.5) + I * (rnd() - 0.5));
+        A[i + j * n] =
+            i == j ? (double)(j + 1) * (1.0 + 0.3 * I) : 0.5 * ((rnd() - 0.5) + I * (rnd() - 0.5));
     check_case("general Hessenberg", A, n, -1);
     free(A);
   }

@@ -124,8 +124,7 @@ static double rate63(double t) {
 
 /* Run the element on delta(t) = b * delta63(a t) with cubic steps dt;
  * returns the force history (n samples). */
-static void run63(const mhf_damper *d, double b, double a, double dt, int n, double *f,
-                  double *N) {
+static void run63(const mhf_damper *d, double b, double a, double dt, int n, double *f, double *N) {
   mhf_element *e = mhf_element_create(d, NULL);
   mhf_element_reset(e, 0.0, b * a * rate63(0));
   mhf_element_state s;
@@ -281,7 +280,8 @@ static void test_errors(void) {
   mhf_element *e = mhf_element_create(&d, NULL);
   check_true("step to a time that does not increase -> MHF_EINPUT",
              mhf_element_step(e, 0.0, 1.0, NULL) == MHF_EINPUT);
-  check_true("non-finite deformation -> MHF_EINPUT", mhf_element_step(e, 1.0, NAN, NULL) == MHF_EINPUT);
+  check_true("non-finite deformation -> MHF_EINPUT",
+             mhf_element_step(e, 1.0, NAN, NULL) == MHF_EINPUT);
   mhf_element_destroy(e);
   mhf_element_destroy(NULL);
   d.mu = -1;

@@ -25,8 +25,8 @@ static double rnd(void) { /* in (-1, 1) */
 static double direct(const double complex *X, size_t n, size_t t) {
   long double s = creal(X[0]) + ((t % 2) ? -1.0L : 1.0L) * creal(X[n / 2]);
   for (size_t k = 1; k < n / 2; k++) {
-    long double ph = 2.0L * 3.14159265358979323846264338327950288L * (long double)((k * t) % n) /
-                     (long double)n;
+    long double ph =
+        2.0L * 3.14159265358979323846264338327950288L * (long double)((k * t) % n) / (long double)n;
     s += 2.0L * ((long double)creal(X[k]) * cosl(ph) - (long double)cimag(X[k]) * sinl(ph));
   }
   return (double)s;

@@ -112,8 +112,8 @@ static void test_reid_harmonic(void) {
 }
 
 /* ---- independent exact integration (piecewise-linear load, one mode) ---- */
-static void nj_mode(double w, double z, const double *p, size_t np, double h, size_t nt,
-                    double *q, double *qdd) {
+static void nj_mode(double w, double z, const double *p, size_t np, double h, size_t nt, double *q,
+                    double *qdd) {
   double u = 0, v = 0;
   double wd = w * sqrt(1 - z * z);
   for (size_t k = 0; k < nt; k++) {
@@ -271,8 +271,8 @@ static void test_padding(void) {
     check_le("doubling the padding: largest relative change of the peaks", worst, 1e-4);
     /* the default duration runs until the slowest mode is down to 1 %, so
      * what is left beyond it is of the order of 1e-4 of the energy */
-    check_le("padding energy fraction small with the default duration",
-             i1.padding_energy_fraction, 1e-3);
+    check_le("padding energy fraction small with the default duration", i1.padding_energy_fraction,
+             1e-3);
     check_true("padding energy fraction is positive (the precursor is there)",
                i1.padding_energy_fraction > 0);
   }
@@ -326,8 +326,7 @@ static void test_free_vibration(void) {
       e = fmax(e, fabs(h->y[k] - y));
       ea = fmax(ea, fabs(h->a[k] - a) / (w * w));
     }
-    check_le("viscous free vibration: FFT (jumps removed) vs closed form, max error / y0", e,
-             1e-6);
+    check_le("viscous free vibration: FFT (jumps removed) vs closed form, max error / y0", e, 1e-6);
     check_le("viscous free vibration: acceleration from equilibrium, max error / (w^2 y0)", ea,
              1e-5);
     check_rel("free vibration starts at y0", h->y[0], 1.0, 1e-6);

@@ -275,8 +275,8 @@ static void test_nmin_iteration(void) {
   printf("  (d_eff %.4g: g d_eff = %.4g against n_min %.4g)\n", a, 10.0 * a, 100.0);
   check_true("n_min: the floor is what acts (g d_eff < n_min)", 10.0 * a < 100.0);
   double want = 4 * 0.2 * fmax(10.0 * a, 100.0) / (PI * a);
-  check_rel("n_min: s = 4 mu max(g d_eff, n_min) / (pi d_eff) at the fixed point",
-            L->s_damper[0], want, 1e-6);
+  check_rel("n_min: s = 4 mu max(g d_eff, n_min) / (pi d_eff) at the fixed point", L->s_damper[0],
+            want, 1e-6);
   mhf_history_destroy(h);
   mhf_record_destroy(r);
   mhf_linear_destroy(L);
@@ -317,8 +317,8 @@ static void test_causal(void) {
     double complex kap = (clog(1.0 + I * w / eps) - log(hypot(1.0, wr / eps))) / atan(wr / eps);
     double complex want = Lc->s_damper[0] * kap;
     /* 1e-6: what is left of the ramp's transient (measured 5e-8) */
-    check_rel("causal: damper force / deformation = s kappa(W) (real part)", creal(kk),
-              creal(want), 1e-6);
+    check_rel("causal: damper force / deformation = s kappa(W) (real part)", creal(kk), creal(want),
+              1e-6);
     check_rel("causal: damper force / deformation = s kappa(W) (imaginary part)", cimag(kk),
               cimag(want), 1e-6);
     mhf_history_destroy(hh);
@@ -349,9 +349,9 @@ static void test_causal(void) {
   mhf_linear_iteration_info ii;
   mhf_history *h = NULL;
   double y0 = 1.0;
-  check_true("causal free vibration is MHF_EUNSUPPORTED",
-             mhf_linear_iterate(Lc, NULL, &y0, NULL, &ro, NULL, &h, NULL, &ii, NULL) ==
-                 MHF_EUNSUPPORTED);
+  check_true(
+      "causal free vibration is MHF_EUNSUPPORTED",
+      mhf_linear_iterate(Lc, NULL, &y0, NULL, &ro, NULL, &h, NULL, &ii, NULL) == MHF_EUNSUPPORTED);
   mhf_linear_destroy(L5);
   mhf_model_destroy(m5);
   mhf_record_destroy(r);
@@ -376,8 +376,7 @@ static void test_plan_options(void) {
     double complex y1, y2;
     int rc = mhf_linear_ground(L, NULL, 0.9 * om, &y1, NULL);
     rc |= mhf_linear_ground(Lo, NULL, 0.9 * om, &y2, NULL);
-    check_true("coulomb_off: the same response as the model with law off",
-               rc == 0 && y1 == y2);
+    check_true("coulomb_off: the same response as the model with law off", rc == 0 && y1 == y2);
   }
   mhf_linear_destroy(L);
   mhf_linear_destroy(Lo);

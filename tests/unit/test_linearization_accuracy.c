@@ -245,9 +245,10 @@ int main(void) {
   size_t nv = sizeof variants / sizeof *variants;
   for (size_t r = 0; r < nrec; r++) {
     fprintf(out, "\n#### %s\n\n", records[r].label);
-    fprintf(out, "| model | linearization | roof peak | first damper deformation peak | first "
-                 "damper force peak | worst floor peak | nrms roof | nrms first damper force | "
-                 "precursor |\n");
+    fprintf(out,
+            "| model | linearization | roof peak | first damper deformation peak | first "
+            "damper force peak | worst floor peak | nrms roof | nrms first damper force | "
+            "precursor |\n");
     fprintf(out, "|---|---|---|---|---|---|---|---|---|\n");
     for (size_t k = 0; k < nv; k++) {
       const variant *v = &variants[k];

@@ -106,8 +106,7 @@ static size_t freq_set(const mhf_linear *L, double *w, size_t max) {
 }
 
 /* largest over frequencies of ||Y - Y_direct||_inf / ||Y_direct||_inf */
-static double worst_vs_direct(mhf_linear *L, const double *w, size_t nw,
-                              const double complex *Y) {
+static double worst_vs_direct(mhf_linear *L, const double *w, size_t nw, const double complex *Y) {
   size_t n = L->n;
   double complex *yd = malloc(n * sizeof(double complex));
   double worst = 0;
@@ -478,8 +477,7 @@ static double hist_diff(const double *a, const double *b, size_t nt, size_t m) {
   return pk > 0 ? e / pk : e;
 }
 
-static void compare_solvers(const char *what, mhf_model *m, double dt, size_t npts,
-                            int free_vib) {
+static void compare_solvers(const char *what, mhf_model *m, double dt, size_t npts, int free_vib) {
   mhf_error err;
   mhf_linear *L = mhf_linear_create(m, NULL, &err);
   double *ag = motion(npts, dt);
@@ -675,7 +673,6 @@ static void test_case_outputs(void) {
   }
 }
 
-
 /* ---- the variants of mhf_freq_modal_ground ---- */
 
 static const char *isa_name[] = {"SSE2", "AVX2", "AVX-512"};
@@ -685,8 +682,7 @@ static const char *product_name[] = {"ZGEMM", "DGEMM", "small product",
 
 /* Y (all DOFs) and D (damper deformations) of every available variant for
  * one plan: bit-equal across instruction sets, right against direct */
-static void check_variants(const char *what, int form, mhf_model *m, const double *wv,
-                           size_t nw) {
+static void check_variants(const char *what, int form, mhf_model *m, const double *wv, size_t nw) {
   mhf_error err;
   mhf_linear *L = mhf_linear_create(m, NULL, &err);
   mhf_freq_modal *p = L ? mhf_freq_modal_create(L, NULL, NULL, &err) : NULL;
@@ -728,8 +724,7 @@ static void check_variants(const char *what, int form, mhf_model *m, const doubl
       }
       if (have < 0) { /* the first: against the direct solve */
         have = isa;
-        snprintf(w, sizeof w, "%s, %s: modal vs direct at %zu bins", what,
-                 product_name[split], nw);
+        snprintf(w, sizeof w, "%s, %s: modal vs direct at %zu bins", what, product_name[split], nw);
         check_le(w, worst_vs_direct(L, wv, nw, Y[isa]), TOL_AGREE);
         double worst = 0;
         for (size_t k = 0; k < nw; k++) {
@@ -744,8 +739,7 @@ static void check_variants(const char *what, int form, mhf_model *m, const doubl
           }
           worst = fmax(worst, dm / dx);
         }
-        snprintf(w, sizeof w, "%s, %s: damper deformations vs direct", what,
-                 product_name[split]);
+        snprintf(w, sizeof w, "%s, %s: damper deformations vs direct", what, product_name[split]);
         check_le(w, worst, TOL_AGREE);
       } else {
         snprintf(w, sizeof w, "%s, %s: %s gives the bits of %s", what, product_name[split],
@@ -903,8 +897,7 @@ static void twin_case(const char *what, mhf_model *m, const size_t *perm, const 
             }
           }
         }
-      snprintf(w, sizeof w, "%s, %s: the same columns computed", what,
-               solver ? "modal" : "direct");
+      snprintf(w, sizeof w, "%s, %s: the same columns computed", what, solver ? "modal" : "direct");
       check_true(w, nan_ok && pk > 0);
       snprintf(w, sizeof w, "%s, %s: deformations and forces = those without runs", what,
                solver ? "modal" : "direct");

@@ -68,7 +68,8 @@ int main(void) {
       return mhf_test_summary();
     }
     /* the repeated pair: omega^2 = 1050 (modes 2 and 3, ascending) */
-    int pair = fabs(L->modes->omega2[1] - 1050.0) < 1e-9 && fabs(L->modes->omega2[2] - 1050.0) < 1e-9;
+    int pair =
+        fabs(L->modes->omega2[1] - 1050.0) < 1e-9 && fabs(L->modes->omega2[2] - 1050.0) < 1e-9;
     double c = cos(angles[t]), s = sin(angles[t]);
     double *p1 = L->modes->Phi + 4, *p2 = L->modes->Phi + 8;
     for (size_t i = 0; i < 4; i++) { /* rotate inside the pair (still M-orthonormal) */

@@ -28,8 +28,8 @@
  * the rounding of (t_last - t_0) / (n - 1) for a time column. */
 #define DT_TOL 1e-12
 
-static const double VALS[10] = {0.00630, 0.00364, -0.00099, 0.00428, 0.00758,
-                                -0.31882, 0.00682, 0.00277, -0.00128, 0.00368};
+static const double VALS[10] = {0.00630,  0.00364, -0.00099, 0.00428,  0.00758,
+                                -0.31882, 0.00682, 0.00277,  -0.00128, 0.00368};
 
 static mhf_record_options opts(mhf_record_format f, double dt, double scale, int column) {
   mhf_record_options o = {f, dt, scale, column};
@@ -201,9 +201,8 @@ static void test_at2_errors(void) {
   expect_read_error("format at2 on a CSV", DATA "csv_header.csv", opts(MHF_RECORD_AT2, 0, 0, 0),
                     MHF_EINPUT, -1, f6);
   const char *f7[] = {"NPTS = 3", "4 values", NULL};
-  expect_parse_error("NPTS smaller than the data",
-                     "a\nb\nc\nNPTS= 3, DT= .01 SEC\n1 2\n3 4\n", opts(MHF_RECORD_AUTO, 0, 0, 0),
-                     MHF_EINPUT, 4, 7, f7);
+  expect_parse_error("NPTS smaller than the data", "a\nb\nc\nNPTS= 3, DT= .01 SEC\n1 2\n3 4\n",
+                     opts(MHF_RECORD_AUTO, 0, 0, 0), MHF_EINPUT, 4, 7, f7);
   const char *f8[] = {"not a finite number", NULL};
   expect_parse_error("NaN in an AT2 body", "a\nb\nc\nNPTS= 3, DT= .01 SEC\n1 NaN 3\n",
                      opts(MHF_RECORD_AUTO, 0, 0, 0), MHF_EINPUT, 5, 3, f8);
@@ -227,8 +226,8 @@ static void test_at2_errors(void) {
   }
   mhf_record_destroy(r);
   const char *f12[] = {"NPTS = 2", "0 values", NULL};
-  expect_parse_error("header only", "a\nb\nc\nNPTS= 2, DT= .1 SEC\n", opts(MHF_RECORD_AUTO, 0, 0, 0),
-                     MHF_EINPUT, -1, -1, f12);
+  expect_parse_error("header only", "a\nb\nc\nNPTS= 2, DT= .1 SEC\n",
+                     opts(MHF_RECORD_AUTO, 0, 0, 0), MHF_EINPUT, -1, -1, f12);
 }
 
 static void test_columns(void) {
@@ -249,9 +248,9 @@ static void test_columns(void) {
       if (fabs(r->a[k] - want[k] * 100) > 1e-12)
         bad = k;
     check_true("single column CRLF: 10 values scaled by 100", r->npts == 10 && bad == 10);
-    check_true("single column: format single, dt from the option",
-               r->format == MHF_RECORD_SINGLE && r->dt_source == MHF_RECORD_DT_OPTION &&
-                   r->dt == 0.02);
+    check_true(
+        "single column: format single, dt from the option",
+        r->format == MHF_RECORD_SINGLE && r->dt_source == MHF_RECORD_DT_OPTION && r->dt == 0.02);
   }
   mhf_record_destroy(r);
 
@@ -369,27 +368,30 @@ static void test_columns(void) {
 static void test_memory_edge_cases(void) {
   mhf_record *r;
   /* CR-only line ends, BOM, blank lines, a header row of names */
-  r = parse_ok("BOM, CR line ends", "\xEF\xBB\xBF" "acc\r1\r\r2\r3", opts(MHF_RECORD_AUTO, 0.5, 0, 0));
+  r = parse_ok("BOM, CR line ends",
+               "\xEF\xBB\xBF"
+               "acc\r1\r\r2\r3",
+               opts(MHF_RECORD_AUTO, 0.5, 0, 0));
   if (r) {
     double want[3] = {1, 2, 3};
     check_vals("BOM, CR line ends", r, want, 3, 1.0);
   }
   mhf_record_destroy(r);
   const char *f1[] = {"overflows", NULL};
-  expect_parse_error("scaled value overflowing", "1\n2\n1e300\n", opts(MHF_RECORD_AUTO, 0.1, 1e10, 0),
-                     MHF_EINPUT, 3, 1, f1);
+  expect_parse_error("scaled value overflowing", "1\n2\n1e300\n",
+                     opts(MHF_RECORD_AUTO, 0.1, 1e10, 0), MHF_EINPUT, 3, 1, f1);
   const char *f2[] = {"not a number", "abc", NULL};
   expect_parse_error("junk after the data", "1\n2\nabc\n", opts(MHF_RECORD_AUTO, 0.1, 0, 0),
                      MHF_EINPUT, 3, 1, f2);
-  expect_parse_error("hex float refused", "1\n0x1p3\n", opts(MHF_RECORD_AUTO, 0.1, 0, 0), MHF_EINPUT,
-                     2, 1, f2 + 2);
+  expect_parse_error("hex float refused", "1\n0x1p3\n", opts(MHF_RECORD_AUTO, 0.1, 0, 0),
+                     MHF_EINPUT, 2, 1, f2 + 2);
   expect_parse_error("number glued to text", "1\n2.5abc\n", opts(MHF_RECORD_AUTO, 0.1, 0, 0),
                      MHF_EINPUT, 2, 1, NULL);
   const char *f3[] = {"dt", NULL};
-  expect_parse_error("negative dt option", "1\n", opts(MHF_RECORD_AUTO, -1, 0, 0), MHF_EUSAGE, -1, -1,
-                     f3);
-  expect_parse_error("negative column", "1\n", opts(MHF_RECORD_AUTO, 0.1, 0, -1), MHF_EUSAGE, -1, -1,
-                     NULL);
+  expect_parse_error("negative dt option", "1\n", opts(MHF_RECORD_AUTO, -1, 0, 0), MHF_EUSAGE, -1,
+                     -1, f3);
+  expect_parse_error("negative column", "1\n", opts(MHF_RECORD_AUTO, 0.1, 0, -1), MHF_EUSAGE, -1,
+                     -1, NULL);
   const char *f4[] = {"only the last line", NULL};
   expect_parse_error("stream with a short middle line", "1 2 3\n4 5\n6 7 8\n",
                      opts(MHF_RECORD_AUTO, 0.1, 0, 0), MHF_EINPUT, 2, -1, f4);
@@ -412,15 +414,15 @@ static void test_memory_edge_cases(void) {
   }
   mhf_record_destroy(r);
   /* format names */
-  check_true("format_parse: names", mhf_record_format_parse("auto") == MHF_RECORD_AUTO &&
-                                        mhf_record_format_parse("AT2") == MHF_RECORD_AT2 &&
-                                        mhf_record_format_parse("single") == MHF_RECORD_SINGLE &&
-                                        mhf_record_format_parse("two-column") ==
-                                            MHF_RECORD_TWO_COLUMN &&
-                                        mhf_record_format_parse("csv") == MHF_RECORD_CSV);
-  check_true("format_parse: unknown and NULL",
-             mhf_record_format_parse("xml") == -1 && mhf_record_format_parse(NULL) == -1 &&
-                 mhf_record_format_parse("") == -1);
+  check_true("format_parse: names",
+             mhf_record_format_parse("auto") == MHF_RECORD_AUTO &&
+                 mhf_record_format_parse("AT2") == MHF_RECORD_AT2 &&
+                 mhf_record_format_parse("single") == MHF_RECORD_SINGLE &&
+                 mhf_record_format_parse("two-column") == MHF_RECORD_TWO_COLUMN &&
+                 mhf_record_format_parse("csv") == MHF_RECORD_CSV);
+  check_true("format_parse: unknown and NULL", mhf_record_format_parse("xml") == -1 &&
+                                                   mhf_record_format_parse(NULL) == -1 &&
+                                                   mhf_record_format_parse("") == -1);
   for (int f = MHF_RECORD_AUTO; f <= MHF_RECORD_CSV; f++)
     check_true("format_name round trip",
                mhf_record_format_parse(mhf_record_format_name((mhf_record_format)f)) == f);
@@ -453,8 +455,9 @@ static int set_comma_locale(void) {
 
 static void test_locale(void) {
   if (!set_comma_locale()) {
-    printf("SKIP (check only): no decimal-comma locale installed and localedef could not make "
-           "one; the C-locale parsing under a foreign locale is not checked\n");
+    printf(
+        "SKIP (check only): no decimal-comma locale installed and localedef could not make "
+        "one; the C-locale parsing under a foreign locale is not checked\n");
     setlocale(LC_ALL, "C");
     return;
   }
@@ -493,7 +496,8 @@ static void test_resolve(void) {
   check_true("resolve: the case folder comes first (trailing / handled)",
              rc == MHF_OK && strcmp(out, DATA "csv_header.csv") == 0);
   rc = mhf_record_resolve(DATA "csv_header.csv", "/nonexistent/case", NULL, 0, out, sizeof out, &e);
-  check_true("resolve: absolute path as given", rc == MHF_OK && strcmp(out, DATA "csv_header.csv") == 0);
+  check_true("resolve: absolute path as given",
+             rc == MHF_OK && strcmp(out, DATA "csv_header.csv") == 0);
   rc = mhf_record_resolve("missing.AT2", "/nonexistent/case", dirs, 2, out, sizeof out, &e);
   const char *f[] = {"missing.AT2", "/nonexistent/case/missing.AT2", "/nonexistent/a/missing.AT2",
                      "/tests/data/records/missing.AT2", NULL};
@@ -501,8 +505,10 @@ static void test_resolve(void) {
   rc = mhf_record_resolve("/nonexistent/x.AT2", "/case", dirs, 2, out, sizeof out, &e);
   const char *f2[] = {"/nonexistent/x.AT2", NULL};
   expect_error("resolve: missing absolute", rc, &e, MHF_EIO, -1, f2);
-  check_true("resolve: absolute path not searched in the folders", strstr(e.message, "/case") == NULL);
-  rc = mhf_record_resolve("records", MHF_TEST_SOURCE_DIR "/tests/data", NULL, 0, out, sizeof out, &e);
+  check_true("resolve: absolute path not searched in the folders",
+             strstr(e.message, "/case") == NULL);
+  rc = mhf_record_resolve("records", MHF_TEST_SOURCE_DIR "/tests/data", NULL, 0, out, sizeof out,
+                          &e);
   check_true("resolve: a folder is not a record", rc == MHF_EIO);
   char small[8];
   rc = mhf_record_resolve("csv_header.csv", MHF_TEST_SOURCE_DIR "/tests/data/records", NULL, 0,
@@ -585,7 +591,8 @@ static void test_real_records(const char *dir) {
   const char *f2[] = {"not an increasing time", "column", NULL};
   expect_read_error("kobe without column", path, opts(MHF_RECORD_AUTO, 0, 0, 0), MHF_EINPUT, 5, f2);
   snprintf(path, sizeof path, "%s/elcentro_1940_ns_chopra_appendix6.csv", dir);
-  mhf_record *r = read_ok("chopra CSV, scale g -> cm/s^2", path, opts(MHF_RECORD_AUTO, 0.02, 980.665, 0));
+  mhf_record *r =
+      read_ok("chopra CSV, scale g -> cm/s^2", path, opts(MHF_RECORD_AUTO, 0.02, 980.665, 0));
   if (r) {
     double pga;
     size_t ip;

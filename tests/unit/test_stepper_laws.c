@@ -274,7 +274,8 @@ static void test_brace_limit(void) {
   }
   for (int i = 0; i < 2; i++) {
     char what[160];
-    snprintf(what, sizeof what, "brace -> rigid: difference ratio per decade of k_b (%.0f k -> %.0f k) ~ sqrt(10)",
+    snprintf(what, sizeof what,
+             "brace -> rigid: difference ratio per decade of k_b (%.0f k -> %.0f k) ~ sqrt(10)",
              pow(10.0, 2 + i), pow(10.0, 3 + i));
     check_true(what, dev[i] / dev[i + 1] > 2.6 && dev[i] / dev[i + 1] < 3.8);
   }

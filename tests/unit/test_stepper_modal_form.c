@@ -40,8 +40,8 @@ static void run(const mhf_model *m, const mhf_excitation *ex, const double *y0, 
                 int original, run_out *r) {
   mhf_error e;
   mhf_stepper_options o = {.dt = 0.001};
-  mhf_stepper *s = original ? mhf__stepper_create_original(m, &o, &e)
-                            : mhf_stepper_create(m, &o, &e);
+  mhf_stepper *s =
+      original ? mhf__stepper_create_original(m, &o, &e) : mhf_stepper_create(m, &o, &e);
   if (!s)
     die_err("create", &e);
   r->modal = mhf__stepper_modal_form(s);
@@ -158,8 +158,8 @@ static void eig_case(const char *name, const double *K, const double *M, size_t 
     asc &= w2[r - 1] <= w2[r];
   char what[200];
   snprintf(what, sizeof what,
-           "%s: eigenpairs (residual %.1e, Phi^T M Phi - I %.1e; both <= 1e-13 relative)",
-           name, res / kn, orth);
+           "%s: eigenpairs (residual %.1e, Phi^T M Phi - I %.1e; both <= 1e-13 relative)", name,
+           res / kn, orth);
   check_true(what, rc == 0 && asc && res <= 1e-13 * kn && orth <= 1e-13);
 }
 

@@ -177,11 +177,12 @@ static errs compare(const run_out *a, const run_out *b) {
 }
 
 static void print_errs(const char *what, const run_out *r, const errs *e) {
-  printf("  %-34s basis %3zu = %2zu modes + %zu static (%.4f mass, highest mode %.0f rad/s, "
-         "integrated up to %.0f rad/s): roof %.2e  all %.2e  drift %.2e  defo %.2e  energy "
-         "%.2e\n",
-         what, r->bi.size, r->bi.modes, r->bi.statics, r->bi.mass_fraction, r->bi.omega_mode,
-         r->bi.omega_max, e->roof, e->all, e->drift, e->defo, e->energy);
+  printf(
+      "  %-34s basis %3zu = %2zu modes + %zu static (%.4f mass, highest mode %.0f rad/s, "
+      "integrated up to %.0f rad/s): roof %.2e  all %.2e  drift %.2e  defo %.2e  energy "
+      "%.2e\n",
+      what, r->bi.size, r->bi.modes, r->bi.statics, r->bi.mass_fraction, r->bi.omega_mode,
+      r->bi.omega_max, e->roof, e->all, e->drift, e->defo, e->energy);
 }
 
 static mhf_excitation g_ex;
@@ -237,9 +238,10 @@ static void test_nonlinear(void) {
   mhf_model *m = shear(N, st, 6, 0.5, 0.1);
   mhf_stepper_options of = {.dt = DT};
   run_out full = run(m, of, &g_ex, DUR);
-  printf("MHF dampers in 6 storeys, reduced vs full, %g s at dt = %g (full: energy balance "
-         "%.2g):\n",
-         DUR, DT, full.st.energy_balance_error);
+  printf(
+      "MHF dampers in 6 storeys, reduced vs full, %g s at dt = %g (full: energy balance "
+      "%.2g):\n",
+      DUR, DT, full.st.energy_balance_error);
 
   /* the model's own sensitivity, for scale: the full model with K * 1.001 */
   {
@@ -299,9 +301,10 @@ static void test_nonlinear(void) {
   run_out rm = run(m, om, &g_ex, DUR);
   errs em = compare(&rm, &full);
   print_errs("same modes, no static vectors", &rm, &em);
-  check_true("MHF: the static vectors reduce the damper energy and peak deformation errors "
-             "(default modes)",
-             ed.energy < em.energy && ed.defo < em.defo);
+  check_true(
+      "MHF: the static vectors reduce the damper energy and peak deformation errors "
+      "(default modes)",
+      ed.energy < em.energy && ed.defo < em.defo);
   mhf_history_destroy(rm.h);
 
   /* all modes: the full model in modal coordinates; rounding only
@@ -326,8 +329,8 @@ static void test_nonlinear(void) {
   check_true("spanning basis (53 modes + 7 static): the full model's bits", same_bits(&rcf, &full));
   check_true("spanning basis (all modes): the full model's bits", same_bits(&rnf, &full));
   check_true("spanning basis: described as planned (60 = 53 modes + 7 static, 60 = 60 + 0)",
-             rcf.bi.size == N && rcf.bi.modes == N - 7 && rcf.bi.statics == 7 &&
-                 rnf.bi.size == N && rnf.bi.modes == N && rnf.bi.statics == 0 &&
+             rcf.bi.size == N && rcf.bi.modes == N - 7 && rcf.bi.statics == 7 && rnf.bi.size == N &&
+                 rnf.bi.modes == N && rnf.bi.statics == 0 &&
                  rcf.bi.omega_mode == rc.bi.omega_mode && rcf.bi.omega_max == full.bi.omega_max);
   mhf_history_destroy(rcf.h);
   mhf_history_destroy(rnf.h);
@@ -342,9 +345,10 @@ static void test_nonlinear(void) {
   if (mhf_stepper_basis(sa, &g_ex, &ba, &err) || mhf_stepper_basis(sf, &g_ex, &bf, &err))
     die_err("basis", &err);
   double ha = mhf_stepper_step(sa, &g_ex), hf = mhf_stepper_step(sf, &g_ex);
-  printf("  automatic step: full %.4g s (omega_max %.1f rad/s), reduced %.4g s (omega_max %.1f "
-         "rad/s, highest retained mode %.1f)\n",
-         hf, bf.omega_max, ha, ba.omega_max, ba.omega_mode);
+  printf(
+      "  automatic step: full %.4g s (omega_max %.1f rad/s), reduced %.4g s (omega_max %.1f "
+      "rad/s, highest retained mode %.1f)\n",
+      hf, bf.omega_max, ha, ba.omega_max, ba.omega_mode);
   check_true("reduced: highest integrated frequency <= the full model's (Rayleigh-Ritz)",
              ba.omega_max <= bf.omega_max * (1 + 1e-12));
   check_true("reduced: automatic step <= T_min/100 of the reduced model and >= the full one",
@@ -521,8 +525,9 @@ int main(void) {
     printf("El Centro 1940 S00E, %zu samples at 0.02 s\n", npts);
     g_elcentro = 1;
   } else {
-    printf("NOTE: El Centro record not found: a synthetic motion instead (the bounds were "
-           "measured with El Centro)\n");
+    printf(
+        "NOTE: El Centro record not found: a synthetic motion instead (the bounds were "
+        "measured with El Centro)\n");
     npts = 1500;
     ag = synthetic_motion(npts, 0.02, 300.0);
   }

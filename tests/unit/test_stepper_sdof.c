@@ -203,8 +203,8 @@ static void test_steady_state(void) {
     double Y, phi;
     int bad = ss_solve(&p, &Y, &phi);
     char what[160];
-    snprintf(what, sizeof what, "steady state alpha %.2f W/w %.2f: exact solution slides",
-             p.a, pairs[ip][1]);
+    snprintf(what, sizeof what, "steady state alpha %.2f W/w %.2f: exact solution slides", p.a,
+             pairs[ip][1]);
     check_true(what, !bad);
     /* drive with a_g = -Wa sin(W t) (so the load is +Wa sin W t), sampled
      * finely: piecewise-linear interpolation error (W dt)^2/8 ~ 1e-8 */

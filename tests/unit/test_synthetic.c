@@ -78,7 +78,8 @@ static void test_determinism(void) {
     size_t same = 0;
     for (size_t k = 1; k < a->npts; k++)
       same += a->a[k] == c->a[k];
-    snprintf(w, sizeof w, "%s: another seed differs in every sample but a[0] (%zu equal)", nm, same);
+    snprintf(w, sizeof w, "%s: another seed differs in every sample but a[0] (%zu equal)", nm,
+             same);
     check_true(w, same == 0);
     /* regression guard (see the banner) */
     static const double want[2][3] = {
@@ -347,15 +348,15 @@ static void test_errors(void) {
   mhf_record *r = (mhf_record *)1;
   mhf_error e;
   char w[300];
-#define BAD(field, value, frag)                                                                    \
-  do {                                                                                             \
-    mhf_synthetic_defaults(&p);                                                                    \
-    p.field = value;                                                                               \
-    mhf_error_clear(&e);                                                                           \
-    int rc = mhf_record_synthetic(&p, &r, &e);                                                     \
-    snprintf(w, sizeof w, "synthetic %s = %g refused, message names it: %s", #field,               \
-             (double)(value), e.message);                                                          \
-    check_true(w, rc == MHF_EINPUT && r == NULL && strstr(e.message, frag) != NULL);               \
+#define BAD(field, value, frag)                                                      \
+  do {                                                                               \
+    mhf_synthetic_defaults(&p);                                                      \
+    p.field = value;                                                                 \
+    mhf_error_clear(&e);                                                             \
+    int rc = mhf_record_synthetic(&p, &r, &e);                                       \
+    snprintf(w, sizeof w, "synthetic %s = %g refused, message names it: %s", #field, \
+             (double)(value), e.message);                                            \
+    check_true(w, rc == MHF_EINPUT && r == NULL && strstr(e.message, frag) != NULL); \
   } while (0)
   BAD(pga, 0.0, "pga");
   BAD(pga, -1.0, "pga");

@@ -105,7 +105,8 @@ static void check_matrix(const char *what, const double complex *A, size_t n) {
   if (!check_true(w, info == 0))
     return;
   int tri = n > 8 && tridiagonal(A, n);
-  snprintf(w, sizeof w, "%s, n = %zu: %s path", what, n, tri ? "tridiagonal" : "not the tridiagonal");
+  snprintf(w, sizeof w, "%s, n = %zu: %s path", what, n,
+           tri ? "tridiagonal" : "not the tridiagonal");
   check_true(w, last_tri == tri);
   snprintf(w, sizeof w, "%s, n = %zu: residual / (|A| |x| n)", what, n);
   check_le(w, resid, 1e-15);
