@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Fresh machine to the whole test suite, in five builds (docs/robustness.md):
-#   1. build/       the normal build (tools/setup.sh installs what is missing); ctest
+#   1. build/       the normal build (tools/setup.sh installs what is missing); ctest;
+#                   then the format check (tools/format.sh)
 #   1b. build-shared/ the same suite with BUILD_SHARED_LIBS=ON: the tests of the
 #                   public API and the example link libmhf.so
 #   2. build-asan/  the same suite under AddressSanitizer and UndefinedBehaviorSanitizer
@@ -24,6 +25,9 @@ stage() { echo "== check: $* (at $(($(date +%s) - t0)) s)"; }
 stage "normal build and tests"
 bash tools/setup.sh
 (cd "${MHF_BUILD_DIR:-build}" && ctest --output-on-failure -j "$jobs" "$@")
+
+stage "format (clang-format --dry-run -Werror)"
+bash tools/format.sh
 
 if [ "${MHF_CHECK_QUICK:-0}" != 1 ]; then
   stage "shared-library build (BUILD_SHARED_LIBS=ON) and tests"

@@ -74,10 +74,8 @@ static int run_linear(const mhf_model *m, const mhf_record *rec, const mhf__run_
   mhf_linear *L = mhf_linear_create(m, &lo, err);
   if (!L)
     return err->code;
-  mhf_response_options ro = {.duration = duration,
-                             .pad = s->pad,
-                             .dt = rec ? rec->dt : 0.0,
-                             .solver = s->solver};
+  mhf_response_options ro = {
+      .duration = duration, .pad = s->pad, .dt = rec ? rec->dt : 0.0, .solver = s->solver};
   mhf_response_info info;
   memset(&info, 0, sizeof info);
   int rc = mhf_linear_iterate(L, rec, s->y0, s->v0, &ro, &s->it, h, &info, NULL, err);
