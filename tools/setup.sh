@@ -7,7 +7,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 
 pkgs=(build-essential cmake pkg-config libfftw3-dev libopenblas-dev
-      libfyaml-dev libplplot-dev plplot-driver-cairo python3
+      libfyaml-dev libplplot-dev plplot-driver-cairo python3 clang-format
       libopenmpi-dev openmpi-bin   # OpenMPI: mpirun mhf suite (optional: -DMHF_MPI=OFF)
       python3-dev python3-numpy python3-pytest) # the Python module (optional: -DMHF_PYTHON=OFF)
 missing=()
