@@ -1,7 +1,10 @@
 /* spectrum.c - `mhf spectrum`: response spectra of the friction-damped
  * oscillator over period (docs/design.md): spectrum.csv, spectrum.json and
- * the pictures. Each point is mhf_spectrum_point (one record); --jobs runs
- * points in threads, each point making its own plans. */
+ * the pictures; over a suite of records also spectrum_stats.csv (the
+ * median and log standard deviation over the records). Each point is
+ * mhf_spectrum_point on one (record, intensity); --jobs runs points in
+ * threads, each point making its own plans, so the results do not depend
+ * on the number of threads. */
 #include <math.h>
 #include <pthread.h>
 #include <signal.h>
@@ -21,7 +24,9 @@ static const char *spectrum_help =
     "Response spectra of a unit-mass oscillator with one friction damper (mhf: alpha =\n"
     "mu g / (m omega^2); coulomb: slip force / (m PGA)) over period, by the equivalent\n"
     "linear system and by the nonlinear stepper: spectrum.csv (period, parameter, method,\n"
-    "sd, psv, psa, sa, force, ratio) and spectrum.json. SPEC keys: docs/design.md.\n"
+    "sd, psv, psa, sa, force, ratio) and spectrum.json. With `excitation: suite: FILE`,\n"
+    "one row per record and intensity too and spectrum_stats.csv (median and log_std\n"
+    "over the records). SPEC keys: docs/design.md.\n"
     "\n"
     "  -o, --output DIR   output folder (default out/<SPEC file stem>)\n"
     "  --records DIR      a folder to look for records in (repeatable; then MHF_RECORDS)\n"
@@ -32,6 +37,7 @@ static const char *spectrum_help =
 typedef struct pt {
   mhf_spectrum_value lin, nl;
   int rc;
+  int noload; /* the run's record could not be loaded (its error is the run's) */
   mhf_error err;
   mhf_warnings *warn; /* the point's warnings, when it has any (owned) */
 } pt;
@@ -51,13 +57,19 @@ static void *work(void *arg) {
     if (i >= jb->npts || atomic_load(&jb->failed))
       return NULL;
     const mhf_spectrum_spec *s = jb->s;
-    mhf_oscillator o;
-    mhf_spectrum_oscillator(s, i / s->nparams, i % s->nparams, &o);
+    size_t per = s->nperiods * s->nparams, j = i / per, kq = i % per;
+    const mhf_spectrum_run *u = &s->runs[j];
     pt *p = &jb->pts[i];
+    if (!u->rec) { /* a suite's record that could not be loaded */
+      p->rc = u->err.code ? u->err.code : MHF_EINPUT;
+      p->noload = 1;
+      continue;
+    }
+    mhf_oscillator o;
+    mhf_spectrum_run_oscillator(s, j, kq / s->nparams, kq % s->nparams, &o);
     mhf_warnings w;
     w.n = 0;
-    p->rc =
-        mhf_spectrum_point(&o, s->record, s->duration, s->methods, &p->lin, &p->nl, &w, &p->err);
+    p->rc = mhf_spectrum_point(&o, u->rec, s->duration, s->methods, &p->lin, &p->nl, &w, &p->err);
     if (w.n > 0 && (p->warn = malloc(sizeof w)))
       *p->warn = w;
     if (!p->rc) {
@@ -71,7 +83,7 @@ static void *work(void *arg) {
             break;
           }
     }
-    if (p->rc)
+    if (p->rc && !s->suite) /* one record: the first failure ends the spectrum */
       atomic_store(&jb->failed, 1);
   }
 }
@@ -120,31 +132,166 @@ static int cmp_double(const void *a, const void *b) {
   return x < y ? -1 : x > y;
 }
 
+/* the value of key c (sd, psv, psa, sa, force, ratio) of a point by method m */
+static double value_of(const pt *p, int m, int c) {
+  const mhf_spectrum_value *v = m ? &p->nl : &p->lin;
+  const double x[5] = {v->sd, v->psv, v->psa, v->sa, v->force};
+  if (c < 5)
+    return x[c];
+  return m == 0 && p->nl.sd > 0 ? p->lin.sd / p->nl.sd : NAN;
+}
+
+static void put_opt(FILE *fp, double x) {
+  if (isfinite(x))
+    mhf__put_double(fp, x);
+}
+
+/* spectrum.csv: [record,intensity,]period,parameter,method,sd,psv,psa,sa,force,ratio;
+ * the points that failed are left out (spectrum.json lists them) */
 static void write_csv(FILE *fp, const mhf_spectrum_spec *s, const pt *pts) {
+  if (s->suite)
+    fputs("record,intensity,", fp);
   fputs("period,parameter,method,sd,psv,psa,sa,force,ratio\n", fp);
   int both = s->methods == (MHF_DESIGN_LINEAR | MHF_DESIGN_NONLINEAR);
+  size_t per = s->nperiods * s->nparams;
+  for (size_t j = 0; j < s->nruns; j++)
+    for (size_t k = 0; k < s->nperiods; k++)
+      for (size_t q = 0; q < s->nparams; q++) {
+        const pt *p = &pts[j * per + k * s->nparams + q];
+        for (int m = 0; m < 2 && !p->rc; m++) {
+          if (!(s->methods & (1 << m)))
+            continue;
+          if (s->suite) {
+            fputs(s->suite->records[s->runs[j].record].name, fp);
+            fputc(',', fp);
+            mhf__put_double(fp, s->suite->intensities[s->runs[j].intensity]);
+            fputc(',', fp);
+          }
+          mhf__put_double(fp, s->periods[k]);
+          fputc(',', fp);
+          mhf__put_double(fp, s->params[q]);
+          fputs(m ? ",nonlinear" : ",linear", fp);
+          for (int c = 0; c < 5; c++) {
+            fputc(',', fp);
+            mhf__put_double(fp, value_of(p, m, c));
+          }
+          fputc(',', fp);
+          if (both && m == 0)
+            put_opt(fp, value_of(p, 0, 5));
+          fputc('\n', fp);
+        }
+      }
+}
+
+/* The statistics over the suite's records of key c at (period k,
+ * parameter q, method m, intensity i): the points that succeeded. */
+static void stat_of(const mhf_spectrum_spec *s, const pt *pts, size_t k, size_t q, int m, size_t i,
+                    int c, double *x, double *scratch, mhf_suite_stat *st) {
+  size_t ni = s->suite->nintensities, per = s->nperiods * s->nparams, cnt = 0;
+  for (size_t r = 0; r < s->suite->nrecords; r++) {
+    const pt *p = &pts[(r * ni + i) * per + k * s->nparams + q];
+    double v = p->rc ? NAN : value_of(p, m, c);
+    if (isfinite(v))
+      x[cnt++] = v;
+  }
+  mhf_suite_statistics(x, cnt, scratch, st);
+}
+
+static const char *const key_names[] = {"sd", "psv", "psa", "sa", "force", "ratio"};
+
+/* spectrum_stats.csv: period,parameter,method,intensity,key,median,log_std */
+static void write_stats(FILE *fp, const mhf_spectrum_spec *s, const pt *pts, double *x,
+                        double *scratch) {
+  fputs("period,parameter,method,intensity,key,median,log_std\n", fp);
+  int both = s->methods == (MHF_DESIGN_LINEAR | MHF_DESIGN_NONLINEAR);
   for (size_t k = 0; k < s->nperiods; k++)
-    for (size_t q = 0; q < s->nparams; q++) {
-      const pt *p = &pts[k * s->nparams + q];
+    for (size_t q = 0; q < s->nparams; q++)
       for (int m = 0; m < 2; m++) {
         if (!(s->methods & (1 << m)))
           continue;
-        const mhf_spectrum_value *v = m ? &p->nl : &p->lin;
-        mhf__put_double(fp, s->periods[k]);
-        fputc(',', fp);
-        mhf__put_double(fp, s->params[q]);
-        fputs(m ? ",nonlinear" : ",linear", fp);
-        const double x[5] = {v->sd, v->psv, v->psa, v->sa, v->force};
-        for (int c = 0; c < 5; c++) {
-          fputc(',', fp);
-          mhf__put_double(fp, x[c]);
-        }
-        fputc(',', fp);
-        if (both && m == 0 && p->nl.sd > 0)
-          mhf__put_double(fp, p->lin.sd / p->nl.sd);
-        fputc('\n', fp);
+        for (size_t i = 0; i < s->suite->nintensities; i++)
+          for (int c = 0; c < (both && m == 0 ? 6 : 5); c++) {
+            mhf_suite_stat st;
+            stat_of(s, pts, k, q, m, i, c, x, scratch, &st);
+            mhf__put_double(fp, s->periods[k]);
+            fputc(',', fp);
+            mhf__put_double(fp, s->params[q]);
+            fputs(m ? ",nonlinear," : ",linear,", fp);
+            mhf__put_double(fp, s->suite->intensities[i]);
+            fprintf(fp, ",%s,", key_names[c]);
+            put_opt(fp, st.median);
+            fputc(',', fp);
+            put_opt(fp, st.log_std);
+            fputc('\n', fp);
+          }
       }
+}
+
+/* a suite excitation: the suite, its intensities and each run's record */
+static void write_json_suite(FILE *js, const mhf_spectrum_spec *s) {
+  const mhf_suite *su = s->suite;
+  fputs("{\"kind\": \"suite\", \"suite\": ", js);
+  cli_json_str(js, s->suite_path);
+  fputs(", \"name\": ", js);
+  cli_json_str(js, su->name);
+  fputs(", \"intensities\": ", js);
+  cli_json_vec(js, su->intensities, su->nintensities);
+  fputs(",\n    \"records\": [", js);
+  for (size_t r = 0; r < su->nrecords; r++) {
+    const mhf_suite_record *sr = &su->records[r];
+    fputs(r ? ",\n      {\"name\": " : "\n      {\"name\": ", js);
+    cli_json_str(js, sr->name);
+    if (sr->synthetic)
+      fputs(", \"synthetic\": true", js);
+    else {
+      fputs(", \"record\": ", js);
+      cli_json_str(js, sr->record);
     }
+    fputs(", \"runs\": [", js);
+    for (size_t i = 0; i < su->nintensities; i++) {
+      const mhf_spectrum_run *u = &s->runs[r * su->nintensities + i];
+      cli_json_field(js, i ? ", {\"intensity\": " : "{\"intensity\": ", su->intensities[i]);
+      if (u->rec) {
+        if (u->rec->path[0]) {
+          fputs(", \"path\": ", js);
+          cli_json_str(js, u->rec->path);
+        }
+        fprintf(js, ", \"npts\": %zu", u->rec->npts);
+        cli_json_field(js, ", \"dt\": ", u->rec->dt);
+        cli_json_field(js, ", \"pga\": ", u->pga);
+      } else
+        fputs(", \"status\": \"error\"", js);
+      fputc('}', js);
+    }
+    fputs("]}", js);
+  }
+  fputs("]}", js);
+}
+
+/* the runs whose record could not be loaded (once a run) and the points
+ * that failed */
+static void write_json_failed(FILE *js, const mhf_spectrum_spec *s, const pt *pts) {
+  size_t per = s->nperiods * s->nparams, nf = 0;
+  fputs(",\n  \"failed\": [", js);
+  for (size_t i = 0; i < s->nruns * per; i++) {
+    const pt *p = &pts[i];
+    const mhf_spectrum_run *u = &s->runs[i / per];
+    if (!p->rc || (p->noload && i % per))
+      continue;
+    char buf[MHF_ERROR_FILE_MAX + MHF_ERROR_MESSAGE_MAX + 64];
+    mhf_error_format(p->noload ? &u->err : &p->err, buf, sizeof buf);
+    fputs(nf++ ? ",\n    {\"record\": " : "\n    {\"record\": ", js);
+    cli_json_str(js, s->suite->records[u->record].name);
+    cli_json_field(js, ", \"intensity\": ", s->suite->intensities[u->intensity]);
+    if (!p->noload) {
+      cli_json_field(js, ", \"period\": ", s->periods[(i % per) / s->nparams]);
+      cli_json_field(js, ", \"parameter\": ", s->params[i % s->nparams]);
+    }
+    fputs(", \"error\": ", js);
+    cli_json_str(js, buf);
+    fputc('}', js);
+  }
+  fputs("]", js);
 }
 
 static void write_json(FILE *js, const mhf_spectrum_spec *s, const pt *pts, double *scratch,
@@ -157,16 +304,22 @@ static void write_json(FILE *js, const mhf_spectrum_spec *s, const pt *pts, doub
   cli_json_str(js, s->unit_length);
   fputs(", \"time\": ", js);
   cli_json_str(js, s->unit_time);
-  fputs("},\n  \"excitation\": {\"kind\": ", js);
-  cli_json_str(js, s->excitation == MHF_EXCITATION_SYNTHETIC ? "synthetic" : "ground");
-  if (s->record->path[0]) {
-    fputs(", \"record\": ", js);
-    cli_json_str(js, s->record->path);
+  fputs("},\n  \"excitation\": ", js);
+  if (s->suite)
+    write_json_suite(js, s);
+  else {
+    fputs("{\"kind\": ", js);
+    cli_json_str(js, s->excitation == MHF_EXCITATION_SYNTHETIC ? "synthetic" : "ground");
+    if (s->record->path[0]) {
+      fputs(", \"record\": ", js);
+      cli_json_str(js, s->record->path);
+    }
+    fprintf(js, ", \"npts\": %zu", s->record->npts);
+    cli_json_field(js, ", \"dt\": ", s->record->dt);
+    cli_json_field(js, ", \"pga\": ", s->pga);
+    fputc('}', js);
   }
-  fprintf(js, ", \"npts\": %zu", s->record->npts);
-  cli_json_field(js, ", \"dt\": ", s->record->dt);
-  cli_json_field(js, ", \"pga\": ", s->pga);
-  fputs("},\n  \"spectrum\": {\"periods\": ", js);
+  fputs(",\n  \"spectrum\": {\"periods\": ", js);
   if (s->periods_log) {
     cli_json_field(js, "{\"from\": ", s->periods_from);
     cli_json_field(js, ", \"to\": ", s->periods_to);
@@ -191,12 +344,13 @@ static void write_json(FILE *js, const mhf_spectrum_spec *s, const pt *pts, doub
     fputs("\"record\"", js);
   fputs("},\n  \"ratio\": [", js);
   int both = s->methods == (MHF_DESIGN_LINEAR | MHF_DESIGN_NONLINEAR);
+  size_t per = s->nperiods * s->nparams;
   for (size_t q = 0; both && q < s->nparams; q++) {
     size_t m = 0;
     double worst = NAN;
-    for (size_t k = 0; k < s->nperiods; k++) {
-      const pt *p = &pts[k * s->nparams + q];
-      if (!(p->nl.sd > 0))
+    for (size_t k = 0; k < s->nperiods * s->nruns; k++) {
+      const pt *p = &pts[(k / s->nperiods) * per + (k % s->nperiods) * s->nparams + q];
+      if (p->rc || !(p->nl.sd > 0))
         continue;
       double r = p->lin.sd / p->nl.sd;
       scratch[m++] = r;
@@ -220,17 +374,27 @@ static void write_json(FILE *js, const mhf_spectrum_spec *s, const pt *pts, doub
     size_t i = ws->first[q];
     fputs(q ? ",\n    {\"text\": " : "\n    {\"text\": ", js);
     cli_json_str(js, ws->text[q]);
-    fprintf(js, ", \"points\": %zu", ws->points[q]);
-    cli_json_field(js, ", \"first\": {\"period\": ", s->periods[i / s->nparams]);
+    fprintf(js, ", \"points\": %zu, \"first\": {", ws->points[q]);
+    if (s->suite) {
+      const mhf_spectrum_run *u = &s->runs[i / per];
+      fputs("\"record\": ", js);
+      cli_json_str(js, s->suite->records[u->record].name);
+      cli_json_field(js, ", \"intensity\": ", s->suite->intensities[u->intensity]);
+      fputs(", ", js);
+    }
+    cli_json_field(js, "\"period\": ", s->periods[(i % per) / s->nparams]);
     cli_json_field(js, ", \"parameter\": ", s->params[i % s->nparams]);
     fputs("}}", js);
   }
-  fputs("]\n}\n", js);
+  fputs("]", js);
+  if (s->suite)
+    write_json_failed(js, s, pts);
+  fputs("\n}\n", js);
 }
 
 /* spectrum_sd, _psa, _sa, _ratio: one line per parameter (linear solid,
  * nonlinear points) against the period, log axis */
-static int draw(const char *dir, const mhf_spectrum_spec *s, const pt *pts) {
+static int draw(const char *dir, const mhf_spectrum_spec *s, const pt *pts, const char *name) {
   size_t np = s->nperiods, nq = s->nparams;
   double *buf = malloc((3 * np + 1) * sizeof(double));
   plot_series *ser = calloc(2 * nq + 1, sizeof *ser);
@@ -286,7 +450,7 @@ static int draw(const char *dir, const mhf_spectrum_spec *s, const pt *pts) {
       }
     char path[4200], title[320];
     snprintf(path, sizeof path, "%s/%s", dir, base[c]);
-    snprintf(title, sizeof title, "%s: %s", s->name,
+    snprintf(title, sizeof title, "%s: %s", name,
              c == 0   ? "displacement spectrum"
              : c == 1 ? "pseudo-acceleration spectrum"
              : c == 2 ? "absolute acceleration spectrum (true)"
@@ -299,6 +463,76 @@ static int draw(const char *dir, const mhf_spectrum_spec *s, const pt *pts) {
   }
   free(vals), free(buf), free(ser), free(labels);
   return code;
+}
+
+/* A suite's pictures: the median over the records at intensity 1 (else
+ * the suite's first), drawn as a one-record spectrum. */
+static int draw_suite(const char *dir, const mhf_spectrum_spec *s, const pt *pts) {
+  const mhf_suite *su = s->suite;
+  size_t per = s->nperiods * s->nparams, id = 0;
+  for (size_t i = 0; i < su->nintensities; i++)
+    if (su->intensities[i] == 1.0)
+      id = i;
+  pt *med = calloc(per, sizeof *med);
+  double *x = malloc((2 * su->nrecords + 1) * sizeof(double));
+  if (!med || !x) {
+    free(med), free(x);
+    fprintf(stderr, "mhf: out of memory drawing the spectra\n");
+    return 1;
+  }
+  for (size_t k = 0; k < s->nperiods; k++)
+    for (size_t q = 0; q < s->nparams; q++) {
+      pt *p = &med[k * s->nparams + q];
+      for (int m = 0; m < 2; m++) {
+        mhf_spectrum_value *v = m ? &p->nl : &p->lin;
+        double *dst[5] = {&v->sd, &v->psv, &v->psa, &v->sa, &v->force};
+        for (int c = 0; c < 5; c++) {
+          mhf_suite_stat st;
+          stat_of(s, pts, k, q, m, id, c, x, x + su->nrecords, &st);
+          *dst[c] = st.median;
+        }
+      }
+    }
+  char name[400];
+  snprintf(name, sizeof name, "%s, median of %zu records at intensity %g", s->name, su->nrecords,
+           su->intensities[id]);
+  int code = draw(dir, s, med, name);
+  free(med), free(x);
+  return code;
+}
+
+/* stderr: each record that could not be loaded (its FILE:LINE:COL, once),
+ * each point that failed, and how many: the number of failed points */
+static size_t report_failed(const mhf_spectrum_spec *s, const pt *pts) {
+  size_t per = s->nperiods * s->nparams, bad = 0;
+  for (size_t j = 0; j < s->nruns; j++) {
+    const mhf_spectrum_run *u = &s->runs[j];
+    const char *rname = s->suite->records[u->record].name;
+    if (!u->rec) {
+      if (u->intensity == 0) {
+        char buf[MHF_ERROR_FILE_MAX + MHF_ERROR_MESSAGE_MAX + 64];
+        mhf_error_format(&u->err, buf, sizeof buf);
+        fprintf(stderr, "mhf: %s\n", buf);
+      }
+      bad += per;
+      continue;
+    }
+    for (size_t i = 0; i < per; i++) {
+      const pt *p = &pts[j * per + i];
+      if (!p->rc)
+        continue;
+      char buf[MHF_ERROR_FILE_MAX + MHF_ERROR_MESSAGE_MAX + 64];
+      mhf_error_format(&p->err, buf, sizeof buf);
+      fprintf(stderr, "mhf: %s@%g period %g, parameter %g: %s\n", rname,
+              s->suite->intensities[u->intensity], s->periods[i / s->nparams],
+              s->params[i % s->nparams], buf);
+      bad++;
+    }
+  }
+  if (bad)
+    fprintf(stderr, "mhf: spectrum: %zu of %zu points failed (spectrum.json lists them)\n", bad,
+            s->nruns * per);
+  return bad;
 }
 
 int cmd_spectrum(int argc, char **argv) {
@@ -335,7 +569,7 @@ int cmd_spectrum(int argc, char **argv) {
   int code = 0;
   pt *pts = NULL;
   double *scratch = NULL;
-  mhf__afile files[2];
+  mhf__afile files[3];
   memset(files, 0, sizeof files);
   if (mhf_spectrum_read(c.case_path, &opt, &s, &err)) {
     code = cli_fail(&err);
@@ -346,9 +580,9 @@ int cmd_spectrum(int argc, char **argv) {
     cli_default_out(c.case_path, outbuf, sizeof outbuf);
     c.out_dir = outbuf;
   }
-  size_t npts = s->nperiods * s->nparams;
+  size_t per = s->nperiods * s->nparams, npts = s->nruns * per;
   pts = calloc(npts, sizeof *pts);
-  scratch = malloc((s->nperiods + 1) * sizeof(double));
+  scratch = malloc((2 * s->nperiods * s->nruns + 1) * sizeof(double));
   if (!pts || !scratch) {
     mhf_error_set(&err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
     code = cli_fail(&err);
@@ -368,22 +602,24 @@ int cmd_spectrum(int argc, char **argv) {
   work(&jb);
   for (long t = 0; t < made; t++)
     pthread_join(th[t], NULL);
-  for (size_t i = 0; i < npts; i++)
+  for (size_t i = 0; i < npts && !s->suite; i++)
     if (pts[i].rc) {
       code = cli_fail(&pts[i].err);
       goto done;
     }
-
+  size_t nfiles = s->suite ? 3 : 2;
   if ((code = cli_make_dir(c.out_dir)))
     goto done;
-  char path[2][4200];
+  char path[3][4200];
   snprintf(path[0], sizeof path[0], "%s/spectrum.csv", c.out_dir);
   snprintf(path[1], sizeof path[1], "%s/spectrum.json", c.out_dir);
-  for (int k = 0; k < 2; k++) {
+  snprintf(path[2], sizeof path[2], "%s/spectrum_stats.csv", c.out_dir);
+  for (size_t k = 0; k < nfiles; k++) {
     char ra[4200], rb[4200];
     if ((realpath(path[k], ra) && realpath(c.case_path, rb) && strcmp(ra, rb) == 0) ||
-        (s->record->path[0] && realpath(path[k], ra) && realpath(s->record->path, rb) &&
-         strcmp(ra, rb) == 0)) {
+        (s->suite && realpath(path[k], ra) && realpath(s->suite_path, rb) && strcmp(ra, rb) == 0) ||
+        (s->record && s->record->path[0] && realpath(path[k], ra) &&
+         realpath(s->record->path, rb) && strcmp(ra, rb) == 0)) {
       code = cli_usage_error("%s: refusing to overwrite an input file", path[k]);
       goto done;
     }
@@ -396,35 +632,50 @@ int cmd_spectrum(int argc, char **argv) {
   warn_sum ws;
   sum_warnings(pts, npts, &ws);
   write_json(files[1].fp, s, pts, scratch, &ws);
+  if (s->suite)
+    write_stats(files[2].fp, s, pts, scratch, scratch + s->suite->nrecords);
   sigset_t block, old_mask;
   sigemptyset(&block);
   sigaddset(&block, SIGINT);
   sigaddset(&block, SIGTERM);
   sigaddset(&block, SIGHUP);
   sigprocmask(SIG_BLOCK, &block, &old_mask);
-  for (int k = 0; k < 2 && !code; k++)
+  for (size_t k = 0; k < nfiles && !code; k++)
     if (mhf__atomic_commit(&files[k], &err))
       code = cli_fail(&err);
   sigprocmask(SIG_SETMASK, &old_mask, NULL);
   if (code)
     goto done;
+  if (s->suite)
+    printf("%s: suite %s, %zu records x %zu intensities\n", s->name, s->suite->name,
+           s->suite->nrecords, s->suite->nintensities);
   printf("%s: %zu periods from %.6g to %.6g %s, %zu %s values, %s\n", s->name, s->nperiods,
          s->periods[0], s->periods[s->nperiods - 1], s->unit_time, s->nparams,
          s->law == MHF_SPECTRUM_COULOMB ? "slip-ratio" : "alpha",
          s->methods == 3   ? "linear and nonlinear"
          : s->methods == 1 ? "linear"
                            : "nonlinear");
-  for (size_t q = 0; q < ws.n; q++)
-    fprintf(stderr, "mhf: warning: %zu point%s (the first at period %g, parameter %g): %s\n",
-            ws.points[q], ws.points[q] == 1 ? "" : "s", s->periods[ws.first[q] / s->nparams],
-            s->params[ws.first[q] % s->nparams], ws.text[q]);
+  for (size_t q = 0; q < ws.n; q++) {
+    char where[MHF_SUITE_NAME_MAX + 64] = "";
+    if (s->suite) {
+      const mhf_spectrum_run *u = &s->runs[ws.first[q] / per];
+      snprintf(where, sizeof where, "record %s at intensity %g, ",
+               s->suite->records[u->record].name, s->suite->intensities[u->intensity]);
+    }
+    fprintf(stderr, "mhf: warning: %zu point%s (the first at %speriod %g, parameter %g): %s\n",
+            ws.points[q], ws.points[q] == 1 ? "" : "s", where,
+            s->periods[(ws.first[q] % per) / s->nparams], s->params[ws.first[q] % s->nparams],
+            ws.text[q]);
+  }
   printf("wrote %s\n", c.out_dir);
-  if (plot && draw(c.out_dir, s, pts))
+  if (s->suite && report_failed(s, pts))
+    code = 1;
+  if (plot && (s->suite ? draw_suite(c.out_dir, s, pts) : draw(c.out_dir, s, pts, s->name)))
     code = 1;
 done:
-  for (int k = 0; k < 2; k++)
+  for (int k = 0; k < 3; k++)
     mhf__atomic_abort(&files[k]);
-  for (size_t i = 0; pts && i < s->nperiods * s->nparams; i++)
+  for (size_t i = 0; pts && i < s->nruns * s->nperiods * s->nparams; i++)
     free(pts[i].warn);
   free(pts);
   free(scratch);

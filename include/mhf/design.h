@@ -23,6 +23,7 @@
 #include "mhf/linear.h"
 #include "mhf/model.h"
 #include "mhf/record.h"
+#include "mhf/suite.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -82,17 +83,31 @@ MHF_API int mhf_spectrum_point(const mhf_oscillator *o, const mhf_record *rec, d
                                int methods, mhf_spectrum_value *lin, mhf_spectrum_value *nl,
                                mhf_warnings *warn, mhf_error *err);
 
+/* One (record, intensity) of a spectrum's excitation: the one record of a
+ * ground or synthetic excitation (record 0, intensity 0), or each record
+ * of a suite at each of its intensities, record-major. */
+typedef struct mhf_spectrum_run {
+  size_t record, intensity; /* indexes into suite->records and suite->intensities */
+  mhf_record *rec;          /* NULL when it could not be loaded (err says why) */
+  double pga;               /* max |a_g| of rec */
+  mhf_error err;            /* the load's error: the record's FILE:LINE:COL */
+} mhf_spectrum_run;
+
 /* A spectrum file (SPEC, docs/design.md): the case reader's rigour
  * (unknown keys are errors, FILE:LINE:COL). */
 typedef struct mhf_spectrum_spec {
   char name[256];
   char path[MHF_RECORD_PATH_MAX]; /* the file as given */
   char unit_force[MHF_UNIT_MAX], unit_length[MHF_UNIT_MAX], unit_time[MHF_UNIT_MAX];
-  mhf_excitation_kind excitation; /* ground or synthetic */
-  mhf_record *record;             /* owned */
-  mhf_synthetic synthetic;        /* when synthetic */
-  double pga;                     /* max |a_g| of the record */
-  double *periods;                /* nperiods, increasing (owned) */
+  mhf_excitation_kind excitation;       /* ground or synthetic (suite: see `suite`) */
+  mhf_record *record;                   /* the record (a suite: its first loaded run's, or NULL) */
+  mhf_synthetic synthetic;              /* when synthetic */
+  double pga;                           /* max |a_g| of the record */
+  mhf_suite *suite;                     /* excitation.suite (owned); NULL for ground or synthetic */
+  char suite_path[MHF_RECORD_PATH_MAX]; /* the suite file, relative to the SPEC file resolved */
+  mhf_spectrum_run *runs; /* nruns (owned): 1, or nrecords x nintensities of the suite */
+  size_t nruns;
+  double *periods; /* nperiods, increasing (owned) */
   size_t nperiods;
   int periods_log; /* 1: {from, to, count} log-spaced; 0: a list */
   double periods_from, periods_to;
@@ -106,8 +121,12 @@ typedef struct mhf_spectrum_spec {
 } mhf_spectrum_spec;
 
 /* Read a SPEC file; records resolve as in a case (the file's folder, then
- * opt's folders). The `suite` excitation is not supported yet (MHF_EINPUT
- * naming its line). On success *out owns a new spec. */
+ * opt's folders). `excitation.suite` reads the suite file (mhf/suite.h;
+ * relative to the SPEC file) and loads each record at each intensity as
+ * `mhf suite` does (mhf_suite_record_load: the suite's folder, then opt's
+ * folders); a record that cannot be loaded is not an error of the spec: its
+ * runs keep the error (runs[j].rec NULL, runs[j].err), as the suite runner
+ * makes its runs error rows. On success *out owns a new spec. */
 MHF_API int mhf_spectrum_read(const char *path, const mhf_case_options *opt,
                               mhf_spectrum_spec **out, mhf_error *err);
 /* The same from text; name stands for the file, dir for its folder. */
@@ -117,9 +136,13 @@ MHF_API int mhf_spectrum_parse(const char *name, const char *dir, const char *te
 /* NULL is harmless. */
 MHF_API void mhf_spectrum_destroy(mhf_spectrum_spec *s);
 
-/* The oscillator of point (period k, parameter q) of a spec. */
+/* The oscillator of point (period k, parameter q) of a spec on its record
+ * (run 0). */
 MHF_API void mhf_spectrum_oscillator(const mhf_spectrum_spec *s, size_t k, size_t q,
                                      mhf_oscillator *o);
+/* The same on run j (its record's pga: the coulomb slip force). */
+MHF_API void mhf_spectrum_run_oscillator(const mhf_spectrum_spec *s, size_t j, size_t k, size_t q,
+                                         mhf_oscillator *o);
 
 /* ---- gain design ------------------------------------------------------- */
 
@@ -167,6 +190,16 @@ typedef struct mhf_design_problem {
   const double *shape;          /* nd (mhf_design_shape) */
   const double *storey_heights; /* n, for drifts; NULL = none (drift then refused) */
   mhf_design_target target;
+  /* A suite of records (mhf design --suite): nrecords > 0 replaces the
+   * case's record by these (each loaded at the design's intensity) and
+   * every peak of a response by its median over them, elementwise per DOF,
+   * storey and damper as `mhf suite`'s statistics (the sample median; the
+   * drift target is the largest storey's median). duration > 0 is every
+   * run's duration (the suite's `duration`); 0: the case's rule per
+   * record, as mhf_suite_duration. */
+  const mhf_record *const *records;
+  size_t nrecords;
+  double duration;
 } mhf_design_problem;
 
 /* The peaks at one scale by one method (mhf_design_response_create). */

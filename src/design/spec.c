@@ -12,6 +12,7 @@
 #include "base/util.h"
 #include "case/case_yaml.h"
 #include "mhf/design.h"
+#include "mhf/suite.h"
 
 #define SPEC_MAX_POINTS 100000
 
@@ -190,7 +191,73 @@ static int parse_units(const mhf__yctx *c, struct fy_node *n, mhf__yloc at, mhf_
   return rc;
 }
 
-/* The excitation: a case's ground or synthetic; suite not yet. */
+static double pga_of(const mhf_record *r) {
+  double pga = 0.0;
+  for (size_t k = 0; k < r->npts; k++)
+    pga = fmax(pga, fabs(r->a[k]));
+  return pga;
+}
+
+/* Load every record of the suite at every intensity, as `mhf suite` does:
+ * a record that cannot be loaded keeps its error in its runs. */
+static int load_runs(const mhf__yctx *c, mhf__yloc at, mhf_spectrum_spec *s) {
+  const mhf_suite *su = s->suite;
+  size_t nr = su->nrecords, ni = su->nintensities;
+  if (!(s->runs = calloc(nr * ni, sizeof *s->runs)))
+    return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
+  s->nruns = nr * ni;
+  const char *const *dirs = c->opt ? c->opt->record_dirs : NULL;
+  size_t ndirs = c->opt ? c->opt->nrecord_dirs : 0;
+  for (size_t r = 0; r < nr; r++)
+    for (size_t i = 0; i < ni; i++) {
+      mhf_spectrum_run *u = &s->runs[r * ni + i];
+      u->record = r, u->intensity = i;
+      mhf_error_clear(&u->err);
+      if (mhf_suite_record_load(su, r, su->intensities[i], dirs, ndirs, &u->rec, &u->err))
+        continue;
+      u->pga = pga_of(u->rec);
+      if (!(u->pga > 0)) {
+        const mhf_suite_record *sr = &su->records[r];
+        mhf_error_set(&u->err, MHF_EINPUT, sr->where, sr->line, sr->col,
+                      "record %s: zero everywhere: nothing would move", sr->name);
+        mhf_record_destroy(u->rec);
+        u->rec = NULL;
+      }
+    }
+  for (size_t j = 0; j < s->nruns && !s->record; j++)
+    if (s->runs[j].rec)
+      s->record = s->runs[j].rec, s->pga = s->runs[j].pga;
+  (void)at;
+  return MHF_OK;
+}
+
+/* excitation.suite: PATH (relative to the SPEC file) */
+static int parse_suite(const mhf__yctx *c, struct fy_node *n, mhf__yloc at, const char *dir,
+                       mhf_spectrum_spec *s) {
+  char buf[MHF_RECORD_PATH_MAX];
+  int rc = mhf__yaml_text(c, n, at, "excitation.suite", buf, sizeof buf);
+  if (rc)
+    return rc;
+  mhf__yloc l = mhf__yaml_loc(n, at);
+  if (!buf[0])
+    return FAILAT(c, l, "excitation.suite is empty (the path of a suite file)");
+  int w = buf[0] == '/' || strcmp(dir, ".") == 0
+              ? snprintf(s->suite_path, sizeof s->suite_path, "%s", buf)
+              : snprintf(s->suite_path, sizeof s->suite_path, "%s/%s", dir, buf);
+  if (w < 0 || (size_t)w >= sizeof s->suite_path)
+    return FAILAT(c, l, "excitation.suite: the path is too long");
+  mhf_error e2;
+  mhf_error_clear(&e2);
+  rc = mhf_suite_read(s->suite_path, &s->suite, &e2);
+  if (rc && e2.line == 0) /* cannot be read: point at the key */
+    return FAILAT(c, l, "excitation.suite %s: %s", s->suite_path, e2.message);
+  if (rc)
+    return mhf_error_set(c->err, rc, e2.file, e2.line, e2.col, "%s", e2.message);
+  s->excitation = MHF_EXCITATION_NONE;
+  return load_runs(c, at, s);
+}
+
+/* The excitation: a case's ground or synthetic, or a suite's records. */
 static int parse_excitation(const mhf__yctx *c, struct fy_node *n, mhf__yloc at, const char *dir,
                             mhf_spectrum_spec *s) {
   static const char *const keys[] = {"ground", "synthetic", "suite", NULL};
@@ -198,10 +265,12 @@ static int parse_excitation(const mhf__yctx *c, struct fy_node *n, mhf__yloc at,
   int rc = mhf__yaml_mapping(c, n, at, "excitation", keys, kv);
   if (rc)
     return rc;
-  if (kv[2].val)
+  if (kv[2].val && (kv[0].val || kv[1].val))
     return FAILAT(c, kv[2].at,
-                  "excitation.suite: spectra over a suite of records are not supported yet "
-                  "(give one record: ground or synthetic)");
+                  "excitation.suite: give exactly one of ground, synthetic or suite (not %s too)",
+                  kv[0].val ? "ground" : "synthetic");
+  if (kv[2].val)
+    return parse_suite(c, kv[2].val, kv[2].at, dir, s);
   mhf_case *cs = calloc(1, sizeof *cs);
   if (!cs || !(cs->model = mhf_model_create(1, 0, c->err))) {
     free(cs);
@@ -221,12 +290,15 @@ static int parse_excitation(const mhf__yctx *c, struct fy_node *n, mhf__yloc at,
   mhf_case_destroy(cs);
   if (rc)
     return rc;
-  double pga = 0.0;
-  for (size_t k = 0; k < s->record->npts; k++)
-    pga = fmax(pga, fabs(s->record->a[k]));
-  s->pga = pga;
-  if (!(pga > 0))
+  s->pga = pga_of(s->record);
+  if (!(s->pga > 0))
     return FAILAT(c, at, "excitation: the record is zero everywhere: nothing would move");
+  if (!(s->runs = calloc(1, sizeof *s->runs)))
+    return mhf_error_set(c->err, MHF_ENOMEM, c->file, 0, 0, "out of memory");
+  s->nruns = 1;
+  s->runs[0].rec = s->record; /* borrowed */
+  s->runs[0].pga = s->pga;
+  mhf_error_clear(&s->runs[0].err);
   return MHF_OK;
 }
 
@@ -308,7 +380,13 @@ int mhf_spectrum_read(const char *path, const mhf_case_options *opt, mhf_spectru
 void mhf_spectrum_destroy(mhf_spectrum_spec *s) {
   if (!s)
     return;
-  mhf_record_destroy(s->record);
+  if (s->suite)
+    for (size_t j = 0; j < s->nruns; j++)
+      mhf_record_destroy(s->runs[j].rec);
+  else
+    mhf_record_destroy(s->record);
+  free(s->runs);
+  mhf_suite_destroy(s->suite);
   free(s->periods);
   free(s->params);
   free(s);

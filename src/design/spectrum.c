@@ -89,6 +89,11 @@ int mhf_spectrum_point(const mhf_oscillator *o, const mhf_record *rec, double du
 }
 
 void mhf_spectrum_oscillator(const mhf_spectrum_spec *s, size_t k, size_t q, mhf_oscillator *o) {
+  mhf_spectrum_run_oscillator(s, 0, k, q, o);
+}
+
+void mhf_spectrum_run_oscillator(const mhf_spectrum_spec *s, size_t j, size_t k, size_t q,
+                                 mhf_oscillator *o) {
   memset(o, 0, sizeof *o);
   o->period = s->periods[k];
   o->damping = s->damping;
@@ -96,5 +101,5 @@ void mhf_spectrum_oscillator(const mhf_spectrum_spec *s, size_t k, size_t q, mhf
   o->parameter = s->params[q];
   o->brace_ratio = s->brace_ratio;
   o->tau = s->tau;
-  o->pga = s->pga;
+  o->pga = j < s->nruns ? s->runs[j].pga : s->pga;
 }

@@ -206,7 +206,7 @@ bad 4 "$common
 spectrum: {periods: [1], alpha: [0.1], alhpa: 2}" "unknown key"
 bad 4 "$common
   suite: ../suites/frame6_records.yaml
-spectrum: {periods: [1], alpha: [0.1]}" "suite not yet"
+spectrum: {periods: [1], alpha: [0.1]}" "ground and suite together"
 bad 4 "$common
 spectrum: {periods: [1, 0.5], alpha: [0.1]}" "periods not increasing"
 bad 4 "$common

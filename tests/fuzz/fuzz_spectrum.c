@@ -26,7 +26,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       __builtin_trap(); /* the error contract: *out NULL, code set, one non-empty line */
     return 0;
   }
-  if (!s || !s->record || s->nperiods == 0 || s->nparams == 0 || !(s->pga > 0))
+  /* a suite may have no record that loads (each run keeps its error) */
+  if (!s || (!s->record && !s->suite) || s->nperiods == 0 || s->nparams == 0 || s->nruns == 0 ||
+      (s->record && !(s->pga > 0)))
     __builtin_trap();
   for (size_t k = 0; k < s->nperiods; k++)
     if (!(s->periods[k] > 0) || (k && !(s->periods[k] > s->periods[k - 1])))
