@@ -17,7 +17,8 @@ typedef struct cli_common {
   const char *out_dir;
   const char *record_dirs[CLI_MAX_DIRS];
   size_t nrecord_dirs;
-  char *env_dirs; /* owned copy of MHF_RECORDS, split in place */
+  char *env_dirs;  /* owned copy of MHF_RECORDS, split in place */
+  int skip_record; /* cli_read_case: check the excitation, do not read its record */
 } cli_common;
 
 /* Print "mhf: FILE:LINE:COL: message" and return the exit code for err:

@@ -103,7 +103,7 @@ __attribute__((constructor(101))) static void blas_start_single(void) {
 
 int cli_read_case(cli_common *c, mhf_case **cs) {
   cli_add_env_dirs(c);
-  mhf_case_options opt = {c->record_dirs, c->nrecord_dirs, 0};
+  mhf_case_options opt = {c->record_dirs, c->nrecord_dirs, c->skip_record};
   mhf_error err;
   mhf_error_clear(&err);
   int rc = mhf_case_read(c->case_path, &opt, cs, &err);

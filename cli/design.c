@@ -35,7 +35,9 @@ static const char *design_help =
     "  --sweep F:T:N       also write design_sweep.csv: N factors from F to T, both methods\n"
     "  -o, --output DIR    output folder (default out/<case file stem>_design)\n"
     "  --records DIR       a folder to look for records in (repeatable; then MHF_RECORDS)\n"
-    "  --suite SUITE       (not supported yet)\n"
+    "  --suite SUITE       the records of a suite file (mhf suite): the target applies to\n"
+    "                      the median over its records at intensity 1 (else its first);\n"
+    "                      drift takes the suite's criteria.storey_heights\n"
     "  --plot              draw the sweep's curves (PNG and SVG)\n";
 
 static const char *dist_name[] = {"as-given", "uniform", "stiffness"};
@@ -175,7 +177,8 @@ static int draw_sweep(const char *dir, const mhf_design_problem *p, const sweep 
 }
 
 static void write_json(FILE *js, const mhf_design_problem *p, const mhf_design_result *res,
-                       int method, int dist, const double *gains) {
+                       int method, int dist, const double *gains, const mhf_suite *su,
+                       double intensity) {
   const mhf_model *m = p->cs->model;
   fputs("{\n  \"target\": {\"key\": ", js);
   cli_json_str(js, p->target.name);
@@ -201,12 +204,26 @@ static void write_json(FILE *js, const mhf_design_problem *p, const mhf_design_r
   fprintf(js, "},\n  \"feasible\": %s", res->feasible ? "true" : "false");
   cli_json_field(js, ",\n  \"reachable\": [", res->reachable[0]);
   cli_json_field(js, ", ", res->reachable[1]);
-  fprintf(js, "],\n  \"evaluations\": %d\n}\n", res->evaluations);
+  fprintf(js, "],\n  \"evaluations\": %d", res->evaluations);
+  if (su) {
+    fputs(",\n  \"suite\": {\"path\": ", js);
+    cli_json_str(js, su->path);
+    fputs(", \"name\": ", js);
+    cli_json_str(js, su->name);
+    cli_json_field(js, ", \"intensity\": ", intensity);
+    fputs(", \"statistic\": \"median\", \"records\": [", js);
+    for (size_t k = 0; k < su->nrecords; k++) {
+      fputs(k ? ", " : "", js);
+      cli_json_str(js, su->records[k].name);
+    }
+    fputs("]}", js);
+  }
+  fputs("\n}\n", js);
 }
 
 typedef struct design_args {
   cli_common c;
-  const char *target, *heights;
+  const char *target, *heights, *suite;
   int dist, method, plot, has_sweep;
   sweep sw;
 } design_args;
@@ -266,10 +283,7 @@ static int parse_args(design_args *d, int argc, char **argv) {
             v);
       d->has_sweep = 1;
     } else if (which == 5) {
-      return cli_usage_error(
-          "design: --suite %s: designs over a suite of records are not "
-          "supported yet (give the case's own excitation)",
-          v);
+      d->suite = v;
     } else {
       int rc = cli_common_arg(&d->c, "design", 1, argc, argv, &i);
       if (rc)
@@ -280,6 +294,43 @@ static int parse_args(design_args *d, int argc, char **argv) {
     return 2;
   if (!d->target)
     return cli_usage_error("design: --target KEY=VALUE is required (mhf design --help)");
+  return 0;
+}
+
+/* The intensity a suite design is made at: 1 when the suite lists it
+ * (the records as scaled: what mhf run of each gives), else its first. */
+static size_t design_intensity(const mhf_suite *su) {
+  for (size_t i = 0; i < su->nintensities; i++)
+    if (su->intensities[i] == 1.0)
+      return i;
+  return 0;
+}
+
+/* --suite: the suite checked against the case, its storey heights (when
+ * --storey-heights is not given), duration and records loaded at the
+ * design's intensity into p. A record that cannot be loaded is an error
+ * (its FILE:LINE:COL): a median without it would not be the suite's. */
+static int suite_setup(design_args *d, const mhf_suite *su, const mhf_case *cs,
+                       mhf_design_problem *p, double *heights, mhf_record ***recs) {
+  mhf_error err;
+  mhf_error_clear(&err);
+  if (mhf_suite_check(su, cs, &err))
+    return cli_fail(&err);
+  if (!d->heights && su->storey_heights) {
+    memcpy(heights, su->storey_heights, cs->model->n * sizeof(double));
+    p->storey_heights = heights;
+  }
+  if (!(*recs = calloc(su->nrecords + 1, sizeof **recs))) {
+    mhf_error_set(&err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
+    return cli_fail(&err);
+  }
+  double x = su->intensities[design_intensity(su)];
+  for (size_t k = 0; k < su->nrecords; k++)
+    if (mhf_suite_record_load(su, k, x, d->c.record_dirs, d->c.nrecord_dirs, &(*recs)[k], &err))
+      return cli_fail(&err);
+  p->records = (const mhf_record *const *)*recs;
+  p->nrecords = su->nrecords;
+  p->duration = su->duration;
   return 0;
 }
 
@@ -331,7 +382,17 @@ int cmd_design(int argc, char **argv) {
   if (code)
     return code < 0 ? 0 : code;
   mhf_case *cs = NULL;
+  mhf_suite *su = NULL;
+  mhf_record **recs = NULL;
+  if (d.suite) {
+    mhf_error e0;
+    mhf_error_clear(&e0);
+    if (mhf_suite_read(d.suite, &su, &e0))
+      return cli_fail(&e0);
+    d.c.skip_record = 1; /* the suite's records replace the case's */
+  }
   if ((code = cli_read_case(&d.c, &cs))) {
+    mhf_suite_destroy(su);
     free(d.c.env_dirs);
     return code;
   }
@@ -356,7 +417,9 @@ int cmd_design(int argc, char **argv) {
     code = cli_fail(&err);
     goto done;
   }
-  if (p.target.key == MHF_TARGET_DRIFT && !d.heights) {
+  if (su && (code = suite_setup(&d, su, cs, &p, heights, &recs)))
+    goto done;
+  if (p.target.key == MHF_TARGET_DRIFT && !d.heights && !p.storey_heights) {
     code = cli_usage_error(
         "design: --target drift needs the storey heights (--storey-heights "
         "H1,H2,...)");
@@ -418,7 +481,8 @@ int cmd_design(int argc, char **argv) {
       goto done;
     }
   }
-  write_json(files[0].fp, &p, &res, d.method, d.dist, gains);
+  write_json(files[0].fp, &p, &res, d.method, d.dist, gains, su,
+             su ? su->intensities[design_intensity(su)] : 1.0);
   if ((res.feasible && write_yaml(files[1].fp, cs, &p, gains, &err)) ||
       (d.has_sweep && write_sweep(files[2].fp, &p, &d.sw, curves, &err))) {
     code = cli_fail(&err);
@@ -427,6 +491,9 @@ int cmd_design(int argc, char **argv) {
   if ((code = commit_files(files, 3)))
     goto done;
 
+  if (su)
+    printf("%s: suite %s, the median of %zu records at intensity %g\n", cs->name, su->name,
+           su->nrecords, su->intensities[design_intensity(su)]);
   printf("%s: target %s = %.6g, %s design, %s gains, %d responses\n", cs->name, p.target.name,
          p.target.value, d.method == MHF_DESIGN_NONLINEAR ? "nonlinear" : "linear",
          dist_name[d.dist], res.evaluations);
@@ -469,6 +536,10 @@ done:
   free(gains);
   free(heights);
   free(curves);
+  for (size_t k = 0; recs && k < su->nrecords; k++)
+    mhf_record_destroy(recs[k]);
+  free(recs);
+  mhf_suite_destroy(su);
   mhf_case_destroy(cs);
   free(d.c.env_dirs);
   return code;

@@ -214,11 +214,65 @@ static double value_of(const mhf_design_problem *p, const mhf_design_response *r
   return NAN;
 }
 
+/* the peaks of m under rec into r (drifts from the rows) */
+static int run_one(const mhf_design_problem *p, const mhf_model *m, const mhf_record *rec,
+                   int method, mhf_design_response *r, mhf_warnings *warn, mhf_error *err) {
+  mhf__run_settings s;
+  mhf__run_settings_from_case(p->cs, &s);
+  if (p->duration > 0)
+    s.duration = p->duration;
+  s.warn = warn;
+  double duration = 0.0;
+  mhf_history *h = NULL;
+  int rc = mhf__run_duration(m, rec, &s, &duration, err);
+  if (!rc)
+    rc = mhf__run(m, rec, &s, duration, method, &h, err);
+  if (!rc) {
+    mhf_history_peaks(h, r->y, r->a, r->d, r->f);
+    r->base_shear = h->peaks.base_shear;
+    drifts_of(h, p->storey_heights, r->drift);
+  }
+  mhf_history_destroy(h);
+  return rc;
+}
+
+/* A suite: every peak the median over the records (elementwise, as mhf
+ * suite's statistics). The response's values are contiguous from r->y:
+ * y, a, drift (n each), d, f (nd each), then the base shear apart. */
+static int run_suite(const mhf_design_problem *p, const mhf_model *m, int method,
+                     mhf_design_response *r, mhf_warnings *warn, mhf_error *err) {
+  size_t nr = p->nrecords, nv = 3 * r->n + 2 * r->nd + 1;
+  double *all = malloc((nr * nv + 2 * nr + 1) * sizeof(double));
+  if (!all)
+    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
+  double *x = all + nr * nv, *scratch = x + nr;
+  int rc = MHF_OK;
+  for (size_t k = 0; k < nr && !rc; k++) {
+    rc = run_one(p, m, p->records[k], method, r, warn, err);
+    if (!rc) {
+      memcpy(all + k * nv, r->y, (nv - 1) * sizeof(double));
+      all[k * nv + nv - 1] = r->base_shear;
+    }
+  }
+  for (size_t v = 0; v < nv && !rc; v++) {
+    for (size_t k = 0; k < nr; k++)
+      x[k] = all[k * nv + v];
+    mhf_suite_stat st;
+    mhf_suite_statistics(x, nr, scratch, &st);
+    if (v + 1 < nv)
+      r->y[v] = st.median;
+    else
+      r->base_shear = st.median;
+  }
+  free(all);
+  return rc;
+}
+
 /* respond: 0 = only what the target needs (zeta: no response) */
 static int evaluate(const mhf_design_problem *p, double scale, int method, int respond,
                     mhf_design_response *r, mhf_warnings *warn, mhf_error *err) {
   const mhf_case *cs = p->cs;
-  if (!cs->record)
+  if (!cs->record && p->nrecords == 0)
     return mhf_error_set(err, MHF_EINPUT, cs->path,
                          cs->line_excitation > 0 ? cs->line_excitation : 1, 1,
                          "a design needs a ground excitation (the case has none)");
@@ -237,22 +291,9 @@ static int evaluate(const mhf_design_problem *p, double scale, int method, int r
             : err->code;
     mhf_model_destroy(mz);
   }
-  if (!rc && (respond || p->target.key != MHF_TARGET_ZETA)) {
-    mhf__run_settings s;
-    mhf__run_settings_from_case(cs, &s);
-    s.warn = warn;
-    double duration = 0.0;
-    mhf_history *h = NULL;
-    rc = mhf__run_duration(m, cs->record, &s, &duration, err);
-    if (!rc)
-      rc = mhf__run(m, cs->record, &s, duration, method, &h, err);
-    if (!rc) {
-      mhf_history_peaks(h, r->y, r->a, r->d, r->f);
-      r->base_shear = h->peaks.base_shear;
-      drifts_of(h, p->storey_heights, r->drift);
-    }
-    mhf_history_destroy(h);
-  }
+  if (!rc && (respond || p->target.key != MHF_TARGET_ZETA))
+    rc = p->nrecords ? run_suite(p, m, method, r, warn, err)
+                     : run_one(p, m, cs->record, method, r, warn, err);
   mhf_model_destroy(m);
   if (!rc) {
     r->value = value_of(p, r, method);
