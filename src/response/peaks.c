@@ -428,8 +428,8 @@ static void interp_refine(const double *x, size_t nt, size_t m, double dt, doubl
         if (isnan(a) && c[i].on == 1)
           c[i].on = 0, c[i].pk = NAN;
       }
-      if (a >= floor_ratio * run[i] && inner && a >= fabs(xk[i - m]) && a >= fabs(xk[i + m]) &&
-          nc < cd->cap) {
+      if (a >= floor_ratio * run[i] && inner && a >= fabs(x[(k - 1) * m + i]) &&
+          a >= fabs(x[(k + 1) * m + i]) && nc < cd->cap) {
         cd->chan[nc] = i;
         cd->k[nc++] = k;
       }
