@@ -141,119 +141,120 @@ size_t mhf__ritz_modes_for(const mhf__modal *md, double cutoff, double mass_frac
   return p;
 }
 
-int mhf__ritz_build(const mhf_model *m, const mhf__modal *md, size_t p, int modes_only,
-                    mhf__ritz *out, mhf_error *err) {
-  memset(out, 0, sizeof *out);
-  size_t n = m->n, nd = m->nd;
+/* One candidate static vector for the load f in the coordinates of the
+ * truncated modes p .. n-1 (component a: phi_{p+a}^T f / omega_{p+a}^2),
+ * into x (nt), normalised and orthogonalised against the ns kept before it
+ * (X, nt x ns). Returns 1 when it is independent of them (kept). */
+static int static_vector(const double *Phi, const double *w2, size_t n, size_t p, size_t nt,
+                         const double *f, const double *X, size_t ns, double *x) {
+  double nrm = 0.0;
+  for (size_t a = 0; a < nt; a++) {
+    const double *ph = Phi + (p + a) * n;
+    double w = w2[p + a];
+    double t = 0.0;
+    for (size_t i = 0; i < n; i++)
+      t += ph[i] * f[i];
+    /* a zero-frequency truncated mode has no static response */
+    x[a] = w > 0 ? t / w : 0.0;
+    nrm += x[a] * x[a];
+  }
+  if (!(nrm > 0))
+    return 0;
+  nrm = sqrt(nrm);
+  for (size_t a = 0; a < nt; a++)
+    x[a] /= nrm;
+  for (int pass = 0; pass < 2; pass++) /* Gram-Schmidt, twice is enough */
+    for (size_t b = 0; b < ns; b++) {
+      const double *xb = X + b * nt;
+      double d = 0.0;
+      for (size_t a = 0; a < nt; a++)
+        d += xb[a] * x[a];
+      for (size_t a = 0; a < nt; a++)
+        x[a] -= d * xb[a];
+    }
+  nrm = 0.0;
+  for (size_t a = 0; a < nt; a++)
+    nrm += x[a] * x[a];
+  nrm = sqrt(nrm);
+  if (!(nrm > MHF__RITZ_DEPENDENT) || ns >= nt)
+    return 0;
+  for (size_t a = 0; a < nt; a++)
+    x[a] /= nrm;
+  return 1;
+}
+
+/* The static vectors of the ground load M r and of each active damper's
+ * L^T in the coordinates of the nt truncated modes: *X (nt x *ns, the
+ * independent ones, orthonormal). MHF_OK or MHF_ENOMEM. */
+static int static_vectors(const mhf_model *m, const mhf__modal *md, size_t p, double **X,
+                          size_t *ns, mhf_error *err) {
+  size_t n = m->n, nd = m->nd, nt = n - p, ns0 = 1;
+  for (size_t k = 0; k < nd; k++)
+    if (m->dampers[k].law != MHF_LAW_OFF)
+      ns0++;
+  *ns = 0;
+  *X = malloc(nt * ns0 * sizeof(double));
+  if (!*X)
+    return fail_nomem(err, n);
+  for (size_t k = 0; k <= nd; k++) {
+    const double *f;
+    if (k == 0)
+      f = md->Mr;
+    else if (m->dampers[k - 1].law != MHF_LAW_OFF)
+      f = m->dampers[k - 1].L;
+    else
+      continue;
+    /* the candidate column, kept if independent */
+    if (static_vector(md->Phi, md->w2, n, p, nt, f, *X, *ns, *X + *ns * nt))
+      (*ns)++;
+  }
+  return MHF_OK;
+}
+
+/* The Ritz step: K diagonalised in the static block (X, nt x ns, the
+ * truncated modes' w2t; n the model's DOFs): its eigenvalues into ws (ns), its vectors in the
+ * truncated modes' coordinates into QZ = X Z (nt x ns, zeroed). */
+static int ritz_step(const double *X, const double *w2t, size_t n, size_t nt, size_t ns, double *ws,
+                     double *QZ, mhf_error *err) {
+  double *Kq = calloc(ns * ns, sizeof(double));
+  double *Iq = calloc(ns * ns, sizeof(double));
+  double *Z = malloc(ns * ns * sizeof(double));
   int rc = MHF_OK;
-  const double *w2 = md->w2, *Phi = md->Phi, *Mr = md->Mr, *gam = md->gam;
-  double total = md->total;
-  double *X = NULL, *Kq = NULL, *Z = NULL, *ws = NULL, *QZ = NULL, *T = NULL, *Iq = NULL;
-  if (p < 1)
-    p = 1;
-  if (p > n)
-    p = n;
-
-  /* ---- static vectors in the coordinates of the truncated modes ---- */
-  size_t nt = n - p, ns0 = 0, ns = 0;
-  int with_static = !modes_only && nt > 0;
-  if (with_static) {
-    ns0 = 1;
-    for (size_t k = 0; k < nd; k++)
-      if (m->dampers[k].law != MHF_LAW_OFF)
-        ns0++;
-    X = malloc(nt * ns0 * sizeof(double));
-    if (!X) {
-      rc = fail_nomem(err, n);
-      goto done;
-    }
-    for (size_t k = 0; k <= nd; k++) {
-      const double *f;
-      if (k == 0)
-        f = Mr;
-      else if (m->dampers[k - 1].law != MHF_LAW_OFF)
-        f = m->dampers[k - 1].L;
-      else
-        continue;
-      double *x = X + ns * nt; /* candidate column, kept if independent */
-      double nrm = 0.0;
-      for (size_t a = 0; a < nt; a++) {
-        const double *ph = Phi + (p + a) * n;
-        double w = w2[p + a];
-        double t = 0.0;
-        for (size_t i = 0; i < n; i++)
-          t += ph[i] * f[i];
-        /* a zero-frequency truncated mode has no static response */
-        x[a] = w > 0 ? t / w : 0.0;
-        nrm += x[a] * x[a];
-      }
-      if (!(nrm > 0))
-        continue;
-      nrm = sqrt(nrm);
-      for (size_t a = 0; a < nt; a++)
-        x[a] /= nrm;
-      for (int pass = 0; pass < 2; pass++) /* Gram-Schmidt, twice is enough */
-        for (size_t b = 0; b < ns; b++) {
-          const double *xb = X + b * nt;
-          double d = 0.0;
-          for (size_t a = 0; a < nt; a++)
-            d += xb[a] * x[a];
-          for (size_t a = 0; a < nt; a++)
-            x[a] -= d * xb[a];
-        }
-      nrm = 0.0;
-      for (size_t a = 0; a < nt; a++)
-        nrm += x[a] * x[a];
-      nrm = sqrt(nrm);
-      if (!(nrm > MHF__RITZ_DEPENDENT) || ns >= nt)
-        continue;
-      for (size_t a = 0; a < nt; a++)
-        x[a] /= nrm;
-      ns++;
-    }
-  }
-
-  /* ---- Ritz step: diagonalise K in the static block ---- */
-  if (ns > 0) {
-    Kq = calloc(ns * ns, sizeof(double));
-    Iq = calloc(ns * ns, sizeof(double));
-    Z = malloc(ns * ns * sizeof(double));
-    ws = malloc(ns * sizeof(double));
-    QZ = calloc(nt * ns, sizeof(double));
-    if (!Kq || !Iq || !Z || !ws || !QZ) {
-      rc = fail_nomem(err, n);
-      goto done;
-    }
-    for (size_t a = 0; a < ns; a++) {
-      Iq[a + a * ns] = 1.0;
-      for (size_t b = 0; b <= a; b++) {
-        double t = 0.0;
-        for (size_t i = 0; i < nt; i++)
-          t += X[i + a * nt] * w2[p + i] * X[i + b * nt];
-        Kq[a + b * ns] = Kq[b + a * ns] = t;
-      }
-    }
-    if ((rc = modes_of(Kq, Iq, ns, ws, Z, "Ritz eigenproblem", err)))
-      goto done;
-    for (size_t b = 0; b < ns; b++) /* QZ = X Z, (nt x ns) */
-      for (size_t a = 0; a < ns; a++) {
-        double z = Z[a + b * ns];
-        for (size_t i = 0; i < nt; i++)
-          QZ[i + b * nt] += X[i + a * nt] * z;
-      }
-  }
-
-  /* ---- Psi = [Phi_p, Phi_t QZ] ---- */
-  size_t mm = p + ns;
-  out->Psi = calloc(n * mm, sizeof(double));
-  T = malloc(n * mm * sizeof(double));
-  if (!out->Psi || !T) {
+  if (!Kq || !Iq || !Z) {
     rc = fail_nomem(err, n);
     goto done;
   }
-  memcpy(out->Psi, Phi, n * p * sizeof(double));
+  for (size_t a = 0; a < ns; a++) {
+    Iq[a + a * ns] = 1.0;
+    for (size_t b = 0; b <= a; b++) {
+      double t = 0.0;
+      for (size_t i = 0; i < nt; i++)
+        t += X[i + a * nt] * w2t[i] * X[i + b * nt];
+      Kq[a + b * ns] = Kq[b + a * ns] = t;
+    }
+  }
+  if ((rc = modes_of(Kq, Iq, ns, ws, Z, "Ritz eigenproblem", err)))
+    goto done;
+  for (size_t b = 0; b < ns; b++) /* QZ = X Z, (nt x ns) */
+    for (size_t a = 0; a < ns; a++) {
+      double z = Z[a + b * ns];
+      for (size_t i = 0; i < nt; i++)
+        QZ[i + b * nt] += X[i + a * nt] * z;
+    }
+done:
+  free(Kq);
+  free(Iq);
+  free(Z);
+  return rc;
+}
+
+/* Psi = [Phi_p, Phi_t QZ] (n x (p + ns), zeroed) */
+static void ritz_basis(const double *Phi, size_t n, size_t p, size_t ns, const double *QZ,
+                       double *Psi) {
+  size_t nt = n - p;
+  memcpy(Psi, Phi, n * p * sizeof(double));
   for (size_t b = 0; b < ns; b++) {
-    double *psi = out->Psi + (p + b) * n;
+    double *psi = Psi + (p + b) * n;
     for (size_t a = 0; a < nt; a++) {
       double z = QZ[a + b * nt];
       const double *ph = Phi + (p + a) * n;
@@ -261,13 +262,43 @@ int mhf__ritz_build(const mhf_model *m, const mhf__modal *md, size_t p, int mode
         psi[i] += ph[i] * z;
     }
   }
+}
 
-  /* ---- the reduced model ---- */
+/* C_r = Psi^T C Psi (mm x mm, symmetrised: the two triangles round
+ * differently), T an n x mm workspace */
+static void reduced_damping(const double *C, const double *Psi, size_t n, size_t mm, double *T,
+                            double *Cr) {
+  memset(T, 0, n * mm * sizeof(double));
+  for (size_t b = 0; b < mm; b++)
+    for (size_t j = 0; j < n; j++) {
+      double pj = Psi[j + b * n];
+      if (pj == 0.0)
+        continue;
+      const double *cc = C + j * n;
+      for (size_t i = 0; i < n; i++)
+        T[i + b * n] += cc[i] * pj;
+    }
+  for (size_t a = 0; a < mm; a++)
+    for (size_t b = 0; b <= a; b++) {
+      double s1 = 0.0, s2 = 0.0;
+      for (size_t i = 0; i < n; i++) {
+        s1 += Psi[i + a * n] * T[i + b * n];
+        s2 += Psi[i + b * n] * T[i + a * n];
+      }
+      Cr[a + b * mm] = Cr[b + a * mm] = 0.5 * (s1 + s2);
+    }
+}
+
+/* The reduced model of m in the basis out->Psi (p modes, ns static vectors
+ * of Ritz eigenvalues ws) into out (red, sizes, frequencies, mass
+ * fraction); T an n x (p + ns) workspace. MHF_OK or the model's error. */
+static int reduced_model(const mhf_model *m, const mhf__modal *md, size_t p, size_t ns,
+                         const double *ws, double *T, mhf__ritz *out, mhf_error *err) {
+  size_t n = m->n, nd = m->nd, mm = p + ns;
+  const double *w2 = md->w2, *gam = md->gam;
   mhf_model *red = mhf_model_create(mm, nd, err);
-  if (!red) {
-    rc = err ? err->code : MHF_ENOMEM;
-    goto done;
-  }
+  if (!red)
+    return err ? err->code : MHF_ENOMEM;
   out->red = red;
   out->n = n;
   out->m = mm;
@@ -278,7 +309,7 @@ int mhf__ritz_build(const mhf_model *m, const mhf__modal *md, size_t p, int mode
   double cum = 0.0;
   for (size_t k = 0; k < p; k++)
     cum += gam[k] * gam[k];
-  out->mass_fraction = total > 0 ? cum / total : 1.0;
+  out->mass_fraction = md->total > 0 ? cum / md->total : 1.0;
   for (size_t a = 0; a < mm; a++) {
     red->M[a + a * mm] = 1.0;
     red->K[a + a * mm] = a < p ? fmax(w2[a], 0.0) : fmax(ws[a - p], 0.0);
@@ -287,29 +318,10 @@ int mhf__ritz_build(const mhf_model *m, const mhf__modal *md, size_t p, int mode
   for (size_t b = 0; b < ns; b++) {
     double t = 0.0;
     for (size_t i = 0; i < n; i++)
-      t += out->Psi[i + (p + b) * n] * Mr[i];
+      t += out->Psi[i + (p + b) * n] * md->Mr[i];
     red->r[p + b] = t;
   }
-  /* C_r = Psi^T C Psi (symmetrised: the two triangles round differently) */
-  memset(T, 0, n * mm * sizeof(double));
-  for (size_t b = 0; b < mm; b++)
-    for (size_t j = 0; j < n; j++) {
-      double pj = out->Psi[j + b * n];
-      if (pj == 0.0)
-        continue;
-      const double *cc = m->C + j * n;
-      for (size_t i = 0; i < n; i++)
-        T[i + b * n] += cc[i] * pj;
-    }
-  for (size_t a = 0; a < mm; a++)
-    for (size_t b = 0; b <= a; b++) {
-      double s1 = 0.0, s2 = 0.0;
-      for (size_t i = 0; i < n; i++) {
-        s1 += out->Psi[i + a * n] * T[i + b * n];
-        s2 += out->Psi[i + b * n] * T[i + a * n];
-      }
-      red->C[a + b * mm] = red->C[b + a * mm] = 0.5 * (s1 + s2);
-    }
+  reduced_damping(m->C, out->Psi, n, mm, T, red->C);
   for (size_t k = 0; k < nd; k++) {
     const mhf_damper *d = &m->dampers[k];
     mhf_damper *dr = &red->dampers[k];
@@ -324,12 +336,47 @@ int mhf__ritz_build(const mhf_model *m, const mhf__modal *md, size_t p, int mode
       Lr[a] = t;
     }
   }
+  return MHF_OK;
+}
+
+int mhf__ritz_build(const mhf_model *m, const mhf__modal *md, size_t p, int modes_only,
+                    mhf__ritz *out, mhf_error *err) {
+  memset(out, 0, sizeof *out);
+  size_t n = m->n;
+  int rc = MHF_OK;
+  double *X = NULL, *ws = NULL, *QZ = NULL, *T = NULL;
+  if (p < 1)
+    p = 1;
+  if (p > n)
+    p = n;
+  /* the static vectors in the coordinates of the truncated modes */
+  size_t nt = n - p, ns = 0;
+  if (!modes_only && nt > 0 && (rc = static_vectors(m, md, p, &X, &ns, err)))
+    goto done;
+  /* the Ritz step: K diagonalised in the static block */
+  if (ns > 0) {
+    ws = malloc(ns * sizeof(double));
+    QZ = calloc(nt * ns, sizeof(double));
+    if (!ws || !QZ) {
+      rc = fail_nomem(err, n);
+      goto done;
+    }
+    if ((rc = ritz_step(X, md->w2 + p, n, nt, ns, ws, QZ, err)))
+      goto done;
+  }
+  /* Psi = [Phi_p, Phi_t QZ] and the reduced model */
+  size_t mm = p + ns;
+  out->Psi = calloc(n * mm, sizeof(double));
+  T = malloc(n * mm * sizeof(double));
+  if (!out->Psi || !T) {
+    rc = fail_nomem(err, n);
+    goto done;
+  }
+  ritz_basis(md->Phi, n, p, ns, QZ, out->Psi);
+  rc = reduced_model(m, md, p, ns, ws, T, out, err);
 
 done:
   free(X);
-  free(Kq);
-  free(Iq);
-  free(Z);
   free(ws);
   free(QZ);
   free(T);
