@@ -1,6 +1,7 @@
 /* stepper_peaks.c - the continuous peaks of a stepper run (stepper_peaks.h). */
 #include "stepper_peaks.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,8 +23,8 @@ static inline double dmax(double a, double b) {
 /* a larger |value| at time t replaces the running maximum (a NaN once) */
 static inline void upd(double v, double t, double *pk, double *tp) {
   v = fabs(v);
-  if (v > *pk || (isnan(v) && !isnan(*pk))) {
-    *pk = v;
+  if (__builtin_expect(!(v <= *pk), 0) && (v > *pk || (isnan(v) && !isnan(*pk)))) {
+    *pk = v; /* (!(v <= pk): one comparison on the common path) */
     *tp = t;
   }
 }
@@ -53,7 +54,24 @@ static inline void rate_peak(double x0, double r0, double x1, double r1, double 
   }
 }
 
-/* y = A x for column-major A (m x c, leading dimension lda), from +0 */
+static inline void st_2(double *p, mhf__pk2 x) {
+  memcpy(p, &x, sizeof x);
+}
+
+/* y += a x over m entries, two lanes at a time (each entry the scalar
+ * y_i + a_i x: the same bits) */
+static inline void axpy_2(size_t m, const double *restrict a, double x, double *restrict y) {
+  const mhf__pk2 x2 = {x, x};
+  size_t i = 0;
+  for (; i + 2 <= m; i += 2)
+    st_2(y + i, mhf__pk_ld(y + i) + mhf__pk_ld(a + i) * x2);
+  for (; i < m; i++)
+    y[i] += a[i] * x;
+}
+
+/* y = A x for column-major A (m x c, leading dimension lda), from +0,
+ * column by column (leaving out the zero entries of x gives the same
+ * bits: from +0 a sum never becomes -0, and adding a zero keeps it) */
 static void gemv_ld(size_t m, size_t c, const double *A, size_t lda, const double *x, double *y) {
   for (size_t i = 0; i < m; i++)
     y[i] = 0.0;
@@ -61,10 +79,20 @@ static void gemv_ld(size_t m, size_t c, const double *A, size_t lda, const doubl
     double xj = x[j];
     if (xj == 0.0)
       continue;
-    const double *a = A + j * lda;
-    for (size_t i = 0; i < m; i++)
-      y[i] += a[i] * xj;
+    axpy_2(m, A + j * lda, xj, y);
   }
+}
+
+/* 1 / (part R_i), 0 where R_i = 0 (the thresholds of set_anchor by
+ * products: they only decide which steps are tracked, with the margin of
+ * MHF__PEAK_GATE_SHARE, so their last bits do not matter) */
+static double recip(double x) { /* (DBL_MAX where 1 / x overflows: smaller, so safe) */
+  double r = 1.0 / x;
+  return isfinite(r) ? r : DBL_MAX;
+}
+static void recips(size_t m, const double *R, double part, double *out) {
+  for (size_t i = 0; i < m; i++)
+    out[i] = R[i] > 0 ? recip(part * R[i]) : 0.0;
 }
 
 /* sum_j |A_ij| of the rows of column-major A (m x c, leading dimension lda) */
@@ -115,53 +143,152 @@ static double ag_of(const mhf_excitation *ex, double t) {
   return ex->ag[k] + (ex->ag[k + 1] - ex->ag[k]) * (fr < 0 ? 0 : fr);
 }
 
-/* The physical state of the stepper's coordinates q, v: y (nf), w = [v;
- * PC v; PK v] (3 nf), ky = PK y (nf), the dampers' deformations and rates
- * dl, dr (nd). */
-static void state_of(const mhf__peak_track *pt, const mhf_stepper *s, const double *q,
-                     const double *v, double *y, double *w, double *ky, double *dl, double *dr) {
-  size_t nf = pt->nf, n = pt->n;
-  if (pt->Psi) {
-    gemv_ld(nf, n, pt->Psi, pt->ld, q, y);
-    gemv_ld(3 * nf, n, pt->Psi, pt->ld, v, w); /* [Psi; PC; PK] stacked */
-    gemv_ld(nf, n, pt->PK, pt->ld, q, ky);
-  } else {
-    memcpy(y, q, n * sizeof(double));
-    memcpy(w, v, n * sizeof(double));
-    gemv_ld(n, n, pt->PC, n, v, w + n);
-    gemv_ld(n, n, pt->PK, n, v, w + 2 * n);
-    gemv_ld(n, n, pt->PK, n, q, ky);
+/* The row blocks of gemv_rows for m rows: eight at a time, then two, then
+ * one: their count, and the first row and the size of block b. */
+static size_t row_blocks(size_t m) {
+  return m / 8 + (m % 8) / 2 + m % 2;
+}
+static size_t block_row(size_t m, size_t b, size_t *size) {
+  size_t n8 = m / 8, n2 = (m % 8) / 2;
+  if (b < n8)
+    return *size = 8, 8 * b;
+  if (b < n8 + n2)
+    return *size = 2, 8 * n8 + 2 * (b - n8);
+  return *size = 1, m - 1;
+}
+
+/* The columns [lo, hi) outside which every entry of each row block of A
+ * (m x c, column-major) is zero, into rng (2 per block): a banded matrix
+ * (a shear building's M^-1 K, its dampers' rows L) costs its band. Returns
+ * rng, or NULL when the bands cover more than half of A (no gain). */
+static const size_t *block_ranges(size_t m, size_t c, const double *A, size_t *rng) {
+  size_t band = 0;
+  for (size_t b = 0, nb = row_blocks(m); b < nb; b++) {
+    size_t sz, i0 = block_row(m, b, &sz), lo = c, hi = 0;
+    for (size_t j = 0; j < c; j++)
+      for (size_t i = i0; i < i0 + sz; i++)
+        if (A[i + j * m] != 0.0) {
+          lo = j < lo ? j : lo;
+          hi = j + 1;
+        }
+    rng[2 * b] = lo < hi ? lo : 0;
+    rng[2 * b + 1] = hi;
+    band += hi - rng[2 * b];
   }
-  for (size_t k = 0; k < pt->nd; k++) {
-    const double *L = s->m->dampers[k].L;
-    double a = 0.0, b = 0.0;
-    for (size_t i = 0; i < n; i++) {
-      a += L[i] * q[i];
-      b += L[i] * v[i];
+  return 2 * band < c * row_blocks(m) ? rng : NULL; /* (dense: every column) */
+}
+
+/* y = A x (m x c, column-major, leading dimension m; A finite), each
+ * entry summed from +0 over the columns in order, as gemv_ld sums it (the
+ * same bits: gemv_ld's zero entries of x add +-0 here), rows eight and two
+ * at a time in registers. With rng (block_ranges) and x finite, only the
+ * columns of each block's band: the entries left out are zeros, whose
+ * products +-0 do not change a sum from +0 (a non-finite x: every column). */
+static void gemv_rows(size_t m, size_t c, const double *restrict A, const double *restrict x,
+                      double *restrict y, const size_t *rng) {
+  if (rng) {
+    double fin = 0.0;
+    for (size_t j = 0; j < c; j++)
+      fin += x[j] * 0.0; /* (NaN when some x_j is not finite) */
+    if (fin != 0.0 || isnan(fin))
+      rng = NULL;
+  }
+  size_t i = 0, b = 0;
+  for (; i + 8 <= m; i += 8, b++) {
+    mhf__pk2 a0 = {0.0, 0.0}, a1 = a0, a2 = a0, a3 = a0;
+    size_t j0 = rng ? rng[2 * b] : 0, j1 = rng ? rng[2 * b + 1] : c;
+    for (size_t j = j0; j < j1; j++) {
+      const double *col = A + j * m + i;
+      const mhf__pk2 x2 = {x[j], x[j]};
+      a0 += mhf__pk_ld(col) * x2;
+      a1 += mhf__pk_ld(col + 2) * x2;
+      a2 += mhf__pk_ld(col + 4) * x2;
+      a3 += mhf__pk_ld(col + 6) * x2;
     }
-    dl[k] = a;
-    dr[k] = b;
+    st_2(y + i, a0);
+    st_2(y + i + 2, a1);
+    st_2(y + i + 4, a2);
+    st_2(y + i + 6, a3);
+  }
+  for (; i + 2 <= m; i += 2, b++) {
+    mhf__pk2 a0 = {0.0, 0.0};
+    size_t j0 = rng ? rng[2 * b] : 0, j1 = rng ? rng[2 * b + 1] : c;
+    for (size_t j = j0; j < j1; j++) {
+      const mhf__pk2 x2 = {x[j], x[j]};
+      a0 += mhf__pk_ld(A + j * m + i) * x2;
+    }
+    st_2(y + i, a0);
+  }
+  for (; i < m; i++) {
+    double t = 0.0;
+    size_t j0 = rng ? rng[2 * b] : 0, j1 = rng ? rng[2 * b + 1] : c;
+    for (size_t j = j0; j < j1; j++)
+      t += A[i + j * m] * x[j];
+    y[i] = t;
+  }
+}
+
+/* The physical state of the stepper's coordinates q, v: xq = [y; PK y;
+ * dl] (y nf, dl ndd: the deformations of the dampers of dk), xv = [v; PC
+ * v; PK v; dr] (dr: their rates), as Eq q and Ev v (the identity rows of
+ * a full stepper's y, v copied): every entry summed from +0 over the
+ * columns in order, as gemv_ld and a dot product sum it (gemv_rows). */
+static void state_of(const mhf__peak_track *pt, const double *q, const double *v, double *xq,
+                     double *xv) {
+  size_t n = pt->n, o = pt->Psi ? 0 : pt->nf;
+  if (o) {
+    memcpy(xq, q, n * sizeof(double));
+    memcpy(xv, v, n * sizeof(double));
+  }
+  gemv_rows(pt->mq, n, pt->Eq, q, xq + o, pt->rq);
+  gemv_rows(pt->mv, n, pt->Ev, v, xv + o, pt->rv);
+}
+
+/* Eq, Ev (state_of) from Psi, PC, PK (leading dimension ld) and the rows
+ * L of the dampers of dk */
+static void state_maps(mhf__peak_track *pt, const mhf_stepper *s) {
+  size_t nf = pt->nf, n = pt->n, ndd = pt->ndd, mq = pt->mq, mv = pt->mv, ld = pt->ld;
+  for (size_t j = 0; j < n; j++) {
+    double *eq = pt->Eq + j * mq, *ev = pt->Ev + j * mv;
+    if (pt->Psi)
+      for (size_t i = 0; i < nf; i++)
+        *eq++ = *ev++ = pt->Psi[i + j * ld];
+    for (size_t i = 0; i < nf; i++) {
+      *eq++ = pt->PK[i + j * ld];
+      *ev++ = pt->PC[i + j * ld];
+    }
+    for (size_t i = 0; i < nf; i++)
+      *ev++ = pt->PK[i + j * ld];
+    for (size_t e = 0; e < ndd; e++)
+      *eq++ = *ev++ = s->m->dampers[pt->dk[e]].L[j];
   }
 }
 
 /* the arrays of pt, from p (the count: peaks_count) */
 static size_t peaks_count(size_t nf, size_t n, size_t nd, size_t nu, int red) {
   return (red ? 3 * nf * n + nf * nu : 0) /* [Psi; PC; PK], PL */
-         + nf + 17 * nf                   /* mr; ys .. c2, aend, Ry .. RL... */
-         + 6 * nd + 5 * nu + 2            /* dls .. dre, Rd, Rf; Fs, Fe, Fp, Fa; brk */
-         + 3 * n                          /* qa, va, wk */
+         + nf + 14 * nf                   /* mr; inv; fa, fb, aend, Ry, RC, RK, RL, sy, sa */
+         + 2 * (5 * nf + 2 * nd)          /* [y; ky; dl], [v; PC v; PK v; dr] twice */
+         + 6 * nd + 5 * nu + 2            /* Rd, Rf, sd, sf, cm, cg; Fs, Fe, Fp, Fa; brk */
+         + 3 * n + n * (5 * nf + 2 * nd)  /* qa, va, wk; Eq, Ev */
          + 4 * nf + 4 * nd;               /* the maxima and their times */
 }
 
 static void peaks_layout(mhf__peak_track *pt, double *p) {
   size_t nf = pt->nf, nd = pt->nd, nu = pt->nu, n = pt->n;
-  double **nfv[] = {&pt->ys,   &pt->ye, &pt->kys, &pt->kye, &pt->fa, &pt->fb,
-                    &pt->aend, &pt->Ry, &pt->RC,  &pt->RK,  &pt->RL};
+  for (int e = 0; e < 2; e++) { /* the state at the start and at the end */
+    double **xq = e ? &pt->ye : &pt->ys, **ky = e ? &pt->kye : &pt->kys;
+    double **dl = e ? &pt->dle : &pt->dls, **xv = e ? &pt->ve : &pt->vs;
+    double **dr = e ? &pt->dre : &pt->drs;
+    *xq = p, *ky = p + nf, *dl = p + 2 * nf, p += 2 * nf + nd;
+    *xv = p, *dr = p + 3 * nf, p += 3 * nf + nd;
+  }
+  pt->inv = p, p += 5 * nf;
+  double **nfv[] = {&pt->fa, &pt->fb, &pt->aend, &pt->Ry, &pt->RC,
+                    &pt->RK, &pt->RL, &pt->sy,   &pt->sa};
   for (size_t a = 0; a < sizeof nfv / sizeof *nfv; a++)
     *nfv[a] = p, p += nf;
-  pt->vs = p, p += 3 * nf;
-  pt->ve = p, p += 3 * nf;
-  double **ndv[] = {&pt->dls, &pt->drs, &pt->dle, &pt->dre, &pt->Rd, &pt->Rf};
+  double **ndv[] = {&pt->Rd, &pt->Rf, &pt->sd, &pt->sf, &pt->cm, &pt->cg};
   for (size_t a = 0; a < sizeof ndv / sizeof *ndv; a++)
     *ndv[a] = p, p += nd;
   pt->Fs = p, p += nu;
@@ -172,6 +299,8 @@ static void peaks_layout(mhf__peak_track *pt, double *p) {
   pt->qa = p, p += n;
   pt->va = p, p += n;
   pt->wk = p, p += n;
+  pt->Eq = p, p += n * (2 * nf + nd);
+  pt->Ev = p, p += n * (3 * nf + nd);
   mhf_peaks *q = pt->pk;
   q->y = p, p += nf;
   q->a = p, p += nf;
@@ -210,13 +339,17 @@ int mhf__peaks_begin(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excita
   pt->nf = nf, pt->n = n, pt->nd = nd, pt->nu = nu;
   double *p = calloc(peaks_count(nf, n, nd, nu, red), sizeof(double));
   mhf_peaks *q = calloc(1, sizeof *q);
-  if (!p || !q) {
+  /* dk, then the row blocks' bands of Eq and Ev (at most 5 nf + 2 nd + 2 blocks) */
+  size_t *dk = malloc((nd + 2 * (5 * nf + 2 * nd + 2)) * sizeof *dk);
+  if (!p || !q || !dk) {
     free(p);
     free(q);
+    free(dk);
     return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory (stepper peaks)");
   }
   pt->own = p;
   pt->pk = q;
+  pt->dk = dk;
   const mhf_model *mf = red ? s->mfull : s->m;
   if (red) {
     reduced_products(s, nf, p, p + 3 * nf * n);
@@ -260,6 +393,13 @@ int mhf__peaks_begin(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excita
   }
   row_sums_w(nf, n, pt->PK, pt->ld, pt->wk, pt->RK);
   row_sums(nf, nu, pt->PL, nf, pt->RL);
+  double parts = pt->rres ? 4.0 : 3.0;
+  recips(nf, pt->Ry, 1.0, pt->inv);
+  recips(nf, pt->RK, parts, pt->inv + nf);
+  recips(nf, pt->RC, parts, pt->inv + 2 * nf);
+  recips(nf, pt->RL, parts, pt->inv + 3 * nf);
+  for (size_t i = 0; pt->rres && i < nf; i++)
+    pt->inv[4 * nf + i] = pt->rres[i] != 0 ? recip(parts * fabs(pt->rres[i])) : 0.0;
   pt->RVc = wrow_sum(nf, n, pt->PC, pt->ld, mr, NULL);
   pt->RVk = wrow_sum(nf, n, pt->PK, pt->ld, mr, pt->wk);
   pt->RVl = wrow_sum(nf, nu, pt->PL, nf, mr, NULL);
@@ -270,6 +410,26 @@ int mhf__peaks_begin(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excita
       t += fabs(d->L[i]);
     pt->Rd[k] = t;
     pt->Rf[k] = d->law == MHF_LAW_VISCOUS ? d->count * d->gain * t : 0.0;
+    pt->cm[k] = d->count * d->mu;
+    pt->cg[k] = d->count * d->gain;
+  }
+  for (size_t k = 0; k < nd; k++) { /* the dampers that are not twins */
+    int tw = 0;
+    for (size_t t = 0; t < s->ntwin; t++)
+      tw |= s->twin[t] == k;
+    if (!tw)
+      pt->dk[pt->ndd++] = k;
+  }
+  pt->mq = (pt->Psi ? 2 * nf : nf) + pt->ndd;
+  pt->mv = (pt->Psi ? 3 * nf : 2 * nf) + pt->ndd;
+  state_maps(pt, s);
+  pt->rq = block_ranges(pt->mq, n, pt->Eq, dk + nd);
+  pt->rv = block_ranges(pt->mv, n, pt->Ev, dk + nd + 2 * row_blocks(pt->mq));
+  if (pt->rres) {
+    double rv = 0.0;
+    for (size_t i = 0; i < nf; i++)
+      rv += mr[i] * pt->rres[i];
+    pt->RVg = fabs(rv);
   }
   /* the gate bounds a_g's change by its values at the steps' ends: a_g
    * must be linear over each step (the steps divide the record step) */
@@ -350,9 +510,9 @@ static void acc_peaks(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excit
     if (!(sb > sa))
       continue;
     piece_forces(pt, s, sa, sb, 0.5 * (sa + sb));
-    gemv_ld(nf, nu, pt->PL, nf, pt->Fs, pt->fa);
+    gemv_rows(nf, nu, pt->PL, pt->Fs, pt->fa, NULL);
     if (nu > s->ng)
-      gemv_ld(nf, nu, pt->PL, nf, pt->Fe, pt->fb);
+      gemv_rows(nf, nu, pt->PL, pt->Fe, pt->fb, NULL);
     else
       memcpy(pt->fb, pt->fa, nf * sizeof(double));
     double v0 = 0.0, v1 = 0.0, v2 = 0.0, il = 1.0 / (sb - sa);
@@ -386,56 +546,76 @@ static void acc_peaks(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excit
  * capacities cw); a brace's force at the end (linear over the step). The
  * largest change of the unit forces from the anchor's into DF. */
 static void force_peaks(mhf__peak_track *pt, const mhf_stepper *s, double t0) {
-  double h = s->h, dF = 0.0;
-  mhf_peaks *q = pt->pk;
-  for (size_t j = 0; j < s->ng; j++) {
-    int slid = s->mode[j] == MODE_FIXED, split = s->mode[j] == MODE_SPLIT;
-    double wsum = 0.0, pre = 0.0, post = s->Ft[j], th = 0.0;
+  const size_t ng = s->ng, nu = pt->nu;
+  const signed char *const mode = s->mode, *const dir = s->dir;
+  const double *const Ft = s->Ft, *const fkn = s->force_known, *const pth = s->peak_theta;
+  const double *const Fa = pt->Fa, *const N = s->N, *const cw = s->cw, *const beta = s->beta;
+  const double *const cm = pt->cm;
+  const size_t *const rstart = s->rstart, *const rmem = s->rmem, *const rmul = s->rmul;
+  double *const pf = pt->pk->f, *const tf = pt->pk->t_f;
+  const double h = s->h, te = t0 + h;
+  const int one = s->gone; /* (every group one distinct member) */
+  double dF = 0.0;
+  for (size_t j = 0; j < ng; j++) {
+    int slid = mode[j] == MODE_FIXED, split = mode[j] == MODE_SPLIT;
+    double wsum = 0.0, pre = 0.0, post = Ft[j], th = 0.0;
     if (split) {
-      th = s->peak_theta[j];
-      pre = th > 0 ? s->force_known[j] / th : 0.0;
-      post = th < 1 ? (s->Ft[j] - s->force_known[j]) / (1 - th) : 0.0;
-      dF = dmax(dF, fabs(pre - pt->Fa[j]));
+      th = pth[j];
+      pre = th > 0 ? fkn[j] / th : 0.0;
+      post = th < 1 ? (Ft[j] - fkn[j]) / (1 - th) : 0.0;
+      dF = dmax(dF, fabs(pre - Fa[j]));
     }
-    dF = dmax(dF, fabs(post - pt->Fa[j]));
-    if (!slid)
-      for (size_t a = s->rstart[j]; a < s->rstart[j + 1]; a++)
-        wsum += (double)s->rmul[a] * s->cw[s->rmem[a]];
-    for (size_t a = s->rstart[j]; a < s->rstart[j + 1]; a++) {
-      size_t k = s->rmem[a];
-      const mhf_damper *d = &s->m->dampers[k];
-      if (s->dir[j] != 0 || slid) /* sliding at the end: its capacity */
-        upd(d->count * d->mu * s->N[k], t0 + h, &q->f[k], &q->t_f[k]);
-      if (slid || !(wsum > 0))
+    dF = dmax(dF, fabs(post - Fa[j]));
+    const size_t a0 = rstart[j], a1 = rstart[j + 1];
+    if (one) { /* a single distinct member: the loops below, unrolled */
+      size_t k = rmem[a0];
+      if (slid || dir[j] != 0)
+        upd(cm[k] * N[k], te, &pf[k], &tf[k]);
+      if (slid)
         continue;
-      double sh = s->cw[k] / (fabs(s->beta[k]) * wsum);
+      wsum += (double)rmul[a0] * cw[k];
+      if (!(wsum > 0))
+        continue;
+      double sh = cw[k] / (fabs(beta[k]) * wsum);
       if (split)
-        upd(pre * sh, t0 + 0.5 * th * h, &q->f[k], &q->t_f[k]);
-      upd(post * sh, t0 + 0.5 * (1 + th) * h, &q->f[k], &q->t_f[k]);
+        upd(pre * sh, t0 + 0.5 * th * h, &pf[k], &tf[k]);
+      upd(post * sh, t0 + 0.5 * (1 + th) * h, &pf[k], &tf[k]);
+      continue;
+    }
+    if (slid) { /* sliding throughout: each member at its capacity */
+      for (size_t a = a0; a < a1; a++)
+        upd(cm[rmem[a]] * N[rmem[a]], te, &pf[rmem[a]], &tf[rmem[a]]);
+      continue;
+    }
+    for (size_t a = a0; a < a1; a++)
+      wsum += (double)rmul[a] * cw[rmem[a]];
+    const int sliding = dir[j] != 0;
+    for (size_t a = a0; a < a1; a++) {
+      size_t k = rmem[a];
+      if (sliding) /* sliding at the end: its capacity */
+        upd(cm[k] * N[k], te, &pf[k], &tf[k]);
+      if (!(wsum > 0))
+        continue;
+      double sh = cw[k] / (fabs(beta[k]) * wsum);
+      if (split)
+        upd(pre * sh, t0 + 0.5 * th * h, &pf[k], &tf[k]);
+      upd(post * sh, t0 + 0.5 * (1 + th) * h, &pf[k], &tf[k]);
     }
   }
-  for (size_t j = s->ng; j < pt->nu; j++) {
+  for (size_t j = ng; j < nu; j++) {
     size_t k = s->ubr[j];
-    upd(s->f[k], t0 + h, &q->f[k], &q->t_f[k]);
-    dF = dmax(dF, dmax(fabs(pt->Fp[j] - pt->Fa[j]), fabs(s->f[k] - pt->Fa[j])));
+    upd(s->f[k], te, &pf[k], &tf[k]);
+    dF = dmax(dF, dmax(fabs(pt->Fp[j] - Fa[j]), fabs(s->f[k] - Fa[j])));
   }
   pt->DF = dmax(pt->DF, dF);
 }
 
-/* min over i of slack_i / R_i (+inf where R_i = 0), slack_i = pk_i - |x_i| */
-static double min_ratio(size_t m, const double *pk, const double *x, const double *R, double part) {
-  double t = INFINITY;
-  for (size_t i = 0; i < m; i++)
-    if (R[i] > 0)
-      t = dmin(t, (pk[i] - fabs(x[i])) / (part * R[i]));
-  return t;
-}
-
 /* The anchor at the end of a tracked step, and the gate's thresholds: the
  * slack of every maximum to the quantity's value there, shared among the
- * bounds that move it (an acceleration: a third each to q, v and F). */
+ * bounds that move it (an acceleration: a third each to q, v and F); the
+ * slacks themselves for the second look (gate_rows). */
 static void set_anchor(mhf__peak_track *pt, const mhf_stepper *s) {
-  size_t nf = pt->nf, nd = pt->nd, n = pt->n;
+  size_t nf = pt->nf, n = pt->n;
   const mhf_peaks *q = pt->pk;
   memcpy(pt->qa, s->y, n * sizeof(double));
   memcpy(pt->va, s->v, n * sizeof(double));
@@ -455,39 +635,115 @@ static void set_anchor(mhf__peak_track *pt, const mhf_stepper *s) {
     return;
   }
   /* an acceleration's slack: a share to each of q, v, F (and a_g) */
-  double parts = pt->rres ? 4.0 : 3.0;
-  double sv = (q->base_shear - fabs(pt->vend)) / parts;
-  double thq =
-      dmin(min_ratio(nf, q->y, pt->ye, pt->Ry, 1.0), min_ratio(nd, q->d, pt->dle, pt->Rd, 1.0));
-  double thk = min_ratio(nf, q->a, pt->aend, pt->RK, parts);
-  double thv = min_ratio(nf, q->a, pt->aend, pt->RC, parts);
-  for (size_t k = 0; k < nd; k++) /* a viscous damper's force: Rf times the rate's change */
-    if (pt->Rf[k] > 0)
-      thv = dmin(thv, (q->f[k] - pt->Rf[k] / pt->Rd[k] * fabs(pt->dre[k])) / pt->Rf[k]);
-  double thF = min_ratio(nf, q->a, pt->aend, pt->RL, parts);
-  double thg = INFINITY;
-  if (pt->rres) {
-    double rv = 0.0;
-    for (size_t i = 0; i < nf; i++) {
-      rv += pt->mr[i] * pt->rres[i];
-      double ri = fabs(pt->rres[i]);
-      if (ri > 0)
-        thg = dmin(thg, (q->a[i] - fabs(pt->aend[i])) / (parts * ri));
-    }
-    if (rv != 0)
-      thg = dmin(thg, sv / fabs(rv));
+  const double G = MHF__PEAK_GATE_SHARE, parts = pt->rres ? 4.0 : 3.0;
+  double sv = q->base_shear - fabs(pt->vend);
+  pt->sV = G * sv;
+  sv /= parts;
+  double thq = INFINITY, thk = INFINITY, thv = INFINITY, thF = INFINITY, thg = INFINITY;
+  const double *iv = pt->inv; /* 1 / Ry, 1 / (parts RK), RC, RL, |rres| (nf each) */
+  for (size_t i = 0; i < nf; i++) {
+    double dy = q->y[i] - fabs(pt->ye[i]), da = q->a[i] - fabs(pt->aend[i]);
+    pt->sy[i] = G * dy;
+    pt->sa[i] = G * da;
+    if (pt->Ry[i] > 0)
+      thq = dmin(thq, dy * iv[i]);
+    if (pt->RK[i] > 0)
+      thk = dmin(thk, da * iv[nf + i]);
+    if (pt->RC[i] > 0)
+      thv = dmin(thv, da * iv[2 * nf + i]);
+    if (pt->RL[i] > 0)
+      thF = dmin(thF, da * iv[3 * nf + i]);
+    if (pt->rres && pt->rres[i] != 0)
+      thg = dmin(thg, da * iv[4 * nf + i]);
   }
-  pt->thg = MHF__PEAK_GATE_SHARE * thg;
+  for (size_t e = 0; e < pt->ndd; e++) { /* (a twin's peaks are its member's) */
+    size_t k = pt->dk[e];
+    double d = q->d[k] - fabs(pt->dle[e]);
+    pt->sd[k] = G * d;
+    if (pt->Rd[k] > 0)
+      thq = dmin(thq, d / pt->Rd[k]);
+    if (pt->Rf[k] > 0) { /* a viscous damper's force: Rf times the rate's change */
+      double f = q->f[k] - pt->Rf[k] / pt->Rd[k] * fabs(pt->dre[e]);
+      pt->sf[k] = G * f;
+      thv = dmin(thv, f / pt->Rf[k]);
+    }
+  }
+  if (pt->rres && pt->RVg != 0)
+    thg = dmin(thg, sv / pt->RVg);
   if (pt->RVk > 0)
     thk = dmin(thk, sv / pt->RVk);
   if (pt->RVc > 0)
     thv = dmin(thv, sv / pt->RVc);
   if (pt->RVl > 0)
     thF = dmin(thF, sv / pt->RVl);
-  pt->thq = MHF__PEAK_GATE_SHARE * thq;
-  pt->thk = MHF__PEAK_GATE_SHARE * thk;
-  pt->thv = MHF__PEAK_GATE_SHARE * thv;
-  pt->thF = MHF__PEAK_GATE_SHARE * thF;
+  pt->thg = G * thg;
+  pt->thq = G * thq;
+  pt->thk = G * thk;
+  pt->thv = G * thv;
+  pt->thF = G * thF;
+}
+
+/* The second look, when a threshold above fails: each quantity's own
+ * bound, the sum over what moves it (since the anchor q moved by at most
+ * Dq, Dk in the stiffness norm, v by Dv, the unit forces by DF, a_g by
+ * Dg) against its own slack, instead of the smallest slack shared in
+ * fixed parts. 1: no maximum can grow in this step. O(nf + nd). */
+static int gate_rows(const mhf__peak_track *pt) {
+  double Dq = pt->Dq, Dk = pt->Dk, Dv = pt->Dv, DF = pt->DF, Dg = pt->rres ? pt->Dg : 0.0;
+  if (!(pt->RVk * Dk + pt->RVc * Dv + pt->RVl * DF + pt->RVg * Dg < pt->sV))
+    return 0;
+  for (size_t i = 0; i < pt->nf; i++) {
+    double g = pt->rres ? fabs(pt->rres[i]) * Dg : 0.0;
+    if (!(pt->RK[i] * Dk + pt->RC[i] * Dv + pt->RL[i] * DF + g < pt->sa[i]) ||
+        !(pt->Ry[i] * Dq < pt->sy[i]))
+      return 0;
+  }
+  for (size_t e = 0; e < pt->ndd; e++) {
+    size_t k = pt->dk[e];
+    if (!(pt->Rd[k] * Dq < pt->sd[k]) || (pt->Rf[k] > 0 && !(pt->Rf[k] * Dv < pt->sf[k])))
+      return 0;
+  }
+  return 1;
+}
+
+/* After gate_rows let a step through: new thresholds for the first look,
+ * lam D (D each norm so far, at least half its threshold), where lam is
+ * the smallest ratio of a slack to its row's bound lam at D: any later
+ * norms below them keep every row below its slack, so the next steps need
+ * not look twice. Kept only when lam > 1 (they let D itself through); a
+ * threshold that no row needs (+inf) stays. */
+static void widen(mhf__peak_track *pt) {
+  const double G = MHF__PEAK_GATE_SHARE;
+  double D[5] = {pt->Dq, pt->Dk, pt->Dv, pt->DF, pt->rres ? pt->Dg : 0.0};
+  double *th[5] = {&pt->thq, &pt->thk, &pt->thv, &pt->thF, &pt->thg};
+  for (int x = 0; x < 5; x++)
+    D[x] = isfinite(*th[x]) ? dmax(D[x], 0.5 * *th[x]) : 0.0;
+  double lam = INFINITY, b = pt->RVk * D[1] + pt->RVc * D[2] + pt->RVl * D[3] + pt->RVg * D[4];
+  if (b > 0)
+    lam = pt->sV / b;
+  for (size_t i = 0; i < pt->nf; i++) {
+    double g = pt->rres ? fabs(pt->rres[i]) * D[4] : 0.0;
+    b = pt->RK[i] * D[1] + pt->RC[i] * D[2] + pt->RL[i] * D[3] + g;
+    if (b > 0)
+      lam = dmin(lam, pt->sa[i] / b);
+    b = pt->Ry[i] * D[0];
+    if (b > 0)
+      lam = dmin(lam, pt->sy[i] / b);
+  }
+  for (size_t e = 0; e < pt->ndd; e++) {
+    size_t k = pt->dk[e];
+    b = pt->Rd[k] * D[0];
+    if (b > 0)
+      lam = dmin(lam, pt->sd[k] / b);
+    b = pt->Rf[k] * D[2];
+    if (b > 0)
+      lam = dmin(lam, pt->sf[k] / b);
+  }
+  if (!(lam > 1) || !isfinite(lam))
+    return;
+  for (int x = 0; x < 5; x++)
+    if (isfinite(*th[x]))
+      *th[x] = G * lam * D[x];
 }
 
 void mhf__peaks_track(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excitation *ex,
@@ -499,23 +755,24 @@ void mhf__peaks_track(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excit
     force_peaks(pt, s, t0);
     pt->full_seen = s->full_steps;
   }
-  if (pt->gate && pt->Dq < pt->thq && pt->Dk < pt->thk && pt->Dv < pt->thv && pt->DF < pt->thF &&
-      pt->Dg < pt->thg) {
+  if (pt->gate && ((pt->Dq < pt->thq && pt->Dk < pt->thk && pt->Dv < pt->thv && pt->DF < pt->thF &&
+                    pt->Dg < pt->thg) ||
+                   (gate_rows(pt) && (widen(pt), 1)))) {
     for (size_t j = s->ng; j < pt->nu; j++)
       pt->Fp[j] = s->f[s->ubr[j]];
     pt->start_ok = 0;
     return;
   }
   if (!pt->start_ok)
-    state_of(pt, s, s->y1, s->v1, pt->ys, pt->vs, pt->kys, pt->dls, pt->drs);
-  state_of(pt, s, s->y, s->v, pt->ye, pt->ve, pt->kye, pt->dle, pt->dre);
+    state_of(pt, s->y1, s->v1, pt->ys, pt->vs);
+  state_of(pt, s->y, s->v, pt->ye, pt->ve);
   for (size_t i = 0; i < nf; i++)
     rate_peak(pt->ys[i], pt->vs[i], pt->ye[i], pt->ve[i], h, t0, &q->y[i], &q->t_y[i]);
-  for (size_t k = 0; k < pt->nd; k++) {
-    rate_peak(pt->dls[k], pt->drs[k], pt->dle[k], pt->dre[k], h, t0, &q->d[k], &q->t_d[k]);
-    const mhf_damper *d = &s->m->dampers[k];
-    if (d->law == MHF_LAW_VISCOUS) /* its rate is linear over the step */
-      upd(d->count * d->gain * pt->dre[k], t0 + h, &q->f[k], &q->t_f[k]);
+  for (size_t e = 0; e < pt->ndd; e++) {
+    size_t k = pt->dk[e];
+    rate_peak(pt->dls[e], pt->drs[e], pt->dle[e], pt->dre[e], h, t0, &q->d[k], &q->t_d[k]);
+    if (s->m->dampers[k].law == MHF_LAW_VISCOUS) /* its rate is linear over the step */
+      upd(pt->cg[k] * pt->dre[e], t0 + h, &q->f[k], &q->t_f[k]);
   }
   acc_peaks(pt, s, ex, t0);
   for (size_t j = s->ng; j < pt->nu; j++)
@@ -574,6 +831,8 @@ void mhf__peaks_end(mhf__peak_track *pt, const mhf_stepper *s, mhf_history *h) {
 void mhf__peaks_free(mhf__peak_track *pt) {
   free(pt->own);
   free(pt->pk);
+  free(pt->dk);
   pt->own = NULL;
   pt->pk = NULL;
+  pt->dk = NULL;
 }

@@ -12,7 +12,8 @@
  * force, the force before and after its peak for a group whose rate
  * reverses inside the step, a brace's force linear between its ends); the
  * base shear is (M r)^T a. Each quadratic's maximum over the step is at an
- * end or at its vertex. A gate (mhf__peaks_step, O(n) a step) skips the
+ * end or at its vertex. A gate (mhf__peaks_step, O(n) a step; then, when
+ * its thresholds fail, each quantity's own bound, O(nf + nd)) skips the
  * steps in which no maximum can grow; the others cost the products that
  * map the state to the user's DOFs (tracked, mhf__peaks_track). The
  * peaks do not depend on the output rows (only row 0, the state at t = 0,
@@ -24,6 +25,10 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "mhf/history.h"
 #include "mhf/stepper.h"
@@ -39,12 +44,13 @@ typedef struct mhf__peak_track {
   size_t ld;          /* 3 nf: Psi, PC, PK stacked (a reduced stepper); n otherwise */
   const double *rres; /* nf: r - Psi r_r, the ground's share of a outside the basis; or NULL */
   const double *mr;   /* nf: M r of the user's model (the base shear V = (M r)^T a) */
-  /* the physical state at the start (s) and end (e) of a tracked step */
+  /* the physical state at the start (s) and end (e) of a tracked step;
+   * ys, kys, dls one block (the same for e), vs, drs another */
   double *ys, *ye;   /* nf: displacement */
   double *vs, *ve;   /* 3 nf each: [v; PC v; PK v] */
   double *kys, *kye; /* nf: PK y */
   double *fa, *fb;   /* nf: PL F at the start and end of a piece of the step */
-  double *dls, *drs; /* nd: damper deformation and its rate */
+  double *dls, *drs; /* ndd: the deformation of each damper of dk and its rate */
   double *dle, *dre;
   double *Fs, *Fe, *Fp; /* nu: unit forces at the start / end of a piece; a brace's at t0 */
   double *brk;          /* nu + 2: the times that cut the step into pieces (sorted) */
@@ -68,9 +74,22 @@ typedef struct mhf__peak_track {
   double *Ry, *RC, *RK, *RL; /* nf: row sums of |Psi|, |PC|, |PK| / wk, |PL| */
   double *Rd, *Rf;           /* nd: row sums of |L| (deformation), a viscous damper's force */
   double RVc, RVk, RVl;      /* the same for the base shear */
-  size_t full_seen;          /* s->full_steps at the latest look at the forces */
-  mhf_peaks *pk;             /* the maxima so far */
-  void *own;                 /* the one allocation behind the arrays */
+  double RVg;                /* |(M r)^T rres|: a_g's share of the base shear (rres) */
+  /* the second look when the thresholds above fail (gate_rows): the slack
+   * of each maximum at the anchor (times the share), against the sum of
+   * the bounds of its row, Ry Dq; RK Dk + RC Dv + RL DF + |rres| Dg ... */
+  double *sy, *sa; /* nf: displacements, accelerations */
+  double *sd, *sf; /* nd: deformations, a viscous damper's force */
+  double sV;       /* the base shear */
+  size_t *dk, ndd; /* the dampers that are not twins (a twin's peaks are copied) */
+  double *cm, *cg; /* nd: count mu, count gain (the same bits as d->count * d->mu) */
+  double *inv;     /* 5 nf: 1 / Ry, 1 / (parts R) of RK, RC, RL, |rres| (or 0) */
+  double *Eq, *Ev; /* mq x n, mv x n: the maps of state_of (stepper_peaks.c) */
+  size_t mq, mv;
+  const size_t *rq, *rv; /* the column bands of their row blocks (in dk's), or NULL */
+  size_t full_seen;      /* s->full_steps at the latest look at the forces */
+  mhf_peaks *pk;         /* the maxima so far */
+  void *own;             /* the one allocation behind the arrays (dk apart) */
 } mhf__peak_track;
 
 /* Plan the tracker of a run of s from the state at t = 0 (s->y, s->v,
@@ -82,9 +101,42 @@ int mhf__peaks_begin(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excita
 void mhf__peaks_track(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excitation *ex,
                       double t0);
 
+/* Two doubles in a register (GCC and Clang vector extensions), lane by
+ * lane the scalar IEEE operations; |x| by clearing the sign bit, the
+ * maximum as max(a, b) = a > b ? a : b (MAXPD with SSE2). */
+typedef double mhf__pk2 __attribute__((vector_size(16)));
+typedef long long mhf__pk2l __attribute__((vector_size(16)));
+static inline __attribute__((always_inline)) mhf__pk2 mhf__pk_ld(const double *p) {
+  mhf__pk2 r;
+  memcpy(&r, p, sizeof r);
+  return r;
+}
+static inline __attribute__((always_inline)) mhf__pk2 mhf__pk_abs(mhf__pk2 x) {
+  const mhf__pk2l m = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+  return (mhf__pk2)((mhf__pk2l)x & m);
+}
+static inline __attribute__((always_inline)) mhf__pk2 mhf__pk_max(mhf__pk2 a, mhf__pk2 b) {
+#ifdef __SSE2__
+  return _mm_max_pd(a, b);
+#else
+  mhf__pk2l g = a > b;
+  return (mhf__pk2)(((mhf__pk2l)a & g) | ((mhf__pk2l)b & ~g));
+#endif
+}
+/* the larger lane of a and of b (lanes >= 0, not NaN: the maximum) */
+static inline __attribute__((always_inline)) mhf__pk2 mhf__pk_hmax2(mhf__pk2 a, mhf__pk2 b) {
+#ifdef __SSE2__
+  return _mm_max_pd(_mm_unpacklo_pd(a, b), _mm_unpackhi_pd(a, b));
+#else
+  mhf__pk2 r = {a[1] > a[0] ? a[1] : a[0], b[1] > b[0] ? b[1] : b[0]};
+  return r;
+#endif
+}
+
 /* After the step that ends at t1 = t0 + h (s's state now at t1; s->y1,
  * s->v1 still hold the state at t0), ag1 = a_g(t1), n = s->n: the gate
- * (O(n)), and the
+ * (O(n): five running maxima over q, v, two lanes at a time; each lane's
+ * from 0, NaN left out, as the scalar loop), and the
  * step's maxima when it lets them grow. */
 static inline __attribute__((always_inline)) void mhf__peaks_step(mhf__peak_track *pt,
                                                                   const mhf_stepper *s,
@@ -94,7 +146,22 @@ static inline __attribute__((always_inline)) void mhf__peaks_step(mhf__peak_trac
   const double *const q = s->y, *const v = s->v, *const qa = pt->qa, *const va = pt->va;
   const double *const wk = pt->wk;
   double eq = 0.0, vm = 0.0, dv = 0.0, ek = 0.0, vk = 0.0;
-  for (size_t i = 0; i < n; i++) {
+  size_t i = 0;
+  if (n >= 2) {
+    mhf__pk2 e2 = {0.0, 0.0}, m2 = e2, d2 = e2, k2 = e2, w2 = e2;
+    for (; i + 2 <= n; i += 2) {
+      mhf__pk2 vi = mhf__pk_ld(v + i), wi = mhf__pk_ld(wk + i);
+      mhf__pk2 a = mhf__pk_abs(mhf__pk_ld(q + i) - mhf__pk_ld(qa + i)), b = mhf__pk_abs(vi);
+      e2 = mhf__pk_max(a, e2);
+      m2 = mhf__pk_max(b, m2);
+      d2 = mhf__pk_max(mhf__pk_abs(vi - mhf__pk_ld(va + i)), d2);
+      k2 = mhf__pk_max(a * wi, k2);
+      w2 = mhf__pk_max(b * wi, w2);
+    }
+    mhf__pk2 em = mhf__pk_hmax2(e2, m2), dk = mhf__pk_hmax2(d2, k2), ww = mhf__pk_hmax2(w2, w2);
+    eq = em[0], vm = em[1], dv = dk[0], ek = dk[1], vk = ww[0];
+  }
+  for (; i < n; i++) {
     double a = fabs(q[i] - qa[i]), b = fabs(v[i]), c = fabs(v[i] - va[i]);
     eq = a > eq ? a : eq;
     vm = b > vm ? b : vm;
