@@ -9,6 +9,7 @@
 #include "mhf/case.h"
 #include "mhf/error.h"
 #include "mhf/history.h"
+#include "tool.h"
 
 #define CLI_MAX_DIRS 64
 
@@ -53,6 +54,12 @@ int cli_make_dir(const char *dir);
 void cli_default_out(const char *case_path, char *buf, size_t len);
 /* 1 if writing to `path` would overwrite one of the inputs of the case. */
 int cli_is_input(const mhf_case *cs, const char *path);
+
+/* Commit the open files of files[0..nf) (those with fp NULL are skipped)
+ * as one step: SIGINT, SIGTERM and SIGHUP wait until the set is in place,
+ * so an interrupted command leaves all of its outputs or none. MHF_OK, or
+ * the first commit's error (not printed). */
+int cli_commit_files(mhf__afile *files, size_t nf, mhf_error *err);
 
 /* numbers that round-trip, JSON-safe (NaN/Inf -> null) */
 void cli_json_num(FILE *fp, double v);

@@ -219,3 +219,18 @@ int cli_blas_init(void) {
     blas_threads_default = blas_cores;
   return blas_threads_default;
 }
+
+int cli_commit_files(mhf__afile *files, size_t nf, mhf_error *err) {
+  sigset_t block, old_mask;
+  sigemptyset(&block);
+  sigaddset(&block, SIGINT);
+  sigaddset(&block, SIGTERM);
+  sigaddset(&block, SIGHUP);
+  sigprocmask(SIG_BLOCK, &block, &old_mask);
+  int rc = MHF_OK;
+  for (size_t k = 0; k < nf && !rc; k++)
+    if (files[k].fp)
+      rc = mhf__atomic_commit(&files[k], err);
+  sigprocmask(SIG_SETMASK, &old_mask, NULL);
+  return rc;
+}

@@ -360,18 +360,7 @@ static int write_yaml(FILE *fp, const mhf_case *cs, const mhf_design_problem *p,
 static int commit_files(mhf__afile *files, int nf) {
   mhf_error err;
   mhf_error_clear(&err);
-  int code = 0;
-  sigset_t block, old_mask;
-  sigemptyset(&block);
-  sigaddset(&block, SIGINT);
-  sigaddset(&block, SIGTERM);
-  sigaddset(&block, SIGHUP);
-  sigprocmask(SIG_BLOCK, &block, &old_mask);
-  for (int k = 0; k < nf && !code; k++)
-    if (files[k].fp && mhf__atomic_commit(&files[k], &err))
-      code = cli_fail(&err);
-  sigprocmask(SIG_SETMASK, &old_mask, NULL);
-  return code;
+  return cli_commit_files(files, (size_t)nf, &err) ? cli_fail(&err) : 0;
 }
 
 int cmd_design(int argc, char **argv) {

@@ -823,21 +823,8 @@ static void json_warnings(const run_ctx *r) {
 /* The three files renamed into place at once (a signal waits until the
  * set is complete). */
 static int run_commit(run_ctx *r) {
-  mhf_error *err = &r->err;
-  int code = 0;
   /* the renames as one step: a signal waits until the set is complete */
-  sigset_t block, old_mask;
-  sigemptyset(&block);
-  sigaddset(&block, SIGINT);
-  sigaddset(&block, SIGTERM);
-  sigaddset(&block, SIGHUP);
-  sigprocmask(SIG_BLOCK, &block, &old_mask);
-  for (int k = 0; k < 3 && !code; k++)
-    if (r->files[k].fp && mhf__atomic_commit(&r->files[k], err))
-      code = cli_fail(err);
-  sigprocmask(SIG_SETMASK, &old_mask, NULL);
-
-  return code;
+  return cli_commit_files(r->files, 3, &r->err) ? cli_fail(&r->err) : 0;
 }
 
 /* The warnings and the peak table on stdout; the pictures. */

@@ -634,16 +634,8 @@ int cmd_spectrum(int argc, char **argv) {
   write_json(files[1].fp, s, pts, scratch, &ws);
   if (s->suite)
     write_stats(files[2].fp, s, pts, scratch, scratch + s->suite->nrecords);
-  sigset_t block, old_mask;
-  sigemptyset(&block);
-  sigaddset(&block, SIGINT);
-  sigaddset(&block, SIGTERM);
-  sigaddset(&block, SIGHUP);
-  sigprocmask(SIG_BLOCK, &block, &old_mask);
-  for (size_t k = 0; k < nfiles && !code; k++)
-    if (mhf__atomic_commit(&files[k], &err))
-      code = cli_fail(&err);
-  sigprocmask(SIG_SETMASK, &old_mask, NULL);
+  if (cli_commit_files(files, nfiles, &err))
+    code = cli_fail(&err);
   if (code)
     goto done;
   if (s->suite)

@@ -773,16 +773,8 @@ int suite_write_outputs(const char *dir, const suite_meta *m, const suite_run *r
     write_csv(f[0].fp, m, runs);
     write_json(f[1].fp, m, runs, x, x + m->nr + 1);
     write_criteria_csv(f[2].fp, m, runs);
-    /* the renames as one step: a signal waits until both are in place */
-    sigset_t block, old;
-    sigemptyset(&block);
-    sigaddset(&block, SIGINT);
-    sigaddset(&block, SIGTERM);
-    sigaddset(&block, SIGHUP);
-    sigprocmask(SIG_BLOCK, &block, &old);
-    for (int k = 0; k < 3 && !rc; k++)
-      rc = mhf__atomic_commit(&f[k], err);
-    sigprocmask(SIG_SETMASK, &old, NULL);
+    /* the renames as one step: a signal waits until all are in place */
+    rc = cli_commit_files(f, 3, err);
   }
   for (int k = 0; k < 3; k++)
     mhf__atomic_abort(&f[k]);
