@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "compare_read.h"
 #include "plot.h"
 #include "tool.h"
 
@@ -38,197 +39,7 @@ static const char *compare_help =
     "  -o, --output DIR  where comparison.json (and the pictures) go (default RUN_DIR)\n"
     "  --plot            overlay the histories: compare_<name>.png and .svg\n";
 
-#define CMP_MAX_COLS 4096
-#define CMP_MAX_BYTES ((size_t)1 << 31)
 #define CMP_LAG_MAX_S 1.0 /* the lag is sought within +-1 s */
-
-/* A table of numbers read from a text file. */
-typedef struct table {
-  const char *path;
-  size_t ncol, nrow;
-  char **names; /* ncol header names, or NULL without a header */
-  double *v;    /* nrow x ncol, row-major */
-  long *line;   /* the file line of each row */
-  long header_line;
-} table;
-
-static void table_free(table *t) {
-  if (t->names)
-    for (size_t c = 0; c < t->ncol; c++)
-      free(t->names[c]);
-  free(t->names);
-  free(t->v);
-  free(t->line);
-}
-
-static int is_sep(char ch, int comma) {
-  return comma ? ch == ',' : (ch == ' ' || ch == '\t');
-}
-
-/* The fields of one line (text NUL-terminated in place): starts and count. */
-static size_t split(char *s, int comma, char **fld, size_t max) {
-  size_t n = 0;
-  if (comma) {
-    for (char *p = s;; p++) {
-      if (n < max)
-        fld[n] = p;
-      n++;
-      p = strchr(p, ',');
-      if (!p)
-        break;
-      *p = '\0';
-    }
-    for (size_t k = 0; k < n && k < max; k++) { /* trim */
-      while (*fld[k] == ' ' || *fld[k] == '\t')
-        fld[k]++;
-      char *e = fld[k] + strlen(fld[k]);
-      while (e > fld[k] && (e[-1] == ' ' || e[-1] == '\t'))
-        *--e = '\0';
-    }
-    return n;
-  }
-  for (char *p = s; *p;) {
-    while (is_sep(*p, 0))
-      p++;
-    if (!*p)
-      break;
-    if (n < max)
-      fld[n] = p;
-    n++;
-    while (*p && !is_sep(*p, 0))
-      p++;
-    if (*p)
-      *p++ = '\0';
-  }
-  return n;
-}
-
-static int parse_num(const char *s, double *v) {
-  size_t used;
-  return mhf__parse_double(s, v, &used) == 0 && s[used] == '\0' && isfinite(*v) ? 0 : -1;
-}
-
-/* Read path as a table. comma: -1 auto (comma if the first line has one),
- * header: -1 auto (when the first field of the first line is not a number).
- * Lines that are empty or start with # or % are skipped. Errors name the
- * file, line and column (MHF_EINPUT), or MHF_EIO. */
-static int table_read(const char *path, int comma, int header, table *t, mhf_error *err) {
-  memset(t, 0, sizeof *t);
-  t->path = path;
-  char *text = NULL;
-  size_t len = 0;
-  int rc = mhf__read_file(path, CMP_MAX_BYTES, &text, &len, err);
-  if (rc)
-    return rc;
-  char **fld = malloc(CMP_MAX_COLS * sizeof(char *));
-  size_t cap = 0;
-  if (!fld) {
-    free(text);
-    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
-  }
-  long lineno = 0;
-  char *next = text;
-  while (next && *next) {
-    char *s = next, *nl = strchr(s, '\n');
-    next = nl ? nl + 1 : NULL;
-    if (nl)
-      *nl = '\0';
-    lineno++;
-    size_t L = strlen(s);
-    if (L != (size_t)((nl ? nl : text + len) - s)) {
-      rc = mhf_error_set(err, MHF_EINPUT, path, lineno, (long)L + 1, "a NUL byte: not a text file");
-      goto done;
-    }
-    if (L && s[L - 1] == '\r')
-      s[--L] = '\0';
-    const char *q = s;
-    while (*q == ' ' || *q == '\t')
-      q++;
-    if (!*q || *q == '#' || *q == '%')
-      continue;
-    if (comma < 0)
-      comma = strchr(s, ',') != NULL;
-    char *base = s;
-    size_t nf = split(s, comma, fld, CMP_MAX_COLS);
-    if (nf > CMP_MAX_COLS) {
-      rc = mhf_error_set(err, MHF_EINPUT, path, lineno, 1, "more than %d columns", CMP_MAX_COLS);
-      goto done;
-    }
-    if (t->ncol == 0 && !t->names) { /* the first line: a header? */
-      double v;
-      if (header < 0) /* a header starts with a name (t), a row with a number */
-        header = parse_num(fld[0], &v) != 0;
-      if (header) {
-        if (!(t->names = calloc(nf, sizeof(char *)))) {
-          rc = mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
-          goto done;
-        }
-        t->ncol = nf;
-        t->header_line = lineno;
-        for (size_t k = 0; k < nf; k++)
-          if (!(t->names[k] = strdup(fld[k]))) {
-            rc = mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
-            goto done;
-          }
-        continue;
-      }
-      t->ncol = nf;
-    }
-    if (nf != t->ncol) {
-      long col = nf > t->ncol ? (long)(fld[t->ncol] - base) + 1 : (long)L + 1;
-      rc = mhf_error_set(err, MHF_EINPUT, path, lineno, col,
-                         "this row has %zu columns, the %s %zu (ragged rows)", nf,
-                         t->names ? "header has" : "first row has", t->ncol);
-      goto done;
-    }
-    if (t->nrow == cap) {
-      size_t nc = cap ? 2 * cap : 1024;
-      double *v = realloc(t->v, nc * t->ncol * sizeof(double));
-      long *ln = v ? realloc(t->line, nc * sizeof(long)) : NULL;
-      if (v)
-        t->v = v;
-      if (ln)
-        t->line = ln;
-      if (!v || !ln) {
-        rc = mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
-        goto done;
-      }
-      cap = nc;
-    }
-    for (size_t k = 0; k < nf; k++)
-      if (parse_num(fld[k], &t->v[t->nrow * t->ncol + k])) {
-        rc = mhf_error_set(err, MHF_EINPUT, path, lineno, (long)(fld[k] - base) + 1,
-                           "'%.40s' is not a finite number", fld[k]);
-        goto done;
-      }
-    t->line[t->nrow++] = lineno;
-  }
-  if (t->nrow == 0)
-    rc = mhf_error_set(err, MHF_EINPUT, path, lineno > 0 ? lineno : 1, 1,
-                       "no rows of numbers in the file");
-done:
-  free(fld);
-  free(text);
-  if (rc) {
-    table_free(t);
-    memset(t, 0, sizeof *t);
-  }
-  return rc;
-}
-
-/* Column by header name, or by 1-based number; -1 if none. */
-static long table_col(const table *t, const char *spec) {
-  double v;
-  if (parse_num(spec, &v) == 0) {
-    if (v != floor(v) || v < 1 || v > 1e9)
-      return -2;
-    return (long)v - 1;
-  }
-  for (size_t c = 0; t->names && c < t->ncol; c++)
-    if (strcmp(t->names[c], spec) == 0)
-      return (long)c;
-  return -1;
-}
 
 /* One compared column. */
 typedef struct cmp_col {
@@ -271,9 +82,8 @@ static void metrics(cmp_col *c, const double *r, const double *o, size_t m, doub
   /* lag: run(t) against other(t + s), s = j dt, |s| <= 1 s (s > 0: OTHER
    * lags the run); the first maximum scanning 0, +1, -1, +2, -2, ...
    * (ties: the smallest shift, the positive first) */
-  long jmax = (long)floor(CMP_LAG_MAX_S / dt + 1e-9);
-  if (jmax > (long)m - 2)
-    jmax = (long)m - 2;
+  double jd = floor(CMP_LAG_MAX_S / dt + 1e-9); /* clamped before the conversion: dt may be tiny */
+  long jmax = jd < (double)m - 2 ? (long)jd : (long)m - 2;
   double best = -INFINITY;
   c->lag = 0;
   for (long q = 0; q <= 2 * jmax; q++) {
@@ -291,7 +101,7 @@ static void metrics(cmp_col *c, const double *r, const double *o, size_t m, doub
 
 /* The pairs NAME=COL of --columns into the columns of the run (rt) and OTHER
  * (ot). Returns the count, or -1 after printing the error (exit 2). */
-static long map_columns(const char *spec, const table *rt, const table *ot, long tcol,
+static long map_columns(const char *spec, const cmp_table *rt, const cmp_table *ot, long tcol,
                         cmp_col *cols, size_t max) {
   long nc = 0;
   if (spec) {
@@ -304,8 +114,8 @@ static long map_columns(const char *spec, const table *rt, const table *ot, long
       if (!eq || eq == tok || !eq[1])
         return cli_usage_error("compare: --columns wants NAME=COL pairs, not '%s'", tok), -1;
       *eq = '\0';
-      long rc_ = table_col(rt, tok), oc = table_col(ot, eq + 1);
-      if (rc_ < 0 || (rt->names && parse_num(tok, &(double){0}) == 0))
+      long rc_ = cmp_table_col(rt, tok), oc = cmp_table_col(ot, eq + 1);
+      if (rc_ < 0 || (rt->names && cmp_parse_num(tok, &(double){0}) == 0))
         return cli_usage_error("compare: the run has no column '%s' (%s)", tok, rt->path), -1;
       if (oc == -1 || oc == -2)
         return cli_usage_error("compare: OTHER has no column '%s'", eq + 1), -1;
@@ -330,7 +140,7 @@ static long map_columns(const char *spec, const table *rt, const table *ot, long
   }
   if (ot->names) { /* the mhf names the header shares with the run */
     for (size_t c = 1; c < rt->ncol && (size_t)nc < max; c++) {
-      long oc = table_col(ot, rt->names[c]);
+      long oc = cmp_table_col(ot, rt->names[c]);
       if (oc < 0 || oc == tcol)
         continue;
       snprintf(cols[nc].name, sizeof cols[nc].name, "%s", rt->names[c]);
@@ -345,7 +155,7 @@ static long map_columns(const char *spec, const table *rt, const table *ot, long
       continue;
     char nm[32];
     snprintf(nm, sizeof nm, "y%zu", ++k);
-    long r = table_col(rt, nm);
+    long r = cmp_table_col(rt, nm);
     if (r < 0)
       break;
     snprintf(cols[nc].name, sizeof cols[nc].name, "%s", nm);
@@ -401,7 +211,7 @@ static int write_json(const char *path, const char *run, const char *other, cons
 
 /* OTHER's value of column oc interpolated linearly at time t (times tt,
  * increasing); *k is a moving search position. */
-static double interp(const table *ot, const double *tt, size_t oc, double t, size_t *k) {
+static double interp(const cmp_table *ot, const double *tt, size_t oc, double t, size_t *k) {
   size_t n = ot->nrow;
   while (*k + 2 < n && tt[*k + 1] <= t)
     (*k)++;
@@ -458,7 +268,7 @@ static int parse_args(int argc, char **argv, cmp_args *a) {
     else if (strcmp(s, "-o") == 0 || strcmp(s, "--output") == 0)
       dst = &a->out_dir;
     else if (strcmp(s, "--scale") == 0) {
-      if (!nx || parse_num(nx, &a->scale) || a->scale == 0)
+      if (!nx || cmp_parse_num(nx, &a->scale) || a->scale == 0)
         return cli_usage_error("compare: --scale needs a finite non-zero number");
       i++;
       continue;
@@ -486,42 +296,6 @@ static int parse_args(int argc, char **argv, cmp_args *a) {
   return 0;
 }
 
-/* The overlap [t0, t1] of the run's grid (rows r0 .. r0 + m - 1) and OTHER. */
-static int overlap(const table *rt, const table *ot, const double *tt, size_t *r0, size_t *m,
-                   double *t0, double *t1) {
-  double a = fmax(rt->v[0], tt[0]), b = fmin(rt->v[(rt->nrow - 1) * rt->ncol], tt[ot->nrow - 1]);
-  double dt = rt->nrow > 1 ? rt->v[rt->ncol] - rt->v[0] : 1.0, tol = 1e-9 * dt;
-  size_t k = 0;
-  while (k < rt->nrow && rt->v[k * rt->ncol] < a - tol)
-    k++;
-  size_t e = k;
-  while (e < rt->nrow && rt->v[e * rt->ncol] <= b + tol)
-    e++;
-  *r0 = k, *m = e - k, *t0 = a, *t1 = b;
-  if (*m < 2) {
-    mhf_error err;
-    mhf_error_set(&err, MHF_EINPUT, ot->path, ot->line[0], 1,
-                  "no overlap with the run: OTHER spans [%.9g, %.9g], the run [%.9g, %.9g]", tt[0],
-                  tt[ot->nrow - 1], rt->v[0], rt->v[(rt->nrow - 1) * rt->ncol]);
-    return cli_fail(&err);
-  }
-  return 0;
-}
-
-/* OTHER's times (its time column, or the run's step from 0); they must increase. */
-static int other_times(const table *ot, long tcol, double dt, double *tt) {
-  for (size_t k = 0; k < ot->nrow; k++) {
-    tt[k] = tcol >= 0 ? ot->v[k * ot->ncol + (size_t)tcol] : (double)k * dt;
-    if (k && !(tt[k] > tt[k - 1])) {
-      mhf_error err;
-      mhf_error_set(&err, MHF_EINPUT, ot->path, ot->line[k], 1,
-                    "the time %.9g does not increase (the row before: %.9g)", tt[k], tt[k - 1]);
-      return cli_fail(&err);
-    }
-  }
-  return 0;
-}
-
 int cmd_compare(int argc, char **argv) {
   cmp_args a;
   int code = parse_args(argc, argv, &a);
@@ -529,31 +303,31 @@ int cmd_compare(int argc, char **argv) {
     return code < 0 ? 0 : code;
   char run_csv[4200], out_json[4300];
   snprintf(run_csv, sizeof run_csv, "%s/%s.csv", a.run_dir, a.source);
-  table rt, ot;
+  cmp_table rt, ot;
   memset(&ot, 0, sizeof ot);
   mhf_error err;
   mhf_error_clear(&err);
-  if (table_read(run_csv, 1, 1, &rt, &err))
+  if (cmp_table_read(run_csv, 1, 1, &rt, &err))
     return cli_fail(&err);
   if (rt.ncol < 2 || strcmp(rt.names[0], "t") != 0) {
     mhf_error_set(&err, MHF_EINPUT, run_csv, rt.header_line, 1,
                   "not a history of mhf run (its first column is not t)");
-    table_free(&rt);
+    cmp_table_free(&rt);
     return cli_fail(&err);
   }
   int fcsv = strcmp(a.format, "csv") == 0, fos = strcmp(a.format, "opensees") == 0;
   double *tt = NULL, *bufs = NULL;
   cmp_col *cols = NULL;
-  if (table_read(a.other, fcsv ? 1 : fos ? 0 : -1, fcsv ? 1 : fos ? 0 : -1, &ot, &err)) {
+  if (cmp_table_read(a.other, fcsv ? 1 : fos ? 0 : -1, fcsv ? 1 : fos ? 0 : -1, &ot, &err)) {
     code = cli_fail(&err);
     goto done;
   }
   const char *format = ot.names ? "csv" : "opensees";
-  long tcol = ot.names ? table_col(&ot, "t") : 0;
+  long tcol = ot.names ? cmp_table_col(&ot, "t") : 0;
   if (tcol < 0)
     tcol = 0;
   if (a.time_col) {
-    tcol = strcmp(a.time_col, "none") == 0 ? -1 : table_col(&ot, a.time_col);
+    tcol = strcmp(a.time_col, "none") == 0 ? -1 : cmp_table_col(&ot, a.time_col);
     if (tcol < -1 || (tcol == -1 && strcmp(a.time_col, "none") != 0)) {
       code = cli_usage_error("compare: OTHER has no column '%s' (--time-column)", a.time_col);
       goto done;
@@ -577,8 +351,10 @@ int cmd_compare(int argc, char **argv) {
     code = cli_usage_error("compare: out of memory");
     goto done;
   }
-  if ((code = other_times(&ot, tcol, dt, tt)))
+  if (cmp_other_times(&ot, tcol, dt, tt, &err)) {
+    code = cli_fail(&err);
     goto done;
+  }
   long nc = map_columns(a.columns, &rt, &ot, tcol, cols, rt.ncol);
   if (nc < 0) {
     code = 2;
@@ -593,8 +369,10 @@ int cmd_compare(int argc, char **argv) {
   }
   size_t r0, m;
   double t0, t1;
-  if ((code = overlap(&rt, &ot, tt, &r0, &m, &t0, &t1)))
+  if (cmp_overlap(&rt, &ot, tt, &r0, &m, &t0, &t1, &err)) {
+    code = cli_fail(&err);
     goto done;
+  }
   if (!(bufs = malloc((3 * m + 2 * ot.nrow) * sizeof(double)))) {
     code = cli_usage_error("compare: out of memory");
     goto done;
@@ -643,7 +421,7 @@ done:
   free(bufs);
   free(cols);
   free(tt);
-  table_free(&rt);
-  table_free(&ot);
+  cmp_table_free(&rt);
+  cmp_table_free(&ot);
   return code;
 }

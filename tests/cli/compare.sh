@@ -188,6 +188,17 @@ expect_bad "a column named twice" "names 'y1' twice" other_b.out --columns y1=2,
 expect_bad "a bad --scale" "--scale needs" other_b.out --scale abc
 expect_bad "a bad --source" "--source is linear or nonlinear" other_b.out --source both
 "$MHF" compare run >/dev/null 2>err; [ $? -eq 2 ] && ok "no OTHER: exit 2" || bad "no OTHER: $(cat err)"
+# a run at a tiny step: the lag search (+-1 s) converted 1 / dt = 5e299 to
+# long, undefined behaviour (UBSan's float-cast-overflow; found reviewing the
+# reader's callers for fuzz_compare); now clamped to the samples first
+mkdir -p tiny && printf 't,y1\n0,0\n2e-300,1\n4e-300,0\n6e-300,-1\n' > tiny/linear.csv
+printf 't,y1\n0,0\n2e-300,2\n4e-300,0\n6e-300,-2\n' > tiny.csv
+if "$MHF" compare tiny tiny.csv >/dev/null 2>err && "$PY" -c "
+import json, sys
+c = json.load(open('tiny/comparison.json'))['columns']['y1']
+sys.exit(0 if c['lag_s'] == 0 and abs(c['ratio'] - 0.5) < 1e-15 else 1)"; then
+  ok "a tiny step: lag 0, ratio 0.5"
+else bad "a tiny step: $(cat err) $(cat tiny/comparison.json 2>/dev/null)"; fi
 "$MHF" compare --help | grep -q "usage: mhf compare RUN_DIR OTHER" && ok "--help" || bad "--help"
 
 # 7. the bare frame (case1.yaml) against an OpenSees stand-in: OpenSees is not
