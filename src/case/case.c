@@ -1547,7 +1547,8 @@ static struct fy_diag *quiet_diag(void) {
 
 /* UTF-8 text without NUL bytes (libfyaml 0.7.12 loops forever on some
  * invalid bytes after a '%' directive, so they never reach it). */
-static int check_text(const char *name, const char *t, size_t len, mhf_error *err) {
+static int check_text(const char *name, const char *kind, const char *t, size_t len,
+                      mhf_error *err) {
   long line = 1, col = 1;
   /* flow nesting ([ and {), outside quotes and comments: libfyaml's scanner
    * holds every token of an open flow collection, so a million '[' would
@@ -1558,7 +1559,7 @@ static int check_text(const char *name, const char *t, size_t len, mhf_error *er
     unsigned char c = (unsigned char)t[i];
     if (c == 0)
       return mhf_error_set(err, MHF_EINPUT, name, line, col,
-                           "the case file contains a NUL byte: not a text file");
+                           "the %s file contains a NUL byte: not a text file", kind);
     int blank_before = prev == ' ' || prev == '\t' || prev == '\n' || prev == '\r';
     if (c == '\n')
       comment = 0;
@@ -1576,7 +1577,7 @@ static int check_text(const char *name, const char *t, size_t len, mhf_error *er
       quote = (char)c;
     else if ((c == '[' || c == '{') && ++flow > CASE_MAX_DEPTH)
       return mhf_error_set(err, MHF_EINPUT, name, line, col,
-                           "the case file nests lists and mappings more than %d deep",
+                           "the %s file nests lists and mappings more than %d deep", kind,
                            CASE_MAX_DEPTH);
     else if ((c == ']' || c == '}') && flow > 0)
       flow--;
@@ -1597,7 +1598,7 @@ static int check_text(const char *name, const char *t, size_t len, mhf_error *er
     }
     if (!ok)
       return mhf_error_set(err, MHF_EINPUT, name, line, col,
-                           "the case file is not UTF-8 text (byte 0x%02x)", c);
+                           "the %s file is not UTF-8 text (byte 0x%02x)", kind, c);
     if (c == '\n')
       line++, col = 1;
     else
@@ -1616,7 +1617,7 @@ typedef struct scan_level {
 } scan_level;
 
 /* "structure.mass", "dampers[2].L": where level `upto` sits */
-static void scan_path(const scan_level *lv, int upto, char *buf, size_t len) {
+static void scan_path(const scan_level *lv, int upto, const char *kind, char *buf, size_t len) {
   size_t n = 0;
   buf[0] = '\0';
   for (int d = 0; d < upto && d < 8 && n + 1 < len; d++) {
@@ -1627,13 +1628,14 @@ static void scan_path(const scan_level *lv, int upto, char *buf, size_t len) {
     n = n + (size_t)m < len ? n + (size_t)m : len - 1;
   }
   if (!buf[0])
-    snprintf(buf, len, "the case file");
+    snprintf(buf, len, "the %s file", kind);
 }
 
 /* A streaming pass over the events: depth, list lengths, the number of
  * values, aliases and extra documents. A syntax error stops the pass
  * silently: building the document reports it with its message. */
-static int prescan(const char *name, const char *text, size_t len, mhf_error *err) {
+static int prescan(const char *name, const char *kind, const char *text, size_t len,
+                   mhf_error *err) {
   struct fy_diag *diag = quiet_diag();
   if (!diag)
     return mhf_error_set(err, MHF_ENOMEM, name, 0, 0, "out of memory");
@@ -1662,12 +1664,13 @@ static int prescan(const char *name, const char *text, size_t len, mhf_error *er
         t == FYET_SCALAR || t == FYET_ALIAS || t == FYET_SEQUENCE_START || t == FYET_MAPPING_START;
     if (t == FYET_DOCUMENT_START && ++docs > 1)
       rc = mhf_error_set(err, MHF_EINPUT, name, line, col,
-                         "the case file holds more than one YAML document (a second one starts "
-                         "here)");
+                         "the %s file holds more than one YAML document (a second one starts "
+                         "here)",
+                         kind);
     if (rc == MHF_OK && node && depth > 0) {
       scan_level *p = &lv[depth - 1];
       if (p->seq && ++p->count > CASE_MAX_LIST) {
-        scan_path(lv, depth - 1, path, sizeof path);
+        scan_path(lv, depth - 1, kind, path, sizeof path);
         rc = mhf_error_set(err, MHF_EINPUT, name, p->line, p->col,
                            "%s is a list of more than %d entries (at most %d are supported)", path,
                            CASE_MAX_LIST, CASE_MAX_LIST);
@@ -1684,17 +1687,18 @@ static int prescan(const char *name, const char *text, size_t len, mhf_error *er
     }
     if (rc == MHF_OK && t == FYET_ALIAS)
       rc = mhf_error_set(err, MHF_EINPUT, name, line, col,
-                         "YAML aliases (*name) are not supported in case files: write the value "
-                         "out");
+                         "YAML aliases (*name) are not supported in %s files: write the value "
+                         "out",
+                         kind);
     if (rc == MHF_OK && t == FYET_SCALAR && ++values > CASE_MAX_VALUES)
       rc = mhf_error_set(err, MHF_EINPUT, name, line, col,
-                         "the case file holds more than %d values (at most %d are supported)",
+                         "the %s file holds more than %d values (at most %d are supported)", kind,
                          CASE_MAX_VALUES, CASE_MAX_VALUES);
     if (rc == MHF_OK && (t == FYET_SEQUENCE_START || t == FYET_MAPPING_START)) {
       if (depth >= CASE_MAX_DEPTH) {
-        scan_path(lv, depth, path, sizeof path);
+        scan_path(lv, depth, kind, path, sizeof path);
         rc = mhf_error_set(err, MHF_EINPUT, name, line, col,
-                           "the case file nests lists and mappings more than %d deep (at %s)",
+                           "the %s file nests lists and mappings more than %d deep (at %s)", kind,
                            CASE_MAX_DEPTH, path);
       } else {
         scan_level *l = &lv[depth++];
@@ -1723,9 +1727,9 @@ int mhf_case_parse(const char *name, const char *dir, const char *text, size_t l
                    const mhf_case_options *opt, mhf_case **out, mhf_error *err) {
   *out = NULL;
   mhf_error_clear(err);
-  int rc = check_text(name, text, len, err);
+  int rc = check_text(name, "case", text, len, err);
   if (rc == MHF_OK)
-    rc = prescan(name, text, len, err);
+    rc = prescan(name, "case", text, len, err);
   if (rc != MHF_OK)
     return rc;
   struct fy_diag *diag = quiet_diag();
@@ -1784,10 +1788,15 @@ static loc loc_of(mhf__yloc l) {
 
 int mhf__yaml_load(const char *name, const char *text, size_t len, struct fy_document **doc,
                    mhf_error *err) {
+  return mhf__yaml_load_kind(name, "case", text, len, doc, err);
+}
+
+int mhf__yaml_load_kind(const char *name, const char *kind, const char *text, size_t len,
+                        struct fy_document **doc, mhf_error *err) {
   *doc = NULL;
-  int rc = check_text(name, text, len, err);
+  int rc = check_text(name, kind, text, len, err);
   if (rc == MHF_OK)
-    rc = prescan(name, text, len, err);
+    rc = prescan(name, kind, text, len, err);
   if (rc != MHF_OK)
     return rc;
   struct fy_diag *diag = quiet_diag();
@@ -1806,7 +1815,10 @@ int mhf__yaml_load(const char *name, const char *text, size_t len, struct fy_doc
                          de->column > 0 ? de->column : 1, "YAML syntax error: %s",
                          de->msg ? de->msg : "malformed YAML");
     else
-      rc = mhf_error_set(err, MHF_EINPUT, name, 1, 1, "the file is empty or not YAML");
+      rc = strcmp(kind, "case") == 0 /* the spectrum's SPEC (mhf__yaml_load) */
+               ? mhf_error_set(err, MHF_EINPUT, name, 1, 1, "the file is empty or not YAML")
+               : mhf_error_set(err, MHF_EINPUT, name, 1, 1, "the %s file is empty or not YAML",
+                               kind);
   }
   fy_diag_destroy(diag);
   return rc;

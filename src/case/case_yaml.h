@@ -39,6 +39,10 @@ typedef struct mhf__ykeyval {
  * limits' messages say "the case file"), MHF_ENOMEM. */
 int mhf__yaml_load(const char *name, const char *text, size_t len, struct fy_document **doc,
                    mhf_error *err);
+/* The same, the limits' messages saying "the <kind> file" ("suite": the
+ * suite reader, src/suite/suite_file.c). */
+int mhf__yaml_load_kind(const char *name, const char *kind, const char *text, size_t len,
+                        struct fy_document **doc, mhf_error *err);
 struct fy_node *mhf__yaml_root(struct fy_document *doc);
 mhf__yloc mhf__yaml_loc(struct fy_node *n, mhf__yloc fallback);
 /* keys: NULL-terminated; out has as many entries (same order) */

@@ -8,15 +8,18 @@
 #include <libfyaml.h>
 #include <math.h>
 #include <stdbool.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "base/util.h"
+#include "case/case_yaml.h"
 #include "mhf/suite.h"
 
 #define SUITE_MAX_BYTES (16u << 20)
-#define SUITE_MAX_RECORDS 1000000
+/* about 4.4 kB a record (its path): 100000 records hold 0.45 GB */
+#define SUITE_MAX_RECORDS 100000
 #define SUITE_MAX_INTENSITIES 1000
 
 typedef struct loc {
@@ -422,6 +425,14 @@ static int csv_records(ctx *yc, const char *csv_path, mhf_suite *s) {
   if (rc)
     return rc;
   ctx cc = {s->records_csv, yc->err};
+  const char *z = memchr(text, 0, len); /* it would end a field silently */
+  if (z) {
+    long zl = 1, zc = 1;
+    for (const char *q = text; q < z; q++)
+      zl += *q == '\n', zc = *q == '\n' ? 1 : zc + 1;
+    free(text);
+    return FAIL(&cc, ((loc){zl, zc}), "the records CSV contains a NUL byte: not a text file");
+  }
   int map[6], ncol = 0;
   const char *p = text, *end = text + len;
   long line = 0;
@@ -482,6 +493,42 @@ static int rel_path(ctx *c, struct fy_node *n, loc at, const char *what, const c
   return MHF_OK;
 }
 
+typedef struct name_ref {
+  const char *name;
+  size_t k;
+} name_ref;
+
+static int cmp_name_ref(const void *a, const void *b) {
+  const name_ref *x = a, *y = b;
+  int d = strcmp(x->name, y->name);
+  return d ? d : (x->k > y->k) - (x->k < y->k);
+}
+
+/* Every record name once. Sorted, not pairwise (a CSV of 100000 records
+ * took 40 s pairwise): the error names the first record (in file order)
+ * whose name an earlier one has, and the first of those. */
+static int unique_names(ctx *c, const mhf_suite *s) {
+  name_ref *r = malloc(s->nrecords * sizeof *r);
+  if (!r)
+    return mhf_error_set(c->err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
+  for (size_t k = 0; k < s->nrecords; k++)
+    r[k].name = s->records[k].name, r[k].k = k;
+  qsort(r, s->nrecords, sizeof *r, cmp_name_ref);
+  size_t i = SIZE_MAX, j = 0;
+  for (size_t k = 1; k < s->nrecords; k++)
+    if (strcmp(r[k].name, r[k - 1].name) == 0 && (k == 1 || strcmp(r[k - 1].name, r[k - 2].name)) &&
+        r[k].k < i)
+      i = r[k].k, j = r[k - 1].k; /* the second of a group, after the group's first */
+  free(r);
+  if (i == SIZE_MAX)
+    return MHF_OK;
+  const mhf_suite_record *a = &s->records[i];
+  return mhf_error_set(c->err, MHF_EINPUT, a->where, a->line, a->col,
+                       "record name '%s' is used twice (also at line %ld): give each "
+                       "record its own name",
+                       a->name, s->records[j].line);
+}
+
 static int parse_records(ctx *c, keyval *kv, mhf_suite *s) {
   struct fy_node *n = kv->val;
   if (fy_node_get_type(n) == FYNT_SCALAR) {
@@ -527,15 +574,7 @@ static int parse_records(ctx *c, keyval *kv, mhf_suite *s) {
   }
   if (s->nrecords == 0)
     return FAIL(c, kv->at, "records: the suite has no records");
-  for (size_t i = 0; i < s->nrecords; i++)
-    for (size_t j = 0; j < i; j++)
-      if (strcmp(s->records[i].name, s->records[j].name) == 0)
-        return mhf_error_set(c->err, MHF_EINPUT, s->records[i].where, s->records[i].line,
-                             s->records[i].col,
-                             "record name '%s' is used twice (also at line %ld): give each "
-                             "record its own name",
-                             s->records[i].name, s->records[j].line);
-  return MHF_OK;
+  return unique_names(c, s);
 }
 
 /* a list of numbers (or one number) into a new array */
@@ -645,34 +684,6 @@ static int build(ctx *c, struct fy_node *root, mhf_suite *s) {
   return MHF_OK;
 }
 
-static struct fy_diag *quiet_diag(void) {
-  struct fy_diag_cfg dc;
-  fy_diag_cfg_default(&dc);
-  dc.fp = NULL;
-  dc.colorize = false;
-  struct fy_diag *d = fy_diag_create(&dc);
-  if (d)
-    fy_diag_set_collect_errors(d, true);
-  return d;
-}
-
-/* NUL bytes, aliases and several documents are refused before libfyaml
- * builds anything (as the case reader does, more briefly: suite files are
- * small, and their size is capped) */
-static int check_text(const char *name, const char *t, size_t len, mhf_error *err) {
-  long line = 1, col = 1;
-  for (size_t i = 0; i < len; i++) {
-    if (t[i] == 0)
-      return mhf_error_set(err, MHF_EINPUT, name, line, col,
-                           "the suite file contains a NUL byte: not a text file");
-    if (t[i] == '\n')
-      line++, col = 1;
-    else
-      col++;
-  }
-  return MHF_OK;
-}
-
 int mhf_suite_read(const char *path, mhf_suite **out, mhf_error *err) {
   *out = NULL;
   mhf_error_clear(err);
@@ -681,36 +692,25 @@ int mhf_suite_read(const char *path, mhf_suite **out, mhf_error *err) {
   int rc = mhf__read_file(path, SUITE_MAX_BYTES, &text, &len, err);
   if (rc)
     return rc;
-  if ((rc = check_text(path, text, len, err))) {
+  /* the case reader's text checks and limits (UTF-8: libfyaml loops
+   * forever on some invalid bytes after a '%' directive; nesting, list
+   * lengths, aliases, one document) before the document is built */
+  struct fy_document *doc = NULL;
+  if ((rc = mhf__yaml_load_kind(path, "suite", text, len, &doc, err))) {
     free(text);
     return rc;
   }
   mhf_suite *s = calloc(1, sizeof *s);
-  struct fy_diag *diag = s ? quiet_diag() : NULL;
-  if (!diag) {
-    free(s);
+  if (!s) {
+    fy_document_destroy(doc);
     free(text);
     return mhf_error_set(err, MHF_ENOMEM, path, 0, 0, "out of memory");
   }
   snprintf(s->path, sizeof s->path, "%s", path);
   mhf__dirname(path, s->dir, sizeof s->dir);
-  struct fy_parse_cfg cfg = {.search_path = NULL,
-                             .flags = FYPCF_QUIET | FYPCF_DEFAULT_VERSION_1_2,
-                             .userdata = NULL,
-                             .diag = diag};
-  struct fy_document *doc = fy_document_build_from_string(&cfg, text, len);
   ctx c = {s->path, err};
-  if (!doc) {
-    void *it = NULL;
-    struct fy_diag_error *de = fy_diag_errors_iterate(diag, &it);
-    rc = de ? mhf_error_set(err, MHF_EINPUT, path, de->line > 0 ? de->line : 1,
-                            de->column > 0 ? de->column : 1, "YAML syntax error: %s",
-                            de->msg ? de->msg : "malformed YAML")
-            : mhf_error_set(err, MHF_EINPUT, path, 1, 1, "the suite file is empty or not YAML");
-  } else
-    rc = build(&c, fy_document_root(doc), s);
-  fy_document_destroy(doc);
-  fy_diag_destroy(diag);
+  rc = build(&c, fy_document_root(doc), s);
+  fy_document_destroy(doc); /* its nodes point into text */
   free(text);
   if (rc) {
     mhf_suite_destroy(s);

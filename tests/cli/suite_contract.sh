@@ -72,6 +72,31 @@ printf 'name,record,dt\nx,a.txt,0.01\ny,b.txt,fast\n' > recs2.csv
 bad csv_value "recs2.csv:3:9: records: dt must be a finite number" "case: $C
 records: recs2.csv
 "
+# found by fuzz_suite: the case reader's text checks and limits apply (libfyaml
+# looped forever on these bytes after a '%' directive; aliases, a second document)
+bad directive_utf8 "directive_utf8.yaml:2:2: the suite file is not UTF-8 text (byte 0xd5)" "$(printf '\n%%\325\347\375\177')"
+bad alias "alias.yaml:2:11: YAML aliases (\*name) are not supported in suite files" "case: &a $C
+records: *a
+"
+bad two_documents "two_documents.yaml:3:1: the suite file holds more than one YAML document" "case: $C
+records: [{synthetic: {seed: 1}}]
+---
+"
+# a NUL byte in the records CSV ended its field silently ("b" was read)
+printf 'record\na.txt\nb\0.txt\n' > nul.csv
+bad csv_nul "nul.csv:3:2: the records CSV contains a NUL byte" "case: $C
+records: nul.csv
+"
+# record names were compared pairwise: 100000 CSV records took 40 s to read
+# (100000: the most a suite may have)
+/usr/bin/python3 -c "
+with open('many.csv', 'w') as f:
+    f.write('record\n' + ''.join('r%d.txt\n' % k for k in range(99999)) + 'r7.txt\n')"
+t0=$(date +%s)
+bad many_records "many.csv:100001:1: record name 'r7' is used twice (also at line 9)" "case: $C
+records: many.csv
+"
+[ $(($(date +%s) - t0)) -lt 20 ] && pass "100000 CSV records checked in $(($(date +%s) - t0)) s" || fail "100000 CSV records took $(($(date +%s) - t0)) s"
 set +e; "$MHF" suite 2>/dev/null; rc=$?; "$MHF" suite x.yaml --jobs 0 2>/dev/null; rc2=$?
 "$MHF" suite x.yaml --shard 3/2 2>/dev/null; rc3=$?; set -e
 [ $rc -eq 2 ] && [ $rc2 -eq 2 ] && [ $rc3 -eq 2 ] && pass "usage errors exit 2" || fail "usage errors: $rc $rc2 $rc3"
