@@ -276,6 +276,8 @@ int mhf_psd_table_parse(const char *name, const char *text, size_t len, mhf_psd 
       if (r == 0) {
         if (f < 0)
           rc = TBAD(line, 1, "f_hz %g must be >= 0", f);
+        else if (!isfinite(2.0 * M_PI * f)) /* it would be an infinite rad/s */
+          rc = TBAD(line, 1, "f_hz %g is too large", f);
         else if (g < 0)
           rc = TBAD(line, 1, "G %g must be >= 0", g);
         else if (n && !(2.0 * M_PI * f > w[n - 1]))

@@ -542,6 +542,16 @@ int mhf_rvt_compute(mhf_linear *L, const mhf_psd *psd, const mhf_rvt_options *op
   if (o.keep_spectra && (rc = keep_spectra(&q, r, err)))
     goto fail;
   statistics(r);
+  /* a PSD table reaching 1e150 Hz overflowed lambda_2 and gave NaN peaks
+   * with exit status 0 (found by fuzz_psd's review) */
+  for (size_t k = 0; k < r->nout; k++)
+    if (!isfinite(r->rms[k]) || !isfinite(r->peak[k])) {
+      rc = mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                         "the RVT's result is not finite (output %zu: rms %g, peak %g): the "
+                         "spectral moments overflow, the PSD reaching %g rad/s",
+                         k + 1, r->rms[k], r->peak[k], q.w_tail);
+      goto fail;
+    }
   quad_free(&q);
   *out = r;
   return MHF_OK;

@@ -82,5 +82,20 @@ excitation:
 YAML
 t "^mhf: [^:]+:2:1: mode 1 \\(1 Hz\\) has no damping" "$SCRATCH/undamped.yaml" -o "$SCRATCH/u"
 [ ! -e "$SCRATCH/u" ] || { echo "FAIL: a refused run left $SCRATCH/u"; fails=$((fails+1)); }
+# a PSD table reaching 1e150 Hz: the spectral moments overflow; it gave NaN
+# peaks with exit status 0, now a numerical failure (exit 1), nothing written
+printf 'f_hz,G\n0,1\n1e150,1\n' >"$SCRATCH/psd_wide.csv"
+cat >"$SCRATCH/wide.yaml" <<'YAML'
+structure: {mass: [1.0], stiffness: [[39.47841760435743]], damping: {modal: 0.05}}
+excitation:
+  psd: {model: table, table: psd_wide.csv, duration: 9}
+YAML
+set +e; "$MHF" rvt "$SCRATCH/wide.yaml" -o "$SCRATCH/w" >/dev/null 2>"$SCRATCH/err"; rc=$?; set -e
+if [ $rc -eq 1 ] && [ "$(wc -l <"$SCRATCH/err")" -eq 1 ] && grep -q "^mhf: the RVT's result is not finite" "$SCRATCH/err" &&
+  [ ! -e "$SCRATCH/w/rvt.json" ]; then
+  echo "PASS: an overflowing PSD table: exit 1, $(cat "$SCRATCH/err")"
+else
+  echo "FAIL: an overflowing PSD table: exit $rc: $(cat "$SCRATCH/err")"; fails=$((fails+1))
+fi
 echo "$fails failed"
 [ $fails -eq 0 ]
