@@ -136,7 +136,8 @@ file(RELATIVE_PATH MHF_PLOT_MODULE_REL "${CMAKE_INSTALL_FULL_BINDIR}"
 
 # ---- the tool: cli/, a client of include/ plus src/tool/tool.h ------------
 set(MHF_CLI_SOURCES main.c common.c progress.c run.c show.c frf.c rvt.c element.c gallery.c
-  plot_cmd.c plot.c plot_run.c plot_rvt.c spectrum.c design.c suite.c suite_io.c plot_suite.c compare.c)
+  plot_cmd.c plot.c plot_run.c plot_rvt.c spectrum.c design.c suite.c suite_io.c plot_suite.c compare.c
+  compare_read.c)
 list(TRANSFORM MHF_CLI_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/cli/)
 add_executable(mhf_cli ${MHF_CLI_SOURCES})
 set_target_properties(mhf_cli PROPERTIES OUTPUT_NAME mhf)
@@ -267,7 +268,7 @@ if(MHF_FUZZ)
   target_compile_definitions(mhf_objects PRIVATE MHF_NO_STEP_COPIES)
   enable_testing()
   set(MHF_FUZZ_TARGETS case spectrum run matrix_market record_auto record_at2 record_single
-    record_two_column record_csv)
+    record_two_column record_csv suite compare psd)
   foreach(t ${MHF_FUZZ_TARGETS})
     if(t MATCHES "^record_(.*)$")
       string(TOUPPER "${CMAKE_MATCH_1}" fmt)
@@ -275,6 +276,11 @@ if(MHF_FUZZ)
       target_compile_definitions(fuzz_${t} PRIVATE FUZZ_FORMAT=MHF_RECORD_${fmt})
     else()
       add_executable(fuzz_${t} ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/fuzz_${t}.c)
+    endif()
+    if(t STREQUAL "compare") # mhf compare's reader, built alone (cli/compare_read.h)
+      target_sources(fuzz_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_read.c)
+      target_include_directories(fuzz_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli
+        ${CMAKE_CURRENT_SOURCE_DIR}/src/tool)
     endif()
     target_compile_options(fuzz_${t} PRIVATE ${MHF_WARNINGS} -fsanitize=fuzzer)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)

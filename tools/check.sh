@@ -54,7 +54,8 @@ if [ "${MHF_CHECK_QUICK:-0}" != 1 ]; then
     CC=clang cmake -S . -B "$fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMHF_SANITIZE=ON \
       -DMHF_FUZZ=ON -DMHF_BUILD_TESTS=OFF -DMHF_FUZZ_SECONDS="${MHF_FUZZ_SECONDS:-10}" >/dev/null
     targets=(fuzz_case fuzz_run fuzz_record_auto fuzz_record_at2 fuzz_record_single
-             fuzz_record_two_column fuzz_record_csv fuzz_spectrum fuzz_matrix_market)
+             fuzz_record_two_column fuzz_record_csv fuzz_spectrum fuzz_matrix_market
+             fuzz_suite fuzz_compare fuzz_psd)
     cmake --build "$fuzz" -j "$jobs" --target "${targets[@]}" 2>&1 |
       grep -Ev '^\[|^make|Entering|Leaving|Consolidate' || true
     (cd "$fuzz" && ctest --output-on-failure -j "$jobs" -R '^fuzz\.')

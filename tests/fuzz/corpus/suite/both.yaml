@@ -1,0 +1,3 @@
+case: c.yaml
+records:
+  - {record: a.txt, synthetic: {seed: 1}}

@@ -1,0 +1,2 @@
+case: nowhere.yaml
+records: [{synthetic: {seed: 1}}]

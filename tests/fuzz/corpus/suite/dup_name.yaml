@@ -1,0 +1,4 @@
+case: c.yaml
+records:
+  - {synthetic: {seed: 1}}
+  - {synthetic: {seed: 1, pga: 100}}

@@ -1,0 +1,3 @@
+case: c.yaml
+records: [{synthetic: {seed: 1}}]
+intensities: [1, -2]

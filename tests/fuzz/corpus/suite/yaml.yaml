@@ -1,0 +1,2 @@
+case: c.yaml
+records: [{synthetic: {seed: 1}}
