@@ -22,54 +22,21 @@
 #define SUITE_MAX_RECORDS 100000
 #define SUITE_MAX_INTENSITIES 1000
 
-typedef struct loc {
-  long line, col;
-} loc;
-
-typedef struct ctx {
-  const char *file;
-  mhf_error *err;
-} ctx;
+/* the case reader's YAML pieces (case/case_yaml.h): locations, scalars and
+ * mappings read with the same checks and messages as a case file's */
+typedef mhf__yloc loc;
+typedef mhf__yctx ctx;
+typedef mhf__ykeyval keyval;
 
 #define FAIL(c, l, ...) \
   mhf_error_set((c)->err, MHF_EINPUT, (c)->file, (l).line, (l).col, __VA_ARGS__)
 
 static loc node_loc(struct fy_node *n, loc fallback) {
-  if (!n)
-    return fallback;
-  if (fy_node_get_type(n) == FYNT_SCALAR) {
-    struct fy_token *t = fy_node_get_scalar_token(n);
-    const struct fy_mark *mk = t ? fy_token_start_mark(t) : NULL;
-    return mk ? (loc){mk->line + 1, mk->column + 1} : fallback;
-  }
-  void *it = NULL;
-  if (fy_node_get_type(n) == FYNT_SEQUENCE) {
-    struct fy_node *c = fy_node_sequence_iterate(n, &it);
-    return c ? node_loc(c, fallback) : fallback;
-  }
-  struct fy_node_pair *p = fy_node_mapping_iterate(n, &it);
-  return p ? node_loc(fy_node_pair_key(p), fallback) : fallback;
+  return mhf__yaml_loc(n, fallback);
 }
 
 static int scalar_text(ctx *c, struct fy_node *n, loc at, const char *what, char *buf, size_t len) {
-  if (!n || fy_node_get_type(n) != FYNT_SCALAR)
-    return FAIL(c, node_loc(n, at), "%s must be a single value, not a %s", what,
-                n && fy_node_get_type(n) == FYNT_SEQUENCE ? "list" : "mapping");
-  if (fy_node_get_style(n) == FYNS_ALIAS)
-    return FAIL(c, node_loc(n, at),
-                "%s: YAML aliases (*name) are not supported in suite files: "
-                "write the value out",
-                what);
-  size_t l = 0;
-  const char *s = fy_node_get_scalar(n, &l);
-  if (!s)
-    s = "";
-  if (l >= len)
-    return FAIL(c, node_loc(n, at), "%s is too long (%zu characters, at most %zu)", what, l,
-                len - 1);
-  memcpy(buf, s, l);
-  buf[l] = '\0';
-  return MHF_OK;
+  return mhf__yaml_text(c, n, at, what, buf, len);
 }
 
 /* a finite number from text (the C locale); -1 with *why set otherwise */
@@ -106,65 +73,12 @@ static int get_positive(ctx *c, struct fy_node *n, loc at, const char *what, dou
   return rc;
 }
 
-typedef struct keyval {
-  const char *key;
-  struct fy_node *val;
-  loc at;
-} keyval;
-
 /* The pairs of mapping n with keys in `keys` (NULL-terminated) into out[]
- * (val NULL when absent); an unknown key is an error. */
+ * (val NULL when absent); an unknown key is an error (libfyaml refuses a
+ * key given twice). */
 static int mapping(ctx *c, struct fy_node *n, loc at, const char *what, const char *const *keys,
                    keyval *out) {
-  size_t nk = 0;
-  for (; keys[nk]; nk++)
-    out[nk] = (keyval){keys[nk], NULL, at};
-  if (!n || fy_node_get_type(n) != FYNT_MAPPING)
-    return FAIL(c, node_loc(n, at), "%s must be a mapping of keys, not %s", what,
-                !n                                     ? "nothing"
-                : fy_node_get_type(n) == FYNT_SEQUENCE ? "a list"
-                                                       : "a value");
-  void *it = NULL;
-  struct fy_node_pair *p;
-  while ((p = fy_node_mapping_iterate(n, &it))) {
-    struct fy_node *k = fy_node_pair_key(p);
-    loc kl = node_loc(k, at);
-    if (!k || fy_node_get_type(k) != FYNT_SCALAR)
-      return FAIL(c, kl, "%s: keys must be plain names", what);
-    size_t len = 0;
-    const char *ks = fy_node_get_scalar(k, &len);
-    char key[128];
-    if (len >= sizeof key)
-      len = sizeof key - 1;
-    memcpy(key, ks ? ks : "", len);
-    key[len] = '\0';
-    size_t j = 0;
-    while (j < nk && strcmp(key, keys[j]) != 0)
-      j++;
-    if (j == nk) {
-      const char *best = mhf__closest(key, keys, nk);
-      if (best)
-        return FAIL(c, kl, "unknown key '%s' in %s (did you mean '%s'?)", key, what, best);
-      char list[512] = "";
-      for (size_t q = 0; q < nk; q++) {
-        strncat(list, keys[q], sizeof list - strlen(list) - 1);
-        if (q + 1 < nk)
-          strncat(list, ", ", sizeof list - strlen(list) - 1);
-      }
-      return FAIL(c, kl, "unknown key '%s' in %s (known keys: %s)", key, what, list);
-    }
-    if (out[j].val)
-      return FAIL(c, kl, "%s: key '%s' is given twice", what, key);
-    out[j].val = fy_node_pair_value(p);
-    out[j].at = kl;
-    size_t l = 0;
-    const char *s = out[j].val && fy_node_get_type(out[j].val) == FYNT_SCALAR
-                        ? fy_node_get_scalar(out[j].val, &l)
-                        : "x";
-    if (!out[j].val || ((!s || l == 0) && fy_node_get_style(out[j].val) == FYNS_PLAIN))
-      return FAIL(c, kl, "%s: key '%s' has no value", what, key);
-  }
-  return MHF_OK;
+  return mhf__yaml_mapping(c, n, at, what, keys, out);
 }
 
 /* record names become file names (runs/<name>@<intensity>/) */
@@ -424,7 +338,7 @@ static int csv_records(ctx *yc, const char *csv_path, mhf_suite *s) {
   int rc = mhf__read_file(csv_path, SUITE_MAX_BYTES, &text, &len, yc->err);
   if (rc)
     return rc;
-  ctx cc = {s->records_csv, yc->err};
+  ctx cc = {s->records_csv, yc->err, NULL};
   const char *z = memchr(text, 0, len); /* it would end a field silently */
   if (z) {
     long zl = 1, zc = 1;
@@ -538,7 +452,7 @@ static int parse_records(ctx *c, keyval *kv, mhf_suite *s) {
       return rc;
     mhf_error e2;
     mhf_error_clear(&e2);
-    ctx c2 = {c->file, &e2};
+    ctx c2 = {c->file, &e2, NULL};
     rc = csv_records(&c2, s->records_csv, s);
     if (rc && !e2.file[0]) {
       loc l = node_loc(n, kv->at);
@@ -708,7 +622,7 @@ int mhf_suite_read(const char *path, mhf_suite **out, mhf_error *err) {
   }
   snprintf(s->path, sizeof s->path, "%s", path);
   mhf__dirname(path, s->dir, sizeof s->dir);
-  ctx c = {s->path, err};
+  ctx c = {s->path, err, NULL};
   rc = build(&c, fy_document_root(doc), s);
   fy_document_destroy(doc); /* its nodes point into text */
   free(text);
