@@ -279,3 +279,18 @@ void *mhf__malloc_big(size_t size) {
     mhf__advise_huge(p, size);
   return p;
 }
+
+double mhf__interp_table(const double *x, const double *y, size_t n, double v) {
+  if (n < 2 || v < x[0] || v > x[n - 1])
+    return 0.0;
+  size_t lo = 0, hi = n - 1;
+  while (hi - lo > 1) {
+    size_t mid = (lo + hi) / 2;
+    if (x[mid] <= v)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  double x0 = x[lo], x1 = x[hi], t = x1 > x0 ? (v - x0) / (x1 - x0) : 0.0;
+  return y[lo] + t * (y[hi] - y[lo]);
+}

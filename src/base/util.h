@@ -17,4 +17,8 @@
  * 512 (faults are dear on virtual machines). Free with free(). */
 void *mhf__malloc_big(size_t size);
 
+/* The piecewise-linear interpolant of the table (x[k], y[k]), k < n, x
+ * increasing, at v: 0 outside [x[0], x[n-1]] or when n < 2. Cost O(log n). */
+double mhf__interp_table(const double *x, const double *y, size_t n, double v);
+
 #endif

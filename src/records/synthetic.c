@@ -44,6 +44,7 @@
 #include <string.h>
 
 #include "base/fft.h"
+#include "base/util.h"
 
 /* Never fuse a * b + c into one rounding: the result would depend on the
  * machine (GCC contracts by default outside -std=c11, clang within
@@ -404,20 +405,7 @@ static void sy_finish(mhf_record *r) {
 static double sy_phi(const mhf_synthetic *p, double w) {
   if (p->model == MHF_SYNTH_WHITE)
     return w <= p->cutoff ? p->S0 : 0.0;
-  size_t n = p->ntab;
-  if (w < p->tab_w[0] || w > p->tab_w[n - 1])
-    return 0.0;
-  size_t lo = 0, hi = n - 1;
-  while (hi - lo > 1) {
-    size_t mid = (lo + hi) / 2;
-    if (p->tab_w[mid] <= w)
-      lo = mid;
-    else
-      hi = mid;
-  }
-  double w0 = p->tab_w[lo], w1 = p->tab_w[hi], t = w1 > w0 ? (w - w0) / (w1 - w0) : 0.0;
-  double v = p->tab_phi[lo] + t * (p->tab_phi[hi] - p->tab_phi[lo]);
-  return v;
+  return mhf__interp_table(p->tab_w, p->tab_phi, p->ntab, w);
 }
 
 /* White and table models by spectral representation: N >= npts bins of

@@ -33,20 +33,7 @@ static double kt(double wg, double zg, double w2) {
 }
 
 static double table_eval(const mhf_psd *p, double w) {
-  size_t n = p->ntab;
-  if (n < 2 || w < p->tab_w[0] || w > p->tab_w[n - 1])
-    return 0.0;
-  size_t lo = 0, hi = n - 1;
-  while (hi - lo > 1) {
-    size_t mid = (lo + hi) / 2;
-    if (p->tab_w[mid] <= w)
-      lo = mid;
-    else
-      hi = mid;
-  }
-  double w0 = p->tab_w[lo], w1 = p->tab_w[hi];
-  double t = w1 > w0 ? (w - w0) / (w1 - w0) : 0.0;
-  return p->tab_phi[lo] + t * (p->tab_phi[hi] - p->tab_phi[lo]);
+  return mhf__interp_table(p->tab_w, p->tab_phi, p->ntab, w);
 }
 
 double mhf_psd_eval(const mhf_psd *p, double w) {
