@@ -66,6 +66,8 @@ void cli_json_num(FILE *fp, double v);
 /* text (a separator and a key: ", \"name\": "), then cli_json_num(v) */
 void cli_json_field(FILE *fp, const char *text, double v);
 void cli_json_str(FILE *fp, const char *s);
+/* {"force": ..., "length": ..., "time": ...}: a case's units */
+void cli_json_units(FILE *fp, const char *force, const char *length, const char *time);
 void cli_json_vec(FILE *fp, const double *v, size_t n);
 /* column-major n x n as a list of rows */
 void cli_json_mat(FILE *fp, const double *A, size_t n);

@@ -234,3 +234,13 @@ int cli_commit_files(mhf__afile *files, size_t nf, mhf_error *err) {
   sigprocmask(SIG_SETMASK, &old_mask, NULL);
   return rc;
 }
+
+void cli_json_units(FILE *fp, const char *force, const char *length, const char *time) {
+  fputs("{\"force\": ", fp);
+  cli_json_str(fp, force);
+  fputs(", \"length\": ", fp);
+  cli_json_str(fp, length);
+  fputs(", \"time\": ", fp);
+  cli_json_str(fp, time);
+  fputs("}", fp);
+}

@@ -700,13 +700,8 @@ static void json_head(const run_ctx *r) {
   cli_json_num(js, r->hl ? r->hl->dt : r->hn ? r->hn->dt : r->dt_out);
   fputs(",\n  \"duration\": ", js);
   cli_json_num(js, r->duration);
-  fputs(",\n  \"units\": {\"force\": ", js);
-  cli_json_str(js, cs->unit_force);
-  fputs(", \"length\": ", js);
-  cli_json_str(js, cs->unit_length);
-  fputs(", \"time\": ", js);
-  cli_json_str(js, cs->unit_time);
-  fputs("}", js);
+  fputs(",\n  \"units\": ", js);
+  cli_json_units(js, cs->unit_force, cs->unit_length, cs->unit_time);
 }
 
 /* summary.json: the linear part */

@@ -298,13 +298,9 @@ static void write_json(FILE *js, const mhf_spectrum_spec *s, const pt *pts, doub
                        const warn_sum *ws) {
   fputs("{\n  \"name\": ", js);
   cli_json_str(js, s->name);
-  fputs(",\n  \"units\": {\"force\": ", js);
-  cli_json_str(js, s->unit_force);
-  fputs(", \"length\": ", js);
-  cli_json_str(js, s->unit_length);
-  fputs(", \"time\": ", js);
-  cli_json_str(js, s->unit_time);
-  fputs("},\n  \"excitation\": ", js);
+  fputs(",\n  \"units\": ", js);
+  cli_json_units(js, s->unit_force, s->unit_length, s->unit_time);
+  fputs(",\n  \"excitation\": ", js);
   if (s->suite)
     write_json_suite(js, s);
   else {

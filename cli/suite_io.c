@@ -703,13 +703,9 @@ static void write_json(FILE *fp, const suite_meta *m, const suite_run *runs, dou
     fputs(j ? ", " : "", fp);
     cli_json_str(fp, m->dampers[j]);
   }
-  fputs("],\n  \"units\": {\"force\": ", fp);
-  cli_json_str(fp, m->unit[0]);
-  fputs(", \"length\": ", fp);
-  cli_json_str(fp, m->unit[1]);
-  fputs(", \"time\": ", fp);
-  cli_json_str(fp, m->unit[2]);
-  fputs("},\n  \"methods\": [", fp);
+  fputs("],\n  \"units\": ", fp);
+  cli_json_units(fp, m->unit[0], m->unit[1], m->unit[2]);
+  fputs(",\n  \"methods\": [", fp);
   for (size_t k = 0; k < m->nm; k++)
     fprintf(fp, "%s\"%s\"", k ? ", " : "", mhf_suite_method_name(m->methods[k]));
   fputs("],\n  \"intensities\": ", fp);
