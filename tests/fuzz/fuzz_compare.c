@@ -14,7 +14,6 @@
  * finite values at increasing lines, increasing times, an overlap of at
  * least two run rows inside the run).
  * Build: cmake -DMHF_FUZZ=ON with clang (docs/robustness.md). */
-#include <ftw.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -23,51 +22,31 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "fuzz_tmp.h"
 #include "compare_read.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-static char dir[64], run_path[128], other_path[128], input_path[128];
-
-static int rm_entry(const char *p, const struct stat *st, int flag, struct FTW *f) {
-  (void)st, (void)flag, (void)f;
-  return remove(p);
-}
-
-static void cleanup(void) {
-  if (dir[0])
-    nftw(dir, rm_entry, 8, FTW_DEPTH | FTW_PHYS);
-}
-
-static int write_file(const char *path, const void *data, size_t size) {
-  FILE *fp = fopen(path, "wb");
-  if (!fp)
-    return -1;
-  size_t w = size ? fwrite(data, 1, size, fp) : 0;
-  return fclose(fp) == 0 && w == size ? 0 : -1;
-}
+static char run_path[128], other_path[128], input_path[128];
 
 static void setup(void) {
-  snprintf(dir, sizeof dir, "/tmp/mhf-fuzz-compare-XXXXXX");
-  if (!mkdtemp(dir))
-    __builtin_trap();
-  atexit(cleanup);
-  snprintf(run_path, sizeof run_path, "%s/linear.csv", dir);
-  snprintf(other_path, sizeof other_path, "%s/other.out", dir);
-  snprintf(input_path, sizeof input_path, "%s/input", dir);
+  fuzz_make_dir("compare");
+  snprintf(run_path, sizeof run_path, "%s/linear.csv", fuzz_dir);
+  snprintf(other_path, sizeof other_path, "%s/other.out", fuzz_dir);
+  snprintf(input_path, sizeof input_path, "%s/input", fuzz_dir);
   char text[8192];
   size_t n = (size_t)snprintf(text, sizeof text, "t,y1,y2,a1,d_d1,f_d1\n");
   for (int k = 0; k <= 100; k++)
     n +=
         (size_t)snprintf(text + n, sizeof text - n, "%.2f,%g,%g,%g,%g,%g\n", 0.01 * k, sin(0.1 * k),
                          cos(0.1 * k), -sin(0.1 * k), 0.5 * sin(0.1 * k), k % 7 - 3.0);
-  if (write_file(run_path, text, n))
+  if (fuzz_write_file(run_path, text, n))
     __builtin_trap();
   n = 0;
   for (int k = 0; k <= 40; k++)
     n += (size_t)snprintf(text + n, sizeof text - n, "%.3f %g %g\n", 0.025 * k, sin(0.25 * k),
                           cos(0.25 * k));
-  if (write_file(other_path, text, n))
+  if (fuzz_write_file(other_path, text, n))
     __builtin_trap();
 }
 
@@ -98,12 +77,12 @@ static void check_table(const cmp_table *t) {
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
-  if (!dir[0])
+  if (!fuzz_dir[0])
     setup();
   if (size == 0)
     return 0;
   int as_run = data[0] >> 7, format = data[0] & 3, tmode = (data[0] >> 2) & 3;
-  if (write_file(input_path, data + 1, size - 1))
+  if (fuzz_write_file(input_path, data + 1, size - 1))
     __builtin_trap();
   mhf_error err;
   mhf_error_clear(&err);

@@ -13,7 +13,6 @@
  * success a consistent suite.
  * Build: cmake -DMHF_FUZZ=ON with clang (docs/robustness.md). */
 #include <ctype.h>
-#include <ftw.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -21,11 +20,12 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "fuzz_tmp.h"
 #include "mhf/suite.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-static char dir[64], suite_path[128], csv_path[128];
+static char suite_path[128], csv_path[128];
 
 static const char case2[] =
     "structure:\n"
@@ -53,37 +53,16 @@ static const char case1[] =
     "excitation:\n"
     "  ground: {record: nowhere.txt, format: single, dt: 0.02}\n";
 
-static int rm_entry(const char *p, const struct stat *st, int flag, struct FTW *f) {
-  (void)st, (void)flag, (void)f;
-  return remove(p);
-}
-
-static void cleanup(void) {
-  if (dir[0])
-    nftw(dir, rm_entry, 8, FTW_DEPTH | FTW_PHYS);
-}
-
-static int write_file(const char *path, const void *data, size_t size) {
-  FILE *fp = fopen(path, "wb");
-  if (!fp)
-    return -1;
-  size_t w = size ? fwrite(data, 1, size, fp) : 0;
-  return fclose(fp) == 0 && w == size ? 0 : -1;
-}
-
 static void setup(void) {
-  snprintf(dir, sizeof dir, "/tmp/mhf-fuzz-suite-XXXXXX");
-  if (!mkdtemp(dir))
-    __builtin_trap();
-  atexit(cleanup);
-  snprintf(suite_path, sizeof suite_path, "%s/s.yaml", dir);
-  snprintf(csv_path, sizeof csv_path, "%s/r.csv", dir);
+  fuzz_make_dir("suite");
+  snprintf(suite_path, sizeof suite_path, "%s/s.yaml", fuzz_dir);
+  snprintf(csv_path, sizeof csv_path, "%s/r.csv", fuzz_dir);
   const char *names[] = {"c.yaml", "b.yaml", "c1.yaml"};
   const char *texts[] = {case2, base2, case1};
   for (int k = 0; k < 3; k++) {
     char p[160];
-    snprintf(p, sizeof p, "%s/%s", dir, names[k]);
-    if (write_file(p, texts[k], strlen(texts[k])))
+    snprintf(p, sizeof p, "%s/%s", fuzz_dir, names[k]);
+    if (fuzz_write_file(p, texts[k], strlen(texts[k])))
       __builtin_trap();
   }
 }
@@ -177,14 +156,14 @@ done:
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
-  if (!dir[0])
+  if (!fuzz_dir[0])
     setup();
   const uint8_t *nul = memchr(data, 0, size);
   size_t ns = nul ? (size_t)(nul - data) : size;
-  if (write_file(suite_path, data, ns))
+  if (fuzz_write_file(suite_path, data, ns))
     __builtin_trap();
   if (nul) {
-    if (write_file(csv_path, nul + 1, size - ns - 1))
+    if (fuzz_write_file(csv_path, nul + 1, size - ns - 1))
       __builtin_trap();
   } else
     remove(csv_path);
