@@ -44,17 +44,6 @@ static void run_progress(void *user, double fraction) {
   cli_progress((cli_progress_bar *)user, fraction);
 }
 
-static const char *lin_name(mhf_linearization k) {
-  switch (k) {
-  case MHF_LINEARIZATION_VISCOUS:
-    return "viscous";
-  case MHF_LINEARIZATION_CAUSAL:
-    return "causal";
-  default:
-    return "hysteretic";
-  }
-}
-
 /* The peaks of a history (h->peaks: the solver's continuous maxima,
  * else the rows') and the times of the maxima, s. */
 typedef struct peaks {
@@ -712,7 +701,7 @@ static void json_linear(const run_ctx *r) {
     fputs(",\n  \"linear\": ", js);
     if (r->hl) {
       fputs("{\"linearization\": ", js);
-      cli_json_str(js, lin_name(cs->linearization));
+      cli_json_str(js, mhf_linearization_name(cs->linearization));
       fputs(", \"pad_s\": ", js);
       cli_json_num(js, r->rinfo.pad_s);
       fputs(", \"padding_energy_fraction\": ", js);
@@ -839,8 +828,9 @@ static int run_table(run_ctx *r) {
          cs->unit_time);
   if (r->hl)
     printf("linear (%s, %s solver): zero padding %.6g s, energy in the padding %.3g\n",
-           lin_name(cs->linearization), r->srep.used == MHF_SOLVER_MODAL ? "modal" : "direct",
-           r->rinfo.pad_s, r->rinfo.padding_energy_fraction);
+           mhf_linearization_name(cs->linearization),
+           r->srep.used == MHF_SOLVER_MODAL ? "modal" : "direct", r->rinfo.pad_s,
+           r->rinfo.padding_energy_fraction);
   if ((r->method & M_LINEAR) && !r->hl)
     printf("linear: not computed: %s\n", r->lin_missing);
   if (r->hn)

@@ -39,12 +39,6 @@ static mhf_linear *rvt_plan(const mhf_case *cs, mhf_linear_options *lo, mhf_erro
   return mhf_linear_create(cs->model, lo, err);
 }
 
-static const char *lin_name(mhf_linearization k) {
-  return k == MHF_LINEARIZATION_VISCOUS  ? "viscous"
-         : k == MHF_LINEARIZATION_CAUSAL ? "causal"
-                                         : "hysteretic";
-}
-
 static const char *const kind_key[5] = {"displacement", "absolute_acceleration",
                                         "damper_deformation", "damper_force", "base_shear"};
 
@@ -170,7 +164,7 @@ static void write_json(FILE *fp, const mhf_case *cs, const mhf_rvt *r, const mhf
   cli_json_str(fp, cs->name);
   fprintf(fp, ",\n");
   write_psd(fp, cs, r);
-  fprintf(fp, "  \"linearization\": \"%s\",\n", lin_name(kind));
+  fprintf(fp, "  \"linearization\": \"%s\",\n", mhf_linearization_name(kind));
   fprintf(fp, "  \"peak_factor_method\": \"%s\",\n", mhf_peak_method_name(r->peak_method));
   cli_json_field(fp, "  \"duration\": ", r->duration);
   fprintf(fp, ",\n");

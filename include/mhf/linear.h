@@ -70,6 +70,10 @@ typedef enum mhf_linearization {
   MHF_LINEARIZATION_CAUSAL          /* Biot's causal hysteretic model (above) */
 } mhf_linearization;
 
+/* Name of a linearization as written in case files ("hysteretic",
+ * "viscous", "causal"). */
+MHF_API const char *mhf_linearization_name(mhf_linearization kind);
+
 #define MHF_WARN_MAX 16
 #define MHF_WARN_LEN 256
 

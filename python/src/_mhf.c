@@ -607,12 +607,6 @@ static int parse_solver(PyObject *o, mhf_solver def, mhf_solver *out) {
   return 0;
 }
 
-static const char *kind_name(mhf_linearization k) {
-  return k == MHF_LINEARIZATION_VISCOUS  ? "viscous"
-         : k == MHF_LINEARIZATION_CAUSAL ? "causal"
-                                         : "hysteretic";
-}
-
 /* ======================================================================
  * The case
  * ====================================================================== */
@@ -1319,7 +1313,7 @@ static PyObject *Case_linear(CaseObject *self, PyObject *args) {
   PyObject *info = PyDict_New();
   const mhf_solver_report *r = &o.rep;
   int bad =
-      !info || put(info, "linearization", PyUnicode_FromString(kind_name(q.kind))) ||
+      !info || put(info, "linearization", PyUnicode_FromString(mhf_linearization_name(q.kind))) ||
       put(info, "solver", PyUnicode_FromString(r->used == MHF_SOLVER_MODAL ? "modal" : "direct")) ||
       put(info, "nfft", PyLong_FromSize_t(o.info.nfft)) ||
       put(info, "pad_s", PyFloat_FromDouble(o.info.pad_s)) ||

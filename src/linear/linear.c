@@ -20,6 +20,17 @@ typedef struct impl {
   double f_ref; /* Hz: the structure's fundamental, for rate-dependent describing functions */
 } impl;
 
+const char *mhf_linearization_name(mhf_linearization kind) {
+  switch (kind) {
+  case MHF_LINEARIZATION_VISCOUS:
+    return "viscous";
+  case MHF_LINEARIZATION_CAUSAL:
+    return "causal";
+  default:
+    return "hysteretic";
+  }
+}
+
 void mhf_warnings_add(mhf_warnings *w, const char *fmt, ...) {
   if (w->n >= MHF_WARN_MAX)
     return;
