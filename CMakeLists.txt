@@ -40,7 +40,7 @@ add_compile_definitions(_XOPEN_SOURCE=700)
 # Every file is listed: a new file joins the library only when named here.
 set(MHF_LIB_SOURCES
   # base: errors, helpers, the number printer, the LAPACK and FFTW wrappers
-  src/base/error.c src/base/util.c src/base/dtoa.c src/base/la.c src/base/fft.c
+  src/base/error.c src/base/util.c src/base/dtoa.c src/base/la.c src/base/band.c src/base/fft.c
   # leaves: ground records and synthetic motions, response histories
   src/records/record.c src/records/synthetic.c
   src/outputs/history.c
@@ -54,7 +54,7 @@ set(MHF_LIB_SOURCES
   src/response/response.c src/response/peaks.c
   # model -> stepper (and what is built on it)
   src/stepper/stepper.c src/stepper/relay.c src/stepper/stepper_peaks.c
-  src/stepper/stepper_law.c src/stepper/stepper_reduce.c
+  src/stepper/stepper_law.c src/stepper/stepper_reduce.c src/stepper/stepper_sparse.c
   src/stepper/stepper_copies_hi.c src/stepper/stepper_copies_lo.c src/stepper/element.c
   src/steady/steady.c
   # on top: response spectra and gain design (issue 21)

@@ -493,12 +493,18 @@ static int run_prepare(run_ctx *r) {
   r->stats.energy_dissipated = r->nl_stats;
   r->stats.stick_fraction = r->nl_stats + nd;
 
-  /* the plan used for the default duration: coulomb dampers do not count */
-  r->lin_dur = mhf_linear_create(
-      m, &(mhf_linear_options){.kind = cs->linearization, .coulomb_off = 1}, &r->err);
-  if (!r->lin_dur)
-    return fail_at(&r->err, cs, cs->line_dampers);
-  r->duration = cs->duration > 0 ? cs->duration : mhf_default_duration(r->lin_dur, cs->record);
+  /* the plan used for the default duration (coulomb dampers do not count):
+   * only without a stated one (its modes cost O(n^3), most of a sparse
+   * nonlinear run of a large model) */
+  if (cs->duration > 0) {
+    r->duration = cs->duration;
+  } else {
+    r->lin_dur = mhf_linear_create(
+        m, &(mhf_linear_options){.kind = cs->linearization, .coulomb_off = 1}, &r->err);
+    if (!r->lin_dur)
+      return fail_at(&r->err, cs, cs->line_dampers);
+    r->duration = mhf_default_duration(r->lin_dur, cs->record);
+  }
 
   mhf_excitation ex = {cs->record ? cs->record->a : NULL, cs->record ? cs->record->npts : 0,
                        cs->record ? cs->record->dt : 0.0};
@@ -508,6 +514,7 @@ static int run_prepare(run_ctx *r) {
     mhf_stepper_options so = {.dt = cs->dt,
                               .output_dt = cs->output_dt,
                               .reduced = cs->stepper_reduced,
+                              .path = cs->stepper_path,
                               .progress = run_progress,
                               .progress_user = &r->bar};
     r->st = mhf_stepper_create(m, &so, &r->err);
@@ -746,7 +753,8 @@ static void json_nonlinear(const run_ctx *r) {
   if (r->hn) {
     fputs(",\n  \"nonlinear\": {\"dt_step\": ", js);
     cli_json_num(js, r->stats.dt_step);
-    fprintf(js, ", \"steps\": %zu", r->stats.steps);
+    fprintf(js, ", \"steps\": %zu, \"path\": ", r->stats.steps);
+    cli_json_str(js, mhf_stepper_path(r->st));
     fputs(",\n    \"peaks\": ", js);
     json_peaks(js, &r->pn, &r->sel, 0);
     fputs(",\n    \"peak_times\": ", js);

@@ -376,6 +376,7 @@ static int run_check(const mhf_case *cs, const mhf_linear_options *lo, const rvt
   mo.linear_options = *lo;
   mo.stepper.dt = cs->dt;
   mo.stepper.reduced = cs->stepper_reduced;
+  mo.stepper.path = cs->stepper_path;
   return mhf_montecarlo_run(cs->model, &cs->psd, &mo, mc, err);
 }
 

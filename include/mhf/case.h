@@ -74,6 +74,9 @@ typedef struct mhf_case {
   double causal_cutoff_ratio; /* eps / W_r (0.1) */
   /* analysis.stepper: 1 = reduced (Ritz) nonlinear stepper, 0 = full (default) */
   int stepper_reduced;
+  /* analysis.stepper dense / sparse: the path of the full model's stepper,
+   * as mhf_stepper_options.path: 1 dense, 2 sparse, 0 (auto) for full */
+  int stepper_path;
   /* analysis.outputs: the outputs to compute and write; has_outputs 0 =
    * every one. 0-based, increasing (owned; non-NULL when has_outputs). */
   int has_outputs;

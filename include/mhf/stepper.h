@@ -72,7 +72,18 @@ typedef struct mhf_stepper_options {
    * The CLI draws its progress bar with it. */
   void (*progress)(void *user, double fraction);
   void *progress_user;
+  /* Linear algebra of the full model's step (docs/stepper.md section 10):
+   * MHF_STEPPER_PATH_AUTO (0, the default) takes the sparse path for
+   * models of at least 64 DOFs whose M, C, K and damper rows are banded
+   * (half-bandwidth b with 16 (b + 1) <= n) and that have at most 32
+   * groups of rigid friction dampers, the dense one otherwise (and the
+   * modal form where it applies); the others force a path (the answers
+   * agree to rounding). No effect on the reduced option. */
+  int path;
 } mhf_stepper_options;
+
+/* mhf_stepper_options.path */
+enum { MHF_STEPPER_PATH_AUTO = 0, MHF_STEPPER_PATH_DENSE = 1, MHF_STEPPER_PATH_SPARSE = 2 };
 
 /* What a stepper integrates (mhf_stepper_basis). */
 typedef struct mhf_stepper_basis_info {
@@ -121,6 +132,15 @@ MHF_API mhf_stepper *mhf_stepper_create(const mhf_model *m, const mhf_stepper_op
 
 /* NULL is harmless. */
 MHF_API void mhf_stepper_destroy(mhf_stepper *s);
+
+/* The linear algebra a stepper runs: "sparse" (band factors, the relay
+ * on the structure), "dense" (n x n step matrices), "modal" (the modal
+ * form: a full model in the coordinates of its modes), or "reduced" (the
+ * reduced option; "sparse" or "dense" when its basis spans the whole
+ * model and the full model runs). A static string; "dense" for NULL. For
+ * a reduced stepper the answer may change with the excitation's record
+ * step (its default basis), so ask after the run. */
+MHF_API const char *mhf_stepper_path(const mhf_stepper *s);
 
 /* Describe the coordinates the stepper integrates for excitation ex (the
  * default criterion of the reduced option depends on the record step; ex

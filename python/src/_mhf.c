@@ -161,7 +161,7 @@ static int lib_linear(const mhf_case *cs, const run_req *q, run_out *o, mhf_erro
   double dt_out = cs->record ? cs->record->dt : 0.0;
   if (!cs->record) {
     mhf_stepper_options so = {
-        .dt = cs->dt, .output_dt = cs->output_dt, .reduced = cs->stepper_reduced};
+        .dt = cs->dt, .output_dt = cs->output_dt, .reduced = cs->stepper_reduced, .path = cs->stepper_path};
     mhf_stepper *st = mhf_stepper_create(m, &so, err);
     if (!st)
       return lib_place(err, cs, cs->line_dampers);
@@ -232,7 +232,7 @@ static int lib_nonlinear(const mhf_case *cs, const run_req *q, run_out *o, mhf_e
   if (q->duration > 0)
     o->duration = q->duration;
   mhf_stepper_options so = {
-      .dt = q->dt > 0 ? q->dt : cs->dt, .output_dt = cs->output_dt, .reduced = cs->stepper_reduced};
+      .dt = q->dt > 0 ? q->dt : cs->dt, .output_dt = cs->output_dt, .reduced = cs->stepper_reduced, .path = cs->stepper_path};
   mhf_stepper *st = mhf_stepper_create(cs->model, &so, err);
   if (!st)
     return lib_place(err, cs, cs->line_dampers);

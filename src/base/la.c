@@ -939,3 +939,24 @@ int mhf__blas_threads(int nthreads) {
     blas_thread_shutdown_();
   return old;
 }
+
+void dsbgv_(const char *jobz, const char *uplo, const f_int *n, const f_int *ka, const f_int *kb,
+            double *ab, const f_int *ldab, double *bb, const f_int *ldbb, double *w, double *z,
+            const f_int *ldz, double *work, f_int *info, f_len, f_len);
+
+int mhf__eig_band_max(const double *Kb, const double *Mb, size_t n, size_t b, double *w2max) {
+  size_t w = b + 1;
+  if (has_nan(Kb, w * n) || has_nan(Mb, w * n))
+    return MHF__LA_NAN;
+  double *buf = malloc((2 * w * n + 4 * n + WORK_SLACK(n) + 1) * sizeof(double));
+  if (!buf)
+    return MHF__LA_NOMEM;
+  double *A = buf, *B = buf + w * n, *ev = B + w * n, *work = ev + n, z = 0.0;
+  memcpy(A, Kb, w * n * sizeof(double));
+  memcpy(B, Mb, w * n * sizeof(double));
+  f_int ln = (f_int)n, lb = (f_int)b, lw = (f_int)w, one = 1, info = 0;
+  dsbgv_("N", "L", &ln, &lb, &lb, A, &lw, B, &lw, ev, &z, &one, work, &info, 1, 1);
+  *w2max = info == 0 && n > 0 ? ev[n - 1] : 0.0;
+  free(buf);
+  return info < 0 ? MHF__LA_NOMEM : (int)info;
+}

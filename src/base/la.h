@@ -49,6 +49,12 @@ int mhf__is_positive_definite(const double *A, size_t n);
  * Jacobi at n = 6 (bench/README.md): there is no small-size variant. */
 int mhf__eig_sym(const double *K, const double *M, size_t n, double *w2, double *Phi);
 
+/* The largest eigenvalue of the band pencil K phi = w2 M phi (K, M in
+ * band.h's lower band storage of half-bandwidth b, M positive definite),
+ * by dsbgv without vectors: O(n^2 b), no n x n matrix. Returns as
+ * mhf__eig_sym. */
+int mhf__eig_band_max(const double *Kb, const double *Mb, size_t n, size_t b, double *w2max);
+
 /* Solve the real symmetric positive definite system A X = B (B n x nrhs,
  * overwritten with X). A is not modified. */
 int mhf__solve_spd(const double *A, size_t n, double *B, size_t nrhs);

@@ -1395,16 +1395,21 @@ static int parse_analysis(ctx *c, struct fy_node *n, loc at, mhf_case *cs) {
     char s[32];
     if ((rc = scalar_text(c, kv[8].val, kv[8].at, "analysis.stepper", s, sizeof s)))
       return rc;
-    if (strcmp(s, "full") == 0)
-      cs->stepper_reduced = 0;
-    else if (strcmp(s, "reduced") == 0)
-      cs->stepper_reduced = 1;
-    else {
-      static const char *const ks[] = {"full", "reduced"};
-      const char *best = mhf__closest(s, ks, 2);
-      return FAIL(c, node_loc(kv[8].val, at), "unknown stepper '%s'%s%s%s (full or reduced)", s,
+    /* full: the full model, its path chosen (mhf_stepper_options.path);
+     * dense and sparse: the full model on that path */
+    static const char *const ks[] = {"full", "reduced", "dense", "sparse"};
+    size_t which = 4;
+    for (size_t i = 0; i < 4; i++)
+      if (strcmp(s, ks[i]) == 0)
+        which = i;
+    if (which == 4) {
+      const char *best = mhf__closest(s, ks, 4);
+      return FAIL(c, node_loc(kv[8].val, at),
+                  "unknown stepper '%s'%s%s%s (full, reduced, dense or sparse)", s,
                   best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
     }
+    cs->stepper_reduced = which == 1;
+    cs->stepper_path = which >= 2 ? (int)which - 1 : 0; /* (mhf/case.h) */
   }
   if (kv[9].val && (rc = parse_outputs(c, kv[9].val, kv[9].at, cs)))
     return rc;

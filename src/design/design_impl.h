@@ -25,6 +25,7 @@ typedef struct mhf__run_settings {
   mhf_solver solver;
   double dt;             /* stepper step; 0 = automatic */
   int reduced;           /* reduced stepper */
+  int path;              /* the full model's stepper path (mhf_stepper_options.path) */
   const double *y0, *v0; /* initial state (n each; NULL = at rest) */
   mhf_warnings *warn;    /* the runs' warnings are added here, once each (NULL: dropped) */
 } mhf__run_settings;

@@ -19,6 +19,7 @@ void mhf__run_settings_from_case(const mhf_case *cs, mhf__run_settings *s) {
   s->solver = cs->solver;
   s->dt = cs->dt;
   s->reduced = cs->stepper_reduced;
+  s->path = cs->stepper_path;
   s->y0 = cs->has_initial ? cs->y0 : NULL;
   s->v0 = cs->has_initial ? cs->v0 : NULL;
 }
@@ -91,6 +92,7 @@ static int run_nonlinear(const mhf_model *m, const mhf_record *rec, const mhf__r
   memset(&so, 0, sizeof so);
   so.dt = s->dt;
   so.reduced = s->reduced;
+  so.path = s->path;
   mhf_stepper *st = mhf_stepper_create(m, &so, err);
   if (!st)
     return err->code;

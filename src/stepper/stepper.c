@@ -43,15 +43,6 @@
 #include "relay.h"
 #include "stepper_step.h"
 
-/* Automatic step: at least this many steps per period of the highest mode
- * (trapezoidal period error (2 pi / 100)^2 / 12 = 3e-4 there, far less in
- * the modes that carry the response; at T/20 a SDOF's energy balance error
- * was 5e-3, at T/100 it is below 1e-3, and the frame still runs 60 s in
- * about 20 ms). */
-#define MHF__STEPS_PER_PERIOD 100.0
-
-#define MHF__PI 3.14159265358979323846
-
 /* Most output samples of a run (2^25, as the FFT response) */
 #define MHF__MAX_SAMPLES 33554432.0
 /* Most integration steps of a run (hours for a frame; a six-storey frame
@@ -82,6 +73,7 @@ void mhf_stepper_destroy(mhf_stepper *s) {
   for (size_t i = 0; i < s->nalloc; i++)
     free(s->allocs[i]);
   mhf__ritz_free(&s->rz);
+  mhf__sparse_free(s->sp);
   mhf_stepper_destroy(s->inner);
   if (s->modal) {
     mhf__modal_free(s->modal);
@@ -209,15 +201,8 @@ static int alloc_arrays(mhf_stepper *s, size_t n, size_t nd) {
   AL(s->MinvLu, n * U, double);
   AL(s->W0, U * U, double);
   AL(s->Mr, n, double);
-  AL(s->B1, nn, double);
   AL(s->dg, 5 * n, double);
-  AL(s->B2, nn, double);
   AL(s->q, n, double);
-  AL(s->G, n * U, double);
-  AL(s->W, U * U, double);
-  AL(s->A, nn, double);
-  AL(s->RHS, n * (2 * n + 1 + U), double);
-  AL(s->lawork, nn, double);
   double **nvec[] = {&s->y, &s->v, &s->y1, &s->v1, &s->vf, &s->acc};
   for (size_t i = 0; i < sizeof nvec / sizeof nvec[0]; i++)
     AL(*nvec[i], n, double);
@@ -264,6 +249,20 @@ static int alloc_arrays(mhf_stepper *s, size_t n, size_t nd) {
   AL(s->tmpn, s->nfull, double);
   AL(s->rres, s->nfull, double);
 #undef AL
+  return 0;
+}
+
+/* The dense step's matrices (not on the sparse path). */
+static int alloc_dense(mhf_stepper *s) {
+  size_t n = s->n, nn = n * n, U = s->nd ? s->nd : 1;
+  double **mats[] = {&s->B1, &s->B2, &s->A, &s->lawork};
+  for (size_t i = 0; i < sizeof mats / sizeof mats[0]; i++)
+    if (!(*mats[i] = (double *)sal(s, nn, sizeof(double))))
+      return -1;
+  if (!(s->G = (double *)sal(s, n * U, sizeof(double))) ||
+      !(s->W = (double *)sal(s, U * U, sizeof(double))) ||
+      !(s->RHS = (double *)sal(s, n * (2 * n + 1 + U), sizeof(double))))
+    return -1;
   return 0;
 }
 
@@ -450,8 +449,16 @@ static mhf_stepper *core_create(const mhf_model *m, const mhf_stepper_options *o
       for (size_t i = 0; i < nf; i++)
         s->rres[i] -= s->rz.Psi[i + a * nf] * m->r[a];
   }
-  if (static_matrices(s, err) || highest_frequency(s, err))
+  if (mhf__sparse_plan(s, err))
     goto fail;
+  if (s->sp) {
+    if (mhf__sparse_static(s, err))
+      goto fail;
+  } else if (alloc_dense(s)) {
+    goto nomem;
+  } else if (static_matrices(s, err) || highest_frequency(s, err)) {
+    goto fail;
+  }
   s->h = 0.0;
   return s;
 nomem:
@@ -573,7 +580,8 @@ static mhf_stepper *shell_create(const mhf_model *m, const mhf_stepper_options *
  * memory, or the eigenproblem. */
 static mhf_stepper *modal_form_create(mhf_stepper *phys, const mhf_model *m, mhf_error *err) {
   size_t n = phys->n;
-  if (n < 2 || !lu_dense(n, phys->nu) || phys->nvis > 0)
+  if (n < 2 || !lu_dense(n, phys->nu) || phys->nvis > 0 || phys->sp ||
+      phys->opt.path != MHF_STEPPER_PATH_AUTO)
     return phys;
   int diagonal = 1; /* M, C and K diagonal already (then the step is) */
   for (size_t j = 0; j < n; j++)
@@ -696,6 +704,8 @@ double mhf_stepper_step(const mhf_stepper *s, const mhf_excitation *ex) {
 static int setup_h(mhf_stepper *s, double h, mhf_error *err) {
   if (s->h == h)
     return MHF_OK;
+  if (s->sp)
+    return mhf__sparse_setup_h(s, h, err);
   const mhf_model *m = s->m;
   size_t n = s->n, nn = n * n, nu = s->nu;
   double *R = s->RHS;
@@ -1070,6 +1080,16 @@ mhf_stepper *mhf__stepper_create_original(const mhf_model *m, const mhf_stepper_
     return mhf_error_set(err, MHF_EUSAGE, NULL, 0, 0, "the original coordinates of a full model"),
            NULL;
   return core_create(m, opt, NULL, m, err);
+}
+
+const char *mhf_stepper_path(const mhf_stepper *s) {
+  if (!s)
+    return "dense";
+  if (s->modal_form)
+    return "modal";
+  if (s->shell)
+    return s->inner && !s->inner->rz.red ? mhf_stepper_path(s->inner) : "reduced";
+  return s->sp ? "sparse" : "dense";
 }
 
 int mhf__stepper_modal_form(const mhf_stepper *s) {

@@ -339,8 +339,9 @@ int mhf__peaks_begin(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excita
   pt->nf = nf, pt->n = n, pt->nd = nd, pt->nu = nu;
   double *p = calloc(peaks_count(nf, n, nd, nu, red), sizeof(double));
   mhf_peaks *q = calloc(1, sizeof *q);
-  /* dk, then the row blocks' bands of Eq and Ev (at most 5 nf + 2 nd + 2 blocks) */
-  size_t *dk = malloc((nd + 2 * (5 * nf + 2 * nd + 2)) * sizeof *dk);
+  /* dk, then the row blocks' bands of Eq and Ev (at most 5 nf + 2 nd + 2
+   * blocks), then PL's (at most nf + 2) */
+  size_t *dk = malloc((nd + 2 * (5 * nf + 2 * nd + 2) + 2 * (nf + 2)) * sizeof *dk);
   if (!p || !q || !dk) {
     free(p);
     free(q);
@@ -425,6 +426,10 @@ int mhf__peaks_begin(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excita
   state_maps(pt, s);
   pt->rq = block_ranges(pt->mq, n, pt->Eq, dk + nd);
   pt->rv = block_ranges(pt->mv, n, pt->Ev, dk + nd + 2 * row_blocks(pt->mq));
+  /* (the unit forces' map: a storey damper's column M^-1 l is banded for a
+   * diagonal M) */
+  pt->rl = block_ranges(nf, nu, pt->PL,
+                        dk + nd + 2 * row_blocks(pt->mq) + 2 * row_blocks(pt->mv));
   if (pt->rres) {
     double rv = 0.0;
     for (size_t i = 0; i < nf; i++)
@@ -510,9 +515,9 @@ static void acc_peaks(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excit
     if (!(sb > sa))
       continue;
     piece_forces(pt, s, sa, sb, 0.5 * (sa + sb));
-    gemv_rows(nf, nu, pt->PL, pt->Fs, pt->fa, NULL);
+    gemv_rows(nf, nu, pt->PL, pt->Fs, pt->fa, pt->rl);
     if (nu > s->ng)
-      gemv_rows(nf, nu, pt->PL, pt->Fe, pt->fb, NULL);
+      gemv_rows(nf, nu, pt->PL, pt->Fe, pt->fb, pt->rl);
     else
       memcpy(pt->fb, pt->fa, nf * sizeof(double));
     double v0 = 0.0, v1 = 0.0, v2 = 0.0, il = 1.0 / (sb - sa);

@@ -87,6 +87,7 @@ typedef struct mhf__peak_track {
   double *Eq, *Ev; /* mq x n, mv x n: the maps of state_of (stepper_peaks.c) */
   size_t mq, mv;
   const size_t *rq, *rv; /* the column bands of their row blocks (in dk's), or NULL */
+  const size_t *rl;      /* PL's (in dk's), or NULL */
   size_t full_seen;      /* s->full_steps at the latest look at the forces */
   mhf_peaks *pk;         /* the maxima so far */
   void *own;             /* the one allocation behind the arrays (dk apart) */

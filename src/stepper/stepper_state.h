@@ -11,6 +11,16 @@
 #include "relay.h"
 #include "stepper_impl.h"
 #include "stepper_reduce.h"
+#include "stepper_sparse.h"
+
+/* Automatic step: at least this many steps per period of the highest mode
+ * (trapezoidal period error (2 pi / 100)^2 / 12 = 3e-4 there, far less in
+ * the modes that carry the response; at T/20 a SDOF's energy balance error
+ * was 5e-3, at T/100 it is below 1e-3, and the frame still runs 60 s in
+ * about 20 ms). */
+#define MHF__STEPS_PER_PERIOD 100.0
+
+#define MHF__PI 3.14159265358979323846
 
 enum { MODE_FIXED = 0, MODE_VAR = 1, MODE_SPLIT = 2 };
 
@@ -158,6 +168,10 @@ struct mhf_stepper {
    * matrices, and span_info the basis as planned, for mhf_stepper_basis */
   mhf_stepper_basis_info span_info;
   int keep_reduced; /* test hook (stepper_impl.h): the reduced stepper even then */
+
+  /* the sparse path (stepper_sparse.h): NULL for the dense step; then
+   * B1, B2, G, W, A, RHS and lawork are not allocated */
+  mhf__sparse *sp;
 
   mhf__stepper_observer obs; /* test hook (stepper_impl.h) */
   void *obs_ctx;

@@ -395,7 +395,7 @@ HOT_INLINE void commit_end(mhf_stepper *s, energy_acc *en, double ag1, const siz
     for (size_t i = 0; i < n; i++)
       y1[i] = y[i] + 0.5 * h * (v[i] + v1[i]);
     mrv1 = dot(n, s->Mr, v1);
-    vcv = quad_sym(n, s->m->C, v1);
+    vcv = s->sp ? mhf__sparse_vcv(s, v1) : quad_sym(n, s->m->C, v1);
   }
   en->in -= 0.5 * h * (en->ag_prev * en->mrv_prev + ag1 * mrv1);
   en->ag_prev = ag1;
@@ -405,7 +405,7 @@ HOT_INLINE void commit_end(mhf_stepper *s, energy_acc *en, double ag1, const siz
   for (size_t a = 0; a < s->nvis; a++) {
     size_t k = s->vis[a];
     const mhf_damper *d = &s->m->dampers[k];
-    double r1 = dot(n, d->L, v1);
+    double r1 = s->sp ? mhf__sparse_row_dot(s, k, v1) : dot(n, d->L, v1);
     s->edis[k] += 0.5 * h * d->count * d->gain * (s->vr[k] * s->vr[k] + r1 * r1);
     s->vr[k] = r1;
   }
@@ -561,22 +561,105 @@ HOT_INLINE void step_setup(mhf_stepper *s, const size_t nu, const size_t ng, con
   }
 }
 
-/* The relay passes of a full step: the rates with the known forces, the
- * relay problem of the units that can stick, then the events (a sliding
- * group or a brace whose rate reverses inside the step: the peak located,
- * the impulse split there) and again, until no new event. */
-HOT_INLINE int step_relay(mhf_stepper *s, double t1, mhf_error *err, const size_t nu,
+/* The dense pass of step_relay: the rates with the known forces (W F0),
+ * the relay problem of the units that can stick on W, their end rates. */
+HOT_INLINE int dense_pass(mhf_stepper *s, double t1, mhf_error *err, const size_t nu,
                           const size_t ng, const int one) {
   const double *const vb = s->vb;
-  const double h = s->h;
-  const mhf_model *m = s->m;
-  const mhf_damper *const dam = m->dampers;
+  const mhf_damper *const dam = s->m->dampers;
   double *const x = s->relay_force;
   double *const F0 = s->force_known;
   double *const bnd = s->force_bound;
   double *const Dg = s->brace_compliance;
   double *const ext = s->brace_rate;
   double *const uu = s->rate_known;
+  double *const dl1 = s->unit_rate_end;
+  const double *const W = s->W;
+  const signed char *const mode = s->mode;
+  signed char *const st = s->st;
+  const size_t *const gstart = s->gstart;
+  const size_t *const gmem = s->gmem;
+  const size_t *const ubr = s->ubr;
+  size_t *const vidx = s->vidx;
+  size_t nv = 0;
+  /* rates with the known forces F0: Lu (vf - G F0) = Lu vf - W F0
+   * (small and dense: no branches) */
+  if (!(s->wf_ok && same_bits(nu, F0, s->F0w))) {
+    gemv_set(nu, nu, W, F0, s->wF, !one);
+    memcpy(s->F0w, F0, nu * sizeof(double));
+    s->wf_ok = s->reuse_ok;
+  }
+  for (size_t j = 0; j < nu; j++)
+    uu[j] = vb[j] - s->wF[j];
+  nv = 0;
+  for (size_t j = 0; j < nu; j++) {
+    if (mode[j] == MODE_FIXED)
+      continue;
+    if (bnd[j] > 0.0)
+      vidx[nv++] = j;
+    else {
+      x[j] = 0.0;
+      st[j] = 0;
+    }
+  }
+  if (nv == 1) { /* one unit: mhf__relay_solve's closed form, without the copies */
+    size_t ja = vidx[0];
+    x[ja] = mhf__relay_one(uu[ja] + ext[ja], W[ja + ja * nu] + Dg[ja], bnd[ja], &st[ja]);
+    const double xa = x[ja], *const wa = W + ja * nu;
+    for (size_t j = 0; j < nu; j++)
+      dl1[j] = uu[j] - wa[j] * xa;
+  } else if (nv) {
+    double *const Hq = s->Hq, *const uq = s->uq, *const bq = s->bq, *const xq = s->xq;
+    signed char *const sq = s->sq;
+    for (size_t a = 0; a < nv; a++) {
+      size_t ja = vidx[a];
+      for (size_t b = 0; b < nv; b++)
+        Hq[a + b * nv] = W[ja + vidx[b] * nu];
+      Hq[a + a * nv] += Dg[ja];
+      uq[a] = uu[ja] + ext[ja];
+      bq[a] = bnd[ja];
+      xq[a] = x[ja];
+      sq[a] = st[ja];
+    }
+    size_t worst;
+    if (mhf__relay_solve(nv, Hq, uq, bq, xq, s->rq, sq, s->qwork, s->qiw, &worst, s->relay_maxit,
+                         s->relay_maxsweep, &s->rcache, vidx)) {
+      size_t ju = vidx[worst];
+      size_t kd = ju < ng ? gmem[gstart[ju]] : ubr[ju];
+      return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                           "friction solve did not converge at t = %.9g s (damper %s, %zu "
+                           "dampers in the relay problem)",
+                           t1, dam[kd].name, nv);
+    }
+    for (size_t a = 0; a < nv; a++) {
+      x[vidx[a]] = xq[a];
+      st[vidx[a]] = sq[a];
+    }
+    for (size_t j = 0; j < nu; j++) {
+      double r = uu[j];
+      for (size_t a = 0; a < nv; a++)
+        r -= W[j + vidx[a] * nu] * x[vidx[a]];
+      dl1[j] = r;
+    }
+  } else {
+    memcpy(dl1, uu, nu * sizeof(double));
+  }
+  return MHF_OK;
+}
+
+/* The relay passes of a full step: the rates with the known forces, the
+ * relay problem of the units that can stick, then the events (a sliding
+ * group or a brace whose rate reverses inside the step: the peak located,
+ * the impulse split there) and again, until no new event. */
+HOT_INLINE int step_relay(mhf_stepper *s, double t1, mhf_error *err, const size_t nu,
+                          const size_t ng, const int one) {
+  const double h = s->h;
+  const mhf_model *m = s->m;
+  const mhf_damper *const dam = m->dampers;
+  double *const x = s->relay_force;
+  double *const F0 = s->force_known;
+  double *const bnd = s->force_bound;
+  double *const ext = s->brace_rate;
   double *const dl = s->unit_def;
   double *const dr = s->unit_rate;
   double *const dl1 = s->unit_rate_end;
@@ -588,79 +671,21 @@ HOT_INLINE int step_relay(mhf_stepper *s, double t1, mhf_error *err, const size_
   double *const N = s->N;
   double *const Nn = s->Nn;
   double *const z = s->z;
-  const double *const W = s->W;
   const double *const kbt = s->kbt;
   signed char *const mode = s->mode;
   signed char *const dir = s->dir;
   signed char *const st = s->st;
   signed char *const ev = s->ev;
-  const size_t *const gstart = s->gstart;
-  const size_t *const gmem = s->gmem;
   const size_t *const ubr = s->ubr;
-  size_t *const vidx = s->vidx;
-  size_t nv = 0;
   for (size_t pass = 0; pass <= nu + 1; pass++) {
-    /* rates with the known forces F0: Lu (vf - G F0) = Lu vf - W F0
-     * (small and dense: no branches) */
-    if (!(s->wf_ok && same_bits(nu, F0, s->F0w))) {
-      gemv_set(nu, nu, W, F0, s->wF, !one);
-      memcpy(s->F0w, F0, nu * sizeof(double));
-      s->wf_ok = s->reuse_ok;
-    }
-    for (size_t j = 0; j < nu; j++)
-      uu[j] = vb[j] - s->wF[j];
-    nv = 0;
-    for (size_t j = 0; j < nu; j++) {
-      if (mode[j] == MODE_FIXED)
-        continue;
-      if (bnd[j] > 0.0)
-        vidx[nv++] = j;
-      else {
-        x[j] = 0.0;
-        st[j] = 0;
-      }
-    }
-    if (nv == 1) { /* one unit: mhf__relay_solve's closed form, without the copies */
-      size_t ja = vidx[0];
-      x[ja] = mhf__relay_one(uu[ja] + ext[ja], W[ja + ja * nu] + Dg[ja], bnd[ja], &st[ja]);
-      const double xa = x[ja], *const wa = W + ja * nu;
-      for (size_t j = 0; j < nu; j++)
-        dl1[j] = uu[j] - wa[j] * xa;
-    } else if (nv) {
-      double *const Hq = s->Hq, *const uq = s->uq, *const bq = s->bq, *const xq = s->xq;
-      signed char *const sq = s->sq;
-      for (size_t a = 0; a < nv; a++) {
-        size_t ja = vidx[a];
-        for (size_t b = 0; b < nv; b++)
-          Hq[a + b * nv] = W[ja + vidx[b] * nu];
-        Hq[a + a * nv] += Dg[ja];
-        uq[a] = uu[ja] + ext[ja];
-        bq[a] = bnd[ja];
-        xq[a] = x[ja];
-        sq[a] = st[ja];
-      }
-      size_t worst;
-      if (mhf__relay_solve(nv, Hq, uq, bq, xq, s->rq, sq, s->qwork, s->qiw, &worst, s->relay_maxit,
-                           s->relay_maxsweep, &s->rcache, vidx)) {
-        size_t ju = vidx[worst];
-        size_t kd = ju < ng ? gmem[gstart[ju]] : ubr[ju];
-        return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
-                             "friction solve did not converge at t = %.9g s (damper %s, %zu "
-                             "dampers in the relay problem)",
-                             t1, dam[kd].name, nv);
-      }
-      for (size_t a = 0; a < nv; a++) {
-        x[vidx[a]] = xq[a];
-        st[vidx[a]] = sq[a];
-      }
-      for (size_t j = 0; j < nu; j++) {
-        double r = uu[j];
-        for (size_t a = 0; a < nv; a++)
-          r -= W[j + vidx[a] * nu] * x[vidx[a]];
-        dl1[j] = r;
-      }
+    if (s->sp) { /* the pass on the structure (stepper_sparse.c) */
+      int rc = mhf__sparse_relay(s, t1, err);
+      if (rc)
+        return rc;
     } else {
-      memcpy(dl1, uu, nu * sizeof(double));
+      int rc = dense_pass(s, t1, err, nu, ng, one);
+      if (rc)
+        return rc;
     }
     /* events: a sliding group whose rate changed sign inside the step */
     size_t newev = 0;
@@ -761,7 +786,10 @@ HOT_INLINE void step_commit(mhf_stepper *s, energy_acc *en, double ag1, double t
     Ft[j] = fr && bnd[j] > 0.0 ? F0[j] + x[j] : F0[j];
     steady &= !fr;
   }
-  gemv_set(n, nu, s->G, Ft, s->gF, !one);
+  if (s->sp)
+    mhf__sparse_force_velocity(s);
+  else
+    gemv_set(n, nu, s->G, Ft, s->gF, !one);
   commit_end(s, en, ag1, n);
 
   if (obs) /* its loop below reads the twins' cw */
@@ -861,7 +889,9 @@ HOT_INLINE int step_core(mhf_stepper *s, const mhf_excitation *ex, size_t istep,
   double aavg, ag1 = ag_step(ex, t0, t1, en->ag_prev, &aavg, &en->agc);
   double *const vb = s->vb, *const vf = s->vf;
 
-  if (s->diag) /* the modal form: n products instead of 2 n^2 */
+  if (s->sp) /* band products and a band solve */
+    mhf__sparse_free_motion(s, aavg);
+  else if (s->diag) /* the modal form: n products instead of 2 n^2 */
     free_motion_diag(n, s->dg, s->v, s->dg + n, s->y, s->q, aavg, vf);
   else
     free_motion(n, s->B1, s->v, s->B2, s->y, s->q, aavg, vf);
@@ -908,7 +938,7 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
     const double *mc = s->dg + 3 * n, *mk = s->dg + 4 * n;
     for (size_t i = 0; i < n; i++)
       s->acc[i] = (0.0 + mc[i] * -s->v[i]) + mk[i] * -s->y[i];
-  } else {
+  } else if (!s->sp) { /* (the sparse path's acceleration follows the forces) */
     for (size_t i = 0; i < n; i++)
       s->acc[i] = 0.0;
     gemv_acc(n, s->MinvCe, s->v, -1.0, s->acc);
@@ -936,7 +966,9 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
   }
   for (size_t j = ng; j < nu; j++)
     s->Fin[j] = s->f[s->ubr[j]];
-  for (size_t j = 0; j < nu; j++) {
+  if (s->sp)
+    mhf__sparse_output_acc(s);
+  for (size_t j = 0; !s->sp && j < nu; j++) {
     if (s->dir[j] == 0 && j < ng && s->cin[j] > 0)
       continue;
     double F = s->Fin[j];
@@ -949,7 +981,10 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
       size_t ja = s->vidx[a];
       for (size_t b = 0; b < ns; b++)
         s->Hq[a + b * ns] = s->W0[ja + s->vidx[b] * nu];
-      s->uq[a] = dot(n, s->Lu + ja * n, s->acc) - ag * dot(n, s->Lu + ja * n, m->r);
+      const double *lj = s->Lu + ja * n;
+      s->uq[a] = s->sp ? dot_band(lj, s->acc, s->lulo[ja], s->luhi[ja]) -
+                             ag * dot_band(lj, m->r, s->lulo[ja], s->luhi[ja])
+                       : dot(n, lj, s->acc) - ag * dot(n, lj, m->r);
       s->bq[a] = s->cin[ja];
       s->xq[a] = 0.0;
       s->sq[a] = 0;
@@ -965,7 +1000,9 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
     for (size_t a = 0; a < ns; a++) {
       size_t j = s->vidx[a];
       s->Fin[j] = s->xq[a];
-      for (size_t i = 0; i < n; i++)
+      if (s->sp)
+        mhf__sparse_acc_unit(s, j, s->xq[a]);
+      for (size_t i = 0; !s->sp && i < n; i++)
         s->acc[i] -= s->MinvLu[j * n + i] * s->xq[a];
     }
   }
@@ -998,11 +1035,11 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
   for (size_t k = 0; k < nd; k++) {
     const mhf_damper *d = &m->dampers[k];
     double *row = hs->d + idx * nd;
-    row[k] = dot(n, d->L, s->y);
+    row[k] = s->sp ? mhf__sparse_row_dot(s, k, s->y) : dot(n, d->L, s->y);
     double fk = 0.0;
     long j = s->unit_of[k];
     if (d->law == MHF_LAW_VISCOUS)
-      fk = d->count * d->gain * dot(n, d->L, s->v);
+      fk = d->count * d->gain * (s->sp ? mhf__sparse_row_dot(s, k, s->v) : dot(n, d->L, s->v));
     else if (j >= 0 && (size_t)j < ng) {
       double C = s->cin[j];
       fk = C > 0 ? sgn(s->beta[k]) * d->count * d->mu * s->N[k] * s->Fin[j] / C : 0.0;
