@@ -31,11 +31,11 @@ void mhf__band_add_outer_from(size_t n, size_t b, double *AB, const double *l, s
   size_t ld = b + 1;
   (void)n;
   for (size_t j = lo > p ? lo : p; j < hi; j++) {
-    double c = w * l[j];
+    double c = w * l[j - lo];
     if (c == 0.0)
       continue;
     for (size_t i = j; i < hi; i++)
-      AB[(i - j) + j * ld] += c * l[i];
+      AB[(i - j) + j * ld] += c * l[i - lo];
   }
 }
 

@@ -22,8 +22,8 @@ size_t mhf__band_width(const double *A, size_t n);
  * (b + 1) n entries (the slots past the last row zero). */
 void mhf__band_from_dense(const double *A, size_t n, size_t b, double *AB);
 
-/* AB += w l l^T for a row l (n entries) that is zero outside [lo, hi),
- * hi - lo <= b + 1. */
+/* AB += w l l^T for a row l that is zero outside [lo, hi), hi - lo <= b
+ * + 1, given by its entries there: l[0 .. hi - lo) (entry lo + k at l[k]). */
 void mhf__band_add_outer(size_t n, size_t b, double *AB, const double *l, size_t lo, size_t hi,
                          double w);
 

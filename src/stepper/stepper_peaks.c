@@ -184,14 +184,90 @@ static const size_t *block_ranges(size_t m, size_t c, const double *A, size_t *r
  * at a time in registers. With rng (block_ranges) and x finite, only the
  * columns of each block's band: the entries left out are zeros, whose
  * products +-0 do not change a sum from +0 (a non-finite x: every column). */
+/* gemv_rows with rng on the packed copy of A (pack_blocks): each row
+ * block's band stored contiguously, column by column, so that a banded
+ * map much larger than the caches streams through them (the same sums in
+ * the same order: the same bits). */
+static void gemv_packed(size_t m, const double *restrict x, double *restrict y,
+                        const size_t *rng, const mhf__pk_pack *pk) {
+  size_t i = 0, b = 0;
+  for (; i + 8 <= m; i += 8, b++) {
+    mhf__pk2 a0 = {0.0, 0.0}, a1 = a0, a2 = a0, a3 = a0;
+    const double *col = pk->val + pk->off[b];
+    for (size_t j = rng[2 * b]; j < rng[2 * b + 1]; j++, col += 8) {
+      const mhf__pk2 x2 = {x[j], x[j]};
+      a0 += mhf__pk_ld(col) * x2;
+      a1 += mhf__pk_ld(col + 2) * x2;
+      a2 += mhf__pk_ld(col + 4) * x2;
+      a3 += mhf__pk_ld(col + 6) * x2;
+    }
+    st_2(y + i, a0);
+    st_2(y + i + 2, a1);
+    st_2(y + i + 4, a2);
+    st_2(y + i + 6, a3);
+  }
+  for (; i + 2 <= m; i += 2, b++) {
+    mhf__pk2 a0 = {0.0, 0.0};
+    const double *col = pk->val + pk->off[b];
+    for (size_t j = rng[2 * b]; j < rng[2 * b + 1]; j++, col += 2) {
+      const mhf__pk2 x2 = {x[j], x[j]};
+      a0 += mhf__pk_ld(col) * x2;
+    }
+    st_2(y + i, a0);
+  }
+  for (; i < m; i++, b++) {
+    double t = 0.0;
+    const double *col = pk->val + pk->off[b];
+    for (size_t j = rng[2 * b]; j < rng[2 * b + 1]; j++, col++)
+      t += *col * x[j];
+    y[i] = t;
+  }
+}
+
+/* The packed copy of A (m x c) for its block bands rng (gemv_packed):
+ * pk->val NULL when there is none (no bands, or no memory: gemv_rows then
+ * reads A). */
+static void pack_blocks(size_t m, const double *A, const size_t *rng, mhf__pk_pack *pk) {
+  pk->val = NULL;
+  pk->off = NULL;
+  if (!rng)
+    return;
+  size_t nb = row_blocks(m), tot = 0;
+  for (size_t b = 0; b < nb; b++) {
+    size_t sz;
+    block_row(m, b, &sz);
+    tot += sz * (rng[2 * b + 1] - rng[2 * b]);
+  }
+  double *val = malloc((tot ? tot : 1) * sizeof *val);
+  size_t *off = malloc(nb * sizeof *off);
+  if (!val || !off) {
+    free(val);
+    free(off);
+    return;
+  }
+  for (size_t b = 0, o = 0; b < nb; b++) {
+    size_t sz, i0 = block_row(m, b, &sz);
+    off[b] = o;
+    for (size_t j = rng[2 * b]; j < rng[2 * b + 1]; j++)
+      for (size_t i = i0; i < i0 + sz; i++)
+        val[o++] = A[i + j * m];
+  }
+  pk->val = val;
+  pk->off = off;
+}
+
 static void gemv_rows(size_t m, size_t c, const double *restrict A, const double *restrict x,
-                      double *restrict y, const size_t *rng) {
+                      double *restrict y, const size_t *rng, const mhf__pk_pack *pk) {
   if (rng) {
     double fin = 0.0;
     for (size_t j = 0; j < c; j++)
       fin += x[j] * 0.0; /* (NaN when some x_j is not finite) */
     if (fin != 0.0 || isnan(fin))
       rng = NULL;
+  }
+  if (rng && pk && pk->val) { /* the same sums on the blocks' packed copies */
+    gemv_packed(m, x, y, rng, pk);
+    return;
   }
   size_t i = 0, b = 0;
   for (; i + 8 <= m; i += 8, b++) {
@@ -240,8 +316,8 @@ static void state_of(const mhf__peak_track *pt, const double *q, const double *v
     memcpy(xq, q, n * sizeof(double));
     memcpy(xv, v, n * sizeof(double));
   }
-  gemv_rows(pt->mq, n, pt->Eq, q, xq + o, pt->rq);
-  gemv_rows(pt->mv, n, pt->Ev, v, xv + o, pt->rv);
+  gemv_rows(pt->mq, n, pt->Eq, q, xq + o, pt->rq, &pt->pack[0]);
+  gemv_rows(pt->mv, n, pt->Ev, v, xv + o, pt->rv, &pt->pack[1]);
 }
 
 /* Eq, Ev (state_of) from Psi, PC, PK (leading dimension ld) and the rows
@@ -430,6 +506,9 @@ int mhf__peaks_begin(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excita
    * diagonal M) */
   pt->rl = block_ranges(nf, nu, pt->PL,
                         dk + nd + 2 * row_blocks(pt->mq) + 2 * row_blocks(pt->mv));
+  pack_blocks(pt->mq, pt->Eq, pt->rq, &pt->pack[0]);
+  pack_blocks(pt->mv, pt->Ev, pt->rv, &pt->pack[1]);
+  pack_blocks(nf, pt->PL, pt->rl, &pt->pack[2]);
   if (pt->rres) {
     double rv = 0.0;
     for (size_t i = 0; i < nf; i++)
@@ -515,9 +594,9 @@ static void acc_peaks(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excit
     if (!(sb > sa))
       continue;
     piece_forces(pt, s, sa, sb, 0.5 * (sa + sb));
-    gemv_rows(nf, nu, pt->PL, pt->Fs, pt->fa, pt->rl);
+    gemv_rows(nf, nu, pt->PL, pt->Fs, pt->fa, pt->rl, &pt->pack[2]);
     if (nu > s->ng)
-      gemv_rows(nf, nu, pt->PL, pt->Fe, pt->fb, pt->rl);
+      gemv_rows(nf, nu, pt->PL, pt->Fe, pt->fb, pt->rl, &pt->pack[2]);
     else
       memcpy(pt->fb, pt->fa, nf * sizeof(double));
     double v0 = 0.0, v1 = 0.0, v2 = 0.0, il = 1.0 / (sb - sa);
@@ -834,6 +913,12 @@ void mhf__peaks_end(mhf__peak_track *pt, const mhf_stepper *s, mhf_history *h) {
 }
 
 void mhf__peaks_free(mhf__peak_track *pt) {
+  for (int i = 0; i < 3; i++) {
+    free(pt->pack[i].val);
+    free(pt->pack[i].off);
+    pt->pack[i].val = NULL;
+    pt->pack[i].off = NULL;
+  }
   free(pt->own);
   free(pt->pk);
   free(pt->dk);

@@ -34,6 +34,13 @@
 #include "mhf/stepper.h"
 #include "stepper_state.h"
 
+/* A map's row blocks' bands stored contiguously (stepper_peaks.c,
+ * pack_blocks); val NULL: none. */
+typedef struct mhf__pk_pack {
+  double *val;
+  size_t *off; /* each block's first value */
+} mhf__pk_pack;
+
 typedef struct mhf__peak_track {
   size_t nf;          /* DOFs of the user's model (the history's n) */
   size_t n, nd, nu;   /* stepper coordinates, dampers, units */
@@ -88,6 +95,7 @@ typedef struct mhf__peak_track {
   size_t mq, mv;
   const size_t *rq, *rv; /* the column bands of their row blocks (in dk's), or NULL */
   const size_t *rl;      /* PL's (in dk's), or NULL */
+  mhf__pk_pack pack[3];  /* the packed copies of Eq, Ev, PL on their bands */
   size_t full_seen;      /* s->full_steps at the latest look at the forces */
   mhf_peaks *pk;         /* the maxima so far */
   void *own;             /* the one allocation behind the arrays (dk apart) */

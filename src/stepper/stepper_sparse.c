@@ -64,6 +64,35 @@ static void axpy_rng(double c, const double *a, double *x, size_t lo, size_t hi)
     x[i] += c * a[i];
 }
 
+/* A unit's row on its band [lulo, luhi): compact, lw entries a unit (the
+ * dense rows are n apart: a page each at n = 512) */
+static inline const double *urow(const mhf__sparse *sp, size_t j) {
+  return sp->lv + j * sp->lw;
+}
+
+static inline double udot(const mhf_stepper *s, size_t j, const double *x) {
+  const double *l = urow(s->sp, j);
+  size_t lo = s->lulo[j], len = s->luhi[j] - lo;
+  double t = 0.0;
+  if (len == 2) /* a storey row */
+    return (t + l[0] * x[lo]) + l[1] * x[lo + 1];
+  for (size_t i = 0; i < len; i++)
+    t += l[i] * x[lo + i];
+  return t;
+}
+
+static inline void uaxpy(const mhf_stepper *s, size_t j, double c, double *x) {
+  const double *l = urow(s->sp, j);
+  size_t lo = s->lulo[j], len = s->luhi[j] - lo;
+  if (len == 2) {
+    x[lo] += c * l[0];
+    x[lo + 1] += c * l[1];
+    return;
+  }
+  for (size_t i = 0; i < len; i++)
+    x[lo + i] += c * l[i];
+}
+
 /* ------------------------------------------------------------------ */
 /* planning                                                             */
 
@@ -103,7 +132,7 @@ static int plan_arrays(mhf__sparse *sp, size_t n, size_t nu, size_t nd, size_t n
   if (!(sp->dlo = own(sp, nd, sizeof(size_t))) || !(sp->dhi = own(sp, nd, sizeof(size_t))) ||
       !(sp->Wd = own(sp, nu, sizeof(double))) || !(sp->xw = own(sp, nu, sizeof(double))) ||
       !(sp->rw = own(sp, nu, sizeof(double))) || !(sp->key = own(sp, nu, 1)) ||
-      !(sp->ist = own(sp, nu, 1)) || !(sp->Z = own(sp, n * ng, sizeof(double))) ||
+      !(sp->ist = own(sp, nu, 1)) || !(sp->inv = own(sp, nu, 1)) || !(sp->Z = own(sp, n * ng, sizeof(double))) ||
       !(sp->S = own(sp, ng * ng, sizeof(double))))
     return -1;
   return 0;
@@ -131,6 +160,18 @@ int mhf__sparse_plan(mhf_stepper *s, mhf_error *err) {
   }
   for (size_t k = 0; k < s->nd; k++)
     nz_range(s->m->dampers[k].L, n, &sp->dlo[k], &sp->dhi[k]);
+  sp->lw = 1;
+  for (size_t j = 0; j < s->nu; j++)
+    if (s->luhi[j] - s->lulo[j] > sp->lw)
+      sp->lw = s->luhi[j] - s->lulo[j];
+  if (!(sp->lv = own(sp, s->nu * sp->lw, sizeof(double)))) {
+    mhf__sparse_free(sp);
+    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
+                         "out of memory creating a sparse stepper for %zu DOFs", n);
+  }
+  for (size_t j = 0; j < s->nu; j++)
+    memcpy(sp->lv + j * sp->lw, s->Lu + j * n + s->lulo[j],
+           (s->luhi[j] - s->lulo[j]) * sizeof(double));
   s->sp = sp;
   return MHF_OK;
 }
@@ -218,7 +259,7 @@ int mhf__sparse_static(mhf_stepper *s, mhf_error *err) {
   double *Kbr = sp->Ab; /* (free until setup_h) */
   memcpy(Kbr, sp->Kb, w * n * sizeof(double));
   for (size_t j = s->ng; j < s->nu; j++)
-    mhf__band_add_outer(n, b, Kbr, s->Lu + j * n, s->lulo[j], s->luhi[j], s->kbt[j]);
+    mhf__band_add_outer(n, b, Kbr, urow(sp, j), s->lulo[j], s->luhi[j], s->kbt[j]);
   double w2max = 0.0;
   int info = mhf__eig_band_max(Kbr, sp->Mb, n, b, &w2max);
   if (info == MHF__LA_NOMEM)
@@ -263,9 +304,9 @@ int mhf__sparse_setup_h(mhf_stepper *s, double h, mhf_error *err) {
   for (size_t j = 0; j < nu; j++) { /* W's diagonal h l_j^T A^-1 l_j (the relay's scales) */
     double *t = sp->t;
     memset(t, 0, n * sizeof(double));
-    axpy_rng(h, s->Lu + j * n, t, s->lulo[j], s->luhi[j]);
+    uaxpy(s, j, h, t);
     a_solve(s, t);
-    sp->Wd[j] = dot_rng(s->Lu + j * n, t, s->lulo[j], s->luhi[j]);
+    sp->Wd[j] = udot(s, j, t);
   }
   sp->key_ok = 0;
   sp->R_ok = 0;
@@ -296,7 +337,7 @@ static void scatter_units(const mhf_stepper *s, const double *c, double *t) {
   memset(t, 0, n * sizeof(double));
   for (size_t j = 0; j < s->nu; j++)
     if (c[j] != 0.0)
-      axpy_rng(s->h * c[j], s->Lu + j * n, t, s->lulo[j], s->luhi[j]);
+      uaxpy(s, j, s->h * c[j], t);
 }
 
 /* The factor AF of A + h sum over the stuck braces of the active set
@@ -309,30 +350,27 @@ static const double *stuck_factor(mhf_stepper *s, size_t nv) {
   size_t n = s->n, ng = s->ng, nu = s->nu, w = sp->w;
   const double *Dg = s->brace_compliance;
   size_t *nk = sp->lst; /* the new key */
-  for (size_t j = ng; j < nu; j++)
-    nk[j] = 0;
+  size_t p = sp->key_ok ? n : 0;
   int any = 0;
-  for (size_t a = 0; a < nv; a++) {
-    size_t j = s->vidx[a];
-    if (j >= ng && sp->ist[j] == 0)
-      nk[j] = 1, any = 1;
+  (void)nv;
+  for (size_t j = ng; j < nu; j++) {
+    nk[j] = sp->inv[j] && sp->ist[j] == 0;
+    any |= nk[j] != 0;
+    if (sp->key[j] != (signed char)nk[j] && s->lulo[j] < p)
+      p = s->lulo[j];
   }
   if (!any) /* (AF stays the factor of its key) */
     return sp->Af;
-  size_t p = sp->key_ok ? n : 0;
-  for (size_t j = ng; sp->key_ok && j < nu; j++)
-    if (sp->key[j] != (signed char)nk[j] && s->lulo[j] < p)
-      p = s->lulo[j];
   if (p == n)
     return sp->AF;
   memcpy(sp->AF + p * w, sp->Ab + p * w, (n - p) * w * sizeof(double));
   for (size_t j = ng; j < nu; j++) {
     sp->key[j] = (signed char)nk[j];
     if (nk[j] && s->luhi[j] > p)
-      mhf__band_add_outer_from(n, sp->b, sp->AF, s->Lu + j * n, s->lulo[j], s->luhi[j],
+      mhf__band_add_outer_from(n, sp->b, sp->AF, urow(sp, j), s->lulo[j], s->luhi[j],
                                s->h / Dg[j], p);
   }
-  sp->R_ok = 0;
+  sp->kgen++;
   sp->nchol++;
   sp->key_ok = !mhf__band_chol_from(n, sp->b, sp->AF, SPARSE_PIVOT_TOL, p);
   return sp->key_ok ? sp->AF : NULL;
@@ -344,7 +382,8 @@ static const double *stuck_factor(mhf_stepper *s, size_t nv) {
 static int rigid_schur(mhf_stepper *s, size_t nv, const double *F) {
   mhf__sparse *sp = s->sp;
   size_t n = s->n, nr = 0;
-  int same = sp->R_ok;
+  /* (Z is for one factor: A's, or AF for one key) */
+  int same = sp->R_ok && sp->zf == F && (F == sp->Af || sp->zgen == sp->kgen);
   for (size_t a = 0; a < nv; a++) {
     size_t j = s->vidx[a];
     if (j < s->ng && sp->ist[j] == 0) {
@@ -355,13 +394,15 @@ static int rigid_schur(mhf_stepper *s, size_t nv, const double *F) {
   same &= nr == sp->nR;
   if (same)
     return 0;
+  sp->zf = F;
+  sp->zgen = sp->kgen;
   sp->nR = nr;
   memcpy(sp->R, sp->lst, nr * sizeof(size_t));
   for (size_t c = 0; c < nr; c++) {
     size_t j = sp->R[c];
     double *z = sp->Z + c * n;
     memset(z, 0, n * sizeof(double));
-    axpy_rng(s->h, s->Lu + j * n, z, s->lulo[j], s->luhi[j]);
+    uaxpy(s, j, s->h, z);
     mhf__band_solve(n, sp->b, F, z);
     sp->solves++;
   }
@@ -369,8 +410,8 @@ static int rigid_schur(mhf_stepper *s, size_t nv, const double *F) {
     for (size_t r = 0; r < nr; r++) {
       size_t jr = sp->R[r], jc = sp->R[c];
       sp->S[r + c * nr] =
-          0.5 * (dot_rng(s->Lu + jr * n, sp->Z + c * n, s->lulo[jr], s->luhi[jr]) +
-                 dot_rng(s->Lu + jc * n, sp->Z + r * n, s->lulo[jc], s->luhi[jc]));
+          0.5 * (udot(s, jr, sp->Z + c * n) +
+                 udot(s, jc, sp->Z + r * n));
     }
   sp->R_ok = !mhf__chol(nr, sp->S, MHF__RELAY_PIVOT_TOL);
   return !sp->R_ok;
@@ -384,22 +425,22 @@ static int active_solve(mhf_stepper *s, size_t nv) {
   size_t n = s->n, nu = s->nu, ng = s->ng;
   const double *F0 = s->force_known, *bnd = s->force_bound, *Dg = s->brace_compliance,
                *ext = s->brace_rate;
-  double *v1 = sp->v1, *xw = sp->xw, *c = sp->rw, *dl1 = s->unit_rate_end;
+  double *v1 = sp->v1, *xw = sp->xw, *dl1 = s->unit_rate_end;
   const double *F = stuck_factor(s, nv);
   if (!F)
     return 1;
-  for (size_t j = 0; j < nu; j++)
-    c[j] = F0[j];
-  for (size_t a = 0; a < nv; a++) { /* the bound units' forces, the stuck braces' ext */
-    size_t j = s->vidx[a];
-    if (sp->ist[j])
-      c[j] += sp->ist[j] * bnd[j];
-    else if (j >= ng)
-      c[j] += ext[j] / Dg[j];
+  /* A_F v1 = b0 - h Lu^T (F0 + the bound units' forces + the stuck braces'
+   * ext / D) */
+  memcpy(v1, sp->b0, n * sizeof(double));
+  for (size_t j = 0; j < nu; j++) {
+    double cj = F0[j];
+    if (sp->inv[j] && sp->ist[j])
+      cj += sp->ist[j] * bnd[j];
+    else if (sp->inv[j] && j >= ng)
+      cj += ext[j] / Dg[j];
+    if (cj != 0.0)
+      uaxpy(s, j, -s->h * cj, v1);
   }
-  scatter_units(s, c, v1);
-  for (size_t i = 0; i < n; i++)
-    v1[i] = sp->b0[i] - v1[i];
   mhf__band_solve(n, sp->b, F, v1);
   sp->solves++;
   if (rigid_schur(s, nv, F))
@@ -408,7 +449,7 @@ static int active_solve(mhf_stepper *s, size_t nv) {
     double *xr = sp->t;
     for (size_t r = 0; r < sp->nR; r++) {
       size_t j = sp->R[r];
-      xr[r] = dot_rng(s->Lu + j * n, v1, s->lulo[j], s->luhi[j]);
+      xr[r] = udot(s, j, v1);
     }
     mhf__chol_solve(sp->nR, sp->S, xr);
     for (size_t r = 0; r < sp->nR; r++) {
@@ -416,14 +457,13 @@ static int active_solve(mhf_stepper *s, size_t nv) {
       axpy_rng(-xr[r], sp->Z + r * n, v1, 0, n);
     }
   }
-  for (size_t j = 0; j < nu; j++)
-    dl1[j] = dot_rng(s->Lu + j * n, v1, s->lulo[j], s->luhi[j]);
-  for (size_t a = 0; a < nv; a++) {
-    size_t j = s->vidx[a];
-    if (sp->ist[j])
+  for (size_t j = 0; j < nu; j++) { /* every rate; the forces of the units in the relay */
+    double d = udot(s, j, v1);
+    dl1[j] = d;
+    if (sp->inv[j] && sp->ist[j])
       xw[j] = sp->ist[j] * bnd[j];
-    else if (j >= ng)
-      xw[j] = (dl1[j] + ext[j]) / Dg[j];
+    else if (sp->inv[j] && j >= ng)
+      xw[j] = (d + ext[j]) / Dg[j];
   }
   return 0;
 }
@@ -495,11 +535,11 @@ static int explicit_relay(mhf_stepper *s, size_t nv, const double *uu, double t1
   for (size_t b = 0; b < nv; b++) {
     size_t jb = s->vidx[b];
     memset(t, 0, n * sizeof(double));
-    axpy_rng(s->h, s->Lu + jb * n, t, s->lulo[jb], s->luhi[jb]);
+    uaxpy(s, jb, s->h, t);
     a_solve(s, t);
     for (size_t a = 0; a < nv; a++) {
       size_t ja = s->vidx[a];
-      H[a + b * nv] = dot_rng(s->Lu + ja * n, t, s->lulo[ja], s->luhi[ja]);
+      H[a + b * nv] = udot(s, ja, t);
     }
   }
   for (size_t a = 0; a < nv; a++) { /* symmetric to rounding: its mean, as W */
@@ -536,7 +576,7 @@ static int explicit_relay(mhf_stepper *s, size_t nv, const double *uu, double t1
     sp->v1[i] = sp->b0[i] - sp->v1[i];
   a_solve(s, sp->v1);
   for (size_t j = 0; j < nu; j++)
-    s->unit_rate_end[j] = dot_rng(s->Lu + j * n, sp->v1, s->lulo[j], s->luhi[j]);
+    s->unit_rate_end[j] = udot(s, j, sp->v1);
   return MHF_OK;
 }
 
@@ -545,21 +585,28 @@ int mhf__sparse_relay(mhf_stepper *s, double t1, mhf_error *err) {
   size_t n = s->n, nu = s->nu;
   const double *F0 = s->force_known, *vb = s->vb;
   double *uu = s->rate_known, *x = s->relay_force, *dl1 = s->unit_rate_end;
-  /* the rates with the known forces: Lu (vf - G F0) */
-  scatter_units(s, F0, sp->gK);
-  a_solve(s, sp->gK);
-  for (size_t j = 0; j < nu; j++) {
-    s->wF[j] = dot_rng(s->Lu + j * n, sp->gK, s->lulo[j], s->luhi[j]);
-    uu[j] = vb[j] - s->wF[j];
+  /* the rates with the known forces: Lu (vf - G F0); G F0 formed again
+   * only when F0 changed, bit for bit, since the latest pass (a brace's
+   * known force is its force at the step's start: every pass of a step) */
+  if (!(s->wf_ok && memcmp(F0, s->F0w, nu * sizeof(double)) == 0)) {
+    scatter_units(s, F0, sp->gK);
+    a_solve(s, sp->gK);
+    for (size_t j = 0; j < nu; j++)
+      s->wF[j] = udot(s, j, sp->gK);
+    memcpy(s->F0w, F0, nu * sizeof(double));
+    s->wf_ok = s->reuse_ok;
   }
-  memcpy(s->F0w, F0, nu * sizeof(double));
+  for (size_t j = 0; j < nu; j++)
+    uu[j] = vb[j] - s->wF[j];
   size_t nv = 0;
   for (size_t j = 0; j < nu; j++) {
+    sp->inv[j] = 0;
     if (s->mode[j] == MODE_FIXED)
       continue;
-    if (s->force_bound[j] > 0.0)
+    if (s->force_bound[j] > 0.0) {
       s->vidx[nv++] = j;
-    else {
+      sp->inv[j] = 1;
+    } else {
       x[j] = 0.0;
       s->st[j] = 0;
     }
@@ -622,7 +669,7 @@ void mhf__sparse_output_acc(mhf_stepper *s) {
     if (s->dir[j] == 0 && j < s->ng && s->cin[j] > 0)
       continue;
     if (s->Fin[j] != 0.0)
-      axpy_rng(s->Fin[j], s->Lu + j * n, acc, s->lulo[j], s->luhi[j]);
+      uaxpy(s, j, s->Fin[j], acc);
   }
   for (size_t i = 0; i < n; i++)
     acc[i] = -acc[i];

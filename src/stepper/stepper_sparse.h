@@ -61,13 +61,18 @@ typedef struct mhf__sparse {
   double *t;                  /* n: work */
   double *Wd;                 /* nu: the diagonal of W = h Lu A^-1 Lu^T */
   size_t *dlo, *dhi;          /* nd: damper k's row is zero outside [dlo, dhi) */
+  double *lv;                 /* nu x lw: unit j's row on [lulo[j], luhi[j]), compact */
+  size_t lw;                  /* the longest such band */
   size_t *plo, *phi;          /* nu: M^-1 Lu^T's column j is zero outside [plo, phi) */
   /* the stuck rigid units R of the latest Schur complement: Z = A_F^-1 h
    * Lu_R^T (n x nR), S the factor of Lu_R Z (nR x nR), for key and R */
   double *Z, *S;
   size_t *R, nR;
   int R_ok;
+  const double *zf;   /* the factor Z was formed with (Af or AF) */
+  size_t kgen, zgen;  /* AF's refactorings so far, and at Z's forming */
   signed char *ist; /* nu: the active set's classification */
+  signed char *inv; /* nu: 1 for a unit in the relay problem (s->vidx) */
   double *xw, *rw;  /* nu: the forces and residuals of the active set */
   size_t *lst;      /* nu: work */
   size_t solves;    /* band solves so far (for the tests' cost checks) */
