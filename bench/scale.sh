@@ -11,6 +11,10 @@
 #    <= 6 (linear cost in the model size).
 #  - stepper_chain200_mhf_modal_s: chain200_mhf_modal.yaml (an MHF damper
 #    on a brace in every storey, 2 % modal damping), seconds. Target <= 3.
+#  - stepper_chain200_2s_dense_s, _sparse_s, _dense_over_sparse: the first
+#    2 s of chain_200 with `analysis.stepper: dense` and `sparse`, run
+#    alternately (the earlier stepper side by side with the sparse path;
+#    their roof peaks must agree to 1e-9).
 #
 # Each figure is the median of 5 runs (--quick: 1) after a warm-up, on the
 # build of bench/run (build-bench, Release) with OPENBLAS_NUM_THREADS as
@@ -64,6 +68,7 @@ for c in chain_200 chain_1000 chain200_mhf_modal; do
   # the probes: the same case over the first 0.5 s, and 0.1 s
   sed 's/^  duration: 53.76$/  duration: 0.5/' "$cases/$c.yaml" >"$tmp/${c}_probe.yaml"
   sed 's/^  duration: 53.76$/  duration: 0.1/' "$cases/$c.yaml" >"$tmp/${c}_short.yaml"
+  sed -e 's/^  duration: 53.76$/  duration: 2/' "$cases/$c.yaml" >"$tmp/${c}_2s.yaml"
   grep -q '^  duration: 0.5$' "$tmp/${c}_probe.yaml" ||
     { echo "bench/scale.sh: $c.yaml has no 'duration: 53.76' line to shorten" >&2; exit 1; }
 done
@@ -121,10 +126,35 @@ figure stepper_chain200_s chain_200 1.3
 t200=$last
 if [ "$t200" != nan ]; then
   "$py" -c 'import json, sys
-p = json.load(open(sys.argv[1]))["nonlinear"]["peaks"]["displacement"][-1]
-sys.exit(0 if abs(p - 41.47) <= 0.01 * 41.47 else 1)' "$tmp/last_summary.json" ||
-    { echo "SELF-CHECK FAILED: chain_200: the roof peak is not 41.47 cm within 1 %" >&2; fail=1; }
+s = json.load(open(sys.argv[1]))["nonlinear"]
+p = s["peaks"]["displacement"][-1]
+sys.exit(0 if abs(p - 41.47) <= 0.01 * 41.47 and s["path"] == "sparse" else 1)' \
+    "$tmp/last_summary.json" ||
+    { echo "SELF-CHECK FAILED: chain_200: the roof peak is not 41.47 cm within 1 %, or not the sparse path" >&2; fail=1; }
 fi
+
+# the dense stepper side by side with the sparse path: the first 2 s
+for p in dense sparse; do
+  sed "s/^analysis:$/analysis:\n  stepper: $p/" "$tmp/chain_200_2s.yaml" >"$tmp/chain200_2s_$p.yaml"
+done
+: >"$tmp/t_dense"
+: >"$tmp/t_sparse"
+for ((k = 0; k < (quick ? 1 : 3); k++)); do
+  for p in dense sparse; do
+    once "$tmp/chain200_2s_$p.yaml" >>"$tmp/t_$p"
+    cp "$tmp/last_summary.json" "$tmp/s2_$p.json"
+  done
+done
+td=$(median <"$tmp/t_dense") ts=$(median <"$tmp/t_sparse")
+echo "stepper_chain200_2s_dense_s,$td,s"
+echo "stepper_chain200_2s_sparse_s,$ts,s"
+awk -v a="$td" -v b="$ts" 'BEGIN { printf "stepper_chain200_2s_dense_over_sparse,%.4g,x\n", a / b }'
+"$py" -c 'import json, sys
+d, s = (json.load(open(f))["nonlinear"] for f in sys.argv[1:3])
+a, b = d["peaks"]["displacement"][-1], s["peaks"]["displacement"][-1]
+sys.exit(0 if d["path"] == "dense" and s["path"] == "sparse" and abs(a - b) <= 1e-9 * abs(a) else 1)' \
+  "$tmp/s2_dense.json" "$tmp/s2_sparse.json" ||
+  { echo "SELF-CHECK FAILED: chain_200 over 2 s: the dense and sparse roof peaks differ" >&2; fail=1; }
 if [ "$t200" != nan ] && ! over "$t200" 13; then
   n=$reps
   t1000=$(if [ $n = 1 ]; then once "$cases/chain_1000.yaml"; else timed "$cases/chain_1000.yaml" 3; fi)

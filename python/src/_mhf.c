@@ -121,6 +121,7 @@ typedef struct run_out {
   mhf_linear_iteration_info ii;
   /* nonlinear */
   mhf_stepper_stats stats; /* its arrays: nd each, the caller's */
+  const char *path;        /* mhf_stepper_path: a static string */
 } run_out;
 
 /* Every written column finite (cli/run.c's check): an overflow is an error. */
@@ -239,6 +240,7 @@ static int lib_nonlinear(const mhf_case *cs, const run_req *q, run_out *o, mhf_e
   mhf_excitation ex = lib_excitation(cs);
   rc = mhf_stepper_run(st, &ex, cs->has_initial ? cs->y0 : NULL, cs->has_initial ? cs->v0 : NULL,
                        o->duration, &o->h, &o->stats, err);
+  o->path = mhf_stepper_path(st);
   mhf_stepper_destroy(st);
   if (rc)
     return lib_place(err, cs, cs->line_analysis);
@@ -1385,6 +1387,7 @@ static PyObject *Case_nonlinear(CaseObject *self, PyObject *args) {
   PyObject *info = PyDict_New();
   int bad = !info || put(info, "solver", PyUnicode_FromString("stepper")) ||
             put(info, "stepper", PyUnicode_FromString(cs->stepper_reduced ? "reduced" : "full")) ||
+            put(info, "path", PyUnicode_FromString(o.path ? o.path : "dense")) ||
             put(info, "dt_step", PyFloat_FromDouble(s->dt_step)) ||
             put(info, "steps", PyLong_FromSize_t(s->steps)) ||
             put(info, "energy_balance_error", PyFloat_FromDouble(s->energy_balance_error)) ||

@@ -92,12 +92,12 @@ void mhf__band_solve(size_t n, size_t b, const double *L, double *x) {
   if (n == 0)
     return;
   if (b == 1) { /* chain_ldl's factor */
+    /* L z = x; then D L^T x = z, the scaling off the latency chain */
     for (size_t i = 1; i < n; i++)
       x[i] -= L[1 + (i - 1) * 2] * x[i - 1];
-    for (size_t i = 0; i < n; i++)
-      x[i] *= L[i * 2];
+    x[n - 1] *= L[(n - 1) * 2];
     for (size_t i = n - 1; i-- > 0;)
-      x[i] -= L[1 + i * 2] * x[i + 1];
+      x[i] = x[i] * L[i * 2] - L[1 + i * 2] * x[i + 1];
     return;
   }
   for (size_t i = 0; i < n; i++) { /* L z = x, column by column */

@@ -92,6 +92,7 @@ def test_equals_cli(rel, tmp_path):
     close(lin.info["pad_s"], s["linear"]["pad_s"])
     close(lin.info["padding_energy_fraction"], s["linear"]["padding_energy_fraction"], 1e-9)
     assert nl.info["steps"] == s["nonlinear"]["steps"]
+    assert nl.info["path"] == s["nonlinear"]["path"]
     close(nl.info["dt_step"], s["nonlinear"]["dt_step"])
     close(nl.info["energy_balance_error"], s["nonlinear"]["energy_balance_error"], 1e-9)
     close(nl.info["stick_fraction"], s["nonlinear"]["stick_fraction"])
