@@ -468,20 +468,47 @@ static int active_solve(mhf_stepper *s, size_t nv) {
   return 0;
 }
 
-/* One change of the active set (relay.h's tests): the primal violators
- * clamped, else the dual ones released; every one while block, else the
- * worst. Returns 1 when it changed something. */
+/* The dual violation of a bound unit j (> its tolerance: release it):
+ * -st r with r = u - H x, the tolerance relay.h's; *H gets H_jj */
+static inline double dual_violation(const mhf_stepper *s, size_t j, const double *uu, double *tol,
+                                    double *H) {
+  const mhf__sparse *sp = s->sp;
+  const double *bnd = s->force_bound, *Dg = s->brace_compliance, *ext = s->brace_rate;
+  *H = sp->Wd[j] + Dg[j];
+  double u = uu[j] + ext[j], r = s->unit_rate_end[j] + ext[j] - Dg[j] * sp->xw[j];
+  *tol = MHF__RELAY_DUAL_TOL * (fabs(u) + *H * bnd[j]);
+  return -sp->ist[j] * r;
+}
+
+/* One change of the active set (relay.h's tests). Block: every stuck unit
+ * above its bound is clamped and every bound unit whose residual points
+ * inward released, in one change (each judged by its state at the solve).
+ * Else as mhf__relay_solve: the worst primal violator clamped, or when
+ * there is none the worst dual one released. Returns 1 when it changed
+ * something. */
 static int active_change(mhf_stepper *s, size_t nv, const double *uu, int block) {
   mhf__sparse *sp = s->sp;
-  const double *bnd = s->force_bound, *Dg = s->brace_compliance, *ext = s->brace_rate,
-               *dl1 = s->unit_rate_end;
-  size_t wi = SIZE_MAX;
-  double wv = 1.0 + MHF__RELAY_BOUND_TOL;
+  const double *bnd = s->force_bound;
+  size_t wi = SIZE_MAX, wd = SIZE_MAX;
+  double wv = 1.0 + MHF__RELAY_BOUND_TOL, wdv = 0.0, tol, H;
   int changed = 0;
   for (size_t a = 0; a < nv; a++) {
     size_t j = s->vidx[a];
     double x = sp->xw[j];
-    if (sp->ist[j] || !(fabs(x) > bnd[j]))
+    if (sp->ist[j]) { /* at its bound: released when its residual points inward */
+      double viol = dual_violation(s, j, uu, &tol, &H);
+      if (!(viol > tol))
+        continue;
+      if (block) {
+        sp->ist[j] = 0;
+        changed = 1;
+      } else if (viol / H > wdv) {
+        wdv = viol / H;
+        wd = j;
+      }
+      continue;
+    }
+    if (!(fabs(x) > bnd[j]))
       continue;
     double ratio = fabs(x) / bnd[j];
     if (ratio > 1.0 + MHF__RELAY_BOUND_TOL && block) {
@@ -492,36 +519,17 @@ static int active_change(mhf_stepper *s, size_t nv, const double *uu, int block)
       wi = j;
     }
   }
-  if (changed)
-    return 1;
+  if (block || changed)
+    return changed;
   if (wi != SIZE_MAX) {
     sp->ist[wi] = sp->xw[wi] > 0 ? 1 : -1;
     return 1;
   }
-  wv = 0.0;
-  for (size_t a = 0; a < nv; a++) {
-    size_t j = s->vidx[a];
-    if (!sp->ist[j])
-      continue;
-    double H = sp->Wd[j] + Dg[j], u = uu[j] + ext[j];
-    double r = dl1[j] + ext[j] - Dg[j] * sp->xw[j]; /* u - H x */
-    double viol = -sp->ist[j] * r, tol = MHF__RELAY_DUAL_TOL * (fabs(u) + H * bnd[j]);
-    sp->rw[j] = r;
-    if (!(viol > tol))
-      continue;
-    if (block) {
-      sp->ist[j] = 0;
-      changed = 1;
-    } else if (viol / H > wv) {
-      wv = viol / H;
-      wi = j;
-    }
+  if (wd != SIZE_MAX) {
+    sp->ist[wd] = 0;
+    return 1;
   }
-  if (!changed && wi != SIZE_MAX) {
-    sp->ist[wi] = 0;
-    changed = 1;
-  }
-  return changed;
+  return 0;
 }
 
 /* The relay problem formed explicitly (the columns of W by nv solves) and
@@ -633,8 +641,10 @@ int mhf__sparse_relay(mhf_stepper *s, double t1, mhf_error *err) {
       break;
     }
   }
-  if (!settled)
+  if (!settled) {
+    sp->explicit_n++;
     return explicit_relay(s, nv, uu, t1, err);
+  }
   for (size_t a = 0; a < nv; a++) {
     size_t j = s->vidx[a];
     double xj = sp->xw[j], b = s->force_bound[j];

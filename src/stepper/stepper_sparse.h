@@ -78,6 +78,7 @@ typedef struct mhf__sparse {
   size_t solves;    /* band solves so far (for the tests' cost checks) */
   size_t nchol;     /* factors of the stuck set so far (the same) */
   size_t passes, iters; /* relay passes and active-set solves so far (the same) */
+  size_t explicit_n;    /* relay problems that went to explicit_relay (the same) */
   void *own[40];    /* the arrays above */
   size_t nown;
 } mhf__sparse;

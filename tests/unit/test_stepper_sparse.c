@@ -16,6 +16,7 @@
 #include "mhf/model.h"
 #include "mhf/stepper.h"
 #include "stepper/stepper_impl.h"
+#include "stepper/stepper_state.h"
 
 #define TOL 1e-9
 
@@ -140,6 +141,11 @@ static void watch(void *ctx, double t, const double *rate, const double *favg, c
   o->steps++;
 }
 
+/* > 0: the sparse runs' active set capped at capped_ - 1 iterations, so
+ * that most relay problems go to the explicit fallback (explicit_relay) */
+static size_t capped_ = 0;
+static size_t explicit_ = 0; /* the latest sparse run's explicit fallbacks */
+
 static int run(const mhf_model *m, int path, const mhf_excitation *ex, const double *y0,
                double dur, run_out *o) {
   mhf_error e;
@@ -151,6 +157,8 @@ static int run(const mhf_model *m, int path, const mhf_excitation *ex, const dou
   }
   if (o->cap) /* (an observer: every step is full, the same bits) */
     mhf__stepper_set_observer(s, watch, o);
+  if (path == MHF_STEPPER_PATH_SPARSE && capped_)
+    mhf__stepper_set_relay_limits(s, capped_, 0);
   o->ed = calloc(m->nd, sizeof(double));
   o->sf = calloc(m->nd, sizeof(double));
   memset(&o->st, 0, sizeof o->st);
@@ -158,6 +166,8 @@ static int run(const mhf_model *m, int path, const mhf_excitation *ex, const dou
   o->st.stick_fraction = o->sf;
   int rc = mhf_stepper_run(s, ex, y0, NULL, dur, &o->h, &o->st, &e);
   o->path = mhf_stepper_path(s);
+  if (s->sp)
+    explicit_ = s->sp->explicit_n;
   mhf_stepper_destroy(s);
   if (rc)
     printf("FAIL: run: %s\n", e.message);
@@ -342,6 +352,16 @@ int main(void) {
     compare("chain 20, mixed, free vibration", m, &none, y0, 6.0);
     free(y0);
     mhf_model_destroy(m);
+  }
+  { /* the fallback: the relay matrix formed explicitly and mhf__relay_solve */
+    capped_ = 2;
+    mhf_model *m = chain(30, D_MIXED, 0);
+    compare("chain 30, mixed, the explicit relay fallback", m, &ex, NULL, 8.0);
+    char w[96];
+    snprintf(w, sizeof w, "the capped runs went to the fallback (%zu times)", explicit_);
+    check_true(w, explicit_ > 100);
+    mhf_model_destroy(m);
+    capped_ = 0;
   }
   test_paths();
   test_rigid_stays();
