@@ -611,10 +611,13 @@ HOT_INLINE int dense_pass(mhf_stepper *s, double t1, mhf_error *err, const size_
   } else if (nv) {
     double *const Hq = s->Hq, *const uq = s->uq, *const bq = s->bq, *const xq = s->xq;
     signed char *const sq = s->sq;
+    for (size_t b = 0; b < nv; b++) { /* down W's columns (W is symmetric, bit for bit) */
+      const double *wb = W + vidx[b] * nu;
+      for (size_t a = 0; a < nv; a++)
+        Hq[a + b * nv] = wb[vidx[a]];
+    }
     for (size_t a = 0; a < nv; a++) {
       size_t ja = vidx[a];
-      for (size_t b = 0; b < nv; b++)
-        Hq[a + b * nv] = W[ja + vidx[b] * nu];
       Hq[a + a * nv] += Dg[ja];
       uq[a] = uu[ja] + ext[ja];
       bq[a] = bnd[ja];
@@ -635,11 +638,13 @@ HOT_INLINE int dense_pass(mhf_stepper *s, double t1, mhf_error *err, const size_
       x[vidx[a]] = xq[a];
       st[vidx[a]] = sq[a];
     }
-    for (size_t j = 0; j < nu; j++) {
-      double r = uu[j];
-      for (size_t a = 0; a < nv; a++)
-        r -= W[j + vidx[a] * nu] * x[vidx[a]];
-      dl1[j] = r;
+    /* dl1 = uu - W_{:,v} x_v, column by column (each entry the same
+     * subtractions in the same order as row by row) */
+    memcpy(dl1, uu, nu * sizeof(double));
+    for (size_t a = 0; a < nv; a++) {
+      const double xa = x[vidx[a]], *const wa = W + vidx[a] * nu;
+      for (size_t j = 0; j < nu; j++)
+        dl1[j] -= wa[j] * xa;
     }
   } else {
     memcpy(dl1, uu, nu * sizeof(double));
