@@ -1,6 +1,6 @@
 /* relay.h - the relay (friction) problem of a time step: a box-constrained
  * convex quadratic programme. A leaf of the stepper: it depends on nothing
- * of the stepper (only on base/la.h for the Cholesky factor). Private to
+ * of the stepper (and forms and updates its own Cholesky factor). Private to
  * the library; tests/unit/test_relay.c checks it against an enumeration of
  * every stuck/sliding pattern.
  *
@@ -30,15 +30,32 @@
  * enters and leaves its bound a few times at most in practice) and sweeps
  * of projected Gauss-Seidel. */
 #define MHF__RELAY_SWEEPS 200000
+/* Rows appended to or deleted from a kept factor before it is formed
+ * afresh. The rotations are orthogonal and a drift is not seen (4.4e4
+ * updates of a 40-unknown factor stay within 1.1e-15 of a fresh factor,
+ * tests/unit/test_relay.c without this limit); the limit bounds it on
+ * blocks less well conditioned, for one fresh factor (of 200 unknowns the
+ * cost of 30-70 updates) per 1000 updates. */
+#define MHF__RELAY_REFRESH 1000
 
-/* The Cholesky factor of a relay matrix with every unknown free, kept for
- * the next solve with the same key (the step keeps it for the next step
- * with the same units in the relay problem: the matrix depends on them and
- * on h only, and a stuck set lasts many steps). m = 0: none kept. */
+/* The Cholesky factor of the latest free block, kept by its caller (one
+ * stepper) for the next solve: the free set changes by a few units from
+ * one active-set iteration to the next and from one step to the next, and
+ * the factor is then updated (a row appended: a triangular solve; a row
+ * deleted: a rank-one update of the rows after it) in O(k^2) instead of
+ * being formed again in O(k^3). Its rows are named by the key (the units)
+ * so that a solve with another list of units keeps the rows of the units
+ * they share. m = 0: nothing kept (the caller sets it when the entries of
+ * H change, e.g. with the step size). Storage: key m entries and pos k
+ * entries (at most the largest m), L k (k + 1) / 2 doubles. */
 typedef struct mhf__relay_cache {
-  size_t m;
-  size_t *key; /* m entries naming the rows of H (the units) */
-  double *L;   /* m x m */
+  size_t m;     /* the latest solve's unknowns (0: nothing kept) */
+  size_t *key;  /* m entries naming the rows of H (the units) */
+  size_t k;     /* the factor's rows */
+  size_t *pos;  /* k entries: the row of H (index into key) of each factor row */
+  double *L;    /* the lower factor by rows, packed: row a at L + a (a + 1) / 2,
+                 * its diagonal entry as 1 / L_aa (the solves multiply) */
+  size_t nupd;  /* rows appended or deleted since the factor was formed afresh */
 } mhf__relay_cache;
 
 /* The relay problem of one unknown in closed form: x in [-b, b] with
@@ -69,9 +86,23 @@ static inline __attribute__((always_inline)) double mhf__relay_one(double u, dou
  * the unknown with the largest change). work: m*m + m doubles, iw: m.
  * maxit_cap, sweep_cap: 0, or lowered limits (at most maxit_cap - 1
  * active-set iterations, sweep_cap sweeps). cache (or NULL) keeps the
- * factor of the whole of H when every unknown is free, under key (m
- * entries; the same key must mean the same H): the next solve with that
- * key and every unknown free reuses it, the same bits as factoring again. */
+ * factor of the latest free block from one solve to the next, its rows
+ * named by key (m entries): H's entry (i, j) must depend only on key[i]
+ * and key[j] while the cache is kept (the stepper's H is the block of its
+ * units of one matrix), and a solve starting from the free set of the
+ * cached factor factors nothing. Without a cache the factor lives in work
+ * and iw and is updated across the active-set iterations of the call.
+ * The factor is formed afresh (in the order of the unknowns) when an
+ * update would cost more, when MHF__RELAY_REFRESH updates have
+ * accumulated, or when an appended row's pivot is not above
+ * MHF__RELAY_PIVOT_TOL relative; only a fresh factor that is singular
+ * sends the solve to projected Gauss-Seidel. Cost of an active-set
+ * iteration with k free unknowns: O(k^2) for the solves and each row
+ * appended or deleted, and m^2 multiply-adds for the residuals when an
+ * unknown is at a bound (none when every unknown is free). The results
+ * depend on the cache's history to rounding (the factor's order and
+ * updates): a caller that needs the same bits from a run resets it
+ * (m = 0) at the start of the run. */
 int mhf__relay_solve(size_t m, const double *H, const double *u, const double *b, double *x,
                      double *r, signed char *st, double *work, size_t *iw, size_t *worst,
                      size_t maxit_cap, size_t sweep_cap, mhf__relay_cache *cache,

@@ -246,6 +246,7 @@ static int alloc_arrays(mhf_stepper *s, size_t n, size_t nd) {
   AL(s->pchg, U, signed char);
   AL(s->F0w, U, double);
   AL(s->rcache.key, U, size_t);
+  AL(s->rcache.pos, U, size_t);
   AL(s->tmpn, s->nfull, double);
   AL(s->rres, s->nfull, double);
 #undef AL
@@ -979,6 +980,7 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
   s->full_steps = 0;
   memset(s->pchg, 1, ng); /* no bounds formed yet */
   s->wf_ok = 0;
+  s->rcache.m = 0; /* the kept relay factor's bits depend on its updates: none from a run before */
   mhf__peak_track pt;
   rc = mhf__peaks_begin(&pt, s, ex, err);
   en.pt = &pt;

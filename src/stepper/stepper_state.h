@@ -137,7 +137,7 @@ struct mhf_stepper {
    * demand, bounds, solution, residual, classification (Hq .. sq) */
   size_t *vidx, *qiw;
   double *Hq, *uq, *bq, *xq, *rq, *qwork;
-  mhf__relay_cache rcache; /* the factor of the latest all-stuck relay matrix */
+  mhf__relay_cache rcache; /* the factor of the latest free (stuck) block of the relay */
   signed char *sq;
 
   double *wfr; /* nd: a distinct member's share in its group's work (share_work) */
