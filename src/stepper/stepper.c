@@ -247,6 +247,7 @@ static int alloc_arrays(mhf_stepper *s, size_t n, size_t nd) {
   AL(s->F0w, U, double);
   AL(s->rcache.key, U, size_t);
   AL(s->rcache.pos, U, size_t);
+  AL(s->hq_key, U, size_t);
   AL(s->tmpn, s->nfull, double);
   AL(s->rres, s->nfull, double);
 #undef AL
@@ -762,6 +763,7 @@ static int setup_h(mhf_stepper *s, double h, mhf_error *err) {
       s->W[a + b * nu] =
           0.5 * (dot(n, s->Lu + a * n, s->G + b * n) + dot(n, s->Lu + b * n, s->G + a * n));
   s->rcache.m = 0; /* W changed */
+  s->hq_ok = 0;
   s->wf_ok = 0;
   s->h = h;
   return MHF_OK;
@@ -800,9 +802,21 @@ static size_t copy_size(const mhf_stepper *s) {
 // clang-format on
 #endif
 
+/* The generic bodies (any size) are compiled twice, for x86-64's baseline
+ * and for AVX2, the copy chosen when the library loads (GCC's and
+ * Clang's target_clones, an ifunc): the dense path's n^2 loops (the free
+ * motion, G F, W F0, the end rates, x^T C x) run four lanes wide instead
+ * of two on a large model. The same IEEE operations lane by lane, no FMA
+ * (ISO C: no contraction), no reassociated sums: the same bits. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(MHF_NO_TARGET_CLONES)
+#define MHF__WIDE __attribute__((target_clones("avx2", "default")))
+#else
+#define MHF__WIDE
+#endif
+
 /* An output sample, by output_core's copy for the model's size when it
  * has one (stepper_copies_*.c). */
-static int output_generic(mhf_stepper *s, const mhf_excitation *ex, double t, mhf_history *hs,
+MHF__WIDE static int output_generic(mhf_stepper *s, const mhf_excitation *ex, double t, mhf_history *hs,
                           size_t idx, mhf_error *err) {
   return output_core(s, ex, t, hs, idx, err, s->n, s->nu, s->ng);
 }
@@ -815,12 +829,17 @@ static int output_sample(mhf_stepper *s, const mhf_excitation *ex, double t, mhf
   return output_generic(s, ex, t, hs, idx, err);
 }
 
+MHF__WIDE static int run_generic(mhf_stepper *s, const mhf_excitation *ex, size_t nsteps,
+                                 size_t msub, mhf_history *hs, energy_acc *en, mhf_error *err) {
+  return run_core(s, ex, nsteps, msub, hs, en, err, s->n, s->nu, s->ng, 0, output_generic);
+}
+
 static int run_steps(mhf_stepper *s, const mhf_excitation *ex, size_t nsteps, size_t msub,
                      mhf_history *hs, energy_acc *en, mhf_error *err) {
 #define RUN_COPY(c) return mhf__stepper_run_c##c(s, ex, nsteps, msub, hs, en, err)
   WITH_COPY_SIZE(s, RUN_COPY)
 #undef RUN_COPY
-  return run_core(s, ex, nsteps, msub, hs, en, err, s->n, s->nu, s->ng, 0, output_generic);
+  return run_generic(s, ex, nsteps, msub, hs, en, err);
 }
 
 /* ------------------------------------------------------------------ */
@@ -980,6 +999,7 @@ int mhf_stepper_run(mhf_stepper *s, const mhf_excitation *ex, const double *y0, 
   s->full_steps = 0;
   memset(s->pchg, 1, ng); /* no bounds formed yet */
   s->wf_ok = 0;
+  s->hq_ok = 0;
   s->rcache.m = 0; /* the kept relay factor's bits depend on its updates: none from a run before */
   mhf__peak_track pt;
   rc = mhf__peaks_begin(&pt, s, ex, err);

@@ -540,6 +540,7 @@ static int explicit_relay(mhf_stepper *s, size_t nv, const double *uu, double t1
   mhf__sparse *sp = s->sp;
   size_t n = s->n, nu = s->nu;
   double *H = s->Hq, *t = sp->t;
+  s->hq_ok = 0; /* (Hq is this problem's now) */
   for (size_t b = 0; b < nv; b++) {
     size_t jb = s->vidx[b];
     memset(t, 0, n * sizeof(double));

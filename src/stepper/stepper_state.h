@@ -138,6 +138,11 @@ struct mhf_stepper {
   size_t *vidx, *qiw;
   double *Hq, *uq, *bq, *xq, *rq, *qwork;
   mhf__relay_cache rcache; /* the factor of the latest free (stuck) block of the relay */
+  /* Hq holds W_vv + Dg for the units hq_key[0 .. hq_nv) when hq_ok (the
+   * dense pass keeps it while the units are the same; setup_h, a run's
+   * start and an output sample's reaction problem drop it) */
+  size_t *hq_key, hq_nv;
+  int hq_ok;
   signed char *sq;
 
   double *wfr; /* nd: a distinct member's share in its group's work (share_work) */

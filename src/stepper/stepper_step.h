@@ -62,15 +62,22 @@ HOT_INLINE double dot(size_t n, const double *a, const double *b) {
 }
 
 /* x^T A x for symmetric A (M, K, C: mhf_model_validate) from its upper
- * triangle */
+ * triangle; each column's part above the diagonal in two lanes (a
+ * diagonal A, the modal form's, gives the products' bits either way: its
+ * off-diagonal terms are zeros) */
 HOT_INLINE double quad_sym(size_t n, const double *A, const double *x) {
   double s = 0.0;
   for (size_t j = 0; j < n; j++) {
     const double *c = A + j * n;
-    double t = 0.0;
-    for (size_t i = 0; i < j; i++)
-      t += c[i] * x[i];
-    s += (2.0 * t + c[j] * x[j]) * x[j];
+    double t0 = 0.0, t1 = 0.0;
+    size_t i = 0;
+    for (; i + 2 <= j; i += 2) {
+      t0 += c[i] * x[i];
+      t1 += c[i + 1] * x[i + 1];
+    }
+    if (i < j)
+      t0 += c[i] * x[i];
+    s += (2.0 * (t0 + t1) + c[j] * x[j]) * x[j];
   }
   return s;
 }
@@ -611,14 +618,21 @@ HOT_INLINE int dense_pass(mhf_stepper *s, double t1, mhf_error *err, const size_
   } else if (nv) {
     double *const Hq = s->Hq, *const uq = s->uq, *const bq = s->bq, *const xq = s->xq;
     signed char *const sq = s->sq;
-    for (size_t b = 0; b < nv; b++) { /* down W's columns (W is symmetric, bit for bit) */
-      const double *wb = W + vidx[b] * nu;
-      for (size_t a = 0; a < nv; a++)
-        Hq[a + b * nv] = wb[vidx[a]];
+    /* the relay matrix W_vv + Dg depends on the units only (and h): kept
+     * while they are the same (with braces, every unit in every step) */
+    if (!(s->hq_ok && s->hq_nv == nv && !memcmp(s->hq_key, vidx, nv * sizeof *vidx))) {
+      for (size_t b = 0; b < nv; b++) { /* down W's columns (W is symmetric, bit for bit) */
+        const double *wb = W + vidx[b] * nu;
+        for (size_t a = 0; a < nv; a++)
+          Hq[a + b * nv] = wb[vidx[a]];
+        Hq[b + b * nv] += Dg[vidx[b]];
+      }
+      memcpy(s->hq_key, vidx, nv * sizeof *vidx);
+      s->hq_nv = nv;
+      s->hq_ok = 1;
     }
     for (size_t a = 0; a < nv; a++) {
       size_t ja = vidx[a];
-      Hq[a + a * nv] += Dg[ja];
       uq[a] = uu[ja] + ext[ja];
       bq[a] = bnd[ja];
       xq[a] = x[ja];
@@ -982,6 +996,7 @@ HOT_INLINE int output_core(mhf_stepper *s, const mhf_excitation *ex, double t, m
         s->acc[i] -= s->MinvLu[j * n + i] * F;
   }
   if (ns) {
+    s->hq_ok = 0; /* (Hq now holds the reaction problem's matrix) */
     for (size_t a = 0; a < ns; a++) {
       size_t ja = s->vidx[a];
       for (size_t b = 0; b < ns; b++)
