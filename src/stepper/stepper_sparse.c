@@ -131,7 +131,7 @@ static int plan_arrays(mhf__sparse *sp, size_t n, size_t nu, size_t nd, size_t n
       return -1;
   if (!(sp->dlo = own(sp, nd, sizeof(size_t))) || !(sp->dhi = own(sp, nd, sizeof(size_t))) ||
       !(sp->Wd = own(sp, nu, sizeof(double))) || !(sp->xw = own(sp, nu, sizeof(double))) ||
-      !(sp->rw = own(sp, nu, sizeof(double))) || !(sp->key = own(sp, nu, 1)) ||
+      !(sp->rw = own(sp, nu, sizeof(double))) || !(sp->Dinv = own(sp, nu, sizeof(double))) || !(sp->key = own(sp, nu, 1)) ||
       !(sp->ist = own(sp, nu, 1)) || !(sp->inv = own(sp, nu, 1)) || !(sp->Z = own(sp, n * ng, sizeof(double))) ||
       !(sp->S = own(sp, ng * ng, sizeof(double))))
     return -1;
@@ -308,6 +308,8 @@ int mhf__sparse_setup_h(mhf_stepper *s, double h, mhf_error *err) {
     a_solve(s, t);
     sp->Wd[j] = udot(s, j, t);
   }
+  for (size_t j = s->ng; j < nu; j++) /* a brace's 1 / D = h k_b / 4 (D of step_setup) */
+    sp->Dinv[j] = 1.0 / (4.0 / (h * s->kbt[j]));
   sp->key_ok = 0;
   sp->R_ok = 0;
   s->diag = 0;
@@ -348,7 +350,6 @@ static void scatter_units(const mhf_stepper *s, const double *c, double *t) {
 static const double *stuck_factor(mhf_stepper *s, size_t nv) {
   mhf__sparse *sp = s->sp;
   size_t n = s->n, ng = s->ng, nu = s->nu, w = sp->w;
-  const double *Dg = s->brace_compliance;
   size_t *nk = sp->lst; /* the new key */
   size_t p = sp->key_ok ? n : 0;
   int any = 0;
@@ -368,7 +369,7 @@ static const double *stuck_factor(mhf_stepper *s, size_t nv) {
     sp->key[j] = (signed char)nk[j];
     if (nk[j] && s->luhi[j] > p)
       mhf__band_add_outer_from(n, sp->b, sp->AF, urow(sp, j), s->lulo[j], s->luhi[j],
-                               s->h / Dg[j], p);
+                               s->h * sp->Dinv[j], p);
   }
   sp->kgen++;
   sp->nchol++;
@@ -382,6 +383,8 @@ static const double *stuck_factor(mhf_stepper *s, size_t nv) {
 static int rigid_schur(mhf_stepper *s, size_t nv, const double *F) {
   mhf__sparse *sp = s->sp;
   size_t n = s->n, nr = 0;
+  if (s->ng == 0) /* no rigid units */
+    return 0;
   /* (Z is for one factor: A's, or AF for one key) */
   int same = sp->R_ok && sp->zf == F && (F == sp->Af || sp->zgen == sp->kgen);
   for (size_t a = 0; a < nv; a++) {
@@ -423,8 +426,7 @@ static int rigid_schur(mhf_stepper *s, size_t nv, const double *F) {
 static int active_solve(mhf_stepper *s, size_t nv) {
   mhf__sparse *sp = s->sp;
   size_t n = s->n, nu = s->nu, ng = s->ng;
-  const double *F0 = s->force_known, *bnd = s->force_bound, *Dg = s->brace_compliance,
-               *ext = s->brace_rate;
+  const double *F0 = s->force_known, *bnd = s->force_bound, *ext = s->brace_rate;
   double *v1 = sp->v1, *xw = sp->xw, *dl1 = s->unit_rate_end;
   const double *F = stuck_factor(s, nv);
   if (!F)
@@ -437,7 +439,7 @@ static int active_solve(mhf_stepper *s, size_t nv) {
     if (sp->inv[j] && sp->ist[j])
       cj += sp->ist[j] * bnd[j];
     else if (sp->inv[j] && j >= ng)
-      cj += ext[j] / Dg[j];
+      cj += ext[j] * sp->Dinv[j];
     if (cj != 0.0)
       uaxpy(s, j, -s->h * cj, v1);
   }
@@ -463,7 +465,7 @@ static int active_solve(mhf_stepper *s, size_t nv) {
     if (sp->inv[j] && sp->ist[j])
       xw[j] = sp->ist[j] * bnd[j];
     else if (sp->inv[j] && j >= ng)
-      xw[j] = (d + ext[j]) / Dg[j];
+      xw[j] = (d + ext[j]) * sp->Dinv[j];
   }
   return 0;
 }

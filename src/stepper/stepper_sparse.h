@@ -60,6 +60,7 @@ typedef struct mhf__sparse {
   double *v1;                 /* n: the end velocity of the latest relay pass */
   double *t;                  /* n: work */
   double *Wd;                 /* nu: the diagonal of W = h Lu A^-1 Lu^T */
+  double *Dinv;               /* nu: a brace's 1 / D, D = 4 / (h k_b) (0 for groups) */
   size_t *dlo, *dhi;          /* nd: damper k's row is zero outside [dlo, dhi) */
   double *lv;                 /* nu x lw: unit j's row on [lulo[j], luhi[j]), compact */
   size_t lw;                  /* the longest such band */
