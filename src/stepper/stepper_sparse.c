@@ -217,7 +217,7 @@ static int mass_factor(mhf__sparse *sp, const mhf_model *m, size_t n, mhf_error 
 }
 
 /* The peaks' and outputs' dense maps M^-1 Ce, M^-1 K, M^-1 Lu^T (the bands
- * of its columns) and W0 = Lu M^-1 Lu^T. */
+ * of its columns) and W0 = Lu M^-1 Lu^T on the groups. */
 static void mass_maps(mhf_stepper *s) {
   mhf__sparse *sp = s->sp;
   const mhf_model *m = s->m;
@@ -234,8 +234,9 @@ static void mass_maps(mhf_stepper *s) {
     mass_solve(sp, n, c);
     nz_range(c, n, &sp->plo[j], &sp->phi[j]);
   }
-  for (size_t a = 0; a < nu; a++)
-    for (size_t b = 0; b < nu; b++) {
+  /* (only the groups' block: the outputs' reaction problem is theirs) */
+  for (size_t a = 0; a < s->ng; a++)
+    for (size_t b = 0; b < s->ng; b++) {
       const double *la = s->Lu + a * n, *lb = s->Lu + b * n;
       s->W0[a + b * nu] = 0.5 * (dot_rng(la, s->MinvLu + b * n, s->lulo[a], s->luhi[a]) +
                                  dot_rng(lb, s->MinvLu + a * n, s->lulo[b], s->luhi[b]));
