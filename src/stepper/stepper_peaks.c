@@ -264,6 +264,11 @@ static void gemv_rows(size_t m, size_t c, const double *restrict A, const double
       fin += x[j] * 0.0; /* (NaN when some x_j is not finite) */
     if (fin != 0.0 || isnan(fin))
       rng = NULL;
+    if (!rng && !A) { /* (a packed map only: every row is NaN then, as 0 x inf) */
+      for (size_t i = 0; i < m; i++)
+        y[i] = NAN;
+      return;
+    }
   }
   if (rng && pk && pk->val) { /* the same sums on the blocks' packed copies */
     gemv_packed(m, x, y, rng, pk);
@@ -320,24 +325,95 @@ static void state_of(const mhf__peak_track *pt, const double *q, const double *v
   gemv_rows(pt->mv, n, pt->Ev, v, xv + o, pt->rv, &pt->pack[1]);
 }
 
-/* Eq, Ev (state_of) from Psi, PC, PK (leading dimension ld) and the rows
- * L of the dampers of dk */
-static void state_maps(mhf__peak_track *pt, const mhf_stepper *s) {
-  size_t nf = pt->nf, n = pt->n, ndd = pt->ndd, mq = pt->mq, mv = pt->mv, ld = pt->ld;
-  for (size_t j = 0; j < n; j++) {
-    double *eq = pt->Eq + j * mq, *ev = pt->Ev + j * mv;
-    if (pt->Psi)
-      for (size_t i = 0; i < nf; i++)
-        *eq++ = *ev++ = pt->Psi[i + j * ld];
-    for (size_t i = 0; i < nf; i++) {
-      *eq++ = pt->PK[i + j * ld];
-      *ev++ = pt->PC[i + j * ld];
-    }
+/* Column j of Eq (v = 0) or Ev (v = 1), state_of's maps, from Psi, PC, PK
+ * (leading dimension ld) and the rows L of the dampers of dk, into out
+ * (mq or mv entries). */
+static void map_column(const mhf__peak_track *pt, const mhf_stepper *s, int v, size_t j,
+                       double *out) {
+  size_t nf = pt->nf, ndd = pt->ndd, ld = pt->ld;
+  if (pt->Psi)
     for (size_t i = 0; i < nf; i++)
-      *ev++ = pt->PK[i + j * ld];
-    for (size_t e = 0; e < ndd; e++)
-      *eq++ = *ev++ = s->m->dampers[pt->dk[e]].L[j];
+      *out++ = pt->Psi[i + j * ld];
+  const double *first = v ? pt->PC : pt->PK;
+  for (size_t i = 0; i < nf; i++)
+    *out++ = first[i + j * ld];
+  for (size_t i = 0; v && i < nf; i++)
+    *out++ = pt->PK[i + j * ld];
+  for (size_t e = 0; e < ndd; e++)
+    *out++ = s->m->dampers[pt->dk[e]].L[j];
+}
+
+/* Eq or Ev (m rows, n columns; v as map_column): its row blocks' bands
+ * into rng and, when it has them, only their packed copy (pack: the n x m
+ * map itself is never formed, a large banded model's 5 nf + 2 nd rows of
+ * n); without them the dense map (*dense, allocated). Returns the bands
+ * or NULL; 0 or -1 out of memory in *rc. */
+static const size_t *build_map(const mhf__peak_track *pt, const mhf_stepper *s, int v, size_t m,
+                               size_t *rng, mhf__pk_pack *pack, double **dense, int *rc) {
+  size_t n = pt->n, nb = row_blocks(m), band = 0;
+  *rc = 0;
+  *dense = NULL;
+  double *col = malloc((m ? m : 1) * sizeof *col);
+  if (!col)
+    return *rc = -1, NULL;
+  for (size_t b = 0; b < nb; b++)
+    rng[2 * b] = n, rng[2 * b + 1] = 0;
+  for (size_t j = 0; j < n; j++) { /* the bands, column by column */
+    map_column(pt, s, v, j, col);
+    for (size_t b = 0; b < nb; b++) {
+      size_t sz, i0 = block_row(m, b, &sz);
+      for (size_t i = i0; i < i0 + sz; i++)
+        if (col[i] != 0.0) {
+          rng[2 * b] = j < rng[2 * b] ? j : rng[2 * b];
+          rng[2 * b + 1] = j + 1;
+        }
+    }
   }
+  for (size_t b = 0; b < nb; b++) {
+    if (rng[2 * b] >= rng[2 * b + 1])
+      rng[2 * b] = rng[2 * b + 1] = 0;
+    band += rng[2 * b + 1] - rng[2 * b];
+  }
+  int banded = 2 * band < n * nb; /* (as block_ranges) */
+  size_t tot = 0;
+  for (size_t b = 0; banded && b < nb; b++) {
+    size_t sz;
+    block_row(m, b, &sz);
+    tot += sz * (rng[2 * b + 1] - rng[2 * b]);
+  }
+  size_t cnt = banded ? tot : m * n;
+  double *val = malloc((cnt ? cnt : 1) * sizeof *val);
+  size_t *off = banded ? malloc((nb ? nb : 1) * sizeof *off) : NULL;
+  if (!val || (banded && !off)) {
+    free(col), free(val), free(off);
+    return *rc = -1, NULL;
+  }
+  for (size_t b = 0, o = 0; banded && b < nb; b++) {
+    size_t sz;
+    block_row(m, b, &sz);
+    off[b] = o;
+    o += sz * (rng[2 * b + 1] - rng[2 * b]);
+  }
+  for (size_t j = 0; j < n; j++) { /* the values */
+    map_column(pt, s, v, j, col);
+    if (!banded) {
+      memcpy(val + j * m, col, m * sizeof *col);
+      continue;
+    }
+    for (size_t b = 0; b < nb; b++) {
+      size_t sz, i0 = block_row(m, b, &sz);
+      if (j >= rng[2 * b] && j < rng[2 * b + 1])
+        memcpy(val + off[b] + (j - rng[2 * b]) * sz, col + i0, sz * sizeof *col);
+    }
+  }
+  free(col);
+  if (!banded) {
+    *dense = val;
+    return NULL;
+  }
+  pack->val = val;
+  pack->off = off;
+  return rng;
 }
 
 /* the arrays of pt, from p (the count: peaks_count) */
@@ -346,7 +422,7 @@ static size_t peaks_count(size_t nf, size_t n, size_t nd, size_t nu, int red) {
          + nf + 14 * nf                   /* mr; inv; fa, fb, aend, Ry, RC, RK, RL, sy, sa */
          + 2 * (5 * nf + 2 * nd)          /* [y; ky; dl], [v; PC v; PK v; dr] twice */
          + 6 * nd + 5 * nu + 2            /* Rd, Rf, sd, sf, cm, cg; Fs, Fe, Fp, Fa; brk */
-         + 3 * n + n * (5 * nf + 2 * nd)  /* qa, va, wk; Eq, Ev */
+         + 3 * n                          /* qa, va, wk */
          + 4 * nf + 4 * nd;               /* the maxima and their times */
 }
 
@@ -375,8 +451,6 @@ static void peaks_layout(mhf__peak_track *pt, double *p) {
   pt->qa = p, p += n;
   pt->va = p, p += n;
   pt->wk = p, p += n;
-  pt->Eq = p, p += n * (2 * nf + nd);
-  pt->Ev = p, p += n * (3 * nf + nd);
   mhf_peaks *q = pt->pk;
   q->y = p, p += nf;
   q->a = p, p += nf;
@@ -499,15 +573,18 @@ int mhf__peaks_begin(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excita
   }
   pt->mq = (pt->Psi ? 2 * nf : nf) + pt->ndd;
   pt->mv = (pt->Psi ? 3 * nf : 2 * nf) + pt->ndd;
-  state_maps(pt, s);
-  pt->rq = block_ranges(pt->mq, n, pt->Eq, dk + nd);
-  pt->rv = block_ranges(pt->mv, n, pt->Ev, dk + nd + 2 * row_blocks(pt->mq));
+  int r0, r1;
+  pt->rq = build_map(pt, s, 0, pt->mq, dk + nd, &pt->pack[0], &pt->Eq, &r0);
+  pt->rv = build_map(pt, s, 1, pt->mv, dk + nd + 2 * row_blocks(pt->mq), &pt->pack[1], &pt->Ev,
+                     &r1);
+  if (r0 || r1) {
+    mhf__peaks_free(pt);
+    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory (stepper peaks)");
+  }
   /* (the unit forces' map: a storey damper's column M^-1 l is banded for a
    * diagonal M) */
   pt->rl = block_ranges(nf, nu, pt->PL,
                         dk + nd + 2 * row_blocks(pt->mq) + 2 * row_blocks(pt->mv));
-  pack_blocks(pt->mq, pt->Eq, pt->rq, &pt->pack[0]);
-  pack_blocks(pt->mv, pt->Ev, pt->rv, &pt->pack[1]);
   pack_blocks(nf, pt->PL, pt->rl, &pt->pack[2]);
   if (pt->rres) {
     double rv = 0.0;
@@ -913,6 +990,9 @@ void mhf__peaks_end(mhf__peak_track *pt, const mhf_stepper *s, mhf_history *h) {
 }
 
 void mhf__peaks_free(mhf__peak_track *pt) {
+  free(pt->Eq);
+  free(pt->Ev);
+  pt->Eq = pt->Ev = NULL;
   for (int i = 0; i < 3; i++) {
     free(pt->pack[i].val);
     free(pt->pack[i].off);

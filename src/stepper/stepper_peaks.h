@@ -91,7 +91,8 @@ typedef struct mhf__peak_track {
   size_t *dk, ndd; /* the dampers that are not twins (a twin's peaks are copied) */
   double *cm, *cg; /* nd: count mu, count gain (the same bits as d->count * d->mu) */
   double *inv;     /* 5 nf: 1 / Ry, 1 / (parts R) of RK, RC, RL, |rres| (or 0) */
-  double *Eq, *Ev; /* mq x n, mv x n: the maps of state_of (stepper_peaks.c) */
+  double *Eq, *Ev; /* mq x n, mv x n: the maps of state_of (stepper_peaks.c); NULL when banded
+                     (pack[0], pack[1] hold their bands only) */
   size_t mq, mv;
   const size_t *rq, *rv; /* the column bands of their row blocks (in dk's), or NULL */
   const size_t *rl;      /* PL's (in dk's), or NULL */
