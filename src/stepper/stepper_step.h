@@ -750,6 +750,7 @@ HOT_INLINE int step_relay(mhf_stepper *s, double t1, mhf_error *err, const size_
       th[j] = tj;
       pk[j] = pv;
       ev[j] = 1;
+      st[j] = 0; /* the next pass starts it stuck: a brace unloads elastically after its peak */
       newev++;
     }
     if (!newev)
