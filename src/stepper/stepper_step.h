@@ -652,13 +652,27 @@ HOT_INLINE int dense_pass(mhf_stepper *s, double t1, mhf_error *err, const size_
       x[vidx[a]] = xq[a];
       st[vidx[a]] = sq[a];
     }
-    /* dl1 = uu - W_{:,v} x_v, column by column (each entry the same
-     * subtractions in the same order as row by row) */
-    memcpy(dl1, uu, nu * sizeof(double));
-    for (size_t a = 0; a < nv; a++) {
+    /* the end rates dl1 = uu - W_{:,v} x_v: for the units in the relay
+     * problem from its residuals (r = u - H x = dl1 + ext - Dg x: the
+     * product is formed there already), for the others column by column
+     * (vidx is increasing: the others are the gaps) */
+    size_t *const oth = s->qiw, no = 0; /* (the relay's workspace, free now) */
+    for (size_t j = 0, a = 0; j < nu; j++) {
+      if (a < nv && vidx[a] == j)
+        a++;
+      else
+        oth[no++] = j;
+    }
+    for (size_t o = 0; o < no; o++)
+      dl1[oth[o]] = uu[oth[o]];
+    for (size_t a = 0; no && a < nv; a++) {
       const double xa = x[vidx[a]], *const wa = W + vidx[a] * nu;
-      for (size_t j = 0; j < nu; j++)
-        dl1[j] -= wa[j] * xa;
+      for (size_t o = 0; o < no; o++)
+        dl1[oth[o]] -= wa[oth[o]] * xa;
+    }
+    for (size_t a = 0; a < nv; a++) {
+      size_t j = vidx[a];
+      dl1[j] = s->rq[a] - ext[j] + Dg[j] * xq[a];
     }
   } else {
     memcpy(dl1, uu, nu * sizeof(double));
