@@ -74,7 +74,7 @@ typedef struct mhf_stepper_options {
   void *progress_user;
   /* Linear algebra of the full model's step (docs/stepper.md section 10):
    * MHF_STEPPER_PATH_AUTO (0, the default) takes the sparse path for
-   * models of at least 64 DOFs whose M, C, K and damper rows are banded
+   * models of at least 32 DOFs whose M, C, K and damper rows are banded
    * (half-bandwidth b with 16 (b + 1) <= n) and that have at most 32
    * groups of rigid friction dampers, the dense one otherwise (and the
    * modal form where it applies); the others force a path (the answers

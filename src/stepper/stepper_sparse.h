@@ -37,8 +37,10 @@
 /* Models of at least this many DOFs take the sparse path automatically
  * when their half-bandwidth b keeps (b + 1) MHF__SPARSE_BAND_RATIO <= n
  * and they have at most MHF__SPARSE_MAX_RIGID groups of rigid friction
- * dampers (each stuck one costs a band solve a set change). */
-#define MHF__SPARSE_MIN_N 64
+ * dampers (each stuck one costs a band solve a set change). At 20 storeys
+ * with a device in every one the two paths take the same time, at 50 the
+ * sparse one 25 % less (cases/scale/chain_20, chain_50). */
+#define MHF__SPARSE_MIN_N 32
 #define MHF__SPARSE_BAND_RATIO 16
 #define MHF__SPARSE_MAX_RIGID 32
 /* Active-set iterations that change every violator at once; then one at
