@@ -288,6 +288,38 @@ static void test_paths(void) {
              a && !strcmp(mhf_stepper_path(a), "dense"));
   mhf_stepper_destroy(a);
   check_true("mhf_stepper_path(NULL) is dense", !strcmp(mhf_stepper_path(NULL), "dense"));
+  { /* the automatic step: the band eigenvalue (dsbgv) against the dense one */
+    mhf_excitation ex = {NULL, 0, 0.0};
+    mhf_stepper_options od = {.path = MHF_STEPPER_PATH_DENSE},
+                        os = {.path = MHF_STEPPER_PATH_SPARSE};
+    mhf_stepper *d = mhf_stepper_create(big, &od, &e), *sp = mhf_stepper_create(big, &os, &e);
+    mhf_stepper_basis_info bd, bs;
+    if (d && sp && !mhf_stepper_basis(d, &ex, &bd, &e) && !mhf_stepper_basis(sp, &ex, &bs, &e)) {
+      check_rel("the automatic step, sparse = dense", mhf_stepper_step(sp, &ex),
+                mhf_stepper_step(d, &ex), 1e-12);
+      check_rel("the highest frequency (K + braces), sparse = dense", bs.omega_max, bd.omega_max,
+                1e-12);
+    } else {
+      check_true("steppers for the automatic step", 0);
+    }
+    mhf_stepper_destroy(d), mhf_stepper_destroy(sp);
+  }
+  { /* the reduced option whose basis spans the model runs the full model:
+       the sparse path, the same answer */
+    mhf_stepper_options o = {.reduced = 1, .dt = 0.002, .output_dt = 0.01};
+    mhf_stepper *r = mhf_stepper_create(big, &o, &e);
+    size_t np;
+    double *ag = ground(&np);
+    mhf_excitation ex = {ag, np, 0.01};
+    mhf_history *h = NULL;
+    int rc = r ? mhf_stepper_run(r, &ex, NULL, NULL, 4.0, &h, NULL, &e) : -1;
+    check_true("the reduced option on a 64-storey chain runs", rc == 0);
+    if (!rc)
+      printf("  (its path: %s)\n", mhf_stepper_path(r));
+    mhf_history_destroy(h);
+    mhf_stepper_destroy(r);
+    free(ag);
+  }
   mhf_model_destroy(big), mhf_model_destroy(small), mhf_model_destroy(rig);
 }
 
