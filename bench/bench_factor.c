@@ -2,7 +2,7 @@
  * the sparse stepper, factored once and solved once a step, with LAPACK's
  * banded Cholesky (dpbtrf/dpbtrs), its tridiagonal one (dpttrf/dpttrs),
  * SuiteSparse's CHOLMOD (cholmod_factorize/cholmod_solve2, workspaces
- * reused) and the dense dpotrf/dpotrs the stepper uses now; and a
+ * reused) and the dense dpotrf/dpotrs of the dense stepper; and a
  * device that sticks or slips as a rank-1 change of the factor
  * (cholmod_updown) against refactoring.
  *
@@ -17,8 +17,9 @@
  * (a banded SPD matrix of half-bandwidth b). Every solve is checked
  * against the dense one (relative max difference printed). One line per
  * method: microseconds per solve, the factor's time. Not part of the
- * build: a measurement tool (bench/README.md, "The stepper at scale");
- * needs Debian's libsuitesparse-dev (not yet in tools/setup.sh).
+ * build: the measurement behind the choice of the sparse path's band
+ * factor over CHOLMOD (docs/scale.md, "Status"; bench/README.md); needs
+ * Debian's libsuitesparse-dev, which mhf itself does not use.
  */
 #include <cholmod.h>
 #include <math.h>
