@@ -132,7 +132,8 @@ static int plan_arrays(mhf__sparse *sp, size_t n, size_t nu, size_t nd, size_t n
   if (!(sp->dlo = own(sp, nd, sizeof(size_t))) || !(sp->dhi = own(sp, nd, sizeof(size_t))) ||
       !(sp->Wd = own(sp, nu, sizeof(double))) || !(sp->xw = own(sp, nu, sizeof(double))) ||
       !(sp->rw = own(sp, nu, sizeof(double))) || !(sp->Dinv = own(sp, nu, sizeof(double))) || !(sp->key = own(sp, nu, 1)) ||
-      !(sp->ist = own(sp, nu, 1)) || !(sp->inv = own(sp, nu, 1)) || !(sp->Z = own(sp, n * ng, sizeof(double))) ||
+      !(sp->ist = own(sp, nu, 1)) || !(sp->inv = own(sp, nu, 1)) ||
+      !(sp->nkey = own(sp, nu, 1)) || !(sp->bord = own(sp, nu, sizeof(size_t))) || !(sp->Z = own(sp, n * ng, sizeof(double))) ||
       !(sp->S = own(sp, ng * ng, sizeof(double))))
     return -1;
   return 0;
@@ -172,6 +173,14 @@ int mhf__sparse_plan(mhf_stepper *s, mhf_error *err) {
   for (size_t j = 0; j < s->nu; j++)
     memcpy(sp->lv + j * sp->lw, s->Lu + j * n + s->lulo[j],
            (s->luhi[j] - s->lulo[j]) * sizeof(double));
+  /* the braces by the end of their rows' bands (insertion: in storey
+   * order already for a chain, O(nb) then) */
+  for (size_t k = 0, nb = s->nu - s->ng; k < nb; k++) {
+    size_t j = s->ng + k, i = k;
+    for (; i > 0 && s->luhi[sp->bord[i - 1]] > s->luhi[j]; i--)
+      sp->bord[i] = sp->bord[i - 1];
+    sp->bord[i] = j;
+  }
   s->sp = sp;
   return MHF_OK;
 }
@@ -351,26 +360,45 @@ static void scatter_units(const mhf_stepper *s, const double *c, double *t) {
 static const double *stuck_factor(mhf_stepper *s, size_t nv) {
   mhf__sparse *sp = s->sp;
   size_t n = s->n, ng = s->ng, nu = s->nu, w = sp->w;
-  size_t *nk = sp->lst; /* the new key */
+  signed char *nk = sp->nkey; /* the new key */
   size_t p = sp->key_ok ? n : 0;
   int any = 0;
   (void)nv;
   for (size_t j = ng; j < nu; j++) {
-    nk[j] = sp->inv[j] && sp->ist[j] == 0;
-    any |= nk[j] != 0;
-    if (sp->key[j] != (signed char)nk[j] && s->lulo[j] < p)
+    nk[j] = (signed char)(sp->inv[j] && sp->ist[j] == 0);
+    any |= nk[j];
+    if (sp->key[j] != nk[j] && s->lulo[j] < p)
       p = s->lulo[j];
   }
   if (!any) /* (AF stays the factor of its key) */
     return sp->Af;
   if (p == n)
     return sp->AF;
+  memcpy(sp->key + ng, nk + ng, nu - ng);
   memcpy(sp->AF + p * w, sp->Ab + p * w, (n - p) * w * sizeof(double));
-  for (size_t j = ng; j < nu; j++) {
-    sp->key[j] = (signed char)nk[j];
-    if (nk[j] && s->luhi[j] > p)
-      mhf__band_add_outer_from(n, sp->b, sp->AF, urow(sp, j), s->lulo[j], s->luhi[j],
-                               s->h * sp->Dinv[j], p);
+  /* the stuck braces whose rows reach column p or beyond (bord: by luhi) */
+  size_t lo = 0, hi = nu - ng;
+  while (lo < hi) {
+    size_t mid = lo + (hi - lo) / 2;
+    if (s->luhi[sp->bord[mid]] > p)
+      hi = mid;
+    else
+      lo = mid + 1;
+  }
+  for (size_t k = lo; k < nu - ng; k++) {
+    size_t j = sp->bord[k];
+    if (!nk[j])
+      continue;
+    const double *l = urow(sp, j), c = s->h * sp->Dinv[j];
+    size_t a = s->lulo[j];
+    if (s->luhi[j] - a == 2 && a >= p) { /* a storey row, in the columns refactored */
+      double *col = sp->AF + a * w;
+      col[0] += c * l[0] * l[0];
+      col[1] += c * l[0] * l[1];
+      col[w] += c * l[1] * l[1];
+    } else {
+      mhf__band_add_outer_from(n, sp->b, sp->AF, l, a, s->luhi[j], c, p);
+    }
   }
   sp->kgen++;
   sp->nchol++;

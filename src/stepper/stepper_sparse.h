@@ -56,6 +56,8 @@ typedef struct mhf__sparse {
   double *Rb;                 /* the band of M - h/2 Ce - h^2/4 K */
   double *AF;                 /* the factor of A + h sum over key's braces l l^T / D */
   signed char *key;           /* nu: 1 for a brace in AF */
+  signed char *nkey;          /* nu: the key being formed (stuck_factor) */
+  size_t *bord;               /* nu - ng: the braces ordered by luhi (their rows' ends) */
   int key_ok;                 /* AF is the factor for key (0: none yet) */
   double *b0;                 /* n: A vf, the free motion's right-hand side */
   double *gK;                 /* n: h A^-1 Lu^T F0, the velocity the known forces take */
