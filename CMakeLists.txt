@@ -51,7 +51,7 @@ set(MHF_LIB_SOURCES
   # model -> linearization -> frequency response -> time response
   src/linear/describe.c src/linear/linear.c src/linear/linear_iter.c
   src/frequency/freq_modal.c
-  src/response/response.c src/response/peaks.c
+  src/response/response.c src/response/peaks.c src/response/window.c
   # model -> stepper (and what is built on it)
   src/stepper/stepper.c src/stepper/relay.c src/stepper/stepper_peaks.c
   src/stepper/stepper_law.c src/stepper/stepper_reduce.c src/stepper/stepper_sparse.c

@@ -158,12 +158,23 @@ typedef struct mhf_solver_report {
   size_t verify_count; /* how many frequencies were checked */
 } mhf_solver_report;
 
-/* Auto's choice by size: 1 when the modal solver is expected to be cheaper
- * for nsolve frequency solves of an n-DOF model (an eigendecomposition,
- * costed as the state-space form, against nsolve factorisations). */
+/* The dense estimate of auto's choice: 1 when the modal solver is
+ * expected to be cheaper for nsolve frequency solves of a dense n-DOF
+ * model taken to every DOF (an eigendecomposition, costed as the
+ * state-space form, against nsolve dense factorisations).
+ * mhf_freq_solver_setup's auto refines it with the plan's structure. */
 MHF_API int mhf_freq_modal_preferred(size_t n, size_t nsolve);
 
-/* Choose and prepare the solver for nsolve solves: DIRECT -> *plan NULL;
+/* Choose and prepare the solver for nsolve solves at the nw frequencies
+ * of the set (w, dw, nw), taken to nout output rows (0: every DOF).
+ * AUTO chooses before any plan is made, by a cost estimate from the
+ * plan's structure (freq_modal.c, auto_prefers_modal): the direct
+ * solver's factorisation (banded, O(n b^2), when L->bandwidth is small;
+ * else dense, O(n^3)) against the eigendecomposition (the QL path of a
+ * tridiagonal pencil with C a multiple of M, O(n^2); zgeev of n when C is
+ * a multiple of M; else of the state-space form's 2n), the modal factors
+ * and the product back to nout outputs. So a chain with many outputs goes
+ * direct without trying the modal plan. DIRECT -> *plan NULL;
  * MODAL, or AUTO when preferred -> a plan, verified against the direct
  * solve (for the load b0 + jW b1, as mhf_freq_modal_verify) at up to six
  * frequencies of the set (w, dw, nw) chosen by mhf_freq_modal_sample (three
@@ -179,10 +190,10 @@ MHF_API int mhf_freq_modal_preferred(size_t n, size_t nsolve);
  * frequency is returned as is (it fails for both solvers). rep (may be
  * NULL) says what was done. */
 MHF_API int mhf_freq_solver_setup(const mhf_linear *L, mhf_solver solver, size_t nsolve,
-                                  const double *w, double dw, size_t nw, const double *extra,
-                                  size_t nextra, const double *b0, const double *b1,
-                                  mhf_freq_modal **plan, mhf_solver_report *rep, mhf_warnings *warn,
-                                  mhf_error *err);
+                                  size_t nout, const double *w, double dw, size_t nw,
+                                  const double *extra, size_t nextra, const double *b0,
+                                  const double *b1, mhf_freq_modal **plan, mhf_solver_report *rep,
+                                  mhf_warnings *warn, mhf_error *err);
 
 /* Ground responses of every DOF at nw frequencies (any sign) with the
  * chosen solver: Y is n x nw, Y[i + k n]. The modal solver is verified at

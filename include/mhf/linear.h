@@ -123,6 +123,11 @@ typedef struct mhf_linear {
   double causal_wr;   /* reference frequency W_r, rad/s */
   double causal_eps;  /* low cut-off eps, rad/s */
   double causal_beta; /* -kappa(0) */
+  /* the half-bandwidth of M, C, K and S together (the largest |i - j| of a
+   * nonzero entry of any of them), found by mhf_linear_assemble: 1 for a
+   * chain with lumped masses. The direct solves use a banded factorisation
+   * when it is below n / 4 (O(n b^2) a frequency instead of O(n^3)). */
+  size_t bandwidth;
 } mhf_linear;
 
 /* Options of mhf_linear_create; zero-initialised = defaults. */
@@ -188,8 +193,11 @@ MHF_API void mhf_linear_work_destroy(mhf_linear_work *w);
  * allocated for the call). A singular or ill-conditioned A (reciprocal
  * condition below 1e-13) is MHF_ESINGULAR naming the frequency; at W = 0
  * err->detail is then MHF_DETAIL_FREE_FLOATING (K singular: a structure
- * not fixed to the ground). Cost O(n^3) (a symmetric factorisation; O(n)
- * when A(W) is tridiagonal: a chain with lumped masses). */
+ * not fixed to the ground). Cost O(n^3) (a symmetric factorisation), or
+ * for a banded plan (L->bandwidth = b below n / 4, n above 8) O(n b^2):
+ * the assembly of the band only and a band LU (O(n) for a chain with
+ * lumped masses). A workspace made before the plan's bandwidth grew
+ * (mhf_linear_assemble) is enlarged once here (MHF_ENOMEM if it cannot). */
 MHF_API int mhf_linear_solve(const mhf_linear *L, mhf_linear_work *w, double W, double complex *B,
                              size_t nrhs, mhf_error *err);
 

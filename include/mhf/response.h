@@ -95,7 +95,11 @@ MHF_API double mhf_default_free_dt(const mhf_linear *L);
  * Threads: L is only read, and every workspace is the call's own, so any
  * number of threads may run responses of one plan at once (each with its
  * own out and info). Cost: the frequency solves (nfft / 2 bins, times the
- * exactly solved aliases), one FFT per output channel; allocates. */
+ * exactly solved aliases), one FFT per output channel; allocates. Memory
+ * (ground records): the history, and when every channel's spectrum would
+ * take more than 64 MB, a window accumulator of the history's size and
+ * one group of bins of every channel (the larger of 64 MB and the
+ * history), not the channels' whole spectra (docs/linear.md). */
 MHF_API int mhf_linear_response(const mhf_linear *L, const mhf_record *rec, const double *y0,
                                 const double *v0, const mhf_response_options *opt,
                                 mhf_history **out, mhf_response_info *info, mhf_error *err);

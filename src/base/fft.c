@@ -126,6 +126,10 @@ void mhf__fft_inverse_pair(mhf__fft *f, const double complex *X1, const double c
   }
 }
 
+void mhf__fft_inverse_z(mhf__fft *f) {
+  fftw_execute_dft(f->inv, (fftw_complex *)f->z, (fftw_complex *)f->z);
+}
+
 size_t mhf__fft_good_size(size_t n) {
   if (n < 2)
     n = 2;

@@ -36,6 +36,9 @@ void mhf__fft_inverse(mhf__fft *f); /* X -> x, times n (unnormalised); X is kept
 void mhf__fft_inverse_pair(mhf__fft *f, const double complex *X1, const double complex *X2,
                            double *x1, double *x2);
 
+/* The unnormalised inverse complex transform of f->z in place (length n). */
+void mhf__fft_inverse_z(mhf__fft *f);
+
 /* Smallest m >= n of the form 2^a 3^b 5^c 7^d, even. */
 size_t mhf__fft_good_size(size_t n);
 

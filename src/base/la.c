@@ -73,6 +73,15 @@ void zgttrs_(const char *trans, const f_int *n, const f_int *nrhs, const double 
              const double complex *d, const double complex *du, const double complex *du2,
              const f_int *ipiv, double complex *b, const f_int *ldb, f_int *info, f_len);
 
+void zgbtrf_(const f_int *m, const f_int *n, const f_int *kl, const f_int *ku, double complex *ab,
+             const f_int *ldab, f_int *ipiv, f_int *info);
+void zgbcon_(const char *norm, const f_int *n, const f_int *kl, const f_int *ku,
+             const double complex *ab, const f_int *ldab, const f_int *ipiv, const double *anorm,
+             double *rcond, double complex *work, double *rwork, f_int *info, f_len);
+void zgbtrs_(const char *trans, const f_int *n, const f_int *kl, const f_int *ku, const f_int *nrhs,
+             const double complex *ab, const f_int *ldab, const f_int *ipiv, double complex *b,
+             const f_int *ldb, f_int *info, f_len);
+
 /* 1 if any of the len doubles is NaN */
 static int has_nan(const double *a, size_t len) {
   for (size_t k = 0; k < len; k++)
@@ -454,6 +463,251 @@ int mhf__zsym_solve(mhf__zsym *w, double complex *B, size_t nrhs) {
   }
   zsytrs_("U", &ln, &lr, w->A, &ln, w->ipiv, B, &ln, &info, 1);
   return (int)info;
+}
+
+/* ---- complex symmetric banded (mhf__zband): the direct solver of chains
+ * and other banded models (src/linear/linear.c) ---- */
+
+int mhf__zband_init(mhf__zband *w, size_t n, size_t b) {
+  memset(w, 0, sizeof *w);
+  w->n = n;
+  w->b = b;
+  w->ldab = 3 * b + 1;
+  size_t len = b <= 1 ? 4 * n : w->ldab * n;
+  w->AB = calloc(len + WORK_SLACK(n), sizeof(double complex));
+  w->ipiv = malloc((n ? n : 1) * sizeof(int));
+  w->work = malloc((2 * n + WORK_SLACK(n)) * sizeof(double complex));
+  w->rwork = malloc((n ? n : 1) * sizeof(double));
+  if (!w->AB || !w->ipiv || !w->work || !w->rwork) {
+    mhf__zband_free(w);
+    return -1;
+  }
+  return 0;
+}
+
+void mhf__zband_free(mhf__zband *w) {
+  free(w->AB);
+  free(w->ipiv);
+  free(w->work);
+  free(w->rwork);
+  memset(w, 0, sizeof *w);
+}
+
+/* b <= 1: the tridiagonal LU of zsym_tri_factor, on the diagonals the
+ * caller wrote (the same arithmetic, so a chain's solves keep their bits) */
+static int zband_tri_factor(mhf__zband *w, double *rcond) {
+  size_t n = w->n;
+  f_int ln = (f_int)n, info = 0;
+  double complex *dl = w->AB, *d = dl + n, *du = d + n, *du2 = du + n;
+  for (size_t i = 0; i + 1 < n; i++)
+    dl[i] = du[i];
+  double anorm = 0;
+  if (rcond)
+    for (size_t j = 0; j < n; j++) {
+      double s = zabs(d[j]) + (j > 0 ? zabs(du[j - 1]) : 0) + (j + 1 < n ? zabs(dl[j]) : 0);
+      anorm = s > anorm ? s : anorm;
+    }
+  zgttrf_(&ln, dl, d, du, du2, w->ipiv, &info);
+  if (info != 0)
+    return (int)info;
+  if (rcond) {
+    double rc = 0;
+    zgtcon_("1", &ln, dl, d, du, du2, w->ipiv, &anorm, &rc, w->work, &info, 1);
+    *rcond = info == 0 ? rc : 0.0;
+  }
+  return 0;
+}
+
+int mhf__zband_factor(mhf__zband *w, double *rcond) {
+  if (w->b <= 1)
+    return zband_tri_factor(w, rcond);
+  size_t n = w->n, b = w->b, ld = w->ldab;
+  double complex *AB = w->AB;
+  double anorm = 0;
+  for (size_t j = 0; j < n; j++) {
+    /* the lower band from the upper: A(j + r, j) = A(j, j + r) */
+    for (size_t r = 1; r <= b && j + r < n; r++)
+      AB[2 * b + r + j * ld] = AB[2 * b - r + (j + r) * ld];
+    if (rcond) {
+      double s = 0;
+      size_t i0 = j > b ? j - b : 0, i1 = j + b < n ? j + b : n - 1;
+      for (size_t i = i0; i <= i1; i++)
+        s += zabs(AB[2 * b + i - j + j * ld]);
+      anorm = s > anorm ? s : anorm;
+    }
+  }
+  f_int ln = (f_int)n, lb = (f_int)b, lld = (f_int)ld, info = 0;
+  zgbtrf_(&ln, &ln, &lb, &lb, AB, &lld, w->ipiv, &info);
+  if (info != 0)
+    return (int)info;
+  if (rcond) {
+    double rc = 0;
+    zgbcon_("1", &ln, &lb, &lb, AB, &lld, w->ipiv, &anorm, &rc, w->work, w->rwork, &info, 1);
+    *rcond = info == 0 ? rc : 0.0;
+  }
+  return 0;
+}
+
+int mhf__zband_solve(mhf__zband *w, double complex *B, size_t nrhs) {
+  size_t n = w->n;
+  f_int ln = (f_int)n, lr = (f_int)nrhs, info = 0;
+  if (w->b <= 1) {
+    const double complex *dl = w->AB, *d = dl + n, *du = d + n, *du2 = du + n;
+    zgttrs_("N", &ln, &lr, dl, d, du, du2, w->ipiv, B, &ln, &info, 1);
+    return (int)info;
+  }
+  f_int lb = (f_int)w->b, lld = (f_int)w->ldab;
+  zgbtrs_("N", &ln, &lb, &lb, &lr, w->AB, &lld, w->ipiv, B, &ln, &info, 1);
+  return (int)info;
+}
+
+/* a b and a - b c for complex numbers as pairs (no NaN recovery: the
+ * inputs are finite) */
+static inline double complex zmul(double complex a, double complex b) {
+  return CMPLX(creal(a) * creal(b) - cimag(a) * cimag(b),
+               creal(a) * cimag(b) + cimag(a) * creal(b));
+}
+static inline double complex zmsub(double complex a, double complex b, double complex c) {
+  return CMPLX(creal(a) - (creal(b) * creal(c) - cimag(b) * cimag(c)),
+               cimag(a) - (creal(b) * cimag(c) + cimag(b) * creal(c)));
+}
+
+int mhf__zband_tri_solve(mhf__zband *w, double complex *B, size_t nrhs) {
+  size_t n = w->n;
+  double complex *dl = w->AB, *d = dl + n, *du = d + n, *du2 = du + n, *rp = w->work;
+  if (n == 0)
+    return 0;
+  for (size_t i = 0; i + 1 < n; i++) /* (symmetric; du changes as rows are interchanged) */
+    dl[i] = du[i];
+  for (size_t i = 0; i + 1 < n; i++) {
+    double complex di = d[i], li = dl[i];
+    double complex fact;
+    if (cabs1(di) >= cabs1(li)) { /* no interchange */
+      if (di == 0)
+        return (int)i + 1;
+      rp[i] = zrecip(di);
+      fact = zmul(li, rp[i]);
+      d[i + 1] = zmsub(d[i + 1], fact, du[i]);
+      du2[i] = 0;
+      for (size_t c = 0; c < nrhs; c++)
+        B[i + 1 + c * n] = zmsub(B[i + 1 + c * n], fact, B[i + c * n]);
+    } else { /* rows i and i + 1 interchanged */
+      rp[i] = zrecip(li);
+      fact = zmul(di, rp[i]);
+      double complex temp = du[i];
+      du[i] = d[i + 1];
+      d[i + 1] = zmsub(temp, fact, d[i + 1]);
+      if (i + 2 < n) {
+        du2[i] = du[i + 1];
+        du[i + 1] = -zmul(fact, du[i + 1]);
+      } else
+        du2[i] = 0;
+      for (size_t c = 0; c < nrhs; c++) {
+        double complex *b = B + c * n, t = b[i];
+        b[i] = b[i + 1];
+        b[i + 1] = zmsub(t, fact, b[i]);
+      }
+    }
+  }
+  if (d[n - 1] == 0)
+    return (int)n;
+  rp[n - 1] = zrecip(d[n - 1]);
+  for (size_t c = 0; c < nrhs; c++) {
+    double complex *b = B + c * n;
+    b[n - 1] = zmul(b[n - 1], rp[n - 1]);
+    if (n > 1)
+      b[n - 2] = zmul(zmsub(b[n - 2], du[n - 2], b[n - 1]), rp[n - 2]);
+    for (size_t i = n >= 2 ? n - 2 : 0; i-- > 0;)
+      b[i] = zmul(zmsub(zmsub(b[i], du[i], b[i + 1]), du2[i], b[i + 2]), rp[i]);
+  }
+  return 0;
+}
+
+/* Up to this many systems are interleaved (the alias solves of a bin) */
+#define TRI_K_MAX 32
+
+int mhf__zband_tri_solve_k(mhf__zband *const *w, double complex *const *b, size_t k, int *info) {
+  size_t n = k ? w[0]->n : 0, bad = 0;
+  if (k > TRI_K_MAX) { /* (not interleaved beyond) */
+    for (size_t q = 0; q < k; q++)
+      bad += (info[q] = mhf__zband_tri_solve(w[q], b[q], 1)) != 0;
+    return (int)bad;
+  }
+  double complex *dl[TRI_K_MAX], *d[TRI_K_MAX], *du[TRI_K_MAX], *du2[TRI_K_MAX], *rp[TRI_K_MAX];
+  for (size_t q = 0; q < k; q++) {
+    dl[q] = w[q]->AB, d[q] = dl[q] + n, du[q] = d[q] + n, du2[q] = du[q] + n, rp[q] = w[q]->work;
+    info[q] = 0;
+    for (size_t i = 0; i + 1 < n; i++)
+      dl[q][i] = du[q][i];
+  }
+  for (size_t i = 0; i + 1 < n; i++)
+    for (size_t q = 0; q < k; q++) { /* row i of every system: as mhf__zband_tri_solve */
+      if (info[q])
+        continue;
+      double complex di = d[q][i], li = dl[q][i], fact, *bq = b[q];
+      if (cabs1(di) >= cabs1(li)) {
+        if (di == 0) {
+          info[q] = (int)i + 1;
+          continue;
+        }
+        rp[q][i] = zrecip(di);
+        fact = zmul(li, rp[q][i]);
+        d[q][i + 1] = zmsub(d[q][i + 1], fact, du[q][i]);
+        du2[q][i] = 0;
+        bq[i + 1] = zmsub(bq[i + 1], fact, bq[i]);
+      } else {
+        rp[q][i] = zrecip(li);
+        fact = zmul(di, rp[q][i]);
+        double complex temp = du[q][i];
+        du[q][i] = d[q][i + 1];
+        d[q][i + 1] = zmsub(temp, fact, d[q][i + 1]);
+        if (i + 2 < n) {
+          du2[q][i] = du[q][i + 1];
+          du[q][i + 1] = -zmul(fact, du[q][i + 1]);
+        } else
+          du2[q][i] = 0;
+        double complex t = bq[i];
+        bq[i] = bq[i + 1];
+        bq[i + 1] = zmsub(t, fact, bq[i]);
+      }
+    }
+  for (size_t q = 0; q < k; q++) {
+    if (!info[q] && n > 0 && d[q][n - 1] == 0)
+      info[q] = (int)n;
+    if (info[q] || n == 0) {
+      bad += info[q] != 0;
+      continue;
+    }
+    rp[q][n - 1] = zrecip(d[q][n - 1]);
+    double complex *bq = b[q];
+    bq[n - 1] = zmul(bq[n - 1], rp[q][n - 1]);
+    if (n > 1)
+      bq[n - 2] = zmul(zmsub(bq[n - 2], du[q][n - 2], bq[n - 1]), rp[q][n - 2]);
+  }
+  for (size_t i = n >= 2 ? n - 2 : 0; i-- > 0;)
+    for (size_t q = 0; q < k; q++)
+      if (!info[q])
+        b[q][i] =
+            zmul(zmsub(zmsub(b[q][i], du[q][i], b[q][i + 1]), du2[q][i], b[q][i + 2]), rp[q][i]);
+  return (int)bad;
+}
+
+size_t mhf__bandwidth(const double *A, size_t n) {
+  size_t b = 0;
+  for (size_t j = 0; j < n; j++) {
+    const double *col = A + j * n;
+    for (size_t i = 0; i + b < j; i++) /* above the band found so far */
+      if (col[i] != 0) {
+        b = j - i;
+        break;
+      }
+    for (size_t i = n; i-- > j + b + 1;) /* below it */
+      if (col[i] != 0) {
+        b = i - j;
+        break;
+      }
+  }
+  return b;
 }
 
 void mhf__dgemv(size_t m, size_t n, const double *A, const double *x, double *y) {

@@ -83,6 +83,55 @@ int mhf__zsym_factor(mhf__zsym *w, double *rcond);
 /* Solve with the factor; B is n x nrhs column-major, overwritten. */
 int mhf__zsym_solve(mhf__zsym *w, double complex *B, size_t nrhs);
 
+/* Complex symmetric banded factor-and-solve workspace: A(i, j) = 0 for
+ * |i - j| > b. b <= 1 (a chain: lumped masses, springs between
+ * neighbours) is the tridiagonal LU of zgttrf (O(n)), b >= 2 LAPACK's band
+ * LU with partial pivoting, zgbtrf (O(n b^2)); both with the 1-norm
+ * reciprocal condition estimate (zgtcon, zgbcon). The caller writes the
+ * upper band (i <= j <= i + b) through mhf__zband_upper; the factor
+ * mirrors it (the matrix is symmetric). */
+typedef struct mhf__zband {
+  size_t n, b; /* order, half-bandwidth */
+  size_t ldab; /* b >= 2: leading dimension of AB, 3b + 1 (b rows for the fill) */
+  double complex
+      *AB; /* b >= 2: A(i, j) at AB[2b + i - j + j ldab]; b <= 1: dl, d, du, du2 (n each) */
+  int *ipiv;
+  double complex *work; /* 2n (zgtcon, zgbcon) */
+  double *rwork;        /* n (zgbcon) */
+} mhf__zband;
+
+int mhf__zband_init(mhf__zband *w, size_t n, size_t b);
+void mhf__zband_free(mhf__zband *w);
+/* Where the entry (i, j) of the upper band goes (i <= j <= i + b). */
+static inline double complex *mhf__zband_upper(mhf__zband *w, size_t i, size_t j) {
+  if (w->b <= 1)
+    return w->AB + (i == j ? w->n : 2 * w->n) + i; /* d[i], du[i] */
+  return w->AB + 2 * w->b + i + j * (w->ldab - 1);
+}
+/* Factor the band in place. Returns LAPACK's info (> 0: exactly singular);
+ * rcond (NULL: skipped) receives the reciprocal condition estimate in the
+ * 1-norm. The factor lives in w until the next factor. */
+int mhf__zband_factor(mhf__zband *w, double *rcond);
+/* Solve with the factor; B is n x nrhs column-major, overwritten. */
+int mhf__zband_solve(mhf__zband *w, double complex *B, size_t nrhs);
+/* b <= 1, no condition estimate wanted: factor and solve in one pass (the
+ * pivots of zgttrf applied to B as the elimination goes, one reciprocal a
+ * row instead of zgttrf's and zgtts2's two divisions: about half the time
+ * of mhf__zband_factor and mhf__zband_solve). Returns > 0 when a pivot is
+ * exactly zero (singular). The band is consumed: no factor is kept. */
+int mhf__zband_tri_solve(mhf__zband *w, double complex *B, size_t nrhs);
+/* k independent tridiagonal systems (b <= 1, the same n), one
+ * right-hand side b[q] each: mhf__zband_tri_solve of each, interleaved row
+ * by row so that one system's reciprocals overlap the others' (a single
+ * system is a chain of dependent divisions); the same arithmetic, so the
+ * same bits. info[q] > 0 when system q is singular (its b[q] then
+ * unspecified); returns the number of singular systems. */
+int mhf__zband_tri_solve_k(mhf__zband *const *w, double complex *const *b, size_t k, int *info);
+
+/* The half-bandwidth of a real n x n matrix: the largest |i - j| of a
+ * nonzero entry (0 for a diagonal or zero matrix). O(n^2). */
+size_t mhf__bandwidth(const double *A, size_t n);
+
 /* y = A x for real column-major A (m x n). */
 void mhf__dgemv(size_t m, size_t n, const double *A, const double *x, double *y);
 

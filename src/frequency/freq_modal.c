@@ -38,6 +38,7 @@
 #include "freq_modal_impl.h"
 #include "base/la.h"
 #include "base/util.h"
+#include "linear/linear_impl.h"
 
 #define SINGULAR_TOL 1e-13
 /* frequencies verified against the direct solve: near the two lowest and
@@ -1449,8 +1450,50 @@ int mhf_freq_modal_preferred(size_t n, size_t nsolve) {
   return modal < direct;
 }
 
-int mhf_freq_solver_setup(const mhf_linear *L, mhf_solver solver, size_t nsolve, const double *w,
-                          double dw, size_t nw, const double *extra, size_t nextra,
+/* 1 when C is a multiple of M (0 included): the classical form is then
+ * certain (U^-T C U^-1 is a multiple of I in any basis) */
+static int c_proportional_to_m(const mhf_linear *L) {
+  size_t n = L->n;
+  const double *M = L->model->M, *C = L->C;
+  double a = M[0] != 0 ? C[0] / M[0] : 0.0, cmax = 0;
+  for (size_t k = 0; k < n * n; k++)
+    cmax = fmax(cmax, fabs(C[k]));
+  for (size_t k = 0; k < n * n; k++)
+    if (fabs(C[k] - a * M[k]) > 1e-12 * cmax)
+      return 0;
+  return 1;
+}
+
+/* Auto's estimate, in the units of mhf_freq_modal_preferred (about 0.07
+ * ns each on the 2 GHz Zen 1 host of bench/README.md), for nsolve solves
+ * at nbins frequencies taken to nout output rows. Direct: a banded
+ * factorisation costs about n (200 + 40 (b + 1)(2 b + 1)), else (4/3)
+ * n^3. Modal: the eigendecomposition - the QL path of a tridiagonal
+ * classical pencil (C a multiple of M, lumped M, b <= 1: 0.24 s at n =
+ * 1000), zgeev of n when C is seen to be classical, else the state-space
+ * form's zgeev of 2n (the form is not known before the plan) - the
+ * factors (40 n a solve), the product back to the outputs (8 n a bin and
+ * output, as mhf_freq_modal_preferred counts it) and the verifying
+ * solves. The banded constant puts the crossover of a chain with every
+ * DOF as output at about 50 DOFs, where it was measured (docs/linear.md:
+ * chain_50 modal 1.14 s, direct 1.08 s of CPU); with a few outputs a
+ * chain stays modal. */
+static int auto_prefers_modal(const mhf_linear *L, size_t nsolve, size_t nbins, size_t nout) {
+  double dn = (double)L->n, b = (double)L->bandwidth;
+  double direct = mhf__linear_is_banded(L) ? dn * (200.0 + 40.0 * (b + 1) * (2 * b + 1)) + 2000.0
+                                           : 4.0 / 3.0 * dn * dn * dn + 2000.0;
+  int classical = c_proportional_to_m(L);
+  double eig = !classical                                                    ? 800.0 * dn * dn * dn
+               : L->bandwidth <= 1 && mhf__bandwidth(L->model->M, L->n) == 0 ? 4000.0 * dn * dn
+                                                                             : 100.0 * dn * dn * dn;
+  double no = nout > 0 ? (double)nout : 2 * dn;
+  double modal =
+      eig + 2e4 + (double)nsolve * 40.0 * dn + (double)nbins * 8.0 * dn * no + 8.0 * direct;
+  return modal < (double)nsolve * direct;
+}
+
+int mhf_freq_solver_setup(const mhf_linear *L, mhf_solver solver, size_t nsolve, size_t nout,
+                          const double *w, double dw, size_t nw, const double *extra, size_t nextra,
                           const double *b0, const double *b1, mhf_freq_modal **plan,
                           mhf_solver_report *rep, mhf_warnings *warn, mhf_error *err) {
   *plan = NULL;
@@ -1470,7 +1513,7 @@ int mhf_freq_solver_setup(const mhf_linear *L, mhf_solver solver, size_t nsolve,
     return MHF_OK;
   }
   if (solver == MHF_SOLVER_DIRECT ||
-      (solver == MHF_SOLVER_AUTO && !mhf_freq_modal_preferred(L->n, nsolve)))
+      (solver == MHF_SOLVER_AUTO && !auto_prefers_modal(L, nsolve, nw, nout)))
     return MHF_OK;
   mhf_error e2;
   mhf_error_clear(&e2);
@@ -1549,7 +1592,7 @@ int mhf_freq_response(const mhf_linear *L, mhf_solver solver, const double *w, s
   size_t n = L->n;
   mhf_freq_modal *p = NULL;
   int rc =
-      mhf_freq_solver_setup(L, solver, nw, w, 0.0, nw, NULL, 0, NULL, NULL, &p, rep, warn, err);
+      mhf_freq_solver_setup(L, solver, nw, n, w, 0.0, nw, NULL, 0, NULL, NULL, &p, rep, warn, err);
   if (rc)
     return rc;
   if (p) {

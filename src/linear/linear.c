@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "base/la.h"
+#include "linear/linear_impl.h"
 #include "mhf/describe.h"
 
 typedef struct impl {
@@ -18,7 +19,25 @@ typedef struct impl {
   double complex *rhs; /* n: -M r */
   mhf_linear_options opt;
   double f_ref; /* Hz: the structure's fundamental, for rate-dependent describing functions */
+  /* for the lower bound of A(W)'s reciprocal condition (solve_rcond_bound),
+   * found by mhf_linear_assemble: the 1-norms of K, M, C and S, and
+   * Gershgorin lower bounds of the least eigenvalues of C and S */
+  double nK, nM, nC, nS, gC, gS;
+  /* the upper bands of K, S, M and C (bandwidth + 1 rows each, entry (i, j)
+   * at [(bandwidth + i - j) + j (bandwidth + 1)]), found by
+   * mhf_linear_assemble when the band is narrower than the matrix, so that
+   * a banded solve reads (b + 1) n contiguous numbers of each, not n
+   * columns of n x n matrices; NULL otherwise */
+  double *bK, *bS, *bM, *bC;
 } impl;
+
+/* A(W) with a reciprocal condition (1-norm) below this is refused: an
+ * undamped mode on the frequency, or K singular at W = 0 */
+#define RCOND_MIN 1e-13
+/* The condition estimate is skipped only when the proven bound is this
+ * many times RCOND_MIN: the estimate (a lower bound of ||A^-1||, so an
+ * upper bound of rcond, computed in floating point) could not fail then */
+#define RCOND_BOUND_MARGIN 2.0
 
 const char *mhf_linearization_name(mhf_linearization kind) {
   switch (kind) {
@@ -101,14 +120,43 @@ static double fundamental_hz(const mhf_modes *modes) {
   return 1.0;
 }
 
+/* The direct solves' factorisation: the band of A(W) when the plan is
+ * banded (a band LU is O(n b^2); for a chain the tridiagonal LU, O(n)),
+ * else the dense complex symmetric one (O(n^3)). Up to order 8 the dense
+ * path's inline solver is faster than either. */
+#define BAND_MIN_N 9
+#define BAND_FRACTION 4 /* banded when BAND_FRACTION * bandwidth < n */
+
+int mhf__linear_banded = -1;
+
+int mhf__linear_is_banded(const mhf_linear *L) {
+  if (mhf__linear_banded == 0 || L->n < BAND_MIN_N)
+    return 0;
+  if (mhf__linear_banded == 1)
+    return L->bandwidth + 1 < L->n;
+  return BAND_FRACTION * L->bandwidth < L->n;
+}
+
 struct mhf_linear_work {
-  mhf__zsym zs; /* A(W) and its factors */
+  mhf__zsym zs;  /* dense A(W) and its factors (zs.A NULL until a dense solve needs it) */
+  mhf__zband zb; /* banded A(W) and its factors (zb.AB NULL until a banded solve needs it) */
 };
+
+/* the factorisation the plan needs now, allocated if the workspace lacks it */
+static int work_fit(const mhf_linear *L, mhf_linear_work *w, int banded) {
+  if (banded) {
+    if (w->zb.AB && w->zb.b == L->bandwidth)
+      return 0;
+    mhf__zband_free(&w->zb);
+    return mhf__zband_init(&w->zb, L->n, L->bandwidth);
+  }
+  return w->zs.A ? 0 : mhf__zsym_init(&w->zs, L->n);
+}
 
 mhf_linear_work *mhf_linear_work_create(const mhf_linear *L, mhf_error *err) {
   mhf_linear_work *w = calloc(1, sizeof *w);
-  if (!w || mhf__zsym_init(&w->zs, L->n) != 0) {
-    free(w);
+  if (!w || work_fit(L, w, mhf__linear_is_banded(L)) != 0) {
+    mhf_linear_work_destroy(w);
     mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
                   "out of memory for a linear solve's workspace (n = %zu)", L->n);
     return NULL;
@@ -120,6 +168,7 @@ void mhf_linear_work_destroy(mhf_linear_work *w) {
   if (!w)
     return;
   mhf__zsym_free(&w->zs);
+  mhf__zband_free(&w->zb);
   free(w);
 }
 
@@ -384,9 +433,39 @@ double complex mhf_linear_force_extra(const mhf_linear *L, size_t j, double w) {
   return x;
 }
 
+/* the 1-norm (largest column sum of |a_ij|) of a real n x n matrix */
+static double norm1(const double *A, size_t n) {
+  double nm = 0;
+  for (size_t j = 0; j < n; j++) {
+    double s = 0;
+    for (size_t i = 0; i < n; i++)
+      s += fabs(A[i + j * n]);
+    nm = fmax(nm, s);
+  }
+  return nm;
+}
+
+/* Gershgorin's lower bound of the least eigenvalue of a real symmetric A:
+ * min_i (a_ii - sum_{j != i} |a_ij|) (the discs of the columns) */
+static double gershgorin_min(const double *A, size_t n) {
+  double g = INFINITY;
+  for (size_t j = 0; j < n; j++) {
+    double off = 0;
+    for (size_t i = 0; i < n; i++)
+      if (i != j)
+        off += fabs(A[i + j * n]);
+    g = fmin(g, A[j + j * n] - off);
+  }
+  return n > 0 ? g : 0.0;
+}
+
 int mhf_linear_assemble(mhf_linear *L, mhf_error *err) {
   const mhf_model *m = L->model;
   size_t n = L->n, nd = L->nd;
+  /* dense, and no condition bound, until the band and the bounds are
+   * found below (an error on the way leaves them so) */
+  L->bandwidth = n > 0 ? n - 1 : 0;
+  ((impl *)L->impl)->gC = ((impl *)L->impl)->gS = 0.0;
   memcpy(L->K, m->K, n * n * sizeof(double));
   memcpy(L->C, m->C, n * n * sizeof(double));
   memset(L->S_full, 0, n * n * sizeof(double));
@@ -444,6 +523,36 @@ int mhf_linear_assemble(mhf_linear *L, mhf_error *err) {
       rc = causal_setup(L, me, err);
   }
   mhf_modes_destroy(meq);
+  /* the band of A(W), for the direct solves (checked once here, not at
+   * every frequency) */
+  size_t b = mhf__bandwidth(m->M, n);
+  const double *mats[3] = {L->K, L->C, L->S};
+  for (int q = 0; q < 3; q++) {
+    size_t bq = mhf__bandwidth(mats[q], n);
+    b = bq > b ? bq : b;
+  }
+  impl *im = L->impl;
+  free(im->bK);
+  im->bK = im->bS = im->bM = im->bC = NULL;
+  if (b + 1 < n) {
+    size_t lb = (b + 1) * n;
+    if (!(im->bK = malloc(4 * lb * sizeof(double))))
+      return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory assembling the band");
+    im->bS = im->bK + lb, im->bM = im->bS + lb, im->bC = im->bM + lb;
+    const double *full[4] = {L->K, L->S, m->M, L->C};
+    double *band[4] = {im->bK, im->bS, im->bM, im->bC};
+    for (int q = 0; q < 4; q++)
+      for (size_t j = 0; j < n; j++)
+        for (size_t r = 0; r <= b; r++) /* (i = j - b + r; zeros above the first row) */
+          band[q][r + j * (b + 1)] = j + r >= b ? full[q][j + r - b + j * n] : 0.0;
+  }
+  L->bandwidth = b;
+  im->nK = norm1(L->K, n);
+  im->nM = norm1(m->M, n);
+  im->nC = norm1(L->C, n);
+  im->nS = norm1(L->S, n);
+  im->gC = gershgorin_min(L->C, n);
+  im->gS = gershgorin_min(L->S, n);
   return rc;
 }
 
@@ -454,6 +563,7 @@ void mhf_linear_destroy(mhf_linear *L) {
   if (im) {
     mhf_model_destroy(im->own);
     free(im->rhs);
+    free(im->bK);
     free(im);
   }
   mhf_modes_destroy(L->modes);
@@ -473,6 +583,54 @@ void mhf_linear_destroy(mhf_linear *L) {
   free(L);
 }
 
+/* A lower bound of the reciprocal condition (1-norm) of A(W) = B + jD,
+ * B = K + sr S - W^2 M, D = W C + si S (real symmetric): for a unit x,
+ * |x^H A x| >= |x^H D x| >= lambda_min(|W| C + |si| S) (si has the sign
+ * of W), so sigma_min(A) >= |W| gC + |si| gS (Gershgorin bounds of the
+ * least eigenvalues), ||A^-1||_1 <= sqrt(n) / sigma_min(A), and ||A||_1 is
+ * at most the sum of the terms' norms. 0 when D is not seen to be
+ * definite (no inherent damping, W = 0). O(1). */
+static double solve_rcond_bound(const mhf_linear *L, double w, double sr, double si) {
+  const impl *im = L->impl;
+  double aw = fabs(w), asi = fabs(si);
+  double lo = aw * im->gC + asi * im->gS;
+  double an = im->nK + fabs(sr) * im->nS + w * w * im->nM + aw * im->nC + asi * im->nS;
+  if (!(lo > 0) || !(an > 0) || !isfinite(an))
+    return 0.0;
+  return lo / (sqrt((double)L->n) * an);
+}
+
+/* the coefficients of S in A(W): K + sr S - W^2 M + j (W C + si S) */
+static void s_coefficients(const mhf_linear *L, double w, double *sr, double *si) {
+  *sr = 0.0;
+  *si = w > 0 ? 1.0 : w < 0 ? -1.0 : 0.0;
+  if (L->kind == MHF_LINEARIZATION_CAUSAL) {
+    double complex kp = kappa(L, w);
+    *sr = creal(kp);
+    *si = cimag(kp);
+  }
+}
+
+/* the upper band of A(W) into zb, from the plan's bands: O(n b) */
+static void band_assemble(const mhf_linear *L, mhf__zband *zb, double w, double sr, double si) {
+  size_t n = L->n, b = L->bandwidth;
+  const impl *im = L->impl;
+  const double *bK = im->bK, *bS = im->bS, *bM = im->bM, *bC = im->bC;
+  double w2 = w * w;
+  for (size_t j = 0; j < n; j++)
+    for (size_t i = j > b ? j - b : 0; i <= j; i++) {
+      size_t k = b + i - j + j * (b + 1);
+      *mhf__zband_upper(zb, i, j) =
+          (bK[k] + sr * bS[k] - w2 * bM[k]) + I * (w * bC[k] + si * bS[k]);
+    }
+}
+
+double mhf__linear_rcond_bound(const mhf_linear *L, double w) {
+  double sr, si;
+  s_coefficients(L, w, &sr, &si);
+  return solve_rcond_bound(L, w, sr, si);
+}
+
 int mhf_linear_solve(const mhf_linear *L, mhf_linear_work *wk, double w, double complex *B,
                      size_t nrhs, mhf_error *err) {
   if (!wk) { /* a workspace for this call */
@@ -485,25 +643,35 @@ int mhf_linear_solve(const mhf_linear *L, mhf_linear_work *wk, double w, double 
   }
   size_t n = L->n;
   const mhf_model *m = L->model;
-  double sg = w > 0 ? 1.0 : w < 0 ? -1.0 : 0.0;
   double w2 = w * w;
-  double complex *A = wk->zs.A;
   /* upper triangle of -W^2 M + j W C + K + j sgn(W) S, or kappa(W) S */
-  double sr = 0.0, si = sg;
-  if (L->kind == MHF_LINEARIZATION_CAUSAL) {
-    double complex kp = kappa(L, w);
-    sr = creal(kp);
-    si = cimag(kp);
+  double sr, si;
+  s_coefficients(L, w, &sr, &si);
+  int banded = mhf__linear_is_banded(L);
+  if (work_fit(L, wk, banded) != 0)
+    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
+                         "out of memory for a linear solve's workspace (n = %zu)", n);
+  /* the condition estimate (zgtcon's: 4/5 of a chain's solve) only where
+   * the bound cannot vouch for the check */
+  double rcond = 0,
+         *prc = solve_rcond_bound(L, w, sr, si) >= RCOND_BOUND_MARGIN * RCOND_MIN ? NULL : &rcond;
+  int info, fused = 0;
+  if (banded) { /* the band alone: O(n b) */
+    band_assemble(L, &wk->zb, w, sr, si);
+    /* a chain without the estimate: factor and solve in one pass */
+    fused = !prc && L->bandwidth <= 1;
+    info = fused ? mhf__zband_tri_solve(&wk->zb, B, nrhs) : mhf__zband_factor(&wk->zb, prc);
+  } else {
+    double complex *A = wk->zs.A;
+    for (size_t j = 0; j < n; j++)
+      for (size_t i = 0; i <= j; i++) {
+        size_t k = i + j * n;
+        A[k] = (L->K[k] + sr * L->S[k] - w2 * m->M[k]) + I * (w * L->C[k] + si * L->S[k]);
+      }
+    info = mhf__zsym_factor(&wk->zs, prc);
   }
-  for (size_t j = 0; j < n; j++)
-    for (size_t i = 0; i <= j; i++) {
-      size_t k = i + j * n;
-      A[k] = (L->K[k] + sr * L->S[k] - w2 * m->M[k]) + I * (w * L->C[k] + si * L->S[k]);
-    }
-  double rcond = 0;
-  int info = mhf__zsym_factor(&wk->zs, &rcond);
   double f = w / (2.0 * M_PI);
-  if (info != 0 || !(rcond >= 1e-13)) {
+  if (info != 0 || (prc && !(rcond >= RCOND_MIN))) {
     if (w == 0) {
       mhf_error_set(err, MHF_ESINGULAR, NULL, 0, 0,
                     "the system matrix is singular at W = 0 (the zero-frequency bin, where "
@@ -527,7 +695,8 @@ int mhf_linear_solve(const mhf_linear *L, mhf_linear_work *wk, double w, double 
                            L->modes->omega[r0] / (2.0 * M_PI));
     }
   }
-  if (mhf__zsym_solve(&wk->zs, B, nrhs) != 0)
+  if (!fused &&
+      (banded ? mhf__zband_solve(&wk->zb, B, nrhs) : mhf__zsym_solve(&wk->zs, B, nrhs)) != 0)
     return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0, "the solve failed at f = %.9g Hz", f);
   return MHF_OK;
 }
@@ -537,4 +706,41 @@ int mhf_linear_ground(const mhf_linear *L, mhf_linear_work *wk, double w, double
   const impl *im = L->impl;
   memcpy(Y, im->rhs, L->n * sizeof(double complex));
   return mhf_linear_solve(L, wk, w, Y, 1, err);
+}
+
+/* Up to this many frequencies go in one interleaved pass */
+#define GROUND_K_MAX 32
+
+int mhf__linear_ground_k(const mhf_linear *L, mhf_linear_work *const *wk, const double *w, size_t k,
+                         double complex *const *Y, mhf_error *err) {
+  const impl *im = L->impl;
+  size_t n = L->n;
+  /* the one-pass chain solve for all of them, or each on its own */
+  int one_pass = k >= 2 && k <= GROUND_K_MAX && L->bandwidth <= 1 && mhf__linear_is_banded(L);
+  double sr[GROUND_K_MAX], si[GROUND_K_MAX];
+  for (size_t q = 0; one_pass && q < k; q++) {
+    s_coefficients(L, w[q], &sr[q], &si[q]);
+    one_pass = solve_rcond_bound(L, w[q], sr[q], si[q]) >= RCOND_BOUND_MARGIN * RCOND_MIN &&
+               work_fit(L, wk[q], 1) == 0;
+  }
+  if (!one_pass) {
+    for (size_t q = 0; q < k; q++) {
+      int rc = mhf_linear_ground(L, wk[q], w[q], Y[q], err);
+      if (rc)
+        return rc;
+    }
+    return MHF_OK;
+  }
+  mhf__zband *zb[GROUND_K_MAX];
+  int info[GROUND_K_MAX];
+  for (size_t q = 0; q < k; q++) {
+    zb[q] = &wk[q]->zb;
+    band_assemble(L, zb[q], w[q], sr[q], si[q]);
+    memcpy(Y[q], im->rhs, n * sizeof(double complex));
+  }
+  if (mhf__zband_tri_solve_k(zb, Y, k, info) != 0)
+    for (size_t q = 0; q < k; q++) /* a singular one: its error, as a single solve gives it */
+      if (info[q])
+        return mhf_linear_ground(L, wk[q], w[q], Y[q], err);
+  return MHF_OK;
 }

@@ -22,7 +22,9 @@
 #include "base/fft.h"
 #include "base/la.h"
 #include "base/util.h"
+#include "linear/linear_impl.h"
 #include "response/peaks.h"
+#include "response/window.h"
 
 /* Aliases beyond the principal band: terms decay like 1/m^4, so 64 pairs
  * leave < 1e-7 of an already small correction. */
@@ -304,50 +306,127 @@ static int outsel_twins(outsel *o, const mhf_linear *L, const mhf_model *m, size
   return MHF_OK;
 }
 
-/* What the ground spectra need. Channels, each nb bins: Y of the DOFs
- * (ny), deformations (nds), absolute accelerations (ny), forces (nds). */
+/* What the ground spectra need. Channels, each nq bins (the bins kb of
+ * one pass, or 0 .. nb - 1): Y of the DOFs (ny), deformations (nds),
+ * absolute accelerations (ny), forces (nds). */
 typedef struct ground {
   const mhf_linear *L;
   const mhf_model *m;
   const outsel *o;
-  size_t n, nb;
+  size_t n, kn; /* DOFs; the Nyquist bin N / 2 */
   double dt, dw, ws;
   int mex;
-  const double complex *X; /* FFT of the record */
+  const double complex *X; /* FFT of the record (every bin) */
   const double *qK, *qC, *qS;
+  const size_t *kb; /* the bins of this pass */
+  size_t nq;        /* how many */
   double complex *spec;
 } ground_ctx;
 
 /* ---- the direct solver: E10 factored at every exact frequency ---- */
-static int ground_direct(const ground_ctx *g, mhf_error *err) {
-  size_t n = g->n, nb = g->nb, ny = g->o->ny, nds = g->o->nds;
-  const mhf_model *m = g->m;
-  const mhf_linear *L = g->L;
-  double complex *Yv = malloc(5 * n * sizeof(double complex));
-  double xs[2 * 8 + 2], s2s[2 * 8 + 2];
-  mhf_linear_work *work = mhf_linear_work_create(L, NULL);
-  if (!Yv || !work) {
-    free(Yv);
-    mhf_linear_work_destroy(work);
+
+/* Its workspace, made once a response: the solves' factor, the alias sums
+ * and the requested damper rows L_j as lists of their nonzeros (a chain's
+ * rows have two: the deformations cost O(nnz), not O(n nd), a bin) */
+/* exact terms of a bin's alias sum at most (bin_terms: 2 mex + 2, mex <= 8) */
+#define EXACT_MAX (2 * 8 + 2)
+
+typedef struct dwork {
+  mhf_linear_work *work[EXACT_MAX]; /* a chain: one a term, solved together; else work[0] */
+  size_t nwork;
+  double complex *Yv; /* 4 n: the sums Y, sgn Y, x Y, A */
+  double complex *Ye; /* EXACT_MAX n: the terms' solutions */
+  size_t *rp, *ri;    /* row c's nonzeros: ri[rp[c] .. rp[c + 1]) */
+  double *rv;
+} dwork;
+
+static void dwork_free(dwork *d) {
+  for (size_t q = 0; q < d->nwork; q++)
+    mhf_linear_work_destroy(d->work[q]);
+  free(d->Yv);
+  free(d->Ye);
+  free(d->rp);
+  free(d->ri);
+  free(d->rv);
+  memset(d, 0, sizeof *d);
+}
+
+static int dwork_make(const ground_ctx *g, dwork *d, mhf_error *err) {
+  size_t n = g->n, nds = g->o->nds, nnz = 0;
+  memset(d, 0, sizeof *d);
+  for (size_t c = 0; c < nds; c++)
+    for (size_t i = 0; i < n; i++)
+      nnz += g->m->dampers[g->o->dmp[c]].L[i] != 0;
+  /* a chain's terms are solved together (mhf__linear_ground_k), each in
+   * its own workspace of O(n); other models one at a time in one */
+  int together = g->L->bandwidth <= 1 && mhf__linear_is_banded(g->L);
+  size_t nw = together ? (size_t)(2 * g->mex + 2) : 1, bad = 0;
+  for (; d->nwork < nw; d->nwork++)
+    bad |= !(d->work[d->nwork] = mhf_linear_work_create(g->L, NULL));
+  d->Yv = malloc(4 * n * sizeof(double complex));
+  d->Ye = malloc(EXACT_MAX * n * sizeof(double complex));
+  d->rp = malloc((nds + 1) * sizeof(size_t));
+  d->ri = malloc((nnz ? nnz : 1) * sizeof(size_t));
+  d->rv = malloc((nnz ? nnz : 1) * sizeof(double));
+  if (bad || !d->Yv || !d->Ye || !d->rp || !d->ri || !d->rv) {
+    dwork_free(d);
     return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory");
   }
-  acc a = {Yv + n, Yv + 2 * n, Yv + 3 * n, Yv + 4 * n};
-  double complex *SY = g->spec, *SD = SY + ny * nb, *SA = SD + nds * nb, *SF = SA + ny * nb;
-  int rc = MHF_OK;
-  for (size_t k = 0; k < nb; k++) {
+  nnz = 0;
+  for (size_t c = 0; c < nds; c++) {
+    const double *Lj = g->m->dampers[g->o->dmp[c]].L;
+    d->rp[c] = nnz;
+    for (size_t i = 0; i < n; i++)
+      if (Lj[i] != 0) {
+        d->ri[nnz] = i;
+        d->rv[nnz++] = Lj[i];
+      }
+  }
+  d->rp[nds] = nnz;
+  return MHF_OK;
+}
+
+static int ground_direct(const ground_ctx *g, dwork *d, mhf_error *err) {
+  size_t n = g->n, nq = g->nq, ny = g->o->ny, nds = g->o->nds;
+  const mhf_model *m = g->m;
+  const mhf_linear *L = g->L;
+  double complex *Yv = d->Yv;
+  double xs[EXACT_MAX], s2s[EXACT_MAX], wsol[EXACT_MAX];
+  double complex *ysol[EXACT_MAX];
+  mhf_linear_work *wks[EXACT_MAX];
+  acc a = {Yv, Yv + n, Yv + 2 * n, Yv + 3 * n};
+  double complex *SY = g->spec, *SD = SY + ny * nq, *SA = SD + nds * nq, *SF = SA + ny * nq;
+  for (size_t q = 0; q < nq; q++) {
+    size_t k = g->kb[q];
     double w = (double)k * g->dw;
-    int nyq = (k == nb - 1);
+    int nyq = (k == g->kn);
     double P[5], Q[5];
     size_t ne = bin_terms(w, g->ws, g->dt, g->mex, nyq, xs, s2s, P, Q);
     memset(a.Y, 0, 4 * n * sizeof(double complex));
+    size_t ns = 0; /* the terms solved: all but the Nyquist bin's conjugate */
+    for (size_t t = 0; t < ne; t++)
+      if (!(nyq && t == 1)) {
+        wsol[ns] = xs[t];
+        ysol[ns] = d->Ye + t * n;
+        wks[ns] = d->work[d->nwork > 1 ? ns : 0];
+        ns++;
+      }
+    int rc = MHF_OK;
+    if (d->nwork > 1 && ns <= d->nwork)
+      rc = mhf__linear_ground_k(L, wks, wsol, ns, ysol, err);
+    else
+      for (size_t e = 0; e < ns && rc == MHF_OK; e++)
+        rc = mhf_linear_ground(L, d->work[0], wsol[e], ysol[e], err);
+    if (rc)
+      return rc;
     for (size_t t = 0; t < ne; t++) {
-      double x = xs[t];
+      const double complex *Yt = d->Ye + t * n;
       if (nyq && t == 1) { /* -w: the conjugate of the principal term */
+        double complex *Y1 = d->Ye + n;
         for (size_t i = 0; i < n; i++)
-          Yv[i] = conj(Yv[i]);
-      } else if ((rc = mhf_linear_ground(L, work, x, Yv, err)))
-        goto done;
-      add_exact(&a, n, s2s[t], x, Yv, m->r);
+          Y1[i] = conj(d->Ye[i]);
+      }
+      add_exact(&a, n, s2s[t], xs[t], Yt, m->r);
     }
     if (w > 0)
       /* Y(x) ~ r/x^2 + (qK + j x qC + j sgn(x) qS)/x^4 */
@@ -361,26 +440,24 @@ static int ground_direct(const ground_ctx *g, mhf_error *err) {
     double complex Ak = g->X[k];
     for (size_t c = 0; c < ny; c++) {
       size_t i = g->o->dof[c];
-      SY[c * nb + k] = a.Y[i] * Ak;
-      SA[c * nb + k] = a.A[i] * Ak;
+      SY[c * nq + q] = a.Y[i] * Ak;
+      SA[c * nq + q] = a.A[i] * Ak;
     }
     for (size_t c = 0; c < nds; c++) {
       size_t j = g->o->dmp[c];
-      const double *Lj = m->dampers[j].L;
       double complex dY = 0, dYs = 0, dYx = 0;
-      for (size_t i = 0; i < n; i++) {
-        dY += Lj[i] * a.Y[i];
-        dYs += Lj[i] * a.Ys[i];
-        dYx += Lj[i] * a.Yx[i];
+      for (size_t e = d->rp[c]; e < d->rp[c + 1]; e++) { /* (the zeros of L_j skipped) */
+        size_t i = d->ri[e];
+        double lj = d->rv[e];
+        dY += lj * a.Y[i];
+        dYs += lj * a.Ys[i];
+        dYx += lj * a.Yx[i];
       }
-      SD[c * nb + k] = dY * Ak;
-      SF[c * nb + k] = I * (L->s_damper[j] * dYs + L->c_damper[j] * dYx) * Ak;
+      SD[c * nq + q] = dY * Ak;
+      SF[c * nq + q] = I * (L->s_damper[j] * dYs + L->c_damper[j] * dYx) * Ak;
     }
   }
-done:
-  free(Yv);
-  mhf_linear_work_destroy(work);
-  return rc;
+  return MHF_OK;
 }
 
 /* ---- the modal solver: the same sums in modal coordinates ---- */
@@ -406,7 +483,9 @@ static void mwork_free(mwork *w) {
   free(w->bs);
 }
 
-static int modal_setup(const ground_ctx *g, const mhf_freq_modal *p, mwork *w, mhf_error *err) {
+/* (nbmax: the most bins of a pass, which bounds the blocks) */
+static int modal_setup(const ground_ctx *g, const mhf_freq_modal *p, size_t nbmax, mwork *w,
+                       mhf_error *err) {
   size_t n = g->n, nm = p->nm;
   const mhf_model *m = g->m;
   const mhf_linear *L = g->L;
@@ -423,8 +502,8 @@ static int modal_setup(const ground_ctx *g, const mhf_freq_modal *p, mwork *w, m
   size_t nbk = MODAL_CACHE_ENTRIES / nm;
   if (nbk < 256)
     nbk = 256;
-  if (nbk > g->nb)
-    nbk = g->nb;
+  if (nbk > nbmax)
+    nbk = nbmax;
   w->nbk = nbk;
   size_t ncolmax = nyd > nds ? nyd : nds, nrow = w->nrow = nyd + 2 * nds;
   w->R = calloc(nrow * n + 4 * nrow, sizeof(double));
@@ -476,10 +555,11 @@ static int modal_setup(const ground_ctx *g, const mhf_freq_modal *p, mwork *w, m
  * minus (x < 0, with conj(A(k)) so that conjugating the product gives
  * A(k)); the sums weighted by sgn(x) are the plus ones and minus the minus
  * ones, and x-weighted ones are needed for viscous dampers only. [*qa,
- * *qb) are the rows with minus terms. */
-static int modal_block_sums(const ground_ctx *g, const mhf_freq_modal *p, mwork *w, size_t k0,
+ * *qb) are the rows with minus terms. The block is the pass's bins
+ * kb[q0 .. q0 + nk). */
+static int modal_block_sums(const ground_ctx *g, const mhf_freq_modal *p, mwork *w, size_t q0,
                             size_t nk, size_t *qa, size_t *qb, mhf_error *err) {
-  size_t nm = w->nm, kn = g->nb - 1;
+  size_t nm = w->nm;
   int visc = w->visc, nset = visc ? 3 : 2;
   double xs[2 * 8 + 2], s2s[2 * 8 + 2];
   double complex *G = w->G, *h = w->h;
@@ -490,11 +570,11 @@ static int modal_block_sums(const ground_ctx *g, const mhf_freq_modal *p, mwork 
   *qa = nk;
   *qb = 0;
   for (size_t q = 0; q < nk; q++) {
-    size_t k = k0 + q;
+    size_t k = g->kb[q0 + q];
     double wk = (double)k * g->dw;
     double *b = w->bs + q * 11; /* P[1..4], Q[1..4], sum s2 */
     double P[5], Q[5];
-    size_t ne = bin_terms(wk, g->ws, g->dt, g->mex, k == kn, xs, s2s, P, Q);
+    size_t ne = bin_terms(wk, g->ws, g->dt, g->mex, k == g->kn, xs, s2s, P, Q);
     double s2sum = 0;
     for (size_t t = 0; t < ne; t++)
       s2sum += s2s[t];
@@ -536,14 +616,14 @@ static int modal_block_sums(const ground_ctx *g, const mhf_freq_modal *p, mwork 
   return MHF_OK;
 }
 
-/* Back to the outputs: spectra rows k0 .. k0 + nk of each channel. The
+/* Back to the outputs: spectra rows q0 .. q0 + nk of each channel. The
  * hysteretic forces' rows are s_j times the deformations' (R1 = diag(s)
  * R_d): j s_j times their product, not a product of their own (a quarter
  * of the flops with a damper per DOF); the viscous rows (c_j L_j, weighted
  * by x) need theirs. */
-static void modal_block_back(const ground_ctx *g, const mwork *w, size_t k0, size_t nk, size_t qa,
+static void modal_block_back(const ground_ctx *g, const mwork *w, size_t q0, size_t nk, size_t qa,
                              size_t qb) {
-  size_t nm = w->nm, nb = g->nb, ny = w->ny, nds = w->nds, nyd = w->nyd;
+  size_t nm = w->nm, nb = g->nq, ny = w->ny, nds = w->nds, nyd = w->nyd;
   const mhf_linear *L = g->L;
   int visc = w->visc, nset = visc ? 3 : 2;
   const double complex *G = w->G, *Pyd = w->Pyd, *P2 = w->P2;
@@ -552,6 +632,7 @@ static void modal_block_back(const ground_ctx *g, const mwork *w, size_t k0, siz
                        *Gn2 = Gn0 + 2 * nm * nk;
   double complex *SY = g->spec, *SA = SY + nyd * nb, *SF = SA + ny * nb; /* SD follows SY */
   double complex *T = w->T;
+  size_t k0 = q0;
   mhf__zgemm('T', 'N', nk, nyd, nm, 1.0, Gp0, nm, Pyd, nm, 0.0, SY + k0, nb);
   mhf__zgemm('T', 'N', nk, ny, nm, -1.0, Gp3, nm, Pyd, nm, 0.0, SA + k0, nb);
   for (size_t c = 0; c < nds; c++) {
@@ -592,13 +673,13 @@ static void modal_block_back(const ground_ctx *g, const mwork *w, size_t k0, siz
 
 /* the scalar parts: r s2 of the accelerations and the high-frequency
  * expansion, as in ground_direct; bin 0 solved directly */
-static int modal_block_scalar(const ground_ctx *g, const mwork *w, size_t k0, size_t nk,
+static int modal_block_scalar(const ground_ctx *g, const mwork *w, size_t q0, size_t nk,
                               mhf_error *err) {
-  size_t n = g->n, nb = g->nb, ny = w->ny, nds = w->nds, nyd = w->nyd;
+  size_t n = g->n, nb = g->nq, ny = w->ny, nds = w->nds, nyd = w->nyd;
   const double *hr = w->hr, *hK = w->hK, *hC = w->hC, *hS = w->hS;
   double complex *SY = g->spec, *SA = SY + nyd * nb, *SF = SA + ny * nb;
   for (size_t q = 0; q < nk; q++) {
-    size_t k = k0 + q;
+    size_t s = q0 + q, k = g->kb[s]; /* spectra row, bin */
     const double *b = w->bs + q * 11;
     double complex Ak = g->X[k];
     if (k == 0) {
@@ -607,45 +688,44 @@ static int modal_block_scalar(const ground_ctx *g, const mwork *w, size_t k0, si
       if (rc)
         return rc;
       for (size_t c = 0; c < nyd; c++) {
-        double complex s = 0;
+        double complex sm = 0;
         for (size_t l = 0; l < n; l++)
-          s += w->R[c + l * nyd] * y0[l];
-        SY[c * nb] = s * Ak;
+          sm += w->R[c + l * nyd] * y0[l];
+        SY[c * nb + s] = sm * Ak;
       }
       for (size_t c = 0; c < ny; c++)
-        SA[c * nb] = hr[c] * Ak;
+        SA[c * nb + s] = hr[c] * Ak;
       for (size_t c = 0; c < nds; c++)
-        SF[c * nb] = 0;
+        SF[c * nb + s] = 0;
       continue;
     }
     double P1s = b[0], P2s = b[1], P3s = b[2], P4s = b[3];
     double Q2s = b[5], Q3s = b[6], Q4s = b[7];
     for (size_t c = 0; c < nyd; c++)
-      SY[c * nb + k] += (hr[c] * P2s + hK[c] * P4s + I * (hC[c] * P3s + hS[c] * Q4s)) * Ak;
+      SY[c * nb + s] += (hr[c] * P2s + hK[c] * P4s + I * (hC[c] * P3s + hS[c] * Q4s)) * Ak;
     for (size_t c = 0; c < ny; c++)
-      SA[c * nb + k] += (b[8] * hr[c] - (hK[c] * P2s + I * (hC[c] * P1s + hS[c] * Q2s))) * Ak;
+      SA[c * nb + s] += (b[8] * hr[c] - (hK[c] * P2s + I * (hC[c] * P1s + hS[c] * Q2s))) * Ak;
     for (size_t c = 0; c < nds; c++) {
       size_t i1 = nyd + c, i2 = nyd + nds + c;
       double complex ys = hr[i1] * Q2s + hK[i1] * Q4s + I * (hC[i1] * Q3s + hS[i1] * P4s);
       double complex yx = hr[i2] * P1s + hK[i2] * P3s + I * (hC[i2] * P2s + hS[i2] * Q3s);
-      SF[c * nb + k] += I * (ys + yx) * Ak;
+      SF[c * nb + s] += I * (ys + yx) * Ak;
     }
   }
   return MHF_OK;
 }
 
-static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mhf_error *err) {
-  mwork w;
-  int rc = modal_setup(g, p, &w, err);
-  for (size_t k0 = 0; k0 < g->nb && rc == MHF_OK; k0 += w.nbk) {
-    size_t nk = g->nb - k0 < w.nbk ? g->nb - k0 : w.nbk, qa, qb;
-    rc = modal_block_sums(g, p, &w, k0, nk, &qa, &qb, err);
+/* the spectra of the pass's bins, in blocks */
+static int ground_modal(const ground_ctx *g, const mhf_freq_modal *p, mwork *w, mhf_error *err) {
+  int rc = MHF_OK;
+  for (size_t q0 = 0; q0 < g->nq && rc == MHF_OK; q0 += w->nbk) {
+    size_t nk = g->nq - q0 < w->nbk ? g->nq - q0 : w->nbk, qa, qb;
+    rc = modal_block_sums(g, p, w, q0, nk, &qa, &qb, err);
     if (rc == MHF_OK) {
-      modal_block_back(g, &w, k0, nk, qa, qb);
-      rc = modal_block_scalar(g, &w, k0, nk, err);
+      modal_block_back(g, w, q0, nk, qa, qb);
+      rc = modal_block_scalar(g, w, q0, nk, err);
     }
   }
-  mwork_free(&w);
   return rc;
 }
 
@@ -660,6 +740,7 @@ struct mhf_response_plan {
   size_t N, nb;          /* FFT length, bins */
   double dw, ws, w1;     /* bin spacing, sampling frequency, fundamental (rad/s) */
   int mex;               /* ground: aliases solved exactly on each side */
+  size_t N1;             /* ground: groups of the window's transform (1: all bins at once) */
   outsel os;             /* the outputs (ground: twins folded) */
   double *Minv;          /* n x n: M^{-1} */
   double *qK, *qC, *qS;  /* n each: M^{-1} K r, M^{-1} C r, M^{-1} S r */
@@ -774,7 +855,9 @@ static int plan_ground_solver(mhf_response_plan *P, mhf_error *err) {
    * also verified at two alias frequencies when there are any */
   size_t nsolve = P->nb * (size_t)(1 + 2 * P->mex);
   double extra[2] = {ws - wmax * 0.5, ws + 0.25 * ws};
-  return mhf_freq_solver_setup(P->L, P->solver, nsolve, NULL, P->dw, P->nb, extra,
+  /* the modal product's columns: [DOFs; deformations] and accelerations */
+  size_t nout = 2 * P->os.ny + P->os.nds;
+  return mhf_freq_solver_setup(P->L, P->solver, nsolve, nout, NULL, P->dw, P->nb, extra,
                                P->mex > 0 ? 2 : 0, NULL, NULL, &P->modal, &P->rep, &P->warn, err);
 }
 
@@ -806,8 +889,10 @@ mhf_response_plan *mhf_response_plan_create(const mhf_linear *L, size_t npts, do
   int rc = plan_sizes(P, &o, err);
   if (!rc)
     rc = outsel_make(&P->os, &o, L->n, L->nd, err);
-  if (!rc && P->ground)
+  if (!rc && P->ground) {
     rc = outsel_twins(&P->os, L, L->model, L->n, err);
+    P->N1 = mhf__window_groups(P->N, P->nout, 2 * P->os.ny + 2 * P->os.nds, mhf__window_budget);
+  }
   if (!rc)
     rc = plan_matrices(P, err);
   if (!rc && P->ground)
@@ -877,16 +962,66 @@ static void fill_info(const mhf_response_plan *P, mhf_response_info *info, doubl
   info->dt = P->dt;
 }
 
-/* ground: every channel back to time (two at a time in one complex
+/* The response to a ground record pass by pass (all the bins at once, or
+ * the group pairs of the window's decimation: src/response/window.h): the
+ * solver's workspace and the pass's spectra, made once. */
+typedef struct gpass {
+  const mhf_response_plan *P;
+  mhf__window win;      /* N1 > 1 */
+  double complex *spec; /* nch x (bins of a pass) */
+  size_t *kb;           /* the bins of a pass */
+  double *acc;          /* N1 > 1: nch x nout, each channel's window (unnormalised), by channel */
+  long double *eall;    /* N1 > 1: nch: each channel's whole energy, sum |X|^2 (Parseval) */
+  dwork dw;             /* the direct solver's */
+  mwork mw;             /* the modal solver's */
+  int have_mw;
+} gpass;
+
+static void gpass_free(gpass *gp) {
+  mhf__window_free(&gp->win);
+  free(gp->spec);
+  free(gp->kb);
+  free(gp->acc);
+  free(gp->eall);
+  dwork_free(&gp->dw);
+  if (gp->have_mw)
+    mwork_free(&gp->mw);
+}
+
+static int gpass_make(gpass *gp, const mhf_response_plan *P, const ground_ctx *g, mhf_error *err) {
+  const outsel *os = &P->os;
+  size_t nch = 2 * os->ny + 2 * os->nds, bmax = P->nb;
+  memset(gp, 0, sizeof *gp);
+  gp->P = P;
+  if (P->N1 > 1) {
+    if (mhf__window_init(&gp->win, P->N, P->N1, P->nout) != 0)
+      return nomem_response(P, err);
+    bmax = gp->win.bmax;
+    gp->acc = mhf__malloc_big(nch * P->nout * sizeof(double));
+    gp->eall = calloc(nch, sizeof(long double));
+    if (!gp->acc || !gp->eall)
+      return nomem_response(P, err);
+  }
+  gp->spec = mhf__malloc_big(nch * bmax * sizeof(double complex));
+  gp->kb = malloc(bmax * sizeof(size_t));
+  if (!gp->spec || !gp->kb)
+    return nomem_response(P, err);
+  if (P->modal) {
+    gp->have_mw = 1;
+    return modal_setup(g, P->modal, bmax, &gp->mw, err);
+  }
+  return dwork_make(g, &gp->dw, err);
+}
+
+/* N1 = 1: every channel back to time (two at a time in one complex
  * transform, within a kind: y, d, a, f are numbers of one size, so that
  * each channel's extra rounding is of its own size); the padding energy is
  * that of the displacements asked for (of the deformations when no DOF is) */
 static int ground_to_time(const mhf_response_plan *P, mhf__fft *fft, const double complex *spec,
-                          mhf_history *h, mhf_response_info *info) {
+                          mhf_history *h, long double *ein, long double *eall) {
   const outsel *os = &P->os;
   size_t n = P->L->n, nd = P->L->nd, N = P->N, nb = P->nb, nout = P->nout;
   size_t ny = os->ny, nds = os->nds, nyd = ny + nds, nch = 2 * ny + 2 * nds;
-  long double ein = 0, eall = 0; /* long double: squares of 1e200 must not overflow */
   double *x2 = malloc(N * sizeof(double));
   if (!x2)
     return -1;
@@ -910,9 +1045,9 @@ static int ground_to_time(const mhf_response_plan *P, mhf__fft *fft, const doubl
         long double wt = ny > 0 || !os->tmul ? 1 : (long double)os->tmul[c]; /* (twins) */
         for (size_t t = 0; t < N; t++) {
           long double v = (long double)xc[t] * inv;
-          eall += wt * v * v;
+          *eall += wt * v * v;
           if (t >= nout)
-            ein += wt * v * v;
+            *ein += wt * v * v;
         }
       }
       if (c < ny)
@@ -928,42 +1063,131 @@ static int ground_to_time(const mhf_response_plan *P, mhf__fft *fft, const doubl
     }
   }
   free(x2);
-  for (size_t t = 0; t < os->ntwin; t++) /* the twins' columns */
-    for (size_t k = 0; k < nout; k++) {
-      h->d[k * nd + os->twin[2 * t]] = h->d[k * nd + os->twin[2 * t + 1]];
-      h->f[k * nd + os->twin[2 * t]] = h->f[k * nd + os->twin[2 * t + 1]];
-    }
-  fill_info(P, info, (double)(N - P->nsig) * P->dt, ein, eall);
   return 0;
 }
 
-/* the response to a ground record: spectra of every channel, then time */
+/* N1 > 1: the pass's share of every channel's window (channel pairs within
+ * a kind, as ground_to_time), and of each channel's energy: sum_k c_k
+ * |X_k|^2 with c = 1 at bins 0 and N / 2 (their real parts) and 2 between
+ * (the conjugate bins above N / 2) is N sum_t x(t)^2 */
+static void window_pass(gpass *gp, size_t p, size_t nq) {
+  const mhf_response_plan *P = gp->P;
+  const outsel *os = &P->os;
+  size_t ny = os->ny, nds = os->nds, nyd = ny + nds, nch = 2 * ny + 2 * nds, nout = P->nout;
+  const double complex *spec = gp->spec;
+  for (size_t c = 0; c < nch;) {
+    size_t kend = c < ny ? ny : c < nyd ? nyd : c < nyd + ny ? nyd + ny : nch;
+    size_t cnt = c + 1 < kend ? 2 : 1;
+    mhf__window_pair(&gp->win, spec + c * nq, cnt == 2 ? spec + (c + 1) * nq : NULL, p == 0,
+                     gp->acc + c * nout, cnt == 2 ? gp->acc + (c + 1) * nout : NULL);
+    c += cnt;
+  }
+  for (size_t c = 0; c < nch; c++) {
+    long double e = 0;
+    for (size_t q = 0; q < nq; q++) {
+      size_t k = gp->kb[q];
+      double complex x = spec[c * nq + q];
+      if (k == 0 || k == P->nb - 1)
+        e += (long double)creal(x) * creal(x);
+      else
+        e += 2 * ((long double)creal(x) * creal(x) + (long double)cimag(x) * cimag(x));
+    }
+    gp->eall[c] += e;
+  }
+}
+
+/* N1 > 1: the windows into the history, and the padding energy: the
+ * whole (Parseval) less the window's */
+static void window_finish(gpass *gp, mhf_history *h, long double *ein, long double *eall) {
+  const mhf_response_plan *P = gp->P;
+  const outsel *os = &P->os;
+  size_t n = P->L->n, nd = P->L->nd, N = P->N, nout = P->nout;
+  size_t ny = os->ny, nds = os->nds, nyd = ny + nds, nch = 2 * ny + 2 * nds;
+  double inv = 1.0 / (double)N;
+  long double ewin = 0;
+  for (size_t c = 0; c < nch; c++) {
+    const double *xc = gp->acc + c * nout;
+    double *dst;
+    size_t stride, off;
+    if (c < ny)
+      dst = h->y, stride = n, off = os->dof[c];
+    else if (c < nyd)
+      dst = h->d, stride = nd, off = os->dmp[c - ny];
+    else if (c < nyd + ny)
+      dst = h->a, stride = n, off = os->dof[c - nyd];
+    else
+      dst = h->f, stride = nd, off = os->dmp[c - nyd - ny];
+    for (size_t t = 0; t < nout; t++)
+      dst[t * stride + off] = xc[t] * inv;
+    if ((ny > 0 && c < ny) || (ny == 0 && c < nds)) {
+      long double wt = ny > 0 || !os->tmul ? 1 : (long double)os->tmul[c]; /* (twins) */
+      long double ew = 0;
+      for (size_t t = 0; t < nout; t++) {
+        long double v = (long double)xc[t] * inv;
+        ew += v * v;
+      }
+      ewin += wt * ew;
+      *eall += wt * gp->eall[c] * (long double)inv;
+    }
+  }
+  *ein = *eall > ewin ? *eall - ewin : 0;
+}
+
+/* the response to a ground record: the spectra of every channel pass by
+ * pass (the bins of one group pair of the window at a time when N1 > 1, so
+ * that the memory is the window's, not every channel's spectrum), then
+ * time */
 static int execute_ground(const mhf_response_plan *P, const mhf_record *rec, mhf__fft *fft,
                           mhf_history *h, mhf_response_info *info, mhf_error *err) {
   const mhf_linear *L = P->L;
   const outsel *os = &P->os;
-  size_t nb = P->nb, nch = 2 * os->ny + 2 * os->nds;
-  double complex *spec = mhf__malloc_big(nch * nb * sizeof(double complex));
-  if (!spec)
-    return nomem_response(P, err);
+  size_t nb = P->nb;
   memset(fft->x, 0, P->N * sizeof(double));
   for (size_t k = 0; k < rec->npts; k++)
     fft->x[k] = rec->a[k];
   mhf__fft_forward(fft);
-  ground_ctx g = {L,     L->model, os,     L->n,  nb,    P->dt, P->dw,
-                  P->ws, P->mex,   fft->X, P->qK, P->qC, P->qS, spec};
-  int rc = P->modal ? ground_modal(&g, P->modal, err) : ground_direct(&g, err);
-  if (rc == MHF_OK) {
+  ground_ctx g = {L,      L->model, os,    L->n,  nb - 1, P->dt, P->dw, P->ws,
+                  P->mex, fft->X,   P->qK, P->qC, P->qS,  NULL,  0,     NULL};
+  gpass gp;
+  int rc = gpass_make(&gp, P, &g, err);
+  long double ein = 0, eall = 0; /* long double: squares of 1e200 must not overflow */
+  size_t npairs = P->N1 > 1 ? gp.win.npairs : 1;
+  for (size_t p = 0; p < npairs && rc == MHF_OK; p++) {
+    size_t nq = nb;
+    if (P->N1 > 1)
+      nq = mhf__window_bins(&gp.win, p, gp.kb);
+    else
+      for (size_t k = 0; k < nb; k++)
+        gp.kb[k] = k;
+    g.kb = gp.kb;
+    g.nq = nq;
+    g.spec = gp.spec;
+    rc = P->modal ? ground_modal(&g, P->modal, &gp.mw, err) : ground_direct(&g, &gp.dw, err);
+    if (rc)
+      break;
     /* force beyond j sgn(W) s + j W c (braces, causal model): linear.h */
     for (size_t c = 0; c < os->nds; c++)
-      for (size_t k = 0; k < nb; k++)
-        spec[(2 * os->ny + os->nds + c) * nb + k] +=
-            mhf_linear_force_extra(L, os->dmp[c], (double)k * P->dw) * spec[(os->ny + c) * nb + k];
-    if (ground_to_time(P, fft, spec, h, info))
+      for (size_t q = 0; q < nq; q++)
+        gp.spec[(2 * os->ny + os->nds + c) * nq + q] +=
+            mhf_linear_force_extra(L, os->dmp[c], (double)gp.kb[q] * P->dw) *
+            gp.spec[(os->ny + c) * nq + q];
+    if (P->N1 > 1)
+      window_pass(&gp, p, nq);
+    else if (ground_to_time(P, fft, gp.spec, h, &ein, &eall))
       rc = nomem_response(P, err);
   }
-  free(spec);
-  return rc;
+  if (rc == MHF_OK && P->N1 > 1)
+    window_finish(&gp, h, &ein, &eall);
+  gpass_free(&gp);
+  if (rc)
+    return rc;
+  for (size_t t = 0; t < os->ntwin; t++) /* the twins' columns */
+    for (size_t k = 0; k < P->nout; k++) {
+      h->d[k * L->nd + os->twin[2 * t]] = h->d[k * L->nd + os->twin[2 * t + 1]];
+      h->f[k * L->nd + os->twin[2 * t]] = h->f[k * L->nd + os->twin[2 * t + 1]];
+    }
+  fill_info(P, info, (double)(P->N - P->nsig) * P->dt, ein, eall);
+  return MHF_OK;
 }
 
 /* Free vibration from y0, v0: the load M v0 + C y0 + jW M y0; the jumps of
@@ -1185,8 +1409,8 @@ static int execute_free(const mhf_response_plan *P, const double *y0, const doub
   for (size_t i = 0; i < n; i++)
     t1[i] = -(t1[i] + t2[i]);
   mhf__dgemv(n, n, P->Minv, t1, fv.a0);
-  if ((rc = mhf_freq_solver_setup(L, P->solver, nb, NULL, P->dw, nb, NULL, 0, fv.b0, fv.My0, &plan,
-                                  rep, warn, err)))
+  if ((rc = mhf_freq_solver_setup(L, P->solver, nb, 0, NULL, P->dw, nb, NULL, 0, fv.b0, fv.My0,
+                                  &plan, rep, warn, err)))
     goto done;
   if ((rc = free_spectra(P, &fv, plan, err)))
     goto done;

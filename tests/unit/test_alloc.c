@@ -9,7 +9,9 @@
  *   two-column record) + mhf_case_read of a case whose M, K and C are
  *   Matrix Market files and mhf_case_parse of a chain shorthand (parsed
  *   only) + mhf_record_parse in every format + mhf_linear_create
- *   + mhf_linear_response (ground and free vibration) + mhf_stepper_create
+ *   + mhf_linear_response (ground and free vibration; a ten-storey chain's
+ *   banded direct and modal responses with the output window in groups)
+ *   + mhf_stepper_create
  *   + mhf_stepper_run (rigid, braced and lagged dampers) + the stochastic
  *   analysis (a psd case and a PSD table parsed, mhf_rvt_compute with
  *   the spectra kept, a two-run mhf_montecarlo_run; white and table
@@ -34,6 +36,7 @@
 #include "mhf/response.h"
 #include "mhf/stepper.h"
 #include "mhf/stochastic.h"
+#include "response/window.h"
 
 /* ---- the wrappers ---------------------------------------------------- */
 
@@ -276,6 +279,47 @@ done:
   return rc;
 }
 
+/* a chain of ten storeys: the banded direct solves and the modal solver,
+ * the output window in groups (the budget lowered: chain_linear) */
+static const char *case_chain10 =
+    "structure:\n"
+    "  chain: {masses: [1, 1, 1, 1, 1, 1, 1, 1, 1, 1],\n"
+    "          stiffnesses: [100, 100, 100, 100, 100, 100, 100, 100, 100, 100]}\n"
+    "  damping: {rayleigh: {mass: 0.05}}\n"
+    "dampers:\n"
+    "  - {name: a, law: mhf, mu: 0.2, gain: 10, L: {1: 1}, brace_stiffness: 300}\n"
+    "  - {name: b, law: mhf, mu: 0.2, gain: 10, L: {1: 1}, brace_stiffness: 300}\n"
+    "  - {name: v, law: viscous, gain: 0.5, L: {3: -1, 4: 1}}\n"
+    "excitation:\n"
+    "  synthetic: {pga: 100, duration: 2, dt: 0.01, seed: 3}\n"
+    "analysis: {duration: 2.0, pad: 60}\n";
+
+static int chain_linear(mhf_error *err) {
+  mhf_case *cs = NULL;
+  int rc = mhf_case_parse("chain10.yaml", NULL, case_chain10, strlen(case_chain10), NULL, &cs, err);
+  if (rc)
+    return rc;
+  mhf_linear *lin = mhf_linear_create(cs->model, NULL, err);
+  if (!lin) {
+    mhf_case_destroy(cs);
+    return err->code;
+  }
+  size_t saved = mhf__window_budget;
+  mhf__window_budget = 1;
+  for (int s = 0; s < 2 && rc == MHF_OK; s++) {
+    mhf_response_options ro = {.duration = cs->duration,
+                               .pad = cs->pad,
+                               .solver = s ? MHF_SOLVER_MODAL : MHF_SOLVER_DIRECT};
+    mhf_history *h = NULL;
+    rc = mhf_linear_response(lin, cs->record, NULL, NULL, &ro, &h, NULL, err);
+    mhf_history_destroy(h);
+  }
+  mhf__window_budget = saved;
+  mhf_linear_destroy(lin);
+  mhf_case_destroy(cs);
+  return rc;
+}
+
 /* RVT and a short Monte Carlo check of a psd case; white and table motions. */
 static int stochastic(mhf_error *err) {
   mhf_case *cs = NULL;
@@ -348,6 +392,8 @@ static int pipeline(mhf_error *err) {
   rc = mhf_case_parse("chain.yaml", NULL, case_chain, strlen(case_chain), NULL, &cs, err);
   mhf_case_destroy(cs);
   if (rc)
+    return rc;
+  if ((rc = chain_linear(err)))
     return rc;
   for (size_t k = 0; k < sizeof records / sizeof records[0]; k++) {
     mhf_record_options o = {records[k].fmt, records[k].dt, 1.0, records[k].column};
