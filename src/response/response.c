@@ -927,6 +927,21 @@ static int nomem_response(const mhf_response_plan *P, mhf_error *err) {
 /* ---- execution ---- */
 
 /* columns nobody asked for are NaN: not computed, and visibly so */
+/* Where channel c of the selected outputs goes in h: y, d, a, f columns
+ * (the channels' order: displacements, deformations, accelerations,
+ * forces), its stride and offset. */
+static double *channel_dst(const outsel *os, mhf_history *h, size_t c, size_t *stride,
+                           size_t *off) {
+  size_t ny = os->ny, nyd = ny + os->nds, n = h->n, nd = h->nd;
+  if (c < ny)
+    return *stride = n, *off = os->dof[c], h->y;
+  if (c < nyd)
+    return *stride = nd, *off = os->dmp[c - ny], h->d;
+  if (c < nyd + ny)
+    return *stride = n, *off = os->dof[c - nyd], h->a;
+  return *stride = nd, *off = os->dmp[c - nyd - ny], h->f;
+}
+
 static int mark_unrequested(const outsel *os, mhf_history *h, size_t n, size_t nd) {
   if (os->ny >= n && os->nds + os->ntwin >= nd)
     return 0;
@@ -1020,7 +1035,7 @@ static int gpass_make(gpass *gp, const mhf_response_plan *P, const ground_ctx *g
 static int ground_to_time(const mhf_response_plan *P, mhf__fft *fft, const double complex *spec,
                           mhf_history *h, long double *ein, long double *eall) {
   const outsel *os = &P->os;
-  size_t n = P->L->n, nd = P->L->nd, N = P->N, nb = P->nb, nout = P->nout;
+  size_t N = P->N, nb = P->nb, nout = P->nout;
   size_t ny = os->ny, nds = os->nds, nyd = ny + nds, nch = 2 * ny + 2 * nds;
   double *x2 = malloc(N * sizeof(double));
   if (!x2)
@@ -1050,14 +1065,7 @@ static int ground_to_time(const mhf_response_plan *P, mhf__fft *fft, const doubl
             *ein += wt * v * v;
         }
       }
-      if (c < ny)
-        dst = h->y, stride = n, off = os->dof[c];
-      else if (c < nyd)
-        dst = h->d, stride = nd, off = os->dmp[c - ny];
-      else if (c < nyd + ny)
-        dst = h->a, stride = n, off = os->dof[c - nyd];
-      else
-        dst = h->f, stride = nd, off = os->dmp[c - nyd - ny];
+      dst = channel_dst(os, h, c, &stride, &off);
       for (size_t t = 0; t < nout; t++)
         dst[t * stride + off] = xc[t] * inv;
     }
@@ -1101,22 +1109,15 @@ static void window_pass(gpass *gp, size_t p, size_t nq) {
 static void window_finish(gpass *gp, mhf_history *h, long double *ein, long double *eall) {
   const mhf_response_plan *P = gp->P;
   const outsel *os = &P->os;
-  size_t n = P->L->n, nd = P->L->nd, N = P->N, nout = P->nout;
-  size_t ny = os->ny, nds = os->nds, nyd = ny + nds, nch = 2 * ny + 2 * nds;
+  size_t N = P->N, nout = P->nout;
+  size_t ny = os->ny, nds = os->nds, nch = 2 * ny + 2 * nds;
   double inv = 1.0 / (double)N;
   long double ewin = 0;
   for (size_t c = 0; c < nch; c++) {
     const double *xc = gp->acc + c * nout;
     double *dst;
     size_t stride, off;
-    if (c < ny)
-      dst = h->y, stride = n, off = os->dof[c];
-    else if (c < nyd)
-      dst = h->d, stride = nd, off = os->dmp[c - ny];
-    else if (c < nyd + ny)
-      dst = h->a, stride = n, off = os->dof[c - nyd];
-    else
-      dst = h->f, stride = nd, off = os->dmp[c - nyd - ny];
+    dst = channel_dst(os, h, c, &stride, &off);
     for (size_t t = 0; t < nout; t++)
       dst[t * stride + off] = xc[t] * inv;
     if ((ny > 0 && c < ny) || (ny == 0 && c < nds)) {
