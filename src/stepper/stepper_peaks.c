@@ -184,47 +184,7 @@ static const size_t *block_ranges(size_t m, size_t c, const double *A, size_t *r
  * at a time in registers. With rng (block_ranges) and x finite, only the
  * columns of each block's band: the entries left out are zeros, whose
  * products +-0 do not change a sum from +0 (a non-finite x: every column). */
-/* gemv_rows with rng on the packed copy of A (pack_blocks): each row
- * block's band stored contiguously, column by column, so that a banded
- * map much larger than the caches streams through them (the same sums in
- * the same order: the same bits). */
-static void gemv_packed(size_t m, const double *restrict x, double *restrict y,
-                        const size_t *rng, const mhf__pk_pack *pk) {
-  size_t i = 0, b = 0;
-  for (; i + 8 <= m; i += 8, b++) {
-    mhf__pk2 a0 = {0.0, 0.0}, a1 = a0, a2 = a0, a3 = a0;
-    const double *col = pk->val + pk->off[b];
-    for (size_t j = rng[2 * b]; j < rng[2 * b + 1]; j++, col += 8) {
-      const mhf__pk2 x2 = {x[j], x[j]};
-      a0 += mhf__pk_ld(col) * x2;
-      a1 += mhf__pk_ld(col + 2) * x2;
-      a2 += mhf__pk_ld(col + 4) * x2;
-      a3 += mhf__pk_ld(col + 6) * x2;
-    }
-    st_2(y + i, a0);
-    st_2(y + i + 2, a1);
-    st_2(y + i + 4, a2);
-    st_2(y + i + 6, a3);
-  }
-  for (; i + 2 <= m; i += 2, b++) {
-    mhf__pk2 a0 = {0.0, 0.0};
-    const double *col = pk->val + pk->off[b];
-    for (size_t j = rng[2 * b]; j < rng[2 * b + 1]; j++, col += 2) {
-      const mhf__pk2 x2 = {x[j], x[j]};
-      a0 += mhf__pk_ld(col) * x2;
-    }
-    st_2(y + i, a0);
-  }
-  for (; i < m; i++, b++) {
-    double t = 0.0;
-    const double *col = pk->val + pk->off[b];
-    for (size_t j = rng[2 * b]; j < rng[2 * b + 1]; j++, col++)
-      t += *col * x[j];
-    y[i] = t;
-  }
-}
-
-/* The packed copy of A (m x c) for its block bands rng (gemv_packed):
+/* The packed copy of A (m x c) for its block bands rng (gemv_rows):
  * pk->val NULL when there is none (no bands, or no memory: gemv_rows then
  * reads A). */
 static void pack_blocks(size_t m, const double *A, const size_t *rng, mhf__pk_pack *pk) {
@@ -270,16 +230,16 @@ static void gemv_rows(size_t m, size_t c, const double *restrict A, const double
       return;
     }
   }
-  if (rng && pk && pk->val) { /* the same sums on the blocks' packed copies */
-    gemv_packed(m, x, y, rng, pk);
-    return;
-  }
+  /* with the packed copy (pack_blocks): each block's band contiguous,
+   * column after column, so that a banded map much larger than the caches
+   * streams through them; the same sums in the same order either way */
+  const int packed = rng && pk && pk->val;
   size_t i = 0, b = 0;
   for (; i + 8 <= m; i += 8, b++) {
     mhf__pk2 a0 = {0.0, 0.0}, a1 = a0, a2 = a0, a3 = a0;
-    size_t j0 = rng ? rng[2 * b] : 0, j1 = rng ? rng[2 * b + 1] : c;
-    for (size_t j = j0; j < j1; j++) {
-      const double *col = A + j * m + i;
+    size_t j0 = rng ? rng[2 * b] : 0, j1 = rng ? rng[2 * b + 1] : c, step = packed ? 8 : m;
+    const double *col = packed ? pk->val + pk->off[b] : A + j0 * m + i;
+    for (size_t j = j0; j < j1; j++, col += step) {
       const mhf__pk2 x2 = {x[j], x[j]};
       a0 += mhf__pk_ld(col) * x2;
       a1 += mhf__pk_ld(col + 2) * x2;
@@ -293,18 +253,20 @@ static void gemv_rows(size_t m, size_t c, const double *restrict A, const double
   }
   for (; i + 2 <= m; i += 2, b++) {
     mhf__pk2 a0 = {0.0, 0.0};
-    size_t j0 = rng ? rng[2 * b] : 0, j1 = rng ? rng[2 * b + 1] : c;
-    for (size_t j = j0; j < j1; j++) {
+    size_t j0 = rng ? rng[2 * b] : 0, j1 = rng ? rng[2 * b + 1] : c, step = packed ? 2 : m;
+    const double *col = packed ? pk->val + pk->off[b] : A + j0 * m + i;
+    for (size_t j = j0; j < j1; j++, col += step) {
       const mhf__pk2 x2 = {x[j], x[j]};
-      a0 += mhf__pk_ld(A + j * m + i) * x2;
+      a0 += mhf__pk_ld(col) * x2;
     }
     st_2(y + i, a0);
   }
-  for (; i < m; i++) {
+  for (; i < m; i++, b++) {
     double t = 0.0;
-    size_t j0 = rng ? rng[2 * b] : 0, j1 = rng ? rng[2 * b + 1] : c;
-    for (size_t j = j0; j < j1; j++)
-      t += A[i + j * m] * x[j];
+    size_t j0 = rng ? rng[2 * b] : 0, j1 = rng ? rng[2 * b + 1] : c, step = packed ? 1 : m;
+    const double *col = packed ? pk->val + pk->off[b] : A + j0 * m + i;
+    for (size_t j = j0; j < j1; j++, col += step)
+      t += *col * x[j];
     y[i] = t;
   }
 }
