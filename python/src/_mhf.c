@@ -161,8 +161,10 @@ static int lib_linear(const mhf_case *cs, const run_req *q, run_out *o, mhf_erro
   mhf_excitation ex = lib_excitation(cs);
   double dt_out = cs->record ? cs->record->dt : 0.0;
   if (!cs->record) {
-    mhf_stepper_options so = {
-        .dt = cs->dt, .output_dt = cs->output_dt, .reduced = cs->stepper_reduced, .path = cs->stepper_path};
+    mhf_stepper_options so = {.dt = cs->dt,
+                              .output_dt = cs->output_dt,
+                              .reduced = cs->stepper_reduced,
+                              .path = cs->stepper_path};
     mhf_stepper *st = mhf_stepper_create(m, &so, err);
     if (!st)
       return lib_place(err, cs, cs->line_dampers);
@@ -232,8 +234,10 @@ static int lib_nonlinear(const mhf_case *cs, const run_req *q, run_out *o, mhf_e
     return rc;
   if (q->duration > 0)
     o->duration = q->duration;
-  mhf_stepper_options so = {
-      .dt = q->dt > 0 ? q->dt : cs->dt, .output_dt = cs->output_dt, .reduced = cs->stepper_reduced, .path = cs->stepper_path};
+  mhf_stepper_options so = {.dt = q->dt > 0 ? q->dt : cs->dt,
+                            .output_dt = cs->output_dt,
+                            .reduced = cs->stepper_reduced,
+                            .path = cs->stepper_path};
   mhf_stepper *st = mhf_stepper_create(cs->model, &so, err);
   if (!st)
     return lib_place(err, cs, cs->line_dampers);

@@ -26,8 +26,8 @@ void mhf__band_add_outer(size_t n, size_t b, double *AB, const double *l, size_t
   mhf__band_add_outer_from(n, b, AB, l, lo, hi, w, 0);
 }
 
-void mhf__band_add_outer_from(size_t n, size_t b, double *AB, const double *l, size_t lo,
-                              size_t hi, double w, size_t p) {
+void mhf__band_add_outer_from(size_t n, size_t b, double *AB, const double *l, size_t lo, size_t hi,
+                              double w, size_t p) {
   size_t ld = b + 1;
   (void)n;
   for (size_t j = lo > p ? lo : p; j < hi; j++) {

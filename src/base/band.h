@@ -28,8 +28,8 @@ void mhf__band_add_outer(size_t n, size_t b, double *AB, const double *l, size_t
                          double w);
 
 /* The same restricted to A's columns p and after. */
-void mhf__band_add_outer_from(size_t n, size_t b, double *AB, const double *l, size_t lo,
-                              size_t hi, double w, size_t p);
+void mhf__band_add_outer_from(size_t n, size_t b, double *AB, const double *l, size_t lo, size_t hi,
+                              double w, size_t p);
 
 /* Cholesky L L^T of the band in place (the layout above). Returns 0, or 1
  * when a pivot is not above rtol times its diagonal entry (rtol = 0: not

@@ -89,7 +89,9 @@ static int relay_pgs(size_t m, const double *H, const double *u, const double *b
 /* the factor of the free block, kept and updated (relay.h)             */
 
 /* row a of the packed factor */
-static inline double *frow(double *L, size_t a) { return L + a * (a + 1) / 2; }
+static inline double *frow(double *L, size_t a) {
+  return L + a * (a + 1) / 2;
+}
 
 /* Append the row of unknown p (not in the factor) to the factor of the
  * block of c->pos: the forward solve L l = H(pos, p) and the pivot

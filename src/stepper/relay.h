@@ -49,13 +49,13 @@
  * H change, e.g. with the step size). Storage: key m entries and pos k
  * entries (at most the largest m), L k (k + 1) / 2 doubles. */
 typedef struct mhf__relay_cache {
-  size_t m;     /* the latest solve's unknowns (0: nothing kept) */
-  size_t *key;  /* m entries naming the rows of H (the units) */
-  size_t k;     /* the factor's rows */
-  size_t *pos;  /* k entries: the row of H (index into key) of each factor row */
-  double *L;    /* the lower factor by rows, packed: row a at L + a (a + 1) / 2,
+  size_t m;    /* the latest solve's unknowns (0: nothing kept) */
+  size_t *key; /* m entries naming the rows of H (the units) */
+  size_t k;    /* the factor's rows */
+  size_t *pos; /* k entries: the row of H (index into key) of each factor row */
+  double *L;   /* the lower factor by rows, packed: row a at L + a (a + 1) / 2,
                  * its diagonal entry as 1 / L_aa (the solves multiply) */
-  size_t nupd;  /* rows appended or deleted since the factor was formed afresh */
+  size_t nupd; /* rows appended or deleted since the factor was formed afresh */
 } mhf__relay_cache;
 
 /* The relay problem of one unknown in closed form: x in [-b, b] with

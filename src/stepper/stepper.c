@@ -816,8 +816,8 @@ static size_t copy_size(const mhf_stepper *s) {
 
 /* An output sample, by output_core's copy for the model's size when it
  * has one (stepper_copies_*.c). */
-MHF__WIDE static int output_generic(mhf_stepper *s, const mhf_excitation *ex, double t, mhf_history *hs,
-                          size_t idx, mhf_error *err) {
+MHF__WIDE static int output_generic(mhf_stepper *s, const mhf_excitation *ex, double t,
+                                    mhf_history *hs, size_t idx, mhf_error *err) {
   return output_core(s, ex, t, hs, idx, err, s->n, s->nu, s->ng);
 }
 

@@ -537,16 +537,15 @@ int mhf__peaks_begin(mhf__peak_track *pt, const mhf_stepper *s, const mhf_excita
   pt->mv = (pt->Psi ? 3 * nf : 2 * nf) + pt->ndd;
   int r0, r1;
   pt->rq = build_map(pt, s, 0, pt->mq, dk + nd, &pt->pack[0], &pt->Eq, &r0);
-  pt->rv = build_map(pt, s, 1, pt->mv, dk + nd + 2 * row_blocks(pt->mq), &pt->pack[1], &pt->Ev,
-                     &r1);
+  pt->rv =
+      build_map(pt, s, 1, pt->mv, dk + nd + 2 * row_blocks(pt->mq), &pt->pack[1], &pt->Ev, &r1);
   if (r0 || r1) {
     mhf__peaks_free(pt);
     return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0, "out of memory (stepper peaks)");
   }
   /* (the unit forces' map: a storey damper's column M^-1 l is banded for a
    * diagonal M) */
-  pt->rl = block_ranges(nf, nu, pt->PL,
-                        dk + nd + 2 * row_blocks(pt->mq) + 2 * row_blocks(pt->mv));
+  pt->rl = block_ranges(nf, nu, pt->PL, dk + nd + 2 * row_blocks(pt->mq) + 2 * row_blocks(pt->mv));
   pack_blocks(nf, pt->PL, pt->rl, &pt->pack[2]);
   if (pt->rres) {
     double rv = 0.0;

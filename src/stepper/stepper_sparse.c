@@ -131,10 +131,10 @@ static int plan_arrays(mhf__sparse *sp, size_t n, size_t nu, size_t nd, size_t n
       return -1;
   if (!(sp->dlo = own(sp, nd, sizeof(size_t))) || !(sp->dhi = own(sp, nd, sizeof(size_t))) ||
       !(sp->Wd = own(sp, nu, sizeof(double))) || !(sp->xw = own(sp, nu, sizeof(double))) ||
-      !(sp->rw = own(sp, nu, sizeof(double))) || !(sp->Dinv = own(sp, nu, sizeof(double))) || !(sp->key = own(sp, nu, 1)) ||
-      !(sp->ist = own(sp, nu, 1)) || !(sp->inv = own(sp, nu, 1)) ||
-      !(sp->nkey = own(sp, nu, 1)) || !(sp->bord = own(sp, nu, sizeof(size_t))) || !(sp->Z = own(sp, n * ng, sizeof(double))) ||
-      !(sp->S = own(sp, ng * ng, sizeof(double))))
+      !(sp->rw = own(sp, nu, sizeof(double))) || !(sp->Dinv = own(sp, nu, sizeof(double))) ||
+      !(sp->key = own(sp, nu, 1)) || !(sp->ist = own(sp, nu, 1)) || !(sp->inv = own(sp, nu, 1)) ||
+      !(sp->nkey = own(sp, nu, 1)) || !(sp->bord = own(sp, nu, sizeof(size_t))) ||
+      !(sp->Z = own(sp, n * ng, sizeof(double))) || !(sp->S = own(sp, ng * ng, sizeof(double))))
     return -1;
   return 0;
 }
@@ -310,7 +310,7 @@ int mhf__sparse_setup_h(mhf_stepper *s, double h, mhf_error *err) {
                          "the step matrix M + h/2 C + h^2/4 K (h = %g) could not be factored "
                          "(a band pivot is not positive)",
                          h);
-  s->h = h; /* (a_solve reads the factor only) */
+  s->h = h;                         /* (a_solve reads the factor only) */
   for (size_t j = 0; j < nu; j++) { /* W's diagonal h l_j^T A^-1 l_j (the relay's scales) */
     double *t = sp->t;
     memset(t, 0, n * sizeof(double));
@@ -441,9 +441,7 @@ static int rigid_schur(mhf_stepper *s, size_t nv, const double *F) {
   for (size_t c = 0; c < nr; c++)
     for (size_t r = 0; r < nr; r++) {
       size_t jr = sp->R[r], jc = sp->R[c];
-      sp->S[r + c * nr] =
-          0.5 * (udot(s, jr, sp->Z + c * n) +
-                 udot(s, jc, sp->Z + r * n));
+      sp->S[r + c * nr] = 0.5 * (udot(s, jr, sp->Z + c * n) + udot(s, jc, sp->Z + r * n));
     }
   sp->R_ok = !mhf__chol(nr, sp->S, MHF__RELAY_PIVOT_TOL);
   return !sp->R_ok;
@@ -566,8 +564,7 @@ static int active_change(mhf_stepper *s, size_t nv, const double *uu, int block)
 /* The relay problem formed explicitly (the columns of W by nv solves) and
  * solved by mhf__relay_solve, projected Gauss-Seidel included: the
  * fallback of an active set that did not settle or a singular factor. */
-static int explicit_relay(mhf_stepper *s, size_t nv, const double *uu, double t1,
-                          mhf_error *err) {
+static int explicit_relay(mhf_stepper *s, size_t nv, const double *uu, double t1, mhf_error *err) {
   mhf__sparse *sp = s->sp;
   size_t n = s->n, nu = s->nu;
   double *H = s->Hq, *t = sp->t;

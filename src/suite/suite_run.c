@@ -115,8 +115,10 @@ static int set_create(solver_set *x, const mhf_case *cs, const mhf_model *m, int
       x->lin_nwarn = x->lin->warnings.n;
   }
   if (nonlinear) {
-    mhf_stepper_options so = {
-        .dt = cs->dt, .output_dt = cs->output_dt, .reduced = cs->stepper_reduced, .path = cs->stepper_path};
+    mhf_stepper_options so = {.dt = cs->dt,
+                              .output_dt = cs->output_dt,
+                              .reduced = cs->stepper_reduced,
+                              .path = cs->stepper_path};
     x->st = mhf_stepper_create(m, &so, err);
     if (!x->st)
       return err ? err->code : MHF_EINPUT;

@@ -93,8 +93,7 @@ static void test_solve(size_t n, size_t b) {
     mhf__band_chol(n, b, AB2, 0.0);
     worst = fmax(worst, max_rel(AB, AB2, (b + 1) * n));
   }
-  snprintf(what, sizeof what, "n %zu b %zu: 2000 refactorings from a column = fresh factors", n,
-           b);
+  snprintf(what, sizeof what, "n %zu b %zu: 2000 refactorings from a column = fresh factors", n, b);
   check_le(what, worst, 1e-13);
   /* not positive definite: refused */
   memcpy(AB2, Au, (b + 1) * n * sizeof *AB2);

@@ -146,8 +146,8 @@ static void watch(void *ctx, double t, const double *rate, const double *favg, c
 static size_t capped_ = 0;
 static size_t explicit_ = 0; /* the latest sparse run's explicit fallbacks */
 
-static int run(const mhf_model *m, int path, const mhf_excitation *ex, const double *y0,
-               double dur, run_out *o) {
+static int run(const mhf_model *m, int path, const mhf_excitation *ex, const double *y0, double dur,
+               run_out *o) {
   mhf_error e;
   mhf_stepper_options opt = {.dt = 0.002, .output_dt = 0.01, .path = path};
   mhf_stepper *s = mhf_stepper_create(m, &opt, &e);
@@ -233,8 +233,8 @@ static void compare(const char *name, const mhf_model *m, const mhf_excitation *
     double e0 = fabs(ts[0] - td[0]) / durs[0], e1 = fabs(ts[1] - td[1]) / durs[0];
     worst_ = fmax(worst_, fmax(e0, e1));
     if (!(e0 <= TOL && e1 <= TOL)) {
-      snprintf(w, sizeof w, "%s: peak times of DOF %zu (y %.9g / %.9g, a %.9g / %.9g)", name,
-               i + 1, ts[0], td[0], ts[1], td[1]);
+      snprintf(w, sizeof w, "%s: peak times of DOF %zu (y %.9g / %.9g, a %.9g / %.9g)", name, i + 1,
+               ts[0], td[0], ts[1], td[1]);
       check_true(w, 0);
     }
   }
@@ -252,16 +252,16 @@ static void compare(const char *name, const mhf_model *m, const mhf_excitation *
       tiny += fabs(d.cap[t * nd + k]) <= 1e-9 * cmax;
     double dif = fabs(s.sf[k] - d.sf[k]) * (double)d.st.steps;
     if (!(dif <= (double)tiny + 1e-6)) {
-      snprintf(w, sizeof w, "%s: damper %zu stuck steps differ by %.0f, %zu at rounding level", name,
-               k + 1, dif, tiny);
+      snprintf(w, sizeof w, "%s: damper %zu stuck steps differ by %.0f, %zu at rounding level",
+               name, k + 1, dif, tiny);
       check_true(w, 0);
       worst_ = 1.0;
     }
   }
-  double es[5] = {s.st.energy_input, s.st.energy_kinetic, s.st.energy_strain,
-                  s.st.energy_inherent, s.st.energy_dampers};
-  double eD[5] = {d.st.energy_input, d.st.energy_kinetic, d.st.energy_strain,
-                  d.st.energy_inherent, d.st.energy_dampers};
+  double es[5] = {s.st.energy_input, s.st.energy_kinetic, s.st.energy_strain, s.st.energy_inherent,
+                  s.st.energy_dampers};
+  double eD[5] = {d.st.energy_input, d.st.energy_kinetic, d.st.energy_strain, d.st.energy_inherent,
+                  d.st.energy_dampers};
   cmp(name, "energies", es, eD, 5);
   snprintf(w, sizeof w, "%s: %zu samples, every quantity sparse = dense, worst", name, nt);
   check_le(w, worst_, TOL);
@@ -343,8 +343,7 @@ static void test_rigid_stays(void) {
         drift = fmax(drift, fabs(s.h->d[t * nd + k] - d0));
     }
     check_true("free vibration: every rigid device ends stuck", s.sf[0] > 0.5);
-    check_le("a stuck rigid device's deformation drift over 10 s / its size", drift / scale,
-             1e-12);
+    check_le("a stuck rigid device's deformation drift over 10 s / its size", drift / scale, 1e-12);
     mhf_history_destroy(s.h);
   }
   free(s.ed), free(s.sf), free(y0);
