@@ -164,7 +164,7 @@ static int parse_spectrum(const mhf__yctx *c, struct fy_node *n, mhf__yloc at,
   s->methods = MHF_DESIGN_LINEAR | MHF_DESIGN_NONLINEAR;
   if (kv[K_METHOD].val) {
     static const char *const ms[] = {"linear", "nonlinear", "both"};
-    int mm;
+    int mm = 0; /* (set by one_of on success) */
     if ((rc = one_of(c, kv[K_METHOD].val, kv[K_METHOD].at, "spectrum.method", ms, 3, &mm)))
       return rc;
     s->methods = mm + 1;

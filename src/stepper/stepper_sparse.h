@@ -15,12 +15,12 @@
  *    complement on them (|R| band solves and a dense |R| x |R| factor,
  *    kept while the set lasts). The active set is the dense relay's
  *    (relay.h: the same tolerances and classification), changing every
- *    violator at once for the first passes; when it does not settle, the
+ *    violator at once for its first iterations; when it does not settle, the
  *    relay matrix of the units is formed explicitly (nv band solves) and
  *    mhf__relay_solve takes over, projected Gauss-Seidel included.
- *  - The outputs and the energy use band products; the peaks keep their
- *    dense maps M^-1 Ce, M^-1 K, M^-1 Lu^T (banded when M is diagonal:
- *    their products cost the band, stepper_peaks.c's block ranges).
+ *  - The outputs and the energy use band products; the peaks keep the
+ *    maps M^-1 Ce, M^-1 K, M^-1 Lu^T (banded when M is diagonal: the
+ *    tracker packs and reads their bands only, stepper_peaks.c).
  *
  * Cost per step O(n b^2) when the stuck set changes, O(n b) otherwise;
  * memory O(n b) besides the peaks' maps and the units' rows. Private to

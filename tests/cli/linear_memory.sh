@@ -14,6 +14,12 @@
 # two runs agree on the top displacement.
 set -u
 : "${MHF:?}" "${SRC:?}" "${SCRATCH:?}"
+# (under AddressSanitizer the RSS is the shadow memory's and the freed
+# blocks' in quarantine: nothing to measure)
+if grep -q -a __asan_init "$MHF"; then
+  echo "SKIP: $MHF is built with AddressSanitizer: its peak RSS says nothing"
+  exit 77
+fi
 rm -rf "$SCRATCH"; mkdir -p "$SCRATCH"
 cd "$SCRATCH" || exit 1
 fail=0
