@@ -1559,6 +1559,11 @@ static int check_text(const char *name, const char *kind, const char *t, size_t 
    * holds every token of an open flow collection, so a million '[' would
    * cost gigabytes before the event pass below sees the depth */
   int flow = 0, comment = 0;
+  /* node: the next token starts a node (a line's start, after "- ", ": ",
+   * '[', '{', ','), where '?' followed by a blank is YAML's complex-key
+   * indicator: no case needs one, and libfyaml 0.8 crashes on some
+   * ("? n:<tab>?", found by the fuzzer), so they never reach it */
+  int node = 1;
   char quote = 0, prev = '\n';
   for (size_t i = 0; i < len;) {
     unsigned char c = (unsigned char)t[i];
@@ -1566,6 +1571,15 @@ static int check_text(const char *name, const char *kind, const char *t, size_t 
       return mhf_error_set(err, MHF_EINPUT, name, line, col,
                            "the %s file contains a NUL byte: not a text file", kind);
     int blank_before = prev == ' ' || prev == '\t' || prev == '\n' || prev == '\r';
+    unsigned char nx = i + 1 < len ? (unsigned char)t[i + 1] : ' ';
+    int blank_after = nx == ' ' || nx == '\t' || nx == '\n' || nx == '\r';
+    if (!comment && !quote && c == '?' && node && blank_after)
+      return mhf_error_set(err, MHF_EINPUT, name, line, col,
+                           "complex mapping keys ('? ') are not supported in a %s file", kind);
+    if (c == '\n')
+      node = 1;
+    else if (!comment && !quote && c != ' ' && c != '\t' && c != '\r')
+      node = ((c == '-' || c == ':') && blank_after) || c == '[' || c == '{' || c == ',';
     if (c == '\n')
       comment = 0;
     else if (comment)

@@ -1,0 +1,2 @@
+# expect: complex mapping keys
+? n:	?
