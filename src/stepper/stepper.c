@@ -84,12 +84,7 @@ void mhf_stepper_destroy(mhf_stepper *s) {
 
 /* calloc recorded for destroy; NULL on failure (or when the table is full) */
 static void *sal(mhf_stepper *s, size_t cnt, size_t size) {
-  if (s->nalloc >= sizeof s->allocs / sizeof s->allocs[0])
-    return NULL;
-  void *p = calloc(cnt ? cnt : 1, size);
-  if (p)
-    s->allocs[s->nalloc++] = p;
-  return p;
+  return mhf__calloc_kept(s->allocs, &s->nalloc, sizeof s->allocs / sizeof s->allocs[0], cnt, size);
 }
 
 static int parallel_rows(const double *a, const double *b, size_t n, double *beta) {

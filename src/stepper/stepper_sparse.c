@@ -17,12 +17,7 @@
 #define SPARSE_PIVOT_TOL 1e-11
 
 static void *own(mhf__sparse *sp, size_t cnt, size_t size) {
-  if (sp->nown >= sizeof sp->own / sizeof sp->own[0])
-    return NULL;
-  void *p = calloc(cnt ? cnt : 1, size);
-  if (p)
-    sp->own[sp->nown++] = p;
-  return p;
+  return mhf__calloc_kept(sp->own, &sp->nown, sizeof sp->own / sizeof sp->own[0], cnt, size);
 }
 
 void mhf__sparse_free(mhf__sparse *sp) {

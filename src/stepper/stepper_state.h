@@ -6,6 +6,7 @@
 #define MHF_STEPPER_STATE_H
 
 #include <stddef.h>
+#include <stdlib.h>
 
 #include "mhf/stepper.h"
 #include "relay.h"
@@ -189,6 +190,19 @@ struct mhf_stepper {
   void *allocs[96]; /* every array above; freed by destroy */
   size_t nalloc;    /* entries of allocs */
 };
+
+/* calloc(cnt, size) recorded in tab (*used of cap entries), for the owner
+ * to free; NULL on failure or when the table is full (the stepper's
+ * allocs, the sparse path's own) */
+static inline void *mhf__calloc_kept(void **tab, size_t *used, size_t cap, size_t cnt,
+                                     size_t size) {
+  if (*used >= cap)
+    return NULL;
+  void *p = calloc(cnt ? cnt : 1, size);
+  if (p)
+    tab[(*used)++] = p;
+  return p;
+}
 
 /* The state of each twin from the member it repeats (see rstart), before
  * anything reads a twin's state. */
