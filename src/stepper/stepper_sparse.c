@@ -352,13 +352,12 @@ static void scatter_units(const mhf_stepper *s, const double *c, double *t) {
  * refactored from the first column a change touches (the columns before
  * it keep their factor). Returns the factor to solve with, or NULL when it
  * is singular. */
-static const double *stuck_factor(mhf_stepper *s, size_t nv) {
+static const double *stuck_factor(mhf_stepper *s) {
   mhf__sparse *sp = s->sp;
   size_t n = s->n, ng = s->ng, nu = s->nu, w = sp->w;
   signed char *nk = sp->nkey; /* the new key */
   size_t p = sp->key_ok ? n : 0;
   int any = 0;
-  (void)nv;
   for (size_t j = ng; j < nu; j++) {
     nk[j] = (signed char)(sp->inv[j] && sp->ist[j] == 0);
     any |= nk[j];
@@ -450,7 +449,7 @@ static int active_solve(mhf_stepper *s, size_t nv) {
   size_t n = s->n, nu = s->nu, ng = s->ng;
   const double *F0 = s->force_known, *bnd = s->force_bound, *ext = s->brace_rate;
   double *v1 = sp->v1, *xw = sp->xw, *dl1 = s->unit_rate_end;
-  const double *F = stuck_factor(s, nv);
+  const double *F = stuck_factor(s);
   if (!F)
     return 1;
   /* A_F v1 = b0 - h Lu^T (F0 + the bound units' forces + the stuck braces'
