@@ -1496,19 +1496,10 @@ static int build(ctx *c, struct fy_document *doc, const char *dir, mhf_case *cs)
   return MHF_OK;
 }
 
+/* The case from its document (load_document's, never NULL). */
 static int from_document(const char *name, const char *dir, struct fy_document *doc,
-                         struct fy_diag *diag, const mhf_case_options *opt, mhf_case **out,
-                         mhf_error *err) {
+                         const mhf_case_options *opt, mhf_case **out, mhf_error *err) {
   ctx c = {name, err, opt};
-  if (!doc) {
-    void *it = NULL;
-    struct fy_diag_error *de = fy_diag_errors_iterate(diag, &it);
-    if (de)
-      return mhf_error_set(err, MHF_EINPUT, name, de->line > 0 ? de->line : 1,
-                           de->column > 0 ? de->column : 1, "YAML syntax error: %s",
-                           de->msg ? de->msg : "malformed YAML");
-    return mhf_error_set(err, MHF_EINPUT, name, 1, 1, "the case file is empty or not YAML");
-  }
   mhf_case *cs = calloc(1, sizeof *cs);
   if (!cs)
     return mhf_error_set(err, MHF_ENOMEM, name, 0, 0, "out of memory");
@@ -1742,26 +1733,18 @@ static int prescan(const char *name, const char *kind, const char *text, size_t 
   return rc;
 }
 
+static int load_document(const char *name, const char *kind, const char *what, const char *text,
+                         size_t len, struct fy_document **doc, mhf_error *err);
+
 int mhf_case_parse(const char *name, const char *dir, const char *text, size_t len,
                    const mhf_case_options *opt, mhf_case **out, mhf_error *err) {
   *out = NULL;
   mhf_error_clear(err);
-  int rc = check_text(name, "case", text, len, err);
+  struct fy_document *doc = NULL;
+  int rc = load_document(name, "case", "the case file", text, len, &doc, err);
   if (rc == MHF_OK)
-    rc = prescan(name, "case", text, len, err);
-  if (rc != MHF_OK)
-    return rc;
-  struct fy_diag *diag = quiet_diag();
-  if (!diag)
-    return mhf_error_set(err, MHF_ENOMEM, name, 0, 0, "out of memory");
-  struct fy_parse_cfg cfg = {.search_path = NULL,
-                             .flags = FYPCF_QUIET | FYPCF_DEFAULT_VERSION_1_2,
-                             .userdata = NULL,
-                             .diag = diag};
-  struct fy_document *doc = fy_document_build_from_string(&cfg, text, len);
-  rc = from_document(name, dir, doc, diag, opt, out, err);
+    rc = from_document(name, dir, doc, opt, out, err);
   fy_document_destroy(doc);
-  fy_diag_destroy(diag);
   return rc;
 }
 
@@ -1810,8 +1793,11 @@ int mhf__yaml_load(const char *name, const char *text, size_t len, struct fy_doc
   return mhf__yaml_load_kind(name, "case", text, len, doc, err);
 }
 
-int mhf__yaml_load_kind(const char *name, const char *kind, const char *text, size_t len,
-                        struct fy_document **doc, mhf_error *err) {
+/* The checked text of a kind of input file (check_text, prescan) as a
+ * libfyaml document: *doc NULL unless MHF_OK; a syntax error or an empty
+ * file is an input error ("<what> is empty or not YAML"). */
+static int load_document(const char *name, const char *kind, const char *what, const char *text,
+                         size_t len, struct fy_document **doc, mhf_error *err) {
   *doc = NULL;
   int rc = check_text(name, kind, text, len, err);
   if (rc == MHF_OK)
@@ -1834,13 +1820,20 @@ int mhf__yaml_load_kind(const char *name, const char *kind, const char *text, si
                          de->column > 0 ? de->column : 1, "YAML syntax error: %s",
                          de->msg ? de->msg : "malformed YAML");
     else
-      rc = strcmp(kind, "case") == 0 /* the spectrum's SPEC (mhf__yaml_load) */
-               ? mhf_error_set(err, MHF_EINPUT, name, 1, 1, "the file is empty or not YAML")
-               : mhf_error_set(err, MHF_EINPUT, name, 1, 1, "the %s file is empty or not YAML",
-                               kind);
+      rc = mhf_error_set(err, MHF_EINPUT, name, 1, 1, "%s is empty or not YAML", what);
   }
   fy_diag_destroy(diag);
   return rc;
+}
+
+int mhf__yaml_load_kind(const char *name, const char *kind, const char *text, size_t len,
+                        struct fy_document **doc, mhf_error *err) {
+  char what[64];
+  if (strcmp(kind, "case") == 0) /* the spectrum's SPEC (mhf__yaml_load) */
+    snprintf(what, sizeof what, "the file");
+  else
+    snprintf(what, sizeof what, "the %s file", kind);
+  return load_document(name, kind, what, text, len, doc, err);
 }
 
 struct fy_node *mhf__yaml_root(struct fy_document *doc) {
