@@ -397,21 +397,8 @@ static int highest_frequency(mhf_stepper *s, mhf_error *err) {
         for (size_t r = 0; r < n; r++)
           Kb[r + c * n] += s->kbt[j] * s->Lu[j * n + r] * s->Lu[j * n + c];
     int info = mhf__eig_sym(Kb, m->M, n, w2, Phi);
-    if (info == MHF__LA_NOMEM)
-      return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
-                           "out of memory in the eigenvalue problem (K + braces) phi = w^2 M phi");
-    if (info)
-      return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
-                           "the eigenvalue problem (K + braces) phi = w^2 M phi failed (%s %d)",
-                           info == MHF__LA_NAN ? "a matrix is not finite:" : "LAPACK info", info);
-    double w2max = w2[n - 1];
-    if (!(w2max > 0))
-      w2max = 0.0;
-    s->omega_max = sqrt(w2max);
-    s->hmax =
-        s->omega_max > 0 ? 2 * MHF__PI / s->omega_max / MHF__STEPS_PER_PERIOD : (double)INFINITY;
+    return mhf__stepper_set_omega(s, info, info ? 0.0 : w2[n - 1], err);
   }
-  return 0;
 }
 
 /* The stepper proper, on model m (already checked). With rz (not NULL) m

@@ -267,19 +267,7 @@ int mhf__sparse_static(mhf_stepper *s, mhf_error *err) {
     mhf__band_add_outer(n, b, Kbr, urow(sp, j), s->lulo[j], s->luhi[j], s->kbt[j]);
   double w2max = 0.0;
   int info = mhf__eig_band_max(Kbr, sp->Mb, n, b, &w2max);
-  if (info == MHF__LA_NOMEM)
-    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
-                         "out of memory in the eigenvalue problem (K + braces) phi = w^2 M phi");
-  if (info)
-    return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
-                         "the eigenvalue problem (K + braces) phi = w^2 M phi failed (%s %d)",
-                         info == MHF__LA_NAN ? "a matrix is not finite:" : "LAPACK info", info);
-  if (!(w2max > 0))
-    w2max = 0.0;
-  s->omega_max = sqrt(w2max);
-  s->hmax =
-      s->omega_max > 0 ? 2 * MHF__PI / s->omega_max / MHF__STEPS_PER_PERIOD : (double)INFINITY;
-  return MHF_OK;
+  return mhf__stepper_set_omega(s, info, w2max, err);
 }
 
 /* ------------------------------------------------------------------ */

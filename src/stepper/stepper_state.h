@@ -5,9 +5,11 @@
 #ifndef MHF_STEPPER_STATE_H
 #define MHF_STEPPER_STATE_H
 
+#include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
 
+#include "base/la.h"
 #include "mhf/stepper.h"
 #include "relay.h"
 #include "stepper_impl.h"
@@ -202,6 +204,25 @@ static inline void *mhf__calloc_kept(void **tab, size_t *used, size_t cap, size_
   if (p)
     tab[(*used)++] = p;
   return p;
+}
+
+/* omega_max and the automatic step's bound hmax from the largest w^2 of
+ * K + braces (info: the eigensolver's return, la.h; an error for any but
+ * 0), for the dense (stepper.c) and the sparse (stepper_sparse.c) plans. */
+static inline int mhf__stepper_set_omega(mhf_stepper *s, int info, double w2max, mhf_error *err) {
+  if (info == MHF__LA_NOMEM)
+    return mhf_error_set(err, MHF_ENOMEM, NULL, 0, 0,
+                         "out of memory in the eigenvalue problem (K + braces) phi = w^2 M phi");
+  if (info)
+    return mhf_error_set(err, MHF_ENUMERIC, NULL, 0, 0,
+                         "the eigenvalue problem (K + braces) phi = w^2 M phi failed (%s %d)",
+                         info == MHF__LA_NAN ? "a matrix is not finite:" : "LAPACK info", info);
+  if (!(w2max > 0))
+    w2max = 0.0;
+  s->omega_max = sqrt(w2max);
+  s->hmax =
+      s->omega_max > 0 ? 2 * MHF__PI / s->omega_max / MHF__STEPS_PER_PERIOD : (double)INFINITY;
+  return MHF_OK;
 }
 
 /* The state of each twin from the member it repeats (see rstart), before
