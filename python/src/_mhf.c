@@ -573,43 +573,47 @@ static int put(PyObject *d, const char *key, PyObject *v) {
   return rc;
 }
 
-static int parse_kind(PyObject *o, mhf_linearization def, mhf_linearization *out) {
+/* A keyword argument naming one of n choices (None: def), else an input
+ * error saying which are allowed. */
+typedef struct choice {
+  const char *name;
+  int value;
+} choice;
+static int parse_choice(PyObject *o, const choice *cs, size_t n, int def, int *out,
+                        const char *allowed) {
   if (!o || o == Py_None) {
     *out = def;
     return 0;
   }
   const char *s = PyUnicode_Check(o) ? PyUnicode_AsUTF8(o) : NULL;
-  if (s && strcmp(s, "hysteretic") == 0)
-    *out = MHF_LINEARIZATION_HYSTERETIC;
-  else if (s && strcmp(s, "viscous") == 0)
-    *out = MHF_LINEARIZATION_VISCOUS;
-  else if (s && strcmp(s, "causal") == 0)
-    *out = MHF_LINEARIZATION_CAUSAL;
-  else {
-    PyErr_Clear();
-    input_error("linearization: hysteretic, viscous or causal");
+  for (size_t i = 0; s && i < n; i++)
+    if (strcmp(s, cs[i].name) == 0) {
+      *out = cs[i].value;
+      return 0;
+    }
+  PyErr_Clear();
+  input_error(allowed);
+  return -1;
+}
+
+static int parse_kind(PyObject *o, mhf_linearization def, mhf_linearization *out) {
+  static const choice ks[] = {{"hysteretic", MHF_LINEARIZATION_HYSTERETIC},
+                              {"viscous", MHF_LINEARIZATION_VISCOUS},
+                              {"causal", MHF_LINEARIZATION_CAUSAL}};
+  int v;
+  if (parse_choice(o, ks, 3, (int)def, &v, "linearization: hysteretic, viscous or causal"))
     return -1;
-  }
+  *out = (mhf_linearization)v;
   return 0;
 }
 
 static int parse_solver(PyObject *o, mhf_solver def, mhf_solver *out) {
-  if (!o || o == Py_None) {
-    *out = def;
-    return 0;
-  }
-  const char *s = PyUnicode_Check(o) ? PyUnicode_AsUTF8(o) : NULL;
-  if (s && strcmp(s, "auto") == 0)
-    *out = MHF_SOLVER_AUTO;
-  else if (s && strcmp(s, "direct") == 0)
-    *out = MHF_SOLVER_DIRECT;
-  else if (s && strcmp(s, "modal") == 0)
-    *out = MHF_SOLVER_MODAL;
-  else {
-    PyErr_Clear();
-    input_error("solver: auto, direct or modal");
+  static const choice ks[] = {
+      {"auto", MHF_SOLVER_AUTO}, {"direct", MHF_SOLVER_DIRECT}, {"modal", MHF_SOLVER_MODAL}};
+  int v;
+  if (parse_choice(o, ks, 3, (int)def, &v, "solver: auto, direct or modal"))
     return -1;
-  }
+  *out = (mhf_solver)v;
   return 0;
 }
 
