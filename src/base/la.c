@@ -129,6 +129,17 @@ int mhf__chol(size_t m, double *H, double rtol) {
   return 0;
 }
 
+double mhf__norm1(const double *A, size_t n) {
+  double nm = 0;
+  for (size_t j = 0; j < n; j++) {
+    double s = 0;
+    for (size_t i = 0; i < n; i++)
+      s += fabs(A[i + j * n]);
+    nm = fmax(nm, s);
+  }
+  return nm;
+}
+
 void mhf__chol_solve(size_t m, const double *L, double *b) {
   for (size_t i = 0; i < m; i++) {
     double s = b[i];

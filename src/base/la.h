@@ -30,6 +30,10 @@
  * not positive definite, or has a NaN). O(m^3 / 3), for small m. */
 int mhf__chol(size_t m, double *H, double rtol);
 
+/* The 1-norm (largest column sum of |a_ij|) of a real n x n column-major
+ * matrix. */
+double mhf__norm1(const double *A, size_t n);
+
 /* Solve L L^T x = b in place (b, m entries) with mhf__chol's factor L. */
 void mhf__chol_solve(size_t m, const double *L, double *b);
 

@@ -433,18 +433,6 @@ double complex mhf_linear_force_extra(const mhf_linear *L, size_t j, double w) {
   return x;
 }
 
-/* the 1-norm (largest column sum of |a_ij|) of a real n x n matrix */
-static double norm1(const double *A, size_t n) {
-  double nm = 0;
-  for (size_t j = 0; j < n; j++) {
-    double s = 0;
-    for (size_t i = 0; i < n; i++)
-      s += fabs(A[i + j * n]);
-    nm = fmax(nm, s);
-  }
-  return nm;
-}
-
 /* Gershgorin's lower bound of the least eigenvalue of a real symmetric A:
  * min_i (a_ii - sum_{j != i} |a_ij|) (the discs of the columns) */
 static double gershgorin_min(const double *A, size_t n) {
@@ -547,10 +535,10 @@ int mhf_linear_assemble(mhf_linear *L, mhf_error *err) {
           band[q][r + j * (b + 1)] = j + r >= b ? full[q][j + r - b + j * n] : 0.0;
   }
   L->bandwidth = b;
-  im->nK = norm1(L->K, n);
-  im->nM = norm1(m->M, n);
-  im->nC = norm1(L->C, n);
-  im->nS = norm1(L->S, n);
+  im->nK = mhf__norm1(L->K, n);
+  im->nM = mhf__norm1(m->M, n);
+  im->nC = mhf__norm1(L->C, n);
+  im->nS = mhf__norm1(L->S, n);
   im->gC = gershgorin_min(L->C, n);
   im->gS = gershgorin_min(L->S, n);
   return rc;

@@ -69,13 +69,7 @@ static void cubic_max(const double c[4], double *pk, double *upk) {
  * series (the norm scaled below 1/2, terms to machine precision). work
  * holds 2 m^2. */
 static void expm(size_t m, const double *A, double *E, double *work) {
-  double nrm = 0;
-  for (size_t j = 0; j < m; j++) {
-    double s = 0;
-    for (size_t i = 0; i < m; i++)
-      s += fabs(A[i + j * m]);
-    nrm = fmax(nrm, s);
-  }
+  double nrm = mhf__norm1(A, m);
   int sq = nrm > 0.5 ? (int)ceil(log2(nrm / 0.5)) : 0;
   double scale = ldexp(1.0, -sq);
   double *T = work, *U = work + m * m;
