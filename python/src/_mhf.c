@@ -1290,6 +1290,24 @@ static PyObject *history_tuple(mhf_history *h, const run_req *q) {
   return Py_BuildValue("(NNNNNN)", t, y, a, d, f, peaks);
 }
 
+/* A run's result (t, y, a, d, f, peaks, info) from its history (taken
+ * over: made into arrays, or destroyed when bad or on failure) and info
+ * (a new reference, stolen; NULL when bad). */
+static PyObject *run_result(mhf_history *h, const run_req *q, PyObject *info, int bad) {
+  PyObject *hist = bad ? NULL : history_tuple(h, q);
+  if (bad)
+    mhf_history_destroy(h);
+  if (!hist) {
+    Py_XDECREF(info);
+    return NULL;
+  }
+  PyObject *out = Py_BuildValue("(OOOOOON)", PyTuple_GET_ITEM(hist, 0), PyTuple_GET_ITEM(hist, 1),
+                                PyTuple_GET_ITEM(hist, 2), PyTuple_GET_ITEM(hist, 3),
+                                PyTuple_GET_ITEM(hist, 4), PyTuple_GET_ITEM(hist, 5), info);
+  Py_DECREF(hist);
+  return out;
+}
+
 /* Case._linear(linearization, solver, duration, outputs) ->
  * (t, y, a, d, f, peaks, info) */
 static PyObject *Case_linear(CaseObject *self, PyObject *args) {
@@ -1342,18 +1360,8 @@ static PyObject *Case_linear(CaseObject *self, PyObject *args) {
               Py_BuildValue("{s:i,s:O,s:d,s:n}", "iterations", o.ii.iterations, "converged",
                             o.ii.converged ? Py_True : Py_False, "change", o.ii.change,
                             "locked_dampers", (Py_ssize_t)o.ii.locked));
-  PyObject *hist = bad ? NULL : history_tuple(o.h, &q);
-  if (bad)
-    mhf_history_destroy(o.h);
+  PyObject *out = run_result(o.h, &q, info, bad); /* (q's outputs live in own) */
   free(own);
-  if (!hist) {
-    Py_XDECREF(info);
-    return NULL;
-  }
-  PyObject *out = Py_BuildValue("(OOOOOON)", PyTuple_GET_ITEM(hist, 0), PyTuple_GET_ITEM(hist, 1),
-                                PyTuple_GET_ITEM(hist, 2), PyTuple_GET_ITEM(hist, 3),
-                                PyTuple_GET_ITEM(hist, 4), PyTuple_GET_ITEM(hist, 5), info);
-  Py_DECREF(hist);
   return out;
 }
 
@@ -1409,18 +1417,7 @@ static PyObject *Case_nonlinear(CaseObject *self, PyObject *args) {
             put(info, "dt", PyFloat_FromDouble(o.dt)) ||
             put(info, "warnings", warnings_list(&o.warn));
   free(st);
-  PyObject *hist = bad ? NULL : history_tuple(o.h, &q);
-  if (bad)
-    mhf_history_destroy(o.h);
-  if (!hist) {
-    Py_XDECREF(info);
-    return NULL;
-  }
-  PyObject *out = Py_BuildValue("(OOOOOON)", PyTuple_GET_ITEM(hist, 0), PyTuple_GET_ITEM(hist, 1),
-                                PyTuple_GET_ITEM(hist, 2), PyTuple_GET_ITEM(hist, 3),
-                                PyTuple_GET_ITEM(hist, 4), PyTuple_GET_ITEM(hist, 5), info);
-  Py_DECREF(hist);
-  return out;
+  return run_result(o.h, &q, info, bad);
 }
 
 /* Case._frf(freq_hz, dampers, linearization, solver) -> complex (nf, n [+ nd]) */
