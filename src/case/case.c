@@ -1641,6 +1641,16 @@ static void scan_path(const scan_level *lv, int upto, const char *kind, char *bu
     snprintf(buf, len, "the %s file", kind);
 }
 
+/* libfyaml's settings for every input file: quiet (errors through diag),
+ * YAML 1.2 */
+static struct fy_parse_cfg parse_cfg(struct fy_diag *diag) {
+  struct fy_parse_cfg cfg = {.search_path = NULL,
+                             .flags = FYPCF_QUIET | FYPCF_DEFAULT_VERSION_1_2,
+                             .userdata = NULL,
+                             .diag = diag};
+  return cfg;
+}
+
 /* A streaming pass over the events: depth, list lengths, the number of
  * values, aliases and extra documents. A syntax error stops the pass
  * silently: building the document reports it with its message. */
@@ -1649,10 +1659,7 @@ static int prescan(const char *name, const char *kind, const char *text, size_t 
   struct fy_diag *diag = quiet_diag();
   if (!diag)
     return mhf_error_set(err, MHF_ENOMEM, name, 0, 0, "out of memory");
-  struct fy_parse_cfg cfg = {.search_path = NULL,
-                             .flags = FYPCF_QUIET | FYPCF_DEFAULT_VERSION_1_2,
-                             .userdata = NULL,
-                             .diag = diag};
+  struct fy_parse_cfg cfg = parse_cfg(diag);
   struct fy_parser *fyp = fy_parser_create(&cfg);
   if (!fyp) {
     fy_diag_destroy(diag);
@@ -1807,10 +1814,7 @@ static int load_document(const char *name, const char *kind, const char *what, c
   struct fy_diag *diag = quiet_diag();
   if (!diag)
     return mhf_error_set(err, MHF_ENOMEM, name, 0, 0, "out of memory");
-  struct fy_parse_cfg cfg = {.search_path = NULL,
-                             .flags = FYPCF_QUIET | FYPCF_DEFAULT_VERSION_1_2,
-                             .userdata = NULL,
-                             .diag = diag};
+  struct fy_parse_cfg cfg = parse_cfg(diag);
   *doc = fy_document_build_from_string(&cfg, text, len);
   if (!*doc) {
     void *it = NULL;
