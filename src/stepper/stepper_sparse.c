@@ -604,7 +604,6 @@ int mhf__sparse_relay(mhf_stepper *s, double t1, mhf_error *err) {
   size_t n = s->n, nu = s->nu;
   const double *F0 = s->force_known, *vb = s->vb;
   double *uu = s->rate_known, *x = s->relay_force, *dl1 = s->unit_rate_end;
-  sp->passes++;
   /* the rates with the known forces: Lu (vf - G F0); G F0 formed again
    * only when F0 changed, bit for bit, since the latest pass (a brace's
    * known force is its force at the step's start: every pass of a step) */
@@ -644,7 +643,6 @@ int mhf__sparse_relay(mhf_stepper *s, double t1, mhf_error *err) {
     maxit = s->relay_maxit - 1;
   int settled = 0;
   for (size_t it = 0; it < maxit; it++) {
-    sp->iters++;
     if (active_solve(s, nv))
       break;
     if (!active_change(s, nv, uu, it < MHF__SPARSE_BLOCK_ITERS)) {

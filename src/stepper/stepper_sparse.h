@@ -74,17 +74,16 @@ typedef struct mhf__sparse {
   double *Z, *S;
   size_t *R, nR;
   int R_ok;
-  const double *zf;     /* the factor Z was formed with (Af or AF) */
-  size_t kgen, zgen;    /* AF's refactorings so far, and at Z's forming */
-  signed char *ist;     /* nu: the active set's classification */
-  signed char *inv;     /* nu: 1 for a unit in the relay problem (s->vidx) */
-  double *xw, *rw;      /* nu: the forces and residuals of the active set */
-  size_t *lst;          /* nu: work */
-  size_t solves;        /* band solves so far (for the tests' cost checks) */
-  size_t nchol;         /* factors of the stuck set so far (the same) */
-  size_t passes, iters; /* relay passes and active-set solves so far (the same) */
-  size_t explicit_n;    /* relay problems that went to explicit_relay (the same) */
-  void *own[40];        /* the arrays above */
+  const double *zf;  /* the factor Z was formed with (Af or AF) */
+  size_t kgen, zgen; /* AF's refactorings so far, and at Z's forming */
+  signed char *ist;  /* nu: the active set's classification */
+  signed char *inv;  /* nu: 1 for a unit in the relay problem (s->vidx) */
+  double *xw, *rw;   /* nu: the forces and residuals of the active set */
+  size_t *lst;       /* nu: work */
+  size_t solves;     /* band solves so far (the tests' cost checks) */
+  size_t nchol;      /* factors of the stuck set so far (the same) */
+  size_t explicit_n; /* relay problems that went to explicit_relay (the same) */
+  void *own[40];     /* the arrays above */
   size_t nown;
 } mhf__sparse;
 

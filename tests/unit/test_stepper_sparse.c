@@ -144,7 +144,8 @@ static void watch(void *ctx, double t, const double *rate, const double *favg, c
 /* > 0: the sparse runs' active set capped at capped_ - 1 iterations, so
  * that most relay problems go to the explicit fallback (explicit_relay) */
 static size_t capped_ = 0;
-static size_t explicit_ = 0; /* the latest sparse run's explicit fallbacks */
+static size_t explicit_ = 0;           /* the latest sparse run's explicit fallbacks */
+static size_t solves_ = 0, nchol_ = 0; /* its band solves and stuck-set factors */
 
 static int run(const mhf_model *m, int path, const mhf_excitation *ex, const double *y0, double dur,
                run_out *o) {
@@ -166,8 +167,11 @@ static int run(const mhf_model *m, int path, const mhf_excitation *ex, const dou
   o->st.stick_fraction = o->sf;
   int rc = mhf_stepper_run(s, ex, y0, NULL, dur, &o->h, &o->st, &e);
   o->path = mhf_stepper_path(s);
-  if (s->sp)
+  if (s->sp) {
     explicit_ = s->sp->explicit_n;
+    solves_ = s->sp->solves;
+    nchol_ = s->sp->nchol;
+  }
   mhf_stepper_destroy(s);
   if (rc)
     printf("FAIL: run: %s\n", e.message);
@@ -362,6 +366,7 @@ int main(void) {
       {"chain 5, braced coulomb", 5, D_COULOMB_BRACED, 0},
       {"chain 20, braced coulomb", 20, D_COULOMB_BRACED, 0},
       {"chain 70, braced coulomb", 70, D_COULOMB_BRACED, 0},
+      {"chain 140, braced coulomb", 140, D_COULOMB_BRACED, 0},
       {"chain 20, braced mhf, lag, n_min", 20, D_MHF_BRACED_LAG, 0},
       {"chain 24, rigid mhf, twins, count, n_min", 24, D_MHF_RIGID, 0},
       {"chain 20, reid rigid and braced, viscous", 20, D_REID_VISCOUS, 0},
@@ -373,6 +378,16 @@ int main(void) {
   for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
     mhf_model *m = chain(cases[c].n, cases[c].kind, cases[c].cmass);
     compare(cases[c].name, m, &ex, NULL, 8.0);
+    if (cases[c].kind == D_COULOMB_BRACED && !cases[c].cmass && cases[c].n >= 70) {
+      /* the cost a step does not grow with the model: band solves and
+       * stuck-set factors a step, at 70 and 140 storeys alike */
+      double steps = 8.0 / 0.002, sv = (double)solves_ / steps, fc = (double)nchol_ / steps;
+      char w[128];
+      snprintf(w, sizeof w, "%s: band solves a step (%.2f), at most 8", cases[c].name, sv);
+      check_le(w, sv, 8.0);
+      snprintf(w, sizeof w, "%s: stuck-set factors a step (%.2f), at most 2", cases[c].name, fc);
+      check_le(w, fc, 2.0);
+    }
     mhf_model_destroy(m);
   }
   { /* free vibration from a displaced shape, mixed dampers */
